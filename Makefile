@@ -1,0 +1,38 @@
+# The two commands of the README: `make demo` and `make test`. Each creates .venv/ from the
+# machine's python3 and installs everything first; the install step re-runs only when
+# requirements.txt or a package's setup files change.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.ftde-installed
+PACKAGES := ftde_msgs_py ftde_sim ftde_control
+SETUP_FILES := $(foreach p,$(PACKAGES),$(p)/setup.py $(p)/setup.cfg $(p)/package.xml)
+OUT ?= out
+
+.PHONY: venv demo test reproduce bench clean
+
+venv: $(STAMP)
+
+$(STAMP): requirements.txt $(SETUP_FILES)
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation \
+		$(foreach p,$(PACKAGES),-e ./$(p))
+	@# setup.cfg installs executables to lib/<pkg>/ (where `ros2 run` looks); link them onto PATH too
+	for p in $(PACKAGES); do for f in $(VENV)/lib/$$p/*; do [ -f "$$f" ] && ln -sf "../lib/$$p/$$(basename $$f)" $(VENV)/bin/; done; done; true
+	touch $(STAMP)
+
+# Until the ROS demo exists, the demo is the paper's reproduction.
+demo: reproduce
+
+reproduce: $(STAMP)
+	$(VENV)/bin/ftde reproduce --out $(OUT)/reproduce
+
+test: $(STAMP)
+	$(PY) -m pytest
+
+bench: $(STAMP)
+	$(PY) benchmarks/bench_step.py
+
+clean:
+	rm -rf $(VENV) $(OUT) build install log

@@ -1,0 +1,9 @@
+"""ftde_control: robust finite-time TDE control for robot arms (Zhang & Zhang 2020).
+
+``ftde_control.core`` is the pure numpy library; ``ftde_control.analysis`` holds the
+metrics, plots and the paper reproduction; the ROS nodes are thin glue over both.
+"""
+
+from .core import make_controller
+
+__all__ = ['make_controller']

@@ -1,0 +1,135 @@
+"""Tracking metrics of a run, from simulation or from any recording.
+
+The metrics need only sampled arrays, so they apply equally to a simulated
+:class:`RunRecord` and to one rebuilt from a bag. Quantities that need ground
+truth (the true velocity for η1, the true uncertainty w) are ``None`` when the
+record does not carry it, never invented.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Dict, Optional
+
+import numpy as np
+
+from ..core.errors import ParameterError
+from ..core.params import FtHinfGains
+from ..core.sig import sig
+
+
+@dataclass
+class RunRecord:
+    """Samples of one closed-loop run; arrays are shape (N,) for ``t`` and (N, n) otherwise.
+
+    Attributes:
+        law: name of the controller.
+        t: sample times, s, increasing.
+        q, q_ref, dq_ref, ddq_ref: measured position and the reference (rad, rad/s, rad/s²).
+        torque: commanded torque, N·m.
+        dq: true/measured velocity, rad/s (``None`` if not recorded).
+        velocity_estimate: the velocity the law used, rad/s (``None`` if not recorded).
+        w_hat: the law's TDE estimate ŵ, rad/s² (``None`` for laws without TDE).
+        w_true: the true uncertainty w = q̈ − M̄⁻¹τ, rad/s² (``None`` without ground truth).
+    """
+
+    law: str
+    t: np.ndarray
+    q: np.ndarray
+    q_ref: np.ndarray
+    dq_ref: np.ndarray
+    ddq_ref: np.ndarray
+    torque: np.ndarray
+    dq: Optional[np.ndarray] = None
+    velocity_estimate: Optional[np.ndarray] = None
+    w_hat: Optional[np.ndarray] = None
+    w_true: Optional[np.ndarray] = None
+
+    def __post_init__(self) -> None:
+        self.t = np.asarray(self.t, dtype=float)
+        if self.t.ndim != 1 or self.t.size < 2 or np.any(np.diff(self.t) <= 0.0):
+            raise ParameterError('t must be a strictly increasing vector of at least 2 samples')
+        for name in ('q', 'q_ref', 'dq_ref', 'ddq_ref', 'torque', 'dq', 'velocity_estimate', 'w_hat', 'w_true'):
+            value = getattr(self, name)
+            if value is None:
+                continue
+            value = np.asarray(value, dtype=float)
+            if value.ndim != 2 or value.shape[0] != self.t.size:
+                raise ParameterError(f'{name} must have shape ({self.t.size}, n), got {value.shape}')
+            setattr(self, name, value)
+
+    @property
+    def error(self) -> np.ndarray:
+        """Tracking error e = q − q_d, shape (N, n), rad."""
+        return self.q - self.q_ref
+
+
+def response_time(t: np.ndarray, error: np.ndarray, tolerance: float = 0.01) -> Optional[float]:
+    """First time after which every joint's |e| stays ≤ ``tolerance`` to the end of the run.
+
+    Args:
+        t: times (N,), s.
+        error: tracking errors (N, n), rad.
+        tolerance: band, rad.
+
+    Returns:
+        The time in s, or ``None`` if the error is outside the band at the last sample.
+    """
+    outside = np.flatnonzero(np.any(np.abs(error) > tolerance, axis=1))
+    if outside.size == 0:
+        return float(t[0])
+    if outside[-1] == t.size - 1:
+        return None
+    return float(t[outside[-1] + 1])
+
+
+def dissipation_ratio(record: RunRecord, gains: FtHinfGains) -> Optional[float]:
+    """``∫‖z‖² dt / (γ² ∫‖w̃‖² dt + 2 V(0))`` from eqs. (10), (14) and (19).
+
+    Integrating (19) over the run gives ``∫‖z‖² ≤ γ²∫‖w̃‖² + 2V(0) − 2V(T)``, so a ratio ≤ 1
+    means the L2-gain bound held. z = [λ1 x1; λ2 η1] and V use the *true* velocity, and
+    w̃ = w − ŵ the true uncertainty, so the ratio needs ground truth; ``None`` without it.
+    """
+    if record.dq is None or record.w_true is None or record.w_hat is None:
+        return None
+    x1 = record.error
+    x2 = record.dq - record.dq_ref
+    rho1 = -gains.l0 * x1 - gains.l1 * sig(x1, gains.xi)
+    eta1 = x2 - rho1
+    z_squared = gains.lambda1 ** 2 * np.sum(x1 ** 2, axis=1) + gains.lambda2 ** 2 * np.sum(eta1 ** 2, axis=1)
+    w_tilde_squared = np.sum((record.w_true - record.w_hat) ** 2, axis=1)
+    initial_storage = 0.5 * (np.sum(x1[0] ** 2) + np.sum(eta1[0] ** 2))
+    denominator = gains.gamma ** 2 * np.trapezoid(w_tilde_squared, record.t) + 2.0 * initial_storage
+    return float(np.trapezoid(z_squared, record.t) / denominator)
+
+
+def compute_metrics(record: RunRecord, gains: Optional[FtHinfGains] = None, tolerance: float = 0.01,
+                    steady_from: float = 2.0, rms_from: float = 1.0) -> Dict[str, object]:
+    """The metrics of the paper comparison for one run.
+
+    Args:
+        record: the run.
+        gains: FT-H∞ gains that define z and V for :func:`dissipation_ratio`; defaults to the
+            paper's for the record's joint count.
+        tolerance: band of :func:`response_time`, rad.
+        steady_from: start of the steady-state window, s after the first sample.
+        rms_from: start of the RMS window, s after the first sample.
+
+    Returns:
+        ``response_time_s`` (float or None), ``steady_max_abs_error_rad`` (list per joint),
+        ``rms_error_rad`` (list per joint), ``peak_torque_nm`` (list per joint) and
+        ``dissipation_ratio`` (float or None).
+    """
+    n = record.q.shape[1]
+    gains = FtHinfGains(n) if gains is None else gains
+    error = record.error
+    elapsed = record.t - record.t[0]
+    steady = elapsed >= steady_from - 1e-9
+    rms_window = elapsed >= rms_from - 1e-9
+    return {
+        'response_time_s': response_time(elapsed, error, tolerance),
+        'steady_max_abs_error_rad': np.abs(error[steady]).max(axis=0).tolist() if steady.any() else None,
+        'rms_error_rad': np.sqrt(np.mean(error[rms_window] ** 2, axis=0)).tolist() if rms_window.any() else None,
+        'peak_torque_nm': np.abs(record.torque).max(axis=0).tolist(),
+        'dissipation_ratio': dissipation_ratio(record, gains),
+    }

@@ -1,0 +1,77 @@
+"""The paper's Section 4 two-link comparison, reproduced without ROS."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Dict, Sequence, Tuple
+
+from ftde_sim.plants import paper_two_link_plant
+
+from ..core.laws import make_controller
+from ..core.params import FtHinfGains
+from ..core.references import paper_reference
+from .metrics import RunRecord, compute_metrics
+from .simulate import simulate
+
+PAPER_LAWS = ('ft_tde', 'ft_tde_ob', 'fidc')
+
+
+def run_paper_scenario(laws: Sequence[str] = PAPER_LAWS, duration: float = 5.0,
+                       rate_hz: float = 1000.0) -> Tuple[Dict[str, RunRecord], Dict[str, float]]:
+    """Simulate each law on the Table 1 arm tracking ``q_d = sin 2πt`` from q(0) = 0.2 rad.
+
+    Returns:
+        (records by law, wall-clock seconds of each simulation).
+    """
+    records: Dict[str, RunRecord] = {}
+    wall: Dict[str, float] = {}
+    for law in laws:
+        controller = make_controller(law, 2)
+        plant = paper_two_link_plant()
+        start = time.perf_counter()
+        records[law] = simulate(controller, plant, paper_reference(2), duration, rate_hz)
+        wall[law] = time.perf_counter() - start
+    return records, wall
+
+
+def metrics_table(metrics: Dict[str, Dict[str, object]]) -> str:
+    """A fixed-width text table of the metrics, one row per law."""
+    def fmt(value, spec='.3g'):
+        if value is None:
+            return 'n/a'
+        if isinstance(value, list):
+            return ' / '.join(format(v, spec) for v in value)
+        return format(value, spec)
+
+    header = (f'{"law":<10} {"response (s)":>12} {"steady max |e| (rad)":>22} {"RMS e, t>=1s (rad)":>22} '
+              f'{"peak |tau| (N m)":>18} {"L2 ratio":>9}')
+    rows = [header, '-' * len(header)]
+    for law, m in metrics.items():
+        rows.append(f'{law:<10} {fmt(m["response_time_s"], ".3f"):>12} {fmt(m["steady_max_abs_error_rad"]):>22} '
+                    f'{fmt(m["rms_error_rad"]):>22} {fmt(m["peak_torque_nm"], ".4g"):>18} '
+                    f'{fmt(m["dissipation_ratio"], ".3g"):>9}')
+    return '\n'.join(rows)
+
+
+def reproduce(out_dir: Path, duration: float = 5.0, rate_hz: float = 1000.0,
+              figures: bool = True) -> Tuple[Dict[str, dict], Dict[str, float]]:
+    """Run the comparison, write ``metrics.json`` (and Figs. 1–8 as PNG) under ``out_dir``.
+
+    FIDC has no TDE estimate ŵ, so eq. (19) says nothing about it: its ``dissipation_ratio``
+    is ``None`` (null in JSON).
+
+    Returns:
+        (metrics keyed by law, wall-clock seconds per simulated second of each run).
+    """
+    from .plots import write_paper_figures  # matplotlib only when figures are wanted
+
+    records, wall = run_paper_scenario(PAPER_LAWS, duration, rate_hz)
+    gains = FtHinfGains(2)
+    metrics = {law: compute_metrics(record, gains) for law, record in records.items()}
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / 'metrics.json').write_text(json.dumps(metrics, indent=2) + '\n')
+    if figures:
+        write_paper_figures(records, out_dir)
+    return metrics, {law: seconds / duration for law, seconds in wall.items()}

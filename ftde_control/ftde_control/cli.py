@@ -1,0 +1,53 @@
+"""The ``ftde`` command line: ``ftde reproduce --out DIR``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Optional, Sequence
+
+from .core.errors import FtdeError
+
+
+def _reproduce(args: argparse.Namespace) -> int:
+    from .analysis.reproduce import metrics_table, reproduce
+
+    if args.duration < 5.0:
+        print(f'ftde reproduce: --duration must be at least 5 s (the paper\'s run), got {args.duration}',
+              file=sys.stderr)
+        return 2
+    metrics, speed = reproduce(Path(args.out), args.duration, args.rate, figures=not args.no_figures)
+    print(f'Paper Section 4, two-link arm, {args.duration:g} s at {args.rate:g} Hz')
+    print(metrics_table(metrics))
+    print('simulation speed: ' + ', '.join(f'{law} {1.0 / s:.0f}x real time' for law, s in speed.items()))
+    print(f'wrote {Path(args.out) / "metrics.json"}' + ('' if args.no_figures else ' and fig1..fig8.png, overview.png'))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog='ftde', description='Robust finite-time TDE control (Zhang & Zhang 2020).')
+    commands = parser.add_subparsers(dest='command', required=True)
+    reproduce = commands.add_parser('reproduce', help="the paper's two-link comparison: figures and metrics.json")
+    reproduce.add_argument('--out', required=True, help='output folder (created if missing)')
+    reproduce.add_argument('--duration', type=float, default=5.0, help='simulated seconds (>= 5, default 5)')
+    reproduce.add_argument('--rate', type=float, default=1000.0, help='controller rate in Hz (default 1000)')
+    reproduce.add_argument('--no-figures', action='store_true', help='write metrics.json only')
+    reproduce.set_defaults(handler=_reproduce)
+    return parser
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except FtdeError as error:
+        print(f'ftde {args.command}: {error}', file=sys.stderr)
+        return 2
+    except OSError as error:
+        print(f'ftde {args.command}: {error}', file=sys.stderr)
+        return 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

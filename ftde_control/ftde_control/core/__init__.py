@@ -1,0 +1,31 @@
+"""Pure numpy core of ftde: no ROS below this package.
+
+The public entry point is :func:`make_controller`; the parameter dataclasses, the
+building blocks (Sig, TDE, observer) and the stability checks are exported for
+users who compose their own loops.
+"""
+
+from .errors import FtdeError, InputError, NumericalError, ParameterError, SampleTimeError, StateError
+from .laws import (LAW_PARAMETERS, Controller, FidcController, FtTdeController, FtTdeObController,
+                   TdcController, ft_hinf_acceleration, make_controller)
+from .models import TABLE1_ACTUAL, TABLE1_NOMINAL, RigidBodyModel, TwoLinkModel, TwoLinkParameters
+from .observer import HighGainObserver, observer_correction_gains
+from .params import (PAPER_TWO_LINK_INERTIA_BAR, EffortLimits, FidcGains, FtHinfGains, ObserverGains,
+                     PdGains, TdeParams)
+from .references import SineReference, paper_reference
+from .sig import sig, sig_derivative
+from .stability import (configuration_grid, observer_tde_error_matrix, observer_tde_spectral_radius,
+                        tde_contraction)
+from .tde import TimeDelayEstimator
+
+__all__ = [
+    'FtdeError', 'InputError', 'NumericalError', 'ParameterError', 'SampleTimeError', 'StateError',
+    'LAW_PARAMETERS', 'Controller', 'FidcController', 'FtTdeController', 'FtTdeObController',
+    'TdcController', 'ft_hinf_acceleration', 'make_controller',
+    'TABLE1_ACTUAL', 'TABLE1_NOMINAL', 'RigidBodyModel', 'TwoLinkModel', 'TwoLinkParameters',
+    'HighGainObserver', 'observer_correction_gains',
+    'PAPER_TWO_LINK_INERTIA_BAR', 'EffortLimits', 'FidcGains', 'FtHinfGains', 'ObserverGains', 'PdGains',
+    'TdeParams', 'SineReference', 'paper_reference', 'sig', 'sig_derivative',
+    'configuration_grid', 'observer_tde_error_matrix', 'observer_tde_spectral_radius', 'tde_contraction',
+    'TimeDelayEstimator',
+]

@@ -1,0 +1,357 @@
+"""The control laws: FT-TDE (eq. 12), FT-TDE-OB (eqs. 21–22), FIDC (eq. 24), classic TDC.
+
+All laws share one calling convention::
+
+    controller.reset(t, q)                                   # once, before the first step
+    tau = controller.step(t, q, q_ref, dq_ref, ddq_ref, dq)  # every sample
+
+Times are in s, positions in rad, velocities in rad/s, accelerations in rad/s², torques
+in N·m; vectors have shape (n,). The period used by a step is the measured ``t`` minus
+the ``t`` of the previous call, never a nominal one. The first step may be at the reset
+time (dt = 0: no history yet, ŵ = 0); later steps must advance time strictly.
+
+A step either returns a finite, limited torque and commits its new state, or raises and
+leaves the controller exactly as it was (bad input loses nothing).
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from typing import Any, Dict, Optional, Tuple
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .errors import InputError, NumericalError, ParameterError, SampleTimeError, StateError
+from .models import TABLE1_NOMINAL, RigidBodyModel, TwoLinkModel
+from .observer import HighGainObserver
+from .params import EffortLimits, FidcGains, FtHinfGains, ObserverGains, PdGains, TdeParams
+from .sig import sig, sig_derivative
+from .stability import observer_tde_spectral_radius
+from .tde import TimeDelayEstimator
+
+
+def ft_hinf_acceleration(gains: FtHinfGains, x1: np.ndarray, x2: np.ndarray) -> np.ndarray:
+    """The virtual control v of eq. (11) for errors x1 = q − q_d (n,) rad, x2 ≈ q̇ − q̇_d (n,) rad/s.
+
+    ``v = ρ2(η1) − x1 − (1/(2γ²) + λ2²/2) η1 + ρ̇1(x1)`` with ``ρ1 = −L0 x1 − L1 Sig^ξ(x1)``,
+    ``η1 = x2 − ρ1``, ``ρ2 = −L2 Sig^ξ(η1)``, and ``ρ̇1 = −L0 x2 − L1 [Sig^ξ(x1)]'`` using the
+    singularity-free derivative of eq. (20) with ``ẋ1 = x2``.
+
+    Returns:
+        v, shape (n,), rad/s².
+    """
+    xi = gains.xi
+    abs_x1 = np.abs(x1)
+    sign_x1 = np.sign(x1)
+    rho1 = -gains.l0 * x1 - gains.l1 * (sign_x1 * abs_x1 ** xi)
+    eta1 = x2 - rho1
+    rho2 = -gains.l2 * (np.sign(eta1) * np.abs(eta1) ** xi)
+    dsig = xi * np.where(abs_x1 >= gains.zeta, abs_x1, gains.delta) ** (xi - 1.0) * x2
+    rho1_dot = -gains.l0 * x2 - gains.l1 * dsig
+    return rho2 - x1 - gains.eta_gain * eta1 + rho1_dot
+
+
+class Controller(ABC):
+    """Common driver of the laws: timing, input checks, limits, transactional state.
+
+    Subclasses implement :meth:`_compute`, which must not mutate state, and :meth:`_commit`.
+    """
+
+    #: registry name, e.g. ``'ft_tde'``
+    name: str = ''
+    #: True when ``step`` needs the measured velocity ``dq``
+    needs_velocity: bool = True
+
+    def __init__(self, n_joints: int, effort_limits: EffortLimits) -> None:
+        self.n_joints = n_joints
+        self.effort_limits = effort_limits
+        self._limit = effort_limits.array
+        self._limited = bool(np.isfinite(self._limit).any())
+        self._shape = (n_joints,)
+        self._t_previous: Optional[float] = None
+        self._has_history = False
+        #: ŵ of the last step (n,), rad/s² (zeros for laws without TDE)
+        self.uncertainty_estimate = np.zeros(n_joints)
+        #: velocity the law used in the last step (n,), rad/s
+        self.velocity_estimate = np.zeros(n_joints)
+        #: the torque of the last step before limiting (n,), N·m
+        self.unlimited_torque = np.zeros(n_joints)
+
+    def reset(self, t: float, q: ArrayLike, dq: Optional[ArrayLike] = None) -> None:
+        """Start a run at time ``t`` (s) from position ``q`` (n,) rad (and velocity ``dq``, rad/s, if known)."""
+        t = float(t)
+        if not math.isfinite(t):
+            raise InputError(f'reset time must be finite, got {t!r}')
+        q = self._vector('q', q)
+        dq = None if dq is None else self._vector('dq', dq)
+        self._t_previous = t
+        self._has_history = False
+        self.uncertainty_estimate = np.zeros(self.n_joints)
+        self.velocity_estimate = np.zeros(self.n_joints) if dq is None else dq.copy()
+        self.unlimited_torque = np.zeros(self.n_joints)
+        self._reset(q, dq)
+
+    def step(self, t: float, q: ArrayLike, q_ref: ArrayLike, dq_ref: ArrayLike, ddq_ref: ArrayLike,
+             dq: Optional[ArrayLike] = None) -> np.ndarray:
+        """One sample of the law at time ``t`` (s); returns the torque (n,) N·m, limited if configured.
+
+        Raises:
+            StateError: before :meth:`reset`.
+            SampleTimeError: ``t`` does not advance past the previous call.
+            InputError: wrong shape or non-finite input, or ``dq`` missing for a state-feedback law.
+            NumericalError: the law produced a non-finite torque from finite inputs.
+        """
+        if self._t_previous is None:
+            raise StateError(f'{self.name}: call reset(t, q) before step()')
+        dt = t - self._t_previous
+        if not dt > 0.0 and (self._has_history or dt != 0.0):
+            raise SampleTimeError(
+                f'{self.name}: step time {t!r} does not advance past the previous time {self._t_previous!r}')
+        q = self._vector('q', q)
+        q_ref = self._vector('q_ref', q_ref)
+        dq_ref = self._vector('dq_ref', dq_ref)
+        ddq_ref = self._vector('ddq_ref', ddq_ref)
+        if self.needs_velocity:
+            if dq is None:
+                raise InputError(f'{self.name} is a state-feedback law: step() needs the measured velocity dq')
+            dq = self._vector('dq', dq)
+        torque, pending = self._compute(dt, q, q_ref, dq_ref, ddq_ref, dq)
+        if not np.isfinite(torque).all():
+            self._raise_non_finite(t, q, q_ref, dq_ref, ddq_ref, dq, torque)
+        limited = np.clip(torque, -self._limit, self._limit) if self._limited else torque
+        self._commit(pending, limited)
+        self.unlimited_torque = torque
+        self._t_previous = float(t)
+        self._has_history = True
+        return limited
+
+    def _vector(self, name: str, value: ArrayLike) -> np.ndarray:
+        array = np.asarray(value, dtype=float)
+        if array.shape != self._shape:
+            raise InputError(f'{self.name}: {name} must have shape ({self.n_joints},), got {array.shape}')
+        return array
+
+    def _raise_non_finite(self, t, q, q_ref, dq_ref, ddq_ref, dq, torque) -> None:
+        inputs = {'t': np.asarray(t, dtype=float), 'q': q, 'q_ref': q_ref, 'dq_ref': dq_ref, 'ddq_ref': ddq_ref}
+        if dq is not None:
+            inputs['dq'] = dq
+        bad = [name for name, value in inputs.items() if not np.isfinite(value).all()]
+        if bad:
+            raise InputError(f'{self.name}: non-finite input {", ".join(bad)}; state left unchanged')
+        raise NumericalError(f'{self.name}: torque {torque.tolist()} is not finite; state left unchanged')
+
+    @abstractmethod
+    def _reset(self, q: np.ndarray, dq: Optional[np.ndarray]) -> None:
+        """Reset the law's own state."""
+
+    @abstractmethod
+    def _compute(self, dt: float, q, q_ref, dq_ref, ddq_ref, dq) -> Tuple[np.ndarray, Any]:
+        """Return (unlimited torque (n,), pending state) without mutating anything."""
+
+    @abstractmethod
+    def _commit(self, pending: Any, applied_torque: np.ndarray) -> None:
+        """Adopt the pending state; ``applied_torque`` is what is sent to the arm."""
+
+
+class _TdeController(Controller):
+    """Shared parts of the laws that estimate the uncertainty by TDE from measured velocity."""
+
+    def __init__(self, n_joints: int, tde: TdeParams, effort_limits: EffortLimits) -> None:
+        super().__init__(n_joints, effort_limits)
+        self.tde = TimeDelayEstimator(tde)
+        self.inertia_bar = tde.inertia_bar
+        self._previous_velocity = np.zeros(n_joints)
+
+    def _reset(self, q: np.ndarray, dq: Optional[np.ndarray]) -> None:
+        self.tde.reset()
+        self._previous_velocity = np.zeros(self.n_joints) if dq is None else dq.copy()
+
+    def _estimate(self, dt: float, dq: np.ndarray) -> np.ndarray:
+        if dt > 0.0 and self._has_history:
+            return self.tde.propose((dq - self._previous_velocity) / dt, dt)
+        return self.tde.estimate
+
+    def _commit(self, pending: Any, applied_torque: np.ndarray) -> None:
+        w_hat, velocity = pending
+        self.tde.accept(w_hat, applied_torque)
+        self._previous_velocity = velocity
+        self.uncertainty_estimate = w_hat
+        self.velocity_estimate = velocity
+
+
+class FtTdeController(_TdeController):
+    """FT-TDE: the finite-time H∞ law with TDE and measured velocity, eq. (12).
+
+    ``τ = M̄ [q̈_d + v(x1, x2) − ŵ]`` with v of eq. (11) (:func:`ft_hinf_acceleration`).
+    """
+
+    name = 'ft_tde'
+    needs_velocity = True
+
+    def __init__(self, gains: FtHinfGains, tde: TdeParams, effort_limits: EffortLimits) -> None:
+        super().__init__(gains.n_joints, tde, effort_limits)
+        self.gains = gains
+
+    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
+        w_hat = self._estimate(dt, dq)
+        v = ft_hinf_acceleration(self.gains, q - q_ref, dq - dq_ref)
+        return self.inertia_bar @ (ddq_ref + v - w_hat), (w_hat, dq)
+
+
+class TdcController(_TdeController):
+    """Classic time-delay control: PD outer loop plus TDE, ``τ = M̄ [q̈_d − kp e − kd ė − ŵ]``."""
+
+    name = 'tdc'
+    needs_velocity = True
+
+    def __init__(self, gains: PdGains, tde: TdeParams, effort_limits: EffortLimits) -> None:
+        super().__init__(gains.n_joints, tde, effort_limits)
+        self.gains = gains
+
+    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
+        w_hat = self._estimate(dt, dq)
+        v = -self.gains.kp * (q - q_ref) - self.gains.kd * (dq - dq_ref)
+        return self.inertia_bar @ (ddq_ref + v - w_hat), (w_hat, dq)
+
+
+class FtTdeObController(Controller):
+    """FT-TDE-OB: position-only output feedback, observer (21) + law (22).
+
+    ``τ̂ = M̄ [q̈_d + v(x1, x̂2) − ŵ]`` with ``x̂2 = q̂̇ − q̇_d`` from :class:`HighGainObserver`,
+    whose input is ``M̄⁻¹τ̂ + ŵ``, and ŵ from the observer's acceleration through the
+    filtered TDE. The measured velocity, if given, is ignored.
+
+    Raises:
+        ParameterError: the observer–TDE loop is unstable at ``design_period``.
+    """
+
+    name = 'ft_tde_ob'
+    needs_velocity = False
+
+    def __init__(self, gains: FtHinfGains, observer: ObserverGains, tde: TdeParams,
+                 effort_limits: EffortLimits, design_period: float = 1e-3) -> None:
+        super().__init__(gains.n_joints, effort_limits)
+        if not design_period > 0.0:
+            raise ParameterError(f'design_period must be > 0, got {design_period!r}')
+        radius = observer_tde_spectral_radius(observer, tde.filter_time_constant, design_period)
+        if radius >= 1.0:
+            raise ParameterError(
+                f'observer/TDE loop is unstable at a period of {design_period} s (spectral radius {radius:.4f}); '
+                f'increase tde_filter_time_constant (needs h1*(T_w + period) > epsilon; see core/observer.py)')
+        self.gains = gains
+        self.observer_gains = observer
+        self.observer = HighGainObserver(observer, gains.n_joints)
+        self.tde = TimeDelayEstimator(tde)
+        self.inertia_bar = tde.inertia_bar
+        self._observer_input = np.zeros(gains.n_joints)
+
+    def _reset(self, q: np.ndarray, dq: Optional[np.ndarray]) -> None:
+        self.observer.reset(q, dq)
+        self.tde.reset()
+        self._observer_input = np.zeros(self.n_joints)
+
+    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
+        if dt > 0.0 and self._has_history:
+            position, velocity = self.observer.propose(q, self._observer_input, dt)
+            w_hat = self.tde.propose((velocity - self.observer.velocity) / dt, dt)
+        else:
+            position, velocity = self.observer.position, self.observer.velocity
+            w_hat = self.tde.estimate
+        v = ft_hinf_acceleration(self.gains, q - q_ref, velocity - dq_ref)
+        return self.inertia_bar @ (ddq_ref + v - w_hat), (position, velocity, w_hat)
+
+    def _commit(self, pending: Any, applied_torque: np.ndarray) -> None:
+        position, velocity, w_hat = pending
+        self.observer.accept(position, velocity)
+        self._observer_input = self.tde.accept(w_hat, applied_torque) + w_hat
+        self.uncertainty_estimate = w_hat
+        self.velocity_estimate = velocity
+
+
+class FidcController(Controller):
+    """FIDC, the finite-time inverse-dynamics baseline of eq. (24) (Su & Zheng 2011).
+
+    ``τ = M0(q) [q̈_d − kp Sig^β1(e) − kd Sig^β2(ė)] + C0(q, q̇) q̇ + G0(q)`` on a nominal model;
+    state feedback (needs ``dq``).
+    """
+
+    name = 'fidc'
+    needs_velocity = True
+
+    def __init__(self, gains: FidcGains, model: RigidBodyModel, effort_limits: EffortLimits) -> None:
+        if model.n_joints != gains.n_joints:
+            raise ParameterError(f'model has {model.n_joints} joints, gains have {gains.n_joints}')
+        super().__init__(gains.n_joints, effort_limits)
+        self.gains = gains
+        self.model = model
+
+    def _reset(self, q: np.ndarray, dq: Optional[np.ndarray]) -> None:
+        pass
+
+    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
+        g = self.gains
+        acceleration = ddq_ref - g.kp * sig(q - q_ref, g.beta1) - g.kd * sig(dq - dq_ref, g.beta2)
+        model = self.model
+        torque = model.mass_matrix(q) @ acceleration + model.coriolis_vector(q, dq) + model.gravity_vector(q)
+        return torque, dq
+
+    def _commit(self, pending: Any, applied_torque: np.ndarray) -> None:
+        self.velocity_estimate = pending
+
+
+#: registry of law names and the keyword arguments each accepts (besides effort_limits)
+_FT_KEYS = ('xi', 'l0', 'l1', 'l2', 'gamma', 'lambda1', 'lambda2', 'zeta', 'delta')
+_TDE_KEYS = ('inertia_bar', 'tde_filter_time_constant')
+LAW_PARAMETERS: Dict[str, Tuple[str, ...]] = {
+    'ft_tde': _FT_KEYS + _TDE_KEYS,
+    'ft_tde_ob': _FT_KEYS + _TDE_KEYS + ('h1', 'h2', 'epsilon', 'design_period'),
+    'fidc': ('kp', 'kd', 'beta1', 'beta2', 'model'),
+    'tdc': ('kp', 'kd') + _TDE_KEYS,
+}
+#: default T_w of the TDE low-pass per law, s (see core/observer.py for why OB needs one)
+DEFAULT_TDE_FILTER_TIME_CONSTANT = {'ft_tde': 0.0, 'ft_tde_ob': 4e-3, 'tdc': 0.0}
+
+
+def make_controller(name: str, n_joints: int, **params: Any) -> Controller:
+    """Build a law by name with the paper's parameters as defaults.
+
+    Args:
+        name: ``'ft_tde'``, ``'ft_tde_ob'``, ``'fidc'`` or ``'tdc'``.
+        n_joints: number of joints n.
+        **params: overrides, by the field names of the parameter dataclasses:
+            FT-H∞ gains ``xi, l0, l1, l2, gamma, lambda1, lambda2, zeta, delta``
+            (:class:`FtHinfGains`); ``inertia_bar`` (M̄) and ``tde_filter_time_constant``
+            (:class:`TdeParams`); observer ``h1, h2, epsilon`` (:class:`ObserverGains`) and
+            ``design_period`` (s) for ``ft_tde_ob``; ``kp, kd, beta1, beta2, model`` for ``fidc``
+            (``model`` defaults to the Table 1 nominal two-link model when n = 2);
+            ``kp, kd`` for ``tdc``; ``effort_limits`` (N·m, scalar or (n,)) for all.
+
+    Raises:
+        ParameterError: unknown law or parameter name, or an invalid value.
+    """
+    if name not in LAW_PARAMETERS:
+        raise ParameterError(f'unknown law {name!r}; choose one of {sorted(LAW_PARAMETERS)}')
+    unknown = sorted(set(params) - set(LAW_PARAMETERS[name]) - {'effort_limits'})
+    if unknown:
+        raise ParameterError(
+            f'{name} does not take {unknown}; it takes {sorted(LAW_PARAMETERS[name] + ("effort_limits",))}')
+    limits = EffortLimits(n_joints, params.pop('effort_limits', None))
+    if name == 'fidc':
+        model = params.pop('model', None)
+        if model is None:
+            if n_joints != 2:
+                raise ParameterError('fidc needs model= (a RigidBodyModel) for arms other than the two-link arm')
+            model = TwoLinkModel(TABLE1_NOMINAL)
+        return FidcController(FidcGains(n_joints, **params), model, limits)
+    tde = TdeParams(n_joints, params.pop('inertia_bar', None),
+                    params.pop('tde_filter_time_constant', DEFAULT_TDE_FILTER_TIME_CONSTANT[name]))
+    if name == 'tdc':
+        return TdcController(PdGains(n_joints, **params), tde, limits)
+    observer_params = {key: params.pop(key) for key in ('h1', 'h2', 'epsilon') if key in params}
+    design_period = params.pop('design_period', 1e-3)
+    gains = FtHinfGains(n_joints, **params)
+    if name == 'ft_tde':
+        return FtTdeController(gains, tde, limits)
+    return FtTdeObController(gains, ObserverGains(**observer_params), tde, limits, design_period)

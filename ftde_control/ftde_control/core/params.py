@@ -1,0 +1,284 @@
+"""Typed, validated parameter sets of the control laws.
+
+Every dataclass validates itself at construction and raises
+:class:`~ftde_control.core.errors.ParameterError` with a message that names
+the offending field. Per-joint gains accept a scalar (the same value on every
+joint) or a sequence of length ``n_joints``; they are stored as read-only
+float arrays of shape (n_joints,).
+
+Defaults are the values of the paper's Section 4 (Zhang & Zhang 2020).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Optional, Union
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .errors import ParameterError
+
+JointVector = Union[float, ArrayLike]
+
+#: M̄ for the Table 1 two-link arm, kg·m². Chosen to minimise
+#: max_q ‖I − M(q)⁻¹M̄‖₂ over a diagonal grid (value 0.361 < 1, so (A5) holds);
+#: see ``ftde_control.core.stability.tde_contraction`` and test_stability.py.
+PAPER_TWO_LINK_INERTIA_BAR = np.diag([7.5, 6.5])
+
+
+def _check_n_joints(n_joints: int) -> int:
+    if isinstance(n_joints, bool) or not isinstance(n_joints, (int, np.integer)) or n_joints < 1:
+        raise ParameterError(f'n_joints must be a positive integer, got {n_joints!r}')
+    return int(n_joints)
+
+
+def _positive_scalar(name: str, value: float) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f'{name} must be a number, got {value!r}') from exc
+    if not math.isfinite(value) or value <= 0.0:
+        raise ParameterError(f'{name} must be finite and > 0, got {value!r}')
+    return value
+
+
+def joint_vector(name: str, value: JointVector, n_joints: int, *, positive: bool = True) -> np.ndarray:
+    """Broadcast a scalar or check a sequence into a read-only vector of shape (n_joints,).
+
+    Raises:
+        ParameterError: wrong length, not finite, or (``positive``) not all > 0.
+    """
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f'{name} must be a number or a sequence of numbers, got {value!r}') from exc
+    if array.ndim == 0:
+        array = np.full(n_joints, float(array))
+    if array.shape != (n_joints,):
+        raise ParameterError(f'{name} must have {n_joints} entries (one per joint), got shape {array.shape}')
+    if not np.all(np.isfinite(array)):
+        raise ParameterError(f'{name} must be finite, got {array.tolist()}')
+    if positive and not np.all(array > 0.0):
+        raise ParameterError(f'{name} must be > 0 on every joint, got {array.tolist()}')
+    array.setflags(write=False)
+    return array
+
+
+def inertia_matrix(name: str, value: ArrayLike, n_joints: int) -> np.ndarray:
+    """A constant inertia matrix from a scalar (times I), a diagonal, or an (n, n) matrix.
+
+    Raises:
+        ParameterError: wrong shape, not finite, not symmetric, or not positive definite.
+    """
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f'{name} must be numeric, got {value!r}') from exc
+    if array.ndim == 0:
+        array = float(array) * np.eye(n_joints)
+    elif array.ndim == 1:
+        if array.shape != (n_joints,):
+            raise ParameterError(f'{name} as a diagonal must have {n_joints} entries, got {array.shape[0]}')
+        array = np.diag(array)
+    if array.shape != (n_joints, n_joints):
+        raise ParameterError(f'{name} must be {n_joints}x{n_joints}, got shape {array.shape}')
+    if not np.all(np.isfinite(array)):
+        raise ParameterError(f'{name} must be finite')
+    if not np.allclose(array, array.T, rtol=1e-12, atol=1e-12):
+        raise ParameterError(f'{name} must be symmetric, got {array.tolist()}')
+    if np.linalg.eigvalsh(array).min() <= 0.0:
+        raise ParameterError(f'{name} must be positive definite, got eigenvalues {np.linalg.eigvalsh(array).tolist()}')
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True)
+class FtHinfGains:
+    """Gains of the finite-time H∞ backstepping law, eqs. (9)–(11).
+
+    Attributes:
+        n_joints: number of joints n.
+        xi: exponent ξ of Sig^ξ, 0 < ξ < 1.
+        l0, l1, l2: diagonals of L0, L1, L2, shape (n,), all > 0 (1/s, rad^(1−ξ)/s).
+        gamma: L2-gain bound γ > 0.
+        lambda1, lambda2: weights λ1, λ2 > 0 of the performance output z (eq. 10).
+        zeta: band ζ > 0 (rad) of the singularity-free derivative, eq. (20).
+        delta: value Δ > 0 (rad) substituted for |x| inside that band, eq. (20).
+
+    The theorem requires ``min(l0) >= lambda1**2 / 2``; it is enforced.
+    """
+
+    n_joints: int
+    xi: float = 0.8
+    l0: JointVector = 1.0
+    l1: JointVector = 20.0
+    l2: JointVector = 50.0
+    gamma: float = 1.0
+    lambda1: float = 1.0
+    lambda2: float = 1.0
+    zeta: float = 1e-3
+    delta: float = 1e-3
+
+    def __post_init__(self) -> None:
+        n = _check_n_joints(self.n_joints)
+        xi = float(self.xi)
+        if not 0.0 < xi < 1.0:
+            raise ParameterError(f'xi must satisfy 0 < xi < 1, got {self.xi!r}')
+        object.__setattr__(self, 'xi', xi)
+        for name in ('l0', 'l1', 'l2'):
+            object.__setattr__(self, name, joint_vector(name, getattr(self, name), n))
+        for name in ('gamma', 'lambda1', 'lambda2', 'zeta', 'delta'):
+            object.__setattr__(self, name, _positive_scalar(name, getattr(self, name)))
+        if self.l0.min() < self.lambda1 ** 2 / 2.0:
+            raise ParameterError(
+                f'min(l0) = {self.l0.min()} violates the theorem condition l0 >= lambda1**2/2 = '
+                f'{self.lambda1 ** 2 / 2.0}')
+
+    @property
+    def eta_gain(self) -> float:
+        """The scalar ``1/(2γ²) + λ2²/2`` multiplying η1 in eq. (11)."""
+        return 1.0 / (2.0 * self.gamma ** 2) + self.lambda2 ** 2 / 2.0
+
+
+@dataclass(frozen=True)
+class ObserverGains:
+    """Gains of the high-gain observer, eq. (21).
+
+    Attributes:
+        h1, h2: observer coefficients; [[-h1, 1], [-h2, 0]] must be Hurwitz (h1, h2 > 0).
+        epsilon: the small time constant ε > 0, s; the error poles are the roots of
+            ``s² + (h1/ε) s + h2/ε²``.
+    """
+
+    h1: float = 1.0
+    h2: float = 1.0
+    epsilon: float = 1e-3
+
+    def __post_init__(self) -> None:
+        for name in ('h1', 'h2', 'epsilon'):
+            try:
+                object.__setattr__(self, name, float(getattr(self, name)))
+            except (TypeError, ValueError) as exc:
+                raise ParameterError(f'{name} must be a number, got {getattr(self, name)!r}') from exc
+            if not math.isfinite(getattr(self, name)):
+                raise ParameterError(f'{name} must be finite, got {getattr(self, name)!r}')
+        poles = np.linalg.eigvals(np.array([[-self.h1, 1.0], [-self.h2, 0.0]]))
+        if not np.all(poles.real < 0.0):
+            raise ParameterError(
+                f'observer matrix [[-h1, 1], [-h2, 0]] must be Hurwitz (needs h1 > 0 and h2 > 0); '
+                f'h1={self.h1}, h2={self.h2} give eigenvalues {poles.tolist()}')
+        if self.epsilon <= 0.0:
+            raise ParameterError(f'epsilon must be > 0, got {self.epsilon!r}')
+
+    @property
+    def continuous_poles(self) -> np.ndarray:
+        """Observer error poles in rad/s, roots of ``s² + (h1/ε)s + h2/ε²``; shape (2,), complex."""
+        return np.roots([1.0, self.h1 / self.epsilon, self.h2 / self.epsilon ** 2])
+
+
+@dataclass(frozen=True)
+class TdeParams:
+    """Time-delay estimation of the lumped uncertainty w, eqs. (2)–(5).
+
+    Attributes:
+        n_joints: number of joints n.
+        inertia_bar: the constant M̄ (kg·m²), scalar, diagonal (n,) or (n, n), symmetric
+            positive definite. It must satisfy (A5), ``‖I − M(q)⁻¹M̄‖ < 1``, on the arm;
+            check with :func:`ftde_control.core.stability.tde_contraction`. ``None`` takes
+            :data:`PAPER_TWO_LINK_INERTIA_BAR` when n = 2 and is an error otherwise.
+        filter_time_constant: time constant T_w ≥ 0 (s) of a first-order low-pass on the
+            estimate; 0 is the unfiltered TDE. The observer-based law needs T_w > 0 (see
+            :mod:`ftde_control.core.observer`).
+    """
+
+    n_joints: int
+    inertia_bar: Optional[ArrayLike] = None
+    filter_time_constant: float = 0.0
+
+    def __post_init__(self) -> None:
+        n = _check_n_joints(self.n_joints)
+        value = self.inertia_bar
+        if value is None:
+            if n != 2:
+                raise ParameterError(
+                    f'inertia_bar (M̄) has a default only for the paper\'s two-link arm; give one for '
+                    f'{n} joints and check (A5) with ftde_control.core.stability.tde_contraction')
+            value = PAPER_TWO_LINK_INERTIA_BAR
+        object.__setattr__(self, 'inertia_bar', inertia_matrix('inertia_bar', value, n))
+        try:
+            time_constant = float(self.filter_time_constant)
+        except (TypeError, ValueError) as exc:
+            raise ParameterError(f'filter_time_constant must be a number, got {self.filter_time_constant!r}') from exc
+        if not math.isfinite(time_constant) or time_constant < 0.0:
+            raise ParameterError(f'filter_time_constant must be finite and >= 0, got {self.filter_time_constant!r}')
+        object.__setattr__(self, 'filter_time_constant', time_constant)
+
+
+@dataclass(frozen=True)
+class FidcGains:
+    """Gains of the finite-time inverse-dynamics baseline, eq. (24) (Su & Zheng 2011).
+
+    Attributes:
+        n_joints: number of joints n.
+        kp, kd: per-joint gains k_p, k_d > 0.
+        beta1: exponent β1 of the position term, 0 < β1 < 1.
+        beta2: exponent β2 of the velocity term, 0 < β2 < 1; ``None`` takes the homogeneity
+            relation 2β1/(β1 + 1) = 0.8235 for β1 = 0.7, which the paper prints rounded as 0.82.
+    """
+
+    n_joints: int
+    kp: JointVector = 100.0
+    kd: JointVector = 50.0
+    beta1: float = 0.7
+    beta2: Optional[float] = None
+
+    def __post_init__(self) -> None:
+        n = _check_n_joints(self.n_joints)
+        object.__setattr__(self, 'kp', joint_vector('kp', self.kp, n))
+        object.__setattr__(self, 'kd', joint_vector('kd', self.kd, n))
+        beta1 = float(self.beta1)
+        if not 0.0 < beta1 < 1.0:
+            raise ParameterError(f'beta1 must satisfy 0 < beta1 < 1, got {self.beta1!r}')
+        beta2 = 2.0 * beta1 / (beta1 + 1.0) if self.beta2 is None else float(self.beta2)
+        if not 0.0 < beta2 < 1.0:
+            raise ParameterError(f'beta2 must satisfy 0 < beta2 < 1, got {self.beta2!r}')
+        object.__setattr__(self, 'beta1', beta1)
+        object.__setattr__(self, 'beta2', beta2)
+
+
+@dataclass(frozen=True)
+class PdGains:
+    """Gains of the PD outer loop of classic TDC: ``v = -kp e - kd ė``.
+
+    Defaults place both closed-loop poles of each joint at -10 rad/s (critically damped).
+    """
+
+    n_joints: int
+    kp: JointVector = 100.0
+    kd: JointVector = 20.0
+
+    def __post_init__(self) -> None:
+        n = _check_n_joints(self.n_joints)
+        object.__setattr__(self, 'kp', joint_vector('kp', self.kp, n))
+        object.__setattr__(self, 'kd', joint_vector('kd', self.kd, n))
+
+
+@dataclass(frozen=True)
+class EffortLimits:
+    """Symmetric per-joint torque limits, N·m; ``None`` entries mean unlimited overall."""
+
+    n_joints: int
+    limits: Optional[JointVector] = None
+    _array: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        n = _check_n_joints(self.n_joints)
+        array = np.full(n, np.inf) if self.limits is None else joint_vector('effort_limits', self.limits, n)
+        object.__setattr__(self, '_array', array)
+
+    @property
+    def array(self) -> np.ndarray:
+        """Limits as shape (n,), ``inf`` where unlimited."""
+        return self._array

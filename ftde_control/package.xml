@@ -1,0 +1,21 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>ftde_control</name>
+  <version>0.1.0</version>
+  <description>Robust finite-time H-infinity tracking control with time-delay estimation and a high-gain
+    observer (Zhang and Zhang 2020), the FIDC and TDC baselines, analysis and the ftde CLI.</description>
+  <maintainer email="ftde@example.com">ftde developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>ftde_sim</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-scipy</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,25 @@
+from setuptools import find_packages, setup
+
+package_name = 'ftde_control'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='ftde developers',
+    maintainer_email='ftde@example.com',
+    description='Robust finite-time H-infinity tracking control with time-delay estimation and a '
+                'high-gain observer (Zhang & Zhang 2020), its baselines, analysis and CLI.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'ftde = ftde_control.cli:main',
+        ],
+    },
+)

@@ -1,0 +1,42 @@
+"""The interface every simulated arm offers to nodes and analyses."""
+
+from __future__ import annotations
+
+from typing import Protocol, Sequence, runtime_checkable
+
+import numpy as np
+
+
+class PlantError(ValueError):
+    """A plant was given an invalid torque, period or configuration."""
+
+
+@runtime_checkable
+class Plant(Protocol):
+    """An n-joint arm driven by joint torques held constant over each step.
+
+    Attributes:
+        n_joints: number of actuated joints n.
+        joint_names: names of the joints, in the order of every array.
+        time: simulated time, s.
+        position: q, shape (n,), rad.
+        velocity: q̇, shape (n,), rad/s.
+    """
+
+    n_joints: int
+    joint_names: Sequence[str]
+    time: float
+    position: np.ndarray
+    velocity: np.ndarray
+
+    def reset(self, q: np.ndarray, dq: np.ndarray, t: float = 0.0) -> None:
+        """Set the state: q (n,) rad, q̇ (n,) rad/s, at time t (s)."""
+
+    def step(self, torque: np.ndarray, dt: float) -> None:
+        """Apply ``torque`` (n,) N·m, held constant, for ``dt`` seconds."""
+
+    def acceleration(self, torque: np.ndarray) -> np.ndarray:
+        """True q̈ (n,) rad/s² at the current state under ``torque`` (n,) N·m, disturbance included."""
+
+    def disturbance(self) -> np.ndarray:
+        """The external disturbance τ_d (n,) N·m acting at the current state."""

@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>ftde_sim</name>
+  <version>0.1.0</version>
+  <description>Simulated arms for ftde: the analytic two-link arm of eq. (23) with Table 1 parameters.</description>
+  <maintainer email="ftde@example.com">ftde developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <!-- the two-link rigid-body model (ftde_control.core.models) is shared with the FIDC baseline -->
+  <exec_depend>ftde_control</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-scipy</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>
