@@ -1,0 +1,159 @@
+"""The control laws: hand-computed values, calling convention, and input handling."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ftde_control.core import (PAPER_TWO_LINK_INERTIA_BAR, TABLE1_NOMINAL, FtHinfGains, InputError,
+                               SampleTimeError, StateError, TwoLinkModel, ft_hinf_acceleration, make_controller)
+
+LAWS = ('ft_tde', 'ft_tde_ob', 'fidc', 'tdc')
+
+
+def _hand_v(x1, x2, l0=1.0, l1=20.0, l2=50.0, xi=0.8, zeta=1e-3, delta=1e-3, gamma=1.0, lambda2=1.0):
+    """Eq. (11) for one joint, written out with math only."""
+    sig = lambda x: math.copysign(abs(x) ** xi, x)  # noqa: E731
+    rho1 = -l0 * x1 - l1 * sig(x1)
+    eta1 = x2 - rho1
+    base = abs(x1) if abs(x1) >= zeta else delta
+    rho1_dot = -l0 * x2 - l1 * xi * base ** (xi - 1.0) * x2
+    return -l2 * sig(eta1) - x1 - (1.0 / (2.0 * gamma ** 2) + lambda2 ** 2 / 2.0) * eta1 + rho1_dot
+
+
+def test_ft_hinf_acceleration_matches_hand_computation():
+    x1 = np.array([0.5, -2e-4])
+    x2 = np.array([-1.0, 0.3])
+    v = ft_hinf_acceleration(FtHinfGains(2), x1, x2)
+    np.testing.assert_allclose(v, [_hand_v(0.5, -1.0), _hand_v(-2e-4, 0.3)], rtol=1e-12)
+    # one value fully by hand: x1 = 0.5, x2 = -1 with the paper's gains
+    assert v[0] == pytest.approx(-340.17 - 0.5 - 10.98698 + 19.37917, rel=1e-4)
+
+
+def test_ft_tde_first_step_is_m_bar_times_law():
+    controller = make_controller('ft_tde', 2)
+    q = np.array([0.2, 0.2])
+    controller.reset(0.0, q)
+    q_ref, dq_ref, ddq_ref = np.zeros(2), np.array([2 * math.pi] * 2), np.array([0.5, -0.5])
+    tau = controller.step(0.0, q, q_ref, dq_ref, ddq_ref, dq=np.zeros(2))
+    v = np.array([_hand_v(0.2, -2 * math.pi)] * 2)
+    np.testing.assert_allclose(tau, PAPER_TWO_LINK_INERTIA_BAR @ (ddq_ref + v), rtol=1e-12)  # ŵ = 0
+
+
+def test_ft_tde_second_step_uses_tde_with_measured_period():
+    controller = make_controller('ft_tde', 2)
+    controller.reset(0.0, np.zeros(2))
+    z = np.zeros(2)
+    tau0 = controller.step(0.0, z, z, z, z, dq=z)
+    dq1 = np.array([0.01, -0.02])
+    dt = 0.0013  # irregular period: the law must use it
+    controller.step(dt, z, z, z, z, dq=dq1)
+    expected_w = dq1 / dt - np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, tau0)
+    np.testing.assert_allclose(controller.uncertainty_estimate, expected_w, rtol=1e-12)
+
+
+def test_tdc_is_pd_plus_tde():
+    controller = make_controller('tdc', 2, kp=4.0, kd=3.0, inertia_bar=2.0)
+    controller.reset(0.0, np.zeros(2))
+    tau = controller.step(0.0, np.array([0.1, 0.0]), np.zeros(2), np.zeros(2), np.array([1.0, 1.0]),
+                          dq=np.array([0.0, 0.2]))
+    np.testing.assert_allclose(tau, 2.0 * (np.array([1.0, 1.0]) - 4.0 * np.array([0.1, 0.0])
+                                           - 3.0 * np.array([0.0, 0.2])))
+
+
+def test_fidc_is_eq_24_on_the_nominal_model():
+    controller = make_controller('fidc', 2)
+    q, dq = np.array([0.3, -0.4]), np.array([0.5, 1.0])
+    q_ref, dq_ref, ddq_ref = np.array([0.2, -0.2]), np.array([0.1, 0.2]), np.array([1.0, 2.0])
+    controller.reset(0.0, q)
+    tau = controller.step(0.0, q, q_ref, dq_ref, ddq_ref, dq=dq)
+    model = TwoLinkModel(TABLE1_NOMINAL)
+    e, de = q - q_ref, dq - dq_ref
+    sig = lambda x, b: np.sign(x) * np.abs(x) ** b  # noqa: E731
+    acceleration = ddq_ref - 100.0 * sig(e, 0.7) - 50.0 * sig(de, 2 * 0.7 / 1.7)
+    np.testing.assert_allclose(tau, model.mass_matrix(q) @ acceleration + model.coriolis_vector(q, dq))
+
+
+def test_ob_output_ignores_velocity_entirely():
+    rng = np.random.default_rng(0)
+    a, b = make_controller('ft_tde_ob', 2), make_controller('ft_tde_ob', 2)
+    for c in (a, b):
+        c.reset(0.0, np.array([0.2, 0.2]))
+    for k in range(50):
+        t = k * 1e-3
+        q = np.array([0.2 + 0.01 * k, 0.2 - 0.005 * k])
+        args = (t, q, np.sin([t, t]), np.cos([t, t]), -np.sin([t, t]))
+        np.testing.assert_array_equal(a.step(*args, dq=rng.normal(size=2) * 1e3), b.step(*args))
+
+
+@pytest.mark.parametrize('law', LAWS)
+def test_step_before_reset_is_a_state_error(law):
+    with pytest.raises(StateError, match='reset'):
+        make_controller(law, 2).step(0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+
+
+@pytest.mark.parametrize('law', LAWS)
+def test_time_must_advance(law):
+    controller = make_controller(law, 2)
+    controller.reset(1.0, np.zeros(2))
+    z = np.zeros(2)
+    controller.step(1.0, z, z, z, z, z)  # first step at the reset time is allowed
+    with pytest.raises(SampleTimeError):
+        controller.step(1.0, z, z, z, z, z)
+    with pytest.raises(SampleTimeError):
+        controller.step(0.5, z, z, z, z, z)
+
+
+@pytest.mark.parametrize('law', ('ft_tde', 'fidc', 'tdc'))
+def test_state_feedback_laws_need_velocity(law):
+    controller = make_controller(law, 2)
+    controller.reset(0.0, np.zeros(2))
+    with pytest.raises(InputError, match='dq'):
+        controller.step(0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+
+
+@pytest.mark.parametrize('law', LAWS)
+def test_wrong_shape_is_an_input_error(law):
+    controller = make_controller(law, 2)
+    controller.reset(0.0, np.zeros(2))
+    with pytest.raises(InputError, match='shape'):
+        controller.step(0.0, np.zeros(3), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+
+
+@pytest.mark.parametrize('law', LAWS)
+@pytest.mark.parametrize('bad_input', ['q', 'q_ref', 'dq_ref', 'ddq_ref'])
+def test_non_finite_input_raises_and_loses_nothing(law, bad_input):
+    twin, victim = make_controller(law, 2), make_controller(law, 2)
+    for c in (twin, victim):
+        c.reset(0.0, np.array([0.2, 0.2]))
+    sequence = [(k * 1e-3, np.array([0.2, 0.2]) + 0.001 * k) for k in range(5)]
+    for t, q in sequence[:3]:
+        args = dict(q=q, q_ref=np.zeros(2), dq_ref=np.ones(2), ddq_ref=np.zeros(2), dq=np.full(2, 0.1 * t))
+        np.testing.assert_array_equal(twin.step(t, **args), victim.step(t, **args))
+    t, q = sequence[3]
+    good = dict(q=q, q_ref=np.zeros(2), dq_ref=np.ones(2), ddq_ref=np.zeros(2), dq=np.full(2, 0.1 * t))
+    bad = dict(good, **{bad_input: np.array([np.nan, 0.0])})
+    with pytest.raises(InputError, match=bad_input):
+        victim.step(t, **bad)
+    np.testing.assert_array_equal(twin.step(t, **good), victim.step(t, **good))
+
+
+@pytest.mark.parametrize('law', LAWS)
+def test_effort_limits_bound_the_torque(law):
+    controller = make_controller(law, 2, effort_limits=[5.0, 7.0])
+    controller.reset(0.0, np.array([0.2, 0.2]))
+    tau = controller.step(0.0, np.array([0.2, 0.2]), np.zeros(2), np.full(2, 6.0), np.zeros(2), np.zeros(2))
+    assert np.all(np.abs(tau) <= [5.0, 7.0])
+    assert np.any(np.abs(controller.unlimited_torque) > [5.0, 7.0])  # the limit really acted
+
+
+def test_tde_sees_the_limited_torque():
+    """ŵ must be computed from the torque actually applied, not the unlimited one."""
+    controller = make_controller('ft_tde', 2, effort_limits=1.0)
+    z = np.zeros(2)
+    controller.reset(0.0, z)
+    tau0 = controller.step(0.0, np.array([0.2, 0.2]), z, z, z, dq=z)
+    controller.step(1e-3, np.array([0.2, 0.2]), z, z, z, dq=z)
+    np.testing.assert_allclose(controller.uncertainty_estimate,
+                               -np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, tau0))
+    assert np.all(np.abs(tau0) == 1.0)

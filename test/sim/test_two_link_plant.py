@@ -1,0 +1,100 @@
+"""The analytic two-link plant: eq. (23) values, physics, and integration accuracy."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from ftde_control.core import TABLE1_ACTUAL, TwoLinkModel, TwoLinkParameters
+from ftde_sim.plants import PaperDisturbance, PlantError, TwoLinkPlant, paper_two_link_plant
+from ftde_sim.plants.two_link import NO_DISTURBANCE
+
+
+def test_mass_matrix_table1_at_straight_arm():
+    # m11 = 2·1 + 1.5·0.64 + 2·1.5·0.8 + 5 = 10.36, m12 = 0.96 + 1.2 = 2.16, m22 = 0.96 + 5 = 5.96
+    np.testing.assert_allclose(TwoLinkModel(TABLE1_ACTUAL).mass_matrix(np.zeros(2)), [[10.36, 2.16], [2.16, 5.96]])
+
+
+def test_coriolis_vector_is_eq_23():
+    q, dq = np.array([0.0, 0.5]), np.array([1.5, -2.0])
+    b = 1.5 * 1.0 * 0.8 * math.sin(0.5)
+    c_matrix = np.array([[-2 * b * dq[1], -b * dq[1]], [b * dq[0], 0.0]])
+    np.testing.assert_allclose(TwoLinkModel(TABLE1_ACTUAL).coriolis_vector(q, dq), c_matrix @ dq)
+
+
+def test_gravity_of_point_masses():
+    params = TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': 9.81})
+    g = TwoLinkModel(params).gravity_vector(np.zeros(2))
+    np.testing.assert_allclose(g, [2.0 * 9.81 * 1.0 + 1.5 * 9.81 * 0.8, 1.5 * 9.81 * 0.8])
+    np.testing.assert_allclose(TwoLinkModel(TABLE1_ACTUAL).gravity_vector(np.array([0.3, 0.1])), [0.0, 0.0])
+
+
+def test_free_motion_conserves_kinetic_energy():
+    """With τ = 0, no disturbance, no gravity, ½ q̇ᵀ M q̇ is constant iff C is consistent with M."""
+    plant = TwoLinkPlant(TABLE1_ACTUAL, NO_DISTURBANCE)
+    plant.reset(np.array([0.1, 0.4]), np.array([2.0, -3.0]))
+    model = plant.model
+
+    def energy():
+        return 0.5 * plant.velocity @ model.mass_matrix(plant.position) @ plant.velocity
+
+    start = energy()
+    for _ in range(2000):
+        plant.step(np.zeros(2), 1e-3)
+    assert energy() == pytest.approx(start, rel=1e-9)
+
+
+def test_rk4_matches_dop853_under_held_torque():
+    """Piecewise-constant torque for 1 s: RK4 with substeps against scipy at tight tolerance."""
+    plant = paper_two_link_plant()
+    model, disturbance = plant.model, PaperDisturbance()
+    rng = np.random.default_rng(3)
+    torques = rng.uniform(-20.0, 20.0, size=(1000, 2))
+    state = np.array([0.2, 0.2, 0.0, 0.0])
+    for tau in torques:
+        def rhs(_t, s, tau=tau):
+            f = tau + np.array([disturbance(s[0], s[2]), disturbance(s[1], s[3])])
+            return [s[2], s[3], *model.forward_dynamics_scalar(s[0], s[1], s[2], s[3], f[0], f[1])]
+        state = solve_ivp(rhs, (0.0, 1e-3), state, method='DOP853', rtol=1e-12, atol=1e-13).y[:, -1]
+        plant.step(tau, 1e-3)
+    np.testing.assert_allclose(plant.position, state[:2], atol=1e-9)
+    np.testing.assert_allclose(plant.velocity, state[2:], atol=1e-8)
+
+
+def test_integration_is_independent_of_the_step_split():
+    a, b = paper_two_link_plant(), paper_two_link_plant()
+    tau = np.array([3.0, -1.0])
+    a.step(tau, 1e-2)
+    for _ in range(10):
+        b.step(tau, 1e-3)
+    np.testing.assert_allclose(a.position, b.position, atol=1e-10)
+    assert a.time == pytest.approx(b.time)
+
+
+def test_paper_disturbance_values():
+    d = PaperDisturbance()
+    assert d(0.5, 2.0) == pytest.approx(0.5 * 4.0 + 0.2 * 0.5 + 0.1)
+    plant = paper_two_link_plant()
+    np.testing.assert_allclose(plant.disturbance(), [0.2 * 0.2 + 0.1] * 2)
+
+
+def test_acceleration_solves_the_dynamics():
+    plant = paper_two_link_plant(gravity=9.81)
+    tau = np.array([5.0, 1.0])
+    q, dq = plant.position, plant.velocity
+    model = plant.model
+    expected = np.linalg.solve(model.mass_matrix(q),
+                               tau + plant.disturbance() - model.coriolis_vector(q, dq) - model.gravity_vector(q))
+    np.testing.assert_allclose(plant.acceleration(tau), expected)
+
+
+def test_invalid_inputs_are_refused():
+    plant = paper_two_link_plant()
+    with pytest.raises(PlantError, match='torque'):
+        plant.step(np.array([np.nan, 0.0]), 1e-3)
+    with pytest.raises(PlantError, match='dt'):
+        plant.step(np.zeros(2), 0.0)
+    with pytest.raises(PlantError):
+        plant.reset(np.zeros(3), np.zeros(2))
+    np.testing.assert_array_equal(plant.position, [0.2, 0.2])  # nothing changed
