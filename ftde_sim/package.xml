@@ -7,8 +7,6 @@
   <maintainer email="ftde@example.com">ftde developers</maintainer>
   <license>Apache-2.0</license>
 
-  <!-- the two-link rigid-body model (ftde_control.core.models) is shared with the FIDC baseline -->
-  <exec_depend>ftde_control</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

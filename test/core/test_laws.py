@@ -5,10 +5,19 @@ import math
 import numpy as np
 import pytest
 
-from ftde_control.core import (PAPER_TWO_LINK_INERTIA_BAR, TABLE1_NOMINAL, FtHinfGains, InputError,
-                               SampleTimeError, StateError, TwoLinkModel, ft_hinf_acceleration, make_controller)
+from ftde_control.core import (PAPER_TWO_LINK_INERTIA_BAR, FtHinfGains, InputError, SampleTimeError, StateError,
+                               ft_hinf_acceleration)
+from ftde_control.core import make_controller as _make_controller
+from ftde_sim.plants import TABLE1_NOMINAL, TwoLinkModel
 
 LAWS = ('ft_tde', 'ft_tde_ob', 'fidc', 'tdc')
+
+
+def make_controller(law, n, **params):
+    """The library's factory, with FIDC given the paper's nominal model."""
+    if law == 'fidc':
+        params.setdefault('model', TwoLinkModel(TABLE1_NOMINAL))
+    return _make_controller(law, n, **params)
 
 
 def _hand_v(x1, x2, l0=1.0, l1=20.0, l2=50.0, xi=0.8, zeta=1e-3, delta=1e-3, gamma=1.0, lambda2=1.0):

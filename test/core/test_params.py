@@ -99,7 +99,7 @@ def test_make_controller_refuses_unknown_law_and_parameter():
     with pytest.raises(ParameterError, match='does not take'):
         make_controller('ft_tde', 2, h1=1.0)  # observer gain on a state-feedback law
     with pytest.raises(ParameterError, match='model'):
-        make_controller('fidc', 3)
+        make_controller('fidc', 2)  # model-based: no silent default arm
 
 
 def test_make_controller_refuses_unstable_observer_tde_loop():

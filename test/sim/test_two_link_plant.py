@@ -6,9 +6,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from ftde_control.core import TABLE1_ACTUAL, TwoLinkModel, TwoLinkParameters
-from ftde_sim.plants import PaperDisturbance, PlantError, TwoLinkPlant, paper_two_link_plant
-from ftde_sim.plants.two_link import NO_DISTURBANCE
+from ftde_sim.plants import (NO_DISTURBANCE, TABLE1_ACTUAL, ModelError, PaperDisturbance, PlantError, TwoLinkModel,
+                             TwoLinkParameters, TwoLinkPlant, paper_two_link_plant)
 
 
 def test_mass_matrix_table1_at_straight_arm():
@@ -98,3 +97,17 @@ def test_invalid_inputs_are_refused():
     with pytest.raises(PlantError):
         plant.reset(np.zeros(3), np.zeros(2))
     np.testing.assert_array_equal(plant.position, [0.2, 0.2])  # nothing changed
+
+
+def test_model_parameters_validated():
+    with pytest.raises(ModelError, match='m2'):
+        TwoLinkParameters(r1=1.0, r2=0.8, J1=5.0, J2=5.0, m1=0.5, m2=0.0)
+
+
+def test_closed_loop_result_does_not_depend_on_the_integration_step():
+    """The plant's accuracy is set by max_step, not by the controller: 1 ms vs 0.1 ms substeps."""
+    from ftde_control.analysis import simulate
+    from ftde_control.core import make_controller, paper_reference
+    runs = [simulate(make_controller('ft_tde', 2), paper_two_link_plant(max_step=h), paper_reference(2), 2.0)
+            for h in (1e-3, 1e-4)]
+    np.testing.assert_allclose(runs[0].q, runs[1].q, atol=1e-9)

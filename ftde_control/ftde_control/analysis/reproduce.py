@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 from typing import Dict, Sequence, Tuple
 
-from ftde_sim.plants import paper_two_link_plant
+from ftde_sim.plants import TABLE1_NOMINAL, TwoLinkModel, paper_two_link_plant
 
 from ..core.laws import make_controller
 from ..core.params import FtHinfGains
@@ -28,7 +28,9 @@ def run_paper_scenario(laws: Sequence[str] = PAPER_LAWS, duration: float = 5.0,
     records: Dict[str, RunRecord] = {}
     wall: Dict[str, float] = {}
     for law in laws:
-        controller = make_controller(law, 2)
+        # FIDC is model-based: it gets the Table 1 *nominal* values, the plant the actual ones
+        params = {'model': TwoLinkModel(TABLE1_NOMINAL)} if law == 'fidc' else {}
+        controller = make_controller(law, 2, **params)
         plant = paper_two_link_plant()
         start = time.perf_counter()
         records[law] = simulate(controller, plant, paper_reference(2), duration, rate_hz)

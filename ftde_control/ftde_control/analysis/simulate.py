@@ -20,7 +20,8 @@ def simulate(controller: Controller, plant, reference, duration: float, rate_hz:
     Args:
         controller: any law from :func:`ftde_control.core.make_controller`.
         plant: a ``ftde_sim.plants.Plant`` already reset to its initial state.
-        reference: object with ``sample(t) -> (q_d, q̇_d, q̈_d)``.
+        reference: object with ``sample(t) -> (q_d, q̇_d, q̈_d)`` that broadcasts over a column
+            of times (shape (N, 1) -> (N, n)), like :class:`~ftde_control.core.SineReference`.
         duration: simulated seconds (> 0).
         rate_hz: controller rate, Hz (> 0).
         inertia_bar: M̄ (n, n) defining w; defaults to the controller's own M̄, else
@@ -38,21 +39,24 @@ def simulate(controller: Controller, plant, reference, duration: float, rate_hz:
     if inertia_bar is None:
         inertia_bar = getattr(controller, 'inertia_bar', None)
     inertia_bar_inv = None if inertia_bar is None else np.linalg.inv(np.asarray(inertia_bar, dtype=float))
-    q, dq, torque, w_hat, dq_hat = (np.empty((count, n)) for _ in range(5))
-    q_ref, dq_ref, ddq_ref = (np.empty((count, n)) for _ in range(3))
-    w_true = np.full((count, n), np.nan)
+    # references are analytic in t: sample the whole grid at once (t as a column broadcasts)
+    q_ref, dq_ref, ddq_ref = (np.broadcast_to(a, (count, n)) for a in reference.sample(times[:, np.newaxis]))
+    q, dq, torque, w_hat, dq_hat, w_true = [], [], [], [], [], []
     controller.reset(times[0], plant.position)
-    for k, t in enumerate(times):
-        qd, dqd, ddqd = reference.sample(t)
+    step = controller.step
+    for k, t in enumerate(times.tolist()):
         position, velocity = plant.position, plant.velocity
-        tau = controller.step(t, position, qd, dqd, ddqd, velocity)
-        q[k], dq[k], torque[k] = position, velocity, tau
-        q_ref[k], dq_ref[k], ddq_ref[k] = qd, dqd, ddqd
-        w_hat[k], dq_hat[k] = controller.uncertainty_estimate, controller.velocity_estimate
+        tau = step(t, position, q_ref[k], dq_ref[k], ddq_ref[k], velocity)
+        q.append(position)
+        dq.append(velocity)
+        torque.append(tau)
+        w_hat.append(controller.uncertainty_estimate)
+        dq_hat.append(controller.velocity_estimate)
         if inertia_bar_inv is not None:
-            w_true[k] = plant.acceleration(tau) - inertia_bar_inv @ tau
+            w_true.append(plant.acceleration(tau) - inertia_bar_inv @ tau)
         plant.step(tau, dt)
-    return RunRecord(law=controller.name, t=times, q=q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref,
-                     torque=torque, dq=dq, velocity_estimate=dq_hat,
-                     w_hat=w_hat if inertia_bar_inv is not None else None,
-                     w_true=w_true if inertia_bar_inv is not None else None)
+    has_w = inertia_bar_inv is not None
+    return RunRecord(law=controller.name, t=times, q=np.array(q), q_ref=np.array(q_ref), dq_ref=np.array(dq_ref),
+                     ddq_ref=np.array(ddq_ref), torque=np.array(torque), dq=np.array(dq),
+                     velocity_estimate=np.array(dq_hat), w_hat=np.array(w_hat) if has_w else None,
+                     w_true=np.array(w_true) if has_w else None)

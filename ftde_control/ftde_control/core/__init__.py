@@ -7,8 +7,8 @@ users who compose their own loops.
 
 from .errors import FtdeError, InputError, NumericalError, ParameterError, SampleTimeError, StateError
 from .laws import (LAW_PARAMETERS, Controller, FidcController, FtTdeController, FtTdeObController,
-                   TdcController, ft_hinf_acceleration, make_controller)
-from .models import TABLE1_ACTUAL, TABLE1_NOMINAL, RigidBodyModel, TwoLinkModel, TwoLinkParameters
+                   TdcController, FtHinfLaw, ft_hinf_acceleration, make_controller)
+from .models import RigidBodyModel
 from .observer import HighGainObserver, observer_correction_gains
 from .params import (PAPER_TWO_LINK_INERTIA_BAR, EffortLimits, FidcGains, FtHinfGains, ObserverGains,
                      PdGains, TdeParams)
@@ -21,8 +21,8 @@ from .tde import TimeDelayEstimator
 __all__ = [
     'FtdeError', 'InputError', 'NumericalError', 'ParameterError', 'SampleTimeError', 'StateError',
     'LAW_PARAMETERS', 'Controller', 'FidcController', 'FtTdeController', 'FtTdeObController',
-    'TdcController', 'ft_hinf_acceleration', 'make_controller',
-    'TABLE1_ACTUAL', 'TABLE1_NOMINAL', 'RigidBodyModel', 'TwoLinkModel', 'TwoLinkParameters',
+    'TdcController', 'FtHinfLaw', 'ft_hinf_acceleration', 'make_controller',
+    'RigidBodyModel',
     'HighGainObserver', 'observer_correction_gains',
     'PAPER_TWO_LINK_INERTIA_BAR', 'EffortLimits', 'FidcGains', 'FtHinfGains', 'ObserverGains', 'PdGains',
     'TdeParams', 'SineReference', 'paper_reference', 'sig', 'sig_derivative',

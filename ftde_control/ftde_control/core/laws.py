@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import InputError, NumericalError, ParameterError, SampleTimeError, StateError
-from .models import TABLE1_NOMINAL, RigidBodyModel, TwoLinkModel
+from .models import RigidBodyModel
 from .observer import HighGainObserver
 from .params import EffortLimits, FidcGains, FtHinfGains, ObserverGains, PdGains, TdeParams
 from .sig import sig, sig_derivative
@@ -32,25 +32,40 @@ from .stability import observer_tde_spectral_radius
 from .tde import TimeDelayEstimator
 
 
-def ft_hinf_acceleration(gains: FtHinfGains, x1: np.ndarray, x2: np.ndarray) -> np.ndarray:
-    """The virtual control v of eq. (11) for errors x1 = q − q_d (n,) rad, x2 ≈ q̇ − q̇_d (n,) rad/s.
+class FtHinfLaw:
+    """The virtual control v of eq. (11), evaluated joint by joint.
 
     ``v = ρ2(η1) − x1 − (1/(2γ²) + λ2²/2) η1 + ρ̇1(x1)`` with ``ρ1 = −L0 x1 − L1 Sig^ξ(x1)``,
-    ``η1 = x2 − ρ1``, ``ρ2 = −L2 Sig^ξ(η1)``, and ``ρ̇1 = −L0 x2 − L1 [Sig^ξ(x1)]'`` using the
-    singularity-free derivative of eq. (20) with ``ẋ1 = x2``.
+    ``η1 = x2 − ρ1`` (8), ``ρ2 = −L2 Sig^ξ(η1)`` (9), and ``ρ̇1 = −L0 x2 − L1 [Sig^ξ(x1)]'``
+    with the singularity-free derivative of eq. (20) and ``ẋ1 = x2``.
 
-    Returns:
-        v, shape (n,), rad/s².
+    The gains are diagonal, so the law is decoupled per joint; it is written on Python
+    floats because for n ≲ 10 numpy's per-call overhead would cost ~6× more than the math.
     """
-    xi = gains.xi
-    abs_x1 = np.abs(x1)
-    sign_x1 = np.sign(x1)
-    rho1 = -gains.l0 * x1 - gains.l1 * (sign_x1 * abs_x1 ** xi)
-    eta1 = x2 - rho1
-    rho2 = -gains.l2 * (np.sign(eta1) * np.abs(eta1) ** xi)
-    dsig = xi * np.where(abs_x1 >= gains.zeta, abs_x1, gains.delta) ** (xi - 1.0) * x2
-    rho1_dot = -gains.l0 * x2 - gains.l1 * dsig
-    return rho2 - x1 - gains.eta_gain * eta1 + rho1_dot
+
+    def __init__(self, gains: FtHinfGains) -> None:
+        self.gains = gains
+        self._per_joint = list(zip(gains.l0.tolist(), gains.l1.tolist(), gains.l2.tolist()))
+
+    def __call__(self, x1: np.ndarray, x2: np.ndarray) -> np.ndarray:
+        """v for x1 = q − q_d (n,) rad and x2 ≈ q̇ − q̇_d (n,) rad/s; returns (n,) rad/s²."""
+        g = self.gains
+        xi, zeta, delta, eta_gain = g.xi, g.zeta, g.delta, g.eta_gain
+        xi_minus_one = xi - 1.0
+        copysign = math.copysign
+        v = []
+        for e1, e2, (l0, l1, l2) in zip(x1.tolist(), x2.tolist(), self._per_joint):
+            magnitude = abs(e1)
+            eta1 = e2 + l0 * e1 + l1 * copysign(magnitude ** xi, e1)  # η1 = x2 − ρ1(x1)
+            sig_slope = xi * (magnitude if magnitude >= zeta else delta) ** xi_minus_one  # (20)
+            rho1_dot = -l0 * e2 - l1 * sig_slope * e2
+            v.append(-l2 * copysign(abs(eta1) ** xi, eta1) - e1 - eta_gain * eta1 + rho1_dot)
+        return np.array(v)
+
+
+def ft_hinf_acceleration(gains: FtHinfGains, x1: np.ndarray, x2: np.ndarray) -> np.ndarray:
+    """The virtual control v of eq. (11) (see :class:`FtHinfLaw`): x1 (n,) rad, x2 (n,) rad/s -> (n,) rad/s²."""
+    return FtHinfLaw(gains)(np.asarray(x1, dtype=float), np.asarray(x2, dtype=float))
 
 
 class Controller(ABC):
@@ -118,7 +133,7 @@ class Controller(ABC):
                 raise InputError(f'{self.name} is a state-feedback law: step() needs the measured velocity dq')
             dq = self._vector('dq', dq)
         torque, pending = self._compute(dt, q, q_ref, dq_ref, ddq_ref, dq)
-        if not np.isfinite(torque).all():
+        if not all(map(math.isfinite, torque.tolist())):
             self._raise_non_finite(t, q, q_ref, dq_ref, ddq_ref, dq, torque)
         limited = np.clip(torque, -self._limit, self._limit) if self._limited else torque
         self._commit(pending, limited)
@@ -193,10 +208,11 @@ class FtTdeController(_TdeController):
     def __init__(self, gains: FtHinfGains, tde: TdeParams, effort_limits: EffortLimits) -> None:
         super().__init__(gains.n_joints, tde, effort_limits)
         self.gains = gains
+        self._law = FtHinfLaw(gains)
 
     def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
         w_hat = self._estimate(dt, dq)
-        v = ft_hinf_acceleration(self.gains, q - q_ref, dq - dq_ref)
+        v = self._law(q - q_ref, dq - dq_ref)
         return self.inertia_bar @ (ddq_ref + v - w_hat), (w_hat, dq)
 
 
@@ -241,6 +257,7 @@ class FtTdeObController(Controller):
                 f'observer/TDE loop is unstable at a period of {design_period} s (spectral radius {radius:.4f}); '
                 f'increase tde_filter_time_constant (needs h1*(T_w + period) > epsilon; see core/observer.py)')
         self.gains = gains
+        self._law = FtHinfLaw(gains)
         self.observer_gains = observer
         self.observer = HighGainObserver(observer, gains.n_joints)
         self.tde = TimeDelayEstimator(tde)
@@ -259,7 +276,7 @@ class FtTdeObController(Controller):
         else:
             position, velocity = self.observer.position, self.observer.velocity
             w_hat = self.tde.estimate
-        v = ft_hinf_acceleration(self.gains, q - q_ref, velocity - dq_ref)
+        v = self._law(q - q_ref, velocity - dq_ref)
         return self.inertia_bar @ (ddq_ref + v - w_hat), (position, velocity, w_hat)
 
     def _commit(self, pending: Any, applied_torque: np.ndarray) -> None:
@@ -324,8 +341,8 @@ def make_controller(name: str, n_joints: int, **params: Any) -> Controller:
             FT-H∞ gains ``xi, l0, l1, l2, gamma, lambda1, lambda2, zeta, delta``
             (:class:`FtHinfGains`); ``inertia_bar`` (M̄) and ``tde_filter_time_constant``
             (:class:`TdeParams`); observer ``h1, h2, epsilon`` (:class:`ObserverGains`) and
-            ``design_period`` (s) for ``ft_tde_ob``; ``kp, kd, beta1, beta2, model`` for ``fidc``
-            (``model`` defaults to the Table 1 nominal two-link model when n = 2);
+            ``design_period`` (s) for ``ft_tde_ob``; ``kp, kd, beta1, beta2`` and the required
+            nominal ``model`` (a :class:`RigidBodyModel`) for ``fidc``;
             ``kp, kd`` for ``tdc``; ``effort_limits`` (N·m, scalar or (n,)) for all.
 
     Raises:
@@ -340,10 +357,10 @@ def make_controller(name: str, n_joints: int, **params: Any) -> Controller:
     limits = EffortLimits(n_joints, params.pop('effort_limits', None))
     if name == 'fidc':
         model = params.pop('model', None)
-        if model is None:
-            if n_joints != 2:
-                raise ParameterError('fidc needs model= (a RigidBodyModel) for arms other than the two-link arm')
-            model = TwoLinkModel(TABLE1_NOMINAL)
+        if not isinstance(model, RigidBodyModel):
+            raise ParameterError(
+                'fidc is model-based: pass model= a RigidBodyModel (mass_matrix, coriolis_vector, gravity_vector), '
+                'e.g. ftde_sim.plants.TwoLinkModel(ftde_sim.plants.TABLE1_NOMINAL) for the paper\'s arm')
         return FidcController(FidcGains(n_joints, **params), model, limits)
     tde = TdeParams(n_joints, params.pop('inertia_bar', None),
                     params.pop('tde_filter_time_constant', DEFAULT_TDE_FILTER_TIME_CONSTANT[name]))

@@ -1,6 +1,8 @@
 """Pure-Python arm simulations behind one small :class:`Plant` interface (no ROS here)."""
 
 from .base import Plant, PlantError
-from .two_link import PaperDisturbance, TwoLinkPlant, paper_two_link_plant
+from .two_link import (NO_DISTURBANCE, TABLE1_ACTUAL, TABLE1_NOMINAL, ModelError, PaperDisturbance, TwoLinkModel,
+                       TwoLinkParameters, TwoLinkPlant, paper_two_link_plant)
 
-__all__ = ['Plant', 'PlantError', 'PaperDisturbance', 'TwoLinkPlant', 'paper_two_link_plant']
+__all__ = ['Plant', 'PlantError', 'ModelError', 'NO_DISTURBANCE', 'TABLE1_ACTUAL', 'TABLE1_NOMINAL',
+           'PaperDisturbance', 'TwoLinkModel', 'TwoLinkParameters', 'TwoLinkPlant', 'paper_two_link_plant']

@@ -1,0 +1,92 @@
+"""Benchmark: median µs per controller step (n = 2 and n = 7) and reproduction speed.
+
+Run with ``make bench`` (or ``.venv/bin/python benchmarks/bench_step.py``). Timings are
+medians over repeated batches, measured side by side in one process; quote them as such.
+"""
+
+from __future__ import annotations
+
+import platform
+import statistics
+import time
+
+import numpy as np
+
+from ftde_control.analysis.reproduce import run_paper_scenario
+from ftde_control.core import make_controller
+from ftde_sim.plants import TABLE1_NOMINAL, TwoLinkModel
+
+LAWS = ('ft_tde', 'ft_tde_ob', 'fidc', 'tdc')
+GOAL_STEP_US = 20.0
+GOAL_SPEEDUP = 100.0
+
+
+class SevenJointModel:
+    """A stand-in nominal model for FIDC at n = 7: configuration-dependent M, C q̇ and G."""
+
+    n_joints = 7
+
+    def __init__(self) -> None:
+        self._base = np.diag([4.0, 3.5, 3.0, 2.0, 1.0, 0.5, 0.2])
+
+    def mass_matrix(self, q):
+        return self._base + 0.1 * np.diag(np.cos(q))
+
+    def coriolis_vector(self, q, dq):
+        return 0.05 * np.sin(q) * dq * dq
+
+    def gravity_vector(self, q):
+        return 2.0 * np.cos(q)
+
+
+def step_time_us(law: str, n: int, batch: int = 2000, repeats: int = 15) -> float:
+    """Median over ``repeats`` batches of the mean wall time of one ``step`` call, µs."""
+    params = {}
+    if law == 'fidc':
+        params['model'] = TwoLinkModel(TABLE1_NOMINAL) if n == 2 else SevenJointModel()
+    elif n != 2:
+        params['inertia_bar'] = np.diag(np.linspace(4.0, 0.2, n))
+    controller = make_controller(law, n, **params)
+    rng = np.random.default_rng(0)
+    q = rng.uniform(-0.5, 0.5, n)
+    dq = rng.uniform(-1.0, 1.0, n)
+    q_ref, dq_ref, ddq_ref = q + 0.01, dq - 0.02, np.zeros(n)
+    controller.reset(0.0, q)
+    t = 0.0
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(batch):
+            t += 1e-3
+            controller.step(t, q, q_ref, dq_ref, ddq_ref, dq)
+        samples.append((time.perf_counter() - start) / batch * 1e6)
+    return statistics.median(samples)
+
+
+def reproduction_speed(repeats: int = 3, duration: float = 5.0):
+    """Median wall seconds per simulated second of each law's paper run (plant + law + logging)."""
+    per_law = {law: [] for law in ('ft_tde', 'ft_tde_ob', 'fidc')}
+    for _ in range(repeats):
+        _, wall = run_paper_scenario(tuple(per_law), duration)
+        for law, seconds in wall.items():
+            per_law[law].append(seconds / duration)
+    return {law: statistics.median(values) for law, values in per_law.items()}
+
+
+def main() -> None:
+    print(f'python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}')
+    print(f'{"law":<10} {"n=2 (µs/step)":>14} {"n=7 (µs/step)":>14}   goal <= {GOAL_STEP_US:g} µs at n=7')
+    for law in LAWS:
+        small, large = step_time_us(law, 2), step_time_us(law, 7)
+        verdict = 'ok' if large <= GOAL_STEP_US else 'MISSED'
+        print(f'{law:<10} {small:>14.2f} {large:>14.2f}   {verdict}')
+    print()
+    print(f'{"paper run":<10} {"wall s / sim s":>14} {"x real time":>14}   goal >= {GOAL_SPEEDUP:g}x')
+    for law, ratio in reproduction_speed().items():
+        speedup = 1.0 / ratio
+        verdict = 'ok' if speedup >= GOAL_SPEEDUP else 'MISSED'
+        print(f'{law:<10} {ratio:>14.4f} {speedup:>14.0f}   {verdict}')
+
+
+if __name__ == '__main__':
+    main()
