@@ -11,13 +11,15 @@ from .core.errors import FtdeError
 
 
 def _reproduce(args: argparse.Namespace) -> int:
-    from .analysis.reproduce import metrics_table, reproduce
+    from .analysis.reproduce import load_law_parameters, metrics_table, reproduce
 
     if args.duration < 5.0:
         print(f'ftde reproduce: --duration must be at least 5 s (the paper\'s run), got {args.duration}',
               file=sys.stderr)
         return 2
-    metrics, speed = reproduce(Path(args.out), args.duration, args.rate, figures=not args.no_figures)
+    law_parameters = load_law_parameters(Path(args.params)) if args.params else None
+    metrics, speed = reproduce(Path(args.out), args.duration, args.rate, figures=not args.no_figures,
+                               law_parameters=law_parameters)
     print(f'Paper Section 4, two-link arm, {args.duration:g} s at {args.rate:g} Hz')
     print(metrics_table(metrics))
     print('simulation speed: ' + ', '.join(f'{law} {1.0 / s:.0f}x real time' for law, s in speed.items()))
@@ -33,6 +35,7 @@ def build_parser() -> argparse.ArgumentParser:
     reproduce.add_argument('--duration', type=float, default=5.0, help='simulated seconds (>= 5, default 5)')
     reproduce.add_argument('--rate', type=float, default=1000.0, help='controller rate in Hz (default 1000)')
     reproduce.add_argument('--no-figures', action='store_true', help='write metrics.json only')
+    reproduce.add_argument('--params', help='YAML of per-law parameter overrides (see config/paper_section4.yaml)')
     reproduce.set_defaults(handler=_reproduce)
     return parser
 

@@ -52,3 +52,37 @@ def test_refuses_short_runs(tmp_path):
     assert result.returncode == 2
     assert 'at least 5 s' in result.stderr
     assert not (tmp_path / 'metrics.json').exists()
+
+
+def test_paper_parameter_file_reproduces_the_defaults(tmp_path, reproduction):
+    """config/paper_section4.yaml states the defaults: running with it gives the same metrics."""
+    default_out, _ = reproduction
+    config = Path(__file__).resolve().parents[2] / 'config' / 'paper_section4.yaml'
+    result = subprocess.run([str(FTDE), 'reproduce', '--out', str(tmp_path), '--no-figures', '--params', str(config)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert json.loads((tmp_path / 'metrics.json').read_text()) == \
+        json.loads((default_out / 'metrics.json').read_text())
+
+
+def test_parameter_file_changes_the_run(tmp_path, reproduction):
+    default_out, _ = reproduction
+    params = tmp_path / 'slow.yaml'
+    params.write_text('ft_tde:\n  l1: 2.0\n  l2: 5.0\n')
+    result = subprocess.run([str(FTDE), 'reproduce', '--out', str(tmp_path), '--no-figures', '--params', str(params)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    slow = json.loads((tmp_path / 'metrics.json').read_text())['ft_tde']['response_time_s']
+    assert slow > json.loads((default_out / 'metrics.json').read_text())['ft_tde']['response_time_s']
+
+
+@pytest.mark.parametrize('text, words', [('ft_tde:\n  xi: 1.5\n', 'xi'), ('pid:\n  kp: 1\n', 'unknown law'),
+                                         ('ft_tde:\n  h1: 1.0\n', 'does not take'), ('[1, 2]\n', 'mapping')])
+def test_bad_parameter_file_is_a_clear_error(tmp_path, text, words):
+    params = tmp_path / 'bad.yaml'
+    params.write_text(text)
+    result = subprocess.run([str(FTDE), 'reproduce', '--out', str(tmp_path / 'out'), '--params', str(params)],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    assert words in result.stderr and 'Traceback' not in result.stderr
+    assert not (tmp_path / 'out' / 'metrics.json').exists()

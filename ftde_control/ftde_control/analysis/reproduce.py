@@ -5,10 +5,13 @@ from __future__ import annotations
 import json
 import time
 from pathlib import Path
-from typing import Dict, Sequence, Tuple
+from typing import Dict, Optional, Sequence, Tuple
+
+import yaml
 
 from ftde_sim.plants import TABLE1_NOMINAL, TwoLinkModel, paper_two_link_plant
 
+from ..core.errors import ParameterError
 from ..core.laws import make_controller
 from ..core.params import FtHinfGains
 from ..core.references import paper_reference
@@ -18,9 +21,37 @@ from .simulate import simulate
 PAPER_LAWS = ('ft_tde', 'ft_tde_ob', 'fidc')
 
 
-def run_paper_scenario(laws: Sequence[str] = PAPER_LAWS, duration: float = 5.0,
-                       rate_hz: float = 1000.0) -> Tuple[Dict[str, RunRecord], Dict[str, float]]:
+def load_law_parameters(path: Path) -> Dict[str, dict]:
+    """Per-law parameter overrides from a YAML file like ``config/paper_section4.yaml``.
+
+    Raises:
+        ParameterError: not a mapping of known law names to mappings of parameters.
+        OSError: the file cannot be read.
+    """
+    try:
+        content = yaml.safe_load(Path(path).read_text())
+    except yaml.YAMLError as error:
+        raise ParameterError(f'{path}: not valid YAML: {error}') from error
+    if content is None:
+        return {}
+    if not isinstance(content, dict) or not all(isinstance(v, dict) for v in content.values()):
+        raise ParameterError(f'{path}: expected a mapping of law name -> mapping of parameters')
+    unknown = sorted(set(content) - set(PAPER_LAWS))
+    if unknown:
+        raise ParameterError(f'{path}: unknown law(s) {unknown}; the paper compares {list(PAPER_LAWS)}')
+    return content
+
+
+def run_paper_scenario(laws: Sequence[str] = PAPER_LAWS, duration: float = 5.0, rate_hz: float = 1000.0,
+                       law_parameters: Optional[Dict[str, dict]] = None
+                       ) -> Tuple[Dict[str, RunRecord], Dict[str, float]]:
     """Simulate each law on the Table 1 arm tracking ``q_d = sin 2πt`` from q(0) = 0.2 rad.
+
+    Args:
+        laws: law names.
+        duration: simulated seconds.
+        rate_hz: controller rate, Hz.
+        law_parameters: optional overrides per law, as :func:`make_controller` keywords.
 
     Returns:
         (records by law, wall-clock seconds of each simulation).
@@ -28,8 +59,12 @@ def run_paper_scenario(laws: Sequence[str] = PAPER_LAWS, duration: float = 5.0,
     records: Dict[str, RunRecord] = {}
     wall: Dict[str, float] = {}
     for law in laws:
-        # FIDC is model-based: it gets the Table 1 *nominal* values, the plant the actual ones
-        params = {'model': TwoLinkModel(TABLE1_NOMINAL)} if law == 'fidc' else {}
+        params = dict((law_parameters or {}).get(law, {}))
+        if law == 'fidc':
+            # FIDC is model-based: it gets the Table 1 *nominal* values, the plant the actual ones
+            params.setdefault('model', TwoLinkModel(TABLE1_NOMINAL))
+        if law == 'ft_tde_ob':
+            params.setdefault('design_period', 1.0 / rate_hz)  # check the loop at the rate it runs
         controller = make_controller(law, 2, **params)
         plant = paper_two_link_plant()
         start = time.perf_counter()
@@ -57,8 +92,8 @@ def metrics_table(metrics: Dict[str, Dict[str, object]]) -> str:
     return '\n'.join(rows)
 
 
-def reproduce(out_dir: Path, duration: float = 5.0, rate_hz: float = 1000.0,
-              figures: bool = True) -> Tuple[Dict[str, dict], Dict[str, float]]:
+def reproduce(out_dir: Path, duration: float = 5.0, rate_hz: float = 1000.0, figures: bool = True,
+              law_parameters: Optional[Dict[str, dict]] = None) -> Tuple[Dict[str, dict], Dict[str, float]]:
     """Run the comparison, write ``metrics.json`` (and Figs. 1–8 as PNG) under ``out_dir``.
 
     FIDC has no TDE estimate ŵ, so eq. (19) says nothing about it: its ``dissipation_ratio``
@@ -69,7 +104,7 @@ def reproduce(out_dir: Path, duration: float = 5.0, rate_hz: float = 1000.0,
     """
     from .plots import write_paper_figures  # matplotlib only when figures are wanted
 
-    records, wall = run_paper_scenario(PAPER_LAWS, duration, rate_hz)
+    records, wall = run_paper_scenario(PAPER_LAWS, duration, rate_hz, law_parameters)
     gains = FtHinfGains(2)
     metrics = {law: compute_metrics(record, gains) for law, record in records.items()}
     out_dir.mkdir(parents=True, exist_ok=True)
