@@ -166,3 +166,21 @@ def test_tde_sees_the_limited_torque():
     np.testing.assert_allclose(controller.uncertainty_estimate,
                                -np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, tau0))
     assert np.all(np.abs(tau0) == 1.0)
+
+
+@pytest.mark.parametrize('law', LAWS)
+def test_non_finite_time_is_an_input_error(law):
+    controller = make_controller(law, 2)
+    controller.reset(0.0, np.zeros(2))
+    with pytest.raises(InputError, match='time'):
+        controller.step(float('nan'), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+
+
+def test_observer_follows_a_first_step_taken_after_the_reset_time():
+    """The observer propagates over the gap between reset and the first step (zero torque so far)."""
+    controller = make_controller('ft_tde_ob', 2)
+    controller.reset(0.0, np.zeros(2))
+    z = np.zeros(2)
+    controller.step(0.01, np.array([0.001, -0.001]), z, z, z)
+    np.testing.assert_array_equal(controller.uncertainty_estimate, [0.0, 0.0])  # no TDE history yet
+    assert controller.velocity_estimate[0] > 0.0 > controller.velocity_estimate[1]

@@ -120,6 +120,8 @@ class Controller(ABC):
         """
         if self._t_previous is None:
             raise StateError(f'{self.name}: call reset(t, q) before step()')
+        if not math.isfinite(t):
+            raise InputError(f'{self.name}: step time must be finite, got {t!r}')
         dt = t - self._t_previous
         if not dt > 0.0 and (self._has_history or dt != 0.0):
             raise SampleTimeError(
@@ -270,11 +272,13 @@ class FtTdeObController(Controller):
         self._observer_input = np.zeros(self.n_joints)
 
     def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
-        if dt > 0.0 and self._has_history:
+        if dt > 0.0:
             position, velocity = self.observer.propose(q, self._observer_input, dt)
-            w_hat = self.tde.propose((velocity - self.observer.velocity) / dt, dt)
         else:
             position, velocity = self.observer.position, self.observer.velocity
+        if dt > 0.0 and self._has_history:
+            w_hat = self.tde.propose((velocity - self.observer.velocity) / dt, dt)
+        else:
             w_hat = self.tde.estimate
         v = self._law(q - q_ref, velocity - dq_ref)
         return self.inertia_bar @ (ddq_ref + v - w_hat), (position, velocity, w_hat)
