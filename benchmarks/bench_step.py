@@ -45,7 +45,9 @@ def step_time_us(law: str, n: int, batch: int = 2000, repeats: int = 15) -> floa
     if law == 'fidc':
         params['model'] = TwoLinkModel(TABLE1_NOMINAL) if n == 2 else SevenJointModel()
     elif n != 2:
-        params['inertia_bar'] = np.diag(np.linspace(4.0, 0.2, n))
+        # a full (non-diagonal) M̄: the worst case of the M̄ and M̄⁻¹ products
+        coupling = np.full((n, n), 0.05) + np.diag(np.linspace(4.0, 0.2, n))
+        params['inertia_bar'] = coupling
     controller = make_controller(law, n, **params)
     rng = np.random.default_rng(0)
     q = rng.uniform(-0.5, 0.5, n)

@@ -184,3 +184,26 @@ def test_observer_follows_a_first_step_taken_after_the_reset_time():
     controller.step(0.01, np.array([0.001, -0.001]), z, z, z)
     np.testing.assert_array_equal(controller.uncertainty_estimate, [0.0, 0.0])  # no TDE history yet
     assert controller.velocity_estimate[0] > 0.0 > controller.velocity_estimate[1]
+
+
+def test_per_joint_law_agrees_with_the_vectorized_building_blocks():
+    """FtHinfLaw evaluates eq. (11) on floats; the numpy sig/sig_derivative must give the same v."""
+    from ftde_control.core import sig, sig_derivative
+    gains = FtHinfGains(4, l0=[1.0, 2.0, 1.5, 1.0], l1=[20.0, 5.0, 10.0, 30.0], l2=[50.0, 40.0, 10.0, 5.0],
+                        zeta=1e-3, delta=2e-3)
+    rng = np.random.default_rng(7)
+    for scale in (1e-5, 1e-3, 1.0):
+        x1, x2 = rng.normal(scale=scale, size=4), rng.normal(size=4)
+        rho1 = -gains.l0 * x1 - gains.l1 * sig(x1, gains.xi)
+        eta1 = x2 - rho1
+        rho1_dot = -gains.l0 * x2 - gains.l1 * sig_derivative(x1, x2, gains.xi, gains.zeta, gains.delta)
+        expected = -gains.l2 * sig(eta1, gains.xi) - x1 - gains.eta_gain * eta1 + rho1_dot
+        np.testing.assert_allclose(ft_hinf_acceleration(gains, x1, x2), expected, rtol=1e-12, atol=1e-12)
+
+
+def test_full_inertia_bar_is_applied_as_a_matrix():
+    inertia_bar = np.array([[3.0, 0.5], [0.5, 2.0]])
+    controller = make_controller('tdc', 2, kp=1.0, kd=1.0, inertia_bar=inertia_bar)
+    controller.reset(0.0, np.zeros(2))
+    tau = controller.step(0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.array([1.0, -2.0]), dq=np.zeros(2))
+    np.testing.assert_allclose(tau, inertia_bar @ np.array([1.0, -2.0]))

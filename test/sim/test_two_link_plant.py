@@ -111,3 +111,13 @@ def test_closed_loop_result_does_not_depend_on_the_integration_step():
     runs = [simulate(make_controller('ft_tde', 2), paper_two_link_plant(max_step=h), paper_reference(2), 2.0)
             for h in (1e-3, 1e-4)]
     np.testing.assert_allclose(runs[0].q, runs[1].q, atol=1e-9)
+
+
+def test_divergence_is_an_error_and_keeps_the_last_good_state():
+    plant = paper_two_link_plant()
+    with pytest.raises(PlantError, match='diverged'):
+        for _ in range(100000):  # a large constant torque with τ_d ∝ q̇² escapes in finite time
+            good_position, good_time = plant.position, plant.time
+            plant.step(np.array([1e4, 1e4]), 1e-3)
+    np.testing.assert_array_equal(plant.position, good_position)
+    assert plant.time == good_time and np.all(np.isfinite(plant.position))

@@ -41,7 +41,7 @@ def simulate(controller: Controller, plant, reference, duration: float, rate_hz:
     inertia_bar_inv = None if inertia_bar is None else np.linalg.inv(np.asarray(inertia_bar, dtype=float))
     # references are analytic in t: sample the whole grid at once (t as a column broadcasts)
     q_ref, dq_ref, ddq_ref = (np.broadcast_to(a, (count, n)) for a in reference.sample(times[:, np.newaxis]))
-    q, dq, torque, w_hat, dq_hat, w_true = [], [], [], [], [], []
+    q, dq, torque, w_hat, dq_hat, acceleration = [], [], [], [], [], []
     controller.reset(times[0], plant.position)
     step = controller.step
     for k, t in enumerate(times.tolist()):
@@ -53,10 +53,11 @@ def simulate(controller: Controller, plant, reference, duration: float, rate_hz:
         w_hat.append(controller.uncertainty_estimate)
         dq_hat.append(controller.velocity_estimate)
         if inertia_bar_inv is not None:
-            w_true.append(plant.acceleration(tau) - inertia_bar_inv @ tau)
+            acceleration.append(plant.acceleration(tau))
         plant.step(tau, dt)
     has_w = inertia_bar_inv is not None
+    torque = np.array(torque)
+    w_true = np.array(acceleration) - torque @ inertia_bar_inv.T if has_w else None
     return RunRecord(law=controller.name, t=times, q=np.array(q), q_ref=np.array(q_ref), dq_ref=np.array(dq_ref),
-                     ddq_ref=np.array(ddq_ref), torque=np.array(torque), dq=np.array(dq),
-                     velocity_estimate=np.array(dq_hat), w_hat=np.array(w_hat) if has_w else None,
-                     w_true=np.array(w_true) if has_w else None)
+                     ddq_ref=np.array(ddq_ref), torque=torque, dq=np.array(dq),
+                     velocity_estimate=np.array(dq_hat), w_hat=np.array(w_hat) if has_w else None, w_true=w_true)

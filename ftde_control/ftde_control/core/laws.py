@@ -18,16 +18,16 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from typing import Any, Dict, Optional, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import InputError, NumericalError, ParameterError, SampleTimeError, StateError
+from .linalg import ConstantMatrix
 from .models import RigidBodyModel
 from .observer import HighGainObserver
 from .params import EffortLimits, FidcGains, FtHinfGains, ObserverGains, PdGains, TdeParams
-from .sig import sig, sig_derivative
 from .stability import observer_tde_spectral_radius
 from .tde import TimeDelayEstimator
 
@@ -47,31 +47,33 @@ class FtHinfLaw:
         self.gains = gains
         self._per_joint = list(zip(gains.l0.tolist(), gains.l1.tolist(), gains.l2.tolist()))
 
-    def __call__(self, x1: np.ndarray, x2: np.ndarray) -> np.ndarray:
-        """v for x1 = q − q_d (n,) rad and x2 ≈ q̇ − q̇_d (n,) rad/s; returns (n,) rad/s²."""
+    def __call__(self, x1: Sequence[float], x2: Sequence[float]) -> List[float]:
+        """v for x1 = q − q_d (n floats, rad) and x2 ≈ q̇ − q̇_d (rad/s); returns n floats, rad/s²."""
         g = self.gains
         xi, zeta, delta, eta_gain = g.xi, g.zeta, g.delta, g.eta_gain
         xi_minus_one = xi - 1.0
         copysign = math.copysign
         v = []
-        for e1, e2, (l0, l1, l2) in zip(x1.tolist(), x2.tolist(), self._per_joint):
+        for e1, e2, (l0, l1, l2) in zip(x1, x2, self._per_joint):
             magnitude = abs(e1)
             eta1 = e2 + l0 * e1 + l1 * copysign(magnitude ** xi, e1)  # η1 = x2 − ρ1(x1)
             sig_slope = xi * (magnitude if magnitude >= zeta else delta) ** xi_minus_one  # (20)
             rho1_dot = -l0 * e2 - l1 * sig_slope * e2
             v.append(-l2 * copysign(abs(eta1) ** xi, eta1) - e1 - eta_gain * eta1 + rho1_dot)
-        return np.array(v)
+        return v
 
 
 def ft_hinf_acceleration(gains: FtHinfGains, x1: np.ndarray, x2: np.ndarray) -> np.ndarray:
     """The virtual control v of eq. (11) (see :class:`FtHinfLaw`): x1 (n,) rad, x2 (n,) rad/s -> (n,) rad/s²."""
-    return FtHinfLaw(gains)(np.asarray(x1, dtype=float), np.asarray(x2, dtype=float))
+    return np.array(FtHinfLaw(gains)(np.asarray(x1, dtype=float).tolist(), np.asarray(x2, dtype=float).tolist()))
 
 
 class Controller(ABC):
     """Common driver of the laws: timing, input checks, limits, transactional state.
 
     Subclasses implement :meth:`_compute`, which must not mutate state, and :meth:`_commit`.
+    Inside a step, vectors are lists of n floats (see :mod:`.linalg` for why); what goes
+    in and out of the public methods are numpy arrays.
     """
 
     #: registry name, e.g. ``'ft_tde'``
@@ -82,17 +84,32 @@ class Controller(ABC):
     def __init__(self, n_joints: int, effort_limits: EffortLimits) -> None:
         self.n_joints = n_joints
         self.effort_limits = effort_limits
-        self._limit = effort_limits.array
-        self._limited = bool(np.isfinite(self._limit).any())
+        self._limits = effort_limits.array.tolist()
+        self._limited = bool(np.isfinite(effort_limits.array).any())
         self._shape = (n_joints,)
         self._t_previous: Optional[float] = None
         self._has_history = False
-        #: ŵ of the last step (n,), rad/s² (zeros for laws without TDE)
-        self.uncertainty_estimate = np.zeros(n_joints)
-        #: velocity the law used in the last step (n,), rad/s
-        self.velocity_estimate = np.zeros(n_joints)
-        #: the torque of the last step before limiting (n,), N·m
-        self.unlimited_torque = np.zeros(n_joints)
+        self._clear_diagnostics(None)
+
+    def _clear_diagnostics(self, dq: Optional[List[float]]) -> None:
+        zeros = [0.0] * self.n_joints
+        self._last_uncertainty, self._last_unlimited = zeros, zeros
+        self._last_velocity = zeros if dq is None else dq
+
+    @property
+    def uncertainty_estimate(self) -> np.ndarray:
+        """ŵ of the last step, shape (n,), rad/s² (zeros for laws without TDE)."""
+        return np.array(self._last_uncertainty)
+
+    @property
+    def velocity_estimate(self) -> np.ndarray:
+        """The velocity the law used in the last step, shape (n,), rad/s."""
+        return np.array(self._last_velocity)
+
+    @property
+    def unlimited_torque(self) -> np.ndarray:
+        """The torque of the last step before limiting, shape (n,), N·m."""
+        return np.array(self._last_unlimited)
 
     def reset(self, t: float, q: ArrayLike, dq: Optional[ArrayLike] = None) -> None:
         """Start a run at time ``t`` (s) from position ``q`` (n,) rad (and velocity ``dq``, rad/s, if known)."""
@@ -103,9 +120,7 @@ class Controller(ABC):
         dq = None if dq is None else self._vector('dq', dq)
         self._t_previous = t
         self._has_history = False
-        self.uncertainty_estimate = np.zeros(self.n_joints)
-        self.velocity_estimate = np.zeros(self.n_joints) if dq is None else dq.copy()
-        self.unlimited_torque = np.zeros(self.n_joints)
+        self._clear_diagnostics(dq)
         self._reset(q, dq)
 
     def step(self, t: float, q: ArrayLike, q_ref: ArrayLike, dq_ref: ArrayLike, ddq_ref: ArrayLike,
@@ -126,82 +141,101 @@ class Controller(ABC):
         if not dt > 0.0 and (self._has_history or dt != 0.0):
             raise SampleTimeError(
                 f'{self.name}: step time {t!r} does not advance past the previous time {self._t_previous!r}')
-        q = self._vector('q', q)
-        q_ref = self._vector('q_ref', q_ref)
-        dq_ref = self._vector('dq_ref', dq_ref)
-        ddq_ref = self._vector('ddq_ref', ddq_ref)
+        vector = self._vector
+        q, q_ref, dq_ref, ddq_ref = vector('q', q), vector('q_ref', q_ref), vector('dq_ref', dq_ref), \
+            vector('ddq_ref', ddq_ref)
         if self.needs_velocity:
             if dq is None:
                 raise InputError(f'{self.name} is a state-feedback law: step() needs the measured velocity dq')
-            dq = self._vector('dq', dq)
+            dq = vector('dq', dq)
         torque, pending = self._compute(dt, q, q_ref, dq_ref, ddq_ref, dq)
-        if not all(map(math.isfinite, torque.tolist())):
+        if not all(map(math.isfinite, torque)):
             self._raise_non_finite(t, q, q_ref, dq_ref, ddq_ref, dq, torque)
-        limited = np.clip(torque, -self._limit, self._limit) if self._limited else torque
+        limited = [min(max(x, -limit), limit) for x, limit in zip(torque, self._limits)] if self._limited \
+            else torque
         self._commit(pending, limited)
-        self.unlimited_torque = torque
+        self._last_unlimited = torque
         self._t_previous = float(t)
         self._has_history = True
-        return limited
+        return np.array(limited)
 
-    def _vector(self, name: str, value: ArrayLike) -> np.ndarray:
+    def _vector(self, name: str, value: ArrayLike) -> List[float]:
+        if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == self._shape:
+            return value.tolist()  # the common case, checked without a conversion
         array = np.asarray(value, dtype=float)
         if array.shape != self._shape:
             raise InputError(f'{self.name}: {name} must have shape ({self.n_joints},), got {array.shape}')
-        return array
+        return array.tolist()
 
     def _raise_non_finite(self, t, q, q_ref, dq_ref, ddq_ref, dq, torque) -> None:
-        inputs = {'t': np.asarray(t, dtype=float), 'q': q, 'q_ref': q_ref, 'dq_ref': dq_ref, 'ddq_ref': ddq_ref}
+        inputs = {'t': [t], 'q': q, 'q_ref': q_ref, 'dq_ref': dq_ref, 'ddq_ref': ddq_ref}
         if dq is not None:
             inputs['dq'] = dq
-        bad = [name for name, value in inputs.items() if not np.isfinite(value).all()]
+        bad = [name for name, value in inputs.items() if not all(map(math.isfinite, value))]
         if bad:
             raise InputError(f'{self.name}: non-finite input {", ".join(bad)}; state left unchanged')
-        raise NumericalError(f'{self.name}: torque {torque.tolist()} is not finite; state left unchanged')
+        raise NumericalError(f'{self.name}: torque {list(torque)} is not finite; state left unchanged')
 
     @abstractmethod
-    def _reset(self, q: np.ndarray, dq: Optional[np.ndarray]) -> None:
+    def _reset(self, q: List[float], dq: Optional[List[float]]) -> None:
         """Reset the law's own state."""
 
     @abstractmethod
-    def _compute(self, dt: float, q, q_ref, dq_ref, ddq_ref, dq) -> Tuple[np.ndarray, Any]:
-        """Return (unlimited torque (n,), pending state) without mutating anything."""
+    def _compute(self, dt: float, q, q_ref, dq_ref, ddq_ref, dq) -> Tuple[List[float], Any]:
+        """Return (unlimited torque, n floats; pending state) without mutating anything."""
 
     @abstractmethod
-    def _commit(self, pending: Any, applied_torque: np.ndarray) -> None:
+    def _commit(self, pending: Any, applied_torque: List[float]) -> None:
         """Adopt the pending state; ``applied_torque`` is what is sent to the arm."""
 
 
+def _difference(a: List[float], b: List[float]) -> List[float]:
+    return [x - y for x, y in zip(a, b)]
+
+
 class _TdeController(Controller):
-    """Shared parts of the laws that estimate the uncertainty by TDE from measured velocity."""
+    """Shared parts of the laws that estimate the uncertainty by TDE from measured velocity.
+
+    Subclasses give the outer-loop acceleration ``v`` (:meth:`_outer_loop`); the torque is
+    ``τ = M̄ [q̈_d + v − ŵ]``.
+    """
 
     def __init__(self, n_joints: int, tde: TdeParams, effort_limits: EffortLimits) -> None:
         super().__init__(n_joints, effort_limits)
         self.tde = TimeDelayEstimator(tde)
         self.inertia_bar = tde.inertia_bar
-        self._previous_velocity = np.zeros(n_joints)
+        self._inertia_bar = ConstantMatrix(tde.inertia_bar)
+        self._previous_velocity = [0.0] * n_joints
 
-    def _reset(self, q: np.ndarray, dq: Optional[np.ndarray]) -> None:
+    def _reset(self, q: List[float], dq: Optional[List[float]]) -> None:
         self.tde.reset()
-        self._previous_velocity = np.zeros(self.n_joints) if dq is None else dq.copy()
+        self._previous_velocity = [0.0] * self.n_joints if dq is None else dq
 
-    def _estimate(self, dt: float, dq: np.ndarray) -> np.ndarray:
+    @abstractmethod
+    def _outer_loop(self, x1: List[float], x2: List[float]) -> List[float]:
+        """v (n floats, rad/s²) from x1 = q − q_d (rad) and x2 = q̇ − q̇_d (rad/s)."""
+
+    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
         if dt > 0.0 and self._has_history:
-            return self.tde.propose((dq - self._previous_velocity) / dt, dt)
-        return self.tde.estimate
+            w_hat = self.tde.propose([(v - v0) / dt for v, v0 in zip(dq, self._previous_velocity)], dt)
+        else:
+            w_hat = self.tde.estimate_list
+        v = self._outer_loop(_difference(q, q_ref), _difference(dq, dq_ref))
+        command = [a + b - c for a, b, c in zip(ddq_ref, v, w_hat)]
+        return self._inertia_bar.apply(command), (w_hat, dq)
 
-    def _commit(self, pending: Any, applied_torque: np.ndarray) -> None:
+    def _commit(self, pending: Any, applied_torque: List[float]) -> None:
         w_hat, velocity = pending
         self.tde.accept(w_hat, applied_torque)
         self._previous_velocity = velocity
-        self.uncertainty_estimate = w_hat
-        self.velocity_estimate = velocity
+        self._last_uncertainty = w_hat
+        self._last_velocity = velocity
 
 
 class FtTdeController(_TdeController):
     """FT-TDE: the finite-time H∞ law with TDE and measured velocity, eq. (12).
 
-    ``τ = M̄ [q̈_d + v(x1, x2) − ŵ]`` with v of eq. (11) (:func:`ft_hinf_acceleration`).
+    ``τ = M̄ [q̈_d + v(x1, x2) − ŵ]`` with v of eq. (11) (:class:`FtHinfLaw`).
     """
 
     name = 'ft_tde'
@@ -212,10 +246,8 @@ class FtTdeController(_TdeController):
         self.gains = gains
         self._law = FtHinfLaw(gains)
 
-    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
-        w_hat = self._estimate(dt, dq)
-        v = self._law(q - q_ref, dq - dq_ref)
-        return self.inertia_bar @ (ddq_ref + v - w_hat), (w_hat, dq)
+    def _outer_loop(self, x1, x2):
+        return self._law(x1, x2)
 
 
 class TdcController(_TdeController):
@@ -227,11 +259,10 @@ class TdcController(_TdeController):
     def __init__(self, gains: PdGains, tde: TdeParams, effort_limits: EffortLimits) -> None:
         super().__init__(gains.n_joints, tde, effort_limits)
         self.gains = gains
+        self._gains = list(zip(gains.kp.tolist(), gains.kd.tolist()))
 
-    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
-        w_hat = self._estimate(dt, dq)
-        v = -self.gains.kp * (q - q_ref) - self.gains.kd * (dq - dq_ref)
-        return self.inertia_bar @ (ddq_ref + v - w_hat), (w_hat, dq)
+    def _outer_loop(self, x1, x2):
+        return [-kp * e - kd * de for e, de, (kp, kd) in zip(x1, x2, self._gains)]
 
 
 class FtTdeObController(Controller):
@@ -264,31 +295,35 @@ class FtTdeObController(Controller):
         self.observer = HighGainObserver(observer, gains.n_joints)
         self.tde = TimeDelayEstimator(tde)
         self.inertia_bar = tde.inertia_bar
-        self._observer_input = np.zeros(gains.n_joints)
+        self._inertia_bar = ConstantMatrix(tde.inertia_bar)
+        self._observer_input = [0.0] * gains.n_joints
 
-    def _reset(self, q: np.ndarray, dq: Optional[np.ndarray]) -> None:
+    def _reset(self, q: List[float], dq: Optional[List[float]]) -> None:
         self.observer.reset(q, dq)
         self.tde.reset()
-        self._observer_input = np.zeros(self.n_joints)
+        self._observer_input = [0.0] * self.n_joints
 
     def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
+        observer = self.observer
         if dt > 0.0:
-            position, velocity = self.observer.propose(q, self._observer_input, dt)
+            position, velocity = observer.propose(q, self._observer_input, dt)
         else:
-            position, velocity = self.observer.position, self.observer.velocity
+            position, velocity = observer.position_list, observer.velocity_list
         if dt > 0.0 and self._has_history:
-            w_hat = self.tde.propose((velocity - self.observer.velocity) / dt, dt)
+            w_hat = self.tde.propose([(v - v0) / dt for v, v0 in zip(velocity, observer.velocity_list)], dt)
         else:
-            w_hat = self.tde.estimate
-        v = self._law(q - q_ref, velocity - dq_ref)
-        return self.inertia_bar @ (ddq_ref + v - w_hat), (position, velocity, w_hat)
+            w_hat = self.tde.estimate_list
+        v = self._law(_difference(q, q_ref), _difference(velocity, dq_ref))
+        command = [a + b - c for a, b, c in zip(ddq_ref, v, w_hat)]
+        return self._inertia_bar.apply(command), (position, velocity, w_hat)
 
-    def _commit(self, pending: Any, applied_torque: np.ndarray) -> None:
+    def _commit(self, pending: Any, applied_torque: List[float]) -> None:
         position, velocity, w_hat = pending
         self.observer.accept(position, velocity)
-        self._observer_input = self.tde.accept(w_hat, applied_torque) + w_hat
-        self.uncertainty_estimate = w_hat
-        self.velocity_estimate = velocity
+        normalized_torque = self.tde.accept(w_hat, applied_torque)
+        self._observer_input = [a + w for a, w in zip(normalized_torque, w_hat)]
+        self._last_uncertainty = w_hat
+        self._last_velocity = velocity
 
 
 class FidcController(Controller):
@@ -307,19 +342,23 @@ class FidcController(Controller):
         super().__init__(gains.n_joints, effort_limits)
         self.gains = gains
         self.model = model
+        self._gains = list(zip(gains.kp.tolist(), gains.kd.tolist()))
 
-    def _reset(self, q: np.ndarray, dq: Optional[np.ndarray]) -> None:
+    def _reset(self, q: List[float], dq: Optional[List[float]]) -> None:
         pass
 
     def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
-        g = self.gains
-        acceleration = ddq_ref - g.kp * sig(q - q_ref, g.beta1) - g.kd * sig(dq - dq_ref, g.beta2)
-        model = self.model
-        torque = model.mass_matrix(q) @ acceleration + model.coriolis_vector(q, dq) + model.gravity_vector(q)
-        return torque, dq
+        beta1, beta2, copysign = self.gains.beta1, self.gains.beta2, math.copysign
+        acceleration = [dd - kp * copysign(abs(e) ** beta1, e) - kd * copysign(abs(de) ** beta2, de)
+                        for e, de, dd, (kp, kd) in zip(_difference(q, q_ref), _difference(dq, dq_ref), ddq_ref,
+                                                       self._gains)]
+        model, position, velocity = self.model, np.array(q), np.array(dq)
+        torque = (model.mass_matrix(position) @ np.array(acceleration) + model.coriolis_vector(position, velocity)
+                  + model.gravity_vector(position))
+        return torque.tolist(), dq
 
-    def _commit(self, pending: Any, applied_torque: np.ndarray) -> None:
-        self.velocity_estimate = pending
+    def _commit(self, pending: Any, applied_torque: List[float]) -> None:
+        self._last_velocity = pending
 
 
 #: registry of law names and the keyword arguments each accepts (besides effort_limits)

@@ -54,7 +54,7 @@ The price is an uncertainty estimate with a ~4 ms lag, which the H∞ term absor
 from __future__ import annotations
 
 import math
-from typing import Optional, Tuple
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -88,6 +88,8 @@ def observer_correction_gains(gains: ObserverGains, dt: float) -> Tuple[float, f
 class HighGainObserver:
     """Per-joint discrete high-gain observer of joint position and velocity (see module doc).
 
+    Vectors go in as sequences of n floats and come out as lists (see :mod:`.linalg`).
+
     Args:
         gains: validated :class:`ObserverGains`.
         n_joints: number of joints n.
@@ -99,36 +101,50 @@ class HighGainObserver:
         self._dt_cached = -1.0
         self._k1 = 0.0
         self._k2 = 0.0
-        self.position = np.zeros(n_joints)
-        self.velocity = np.zeros(n_joints)
+        self.reset([0.0] * n_joints)
 
-    def reset(self, q: np.ndarray, dq: Optional[np.ndarray] = None) -> None:
-        """Start from the measured position ``q`` (n,) rad and velocity ``dq`` (n,) rad/s.
+    def reset(self, q: Sequence[float], dq: Optional[Sequence[float]] = None) -> None:
+        """Start from the measured position ``q`` (n) rad and velocity ``dq`` (n) rad/s.
 
         Starting at the measurement makes the initial innovation zero, which is what keeps
         the high-gain observer from peaking (Khalil & Praly 2014). ``dq`` defaults to rest.
         """
-        self.position = np.array(q, dtype=float)
-        self.velocity = np.zeros(self.n_joints) if dq is None else np.array(dq, dtype=float)
+        self.position_list: List[float] = [float(x) for x in q]
+        self.velocity_list: List[float] = [0.0] * self.n_joints if dq is None else [float(x) for x in dq]
 
-    def propose(self, q: np.ndarray, u: np.ndarray, dt: float) -> Tuple[np.ndarray, np.ndarray]:
-        """Advance by ``dt`` (s) with acceleration input ``u`` (n,) rad/s² held over the period,
-        then correct with the new measurement ``q`` (n,) rad.
+    @property
+    def position(self) -> np.ndarray:
+        """Committed position estimate, shape (n,), rad."""
+        return np.array(self.position_list)
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """Committed velocity estimate, shape (n,), rad/s."""
+        return np.array(self.velocity_list)
+
+    def propose(self, q: Sequence[float], u: Sequence[float], dt: float) -> Tuple[List[float], List[float]]:
+        """Advance by ``dt`` (s) with acceleration input ``u`` (n) rad/s² held over the period,
+        then correct with the new measurement ``q`` (n) rad.
 
         Pure: the estimate changes only on :meth:`accept`, so a failed step loses nothing.
 
         Returns:
-            (position estimate (n,) rad, velocity estimate (n,) rad/s).
+            (position estimate, n floats in rad; velocity estimate, n floats in rad/s).
         """
         if dt != self._dt_cached:
             self._k1, self._k2 = observer_correction_gains(self.gains, dt)
             self._dt_cached = dt
-        velocity_prior = self.velocity + dt * u
-        position_prior = self.position + (0.5 * dt) * (self.velocity + velocity_prior)
-        innovation = q - position_prior
-        return position_prior + self._k1 * innovation, velocity_prior + self._k2 * innovation
+        k1, k2, half_dt = self._k1, self._k2, 0.5 * dt
+        positions, velocities = [], []
+        for position, velocity, measured, acceleration in zip(self.position_list, self.velocity_list, q, u):
+            velocity_prior = velocity + dt * acceleration
+            position_prior = position + half_dt * (velocity + velocity_prior)
+            innovation = measured - position_prior
+            positions.append(position_prior + k1 * innovation)
+            velocities.append(velocity_prior + k2 * innovation)
+        return positions, velocities
 
-    def accept(self, position: np.ndarray, velocity: np.ndarray) -> None:
+    def accept(self, position: Sequence[float], velocity: Sequence[float]) -> None:
         """Commit an estimate returned by :meth:`propose`."""
-        self.position = position
-        self.velocity = velocity
+        self.position_list = list(position)
+        self.velocity_list = list(velocity)

@@ -17,14 +17,18 @@ observer-based law stable (see :mod:`ftde_control.core.observer`).
 from __future__ import annotations
 
 import math
+from typing import List, Sequence
 
 import numpy as np
 
+from .linalg import ConstantMatrix
 from .params import TdeParams
 
 
 class TimeDelayEstimator:
     """Estimates ``w = q̈ − M̄⁻¹τ`` (rad/s²) from one period of history.
+
+    Vectors go in as sequences of n floats and come out as lists (see :mod:`.linalg`).
 
     Args:
         params: validated :class:`TdeParams` (M̄ and the filter time constant).
@@ -33,33 +37,36 @@ class TimeDelayEstimator:
     def __init__(self, params: TdeParams) -> None:
         self.params = params
         self.inertia_bar = params.inertia_bar
-        self._inertia_bar_inv = np.linalg.inv(params.inertia_bar)
+        self._inertia_bar_inv = ConstantMatrix(np.linalg.inv(params.inertia_bar))
         self._time_constant = params.filter_time_constant
-        self.estimate = np.zeros(params.n_joints)
-        self.previous_normalized_torque = np.zeros(params.n_joints)
+        self.reset()
 
     def reset(self) -> None:
         """Forget the history: ŵ = 0 and no torque applied yet."""
-        self.estimate = np.zeros(self.params.n_joints)
-        self.previous_normalized_torque = np.zeros(self.params.n_joints)
+        self.estimate_list: List[float] = [0.0] * self.params.n_joints
+        self._normalized_torque: List[float] = [0.0] * self.params.n_joints
 
-    def propose(self, mean_acceleration: np.ndarray, dt: float) -> np.ndarray:
-        """The next estimate from the mean acceleration (n,) rad/s² over the last ``dt`` s.
+    @property
+    def estimate(self) -> np.ndarray:
+        """The committed ŵ, shape (n,), rad/s²."""
+        return np.array(self.estimate_list)
+
+    def propose(self, mean_acceleration: Sequence[float], dt: float) -> List[float]:
+        """The next estimate from the mean acceleration (n) rad/s² over the last ``dt`` s.
 
         Pure: nothing changes until :meth:`accept`, so a step that fails loses nothing.
 
         Returns:
-            ŵ, shape (n,), rad/s².
+            ŵ, n floats, rad/s².
         """
-        raw = mean_acceleration - self.previous_normalized_torque
+        raw = [a - b for a, b in zip(mean_acceleration, self._normalized_torque)]
         if self._time_constant == 0.0:
             return raw
         beta = -math.expm1(-dt / self._time_constant)
-        return self.estimate + beta * (raw - self.estimate)
+        return [w + beta * (r - w) for w, r in zip(self.estimate_list, raw)]
 
-    def accept(self, estimate: np.ndarray, torque: np.ndarray) -> np.ndarray:
-        """Commit ``estimate`` (n,) and the torque (n,) N·m applied from now; returns M̄⁻¹τ."""
-        self.estimate = estimate
-        self.previous_normalized_torque = self._inertia_bar_inv @ torque
-        return self.previous_normalized_torque
-
+    def accept(self, estimate: Sequence[float], torque: Sequence[float]) -> List[float]:
+        """Commit ``estimate`` (n) and the torque (n) N·m applied from now; returns M̄⁻¹τ."""
+        self.estimate_list = list(estimate)
+        self._normalized_torque = self._inertia_bar_inv.apply(torque)
+        return self._normalized_torque

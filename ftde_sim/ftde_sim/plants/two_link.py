@@ -212,6 +212,9 @@ class TwoLinkPlant:
             q2 += sixth * (v2 + 2.0 * w2 + 2.0 * u2 + s2)
             v1 += sixth * (a11 + 2.0 * a21 + 2.0 * a31 + a41)
             v2 += sixth * (a12 + 2.0 * a22 + 2.0 * a32 + a42)
+        if not all(map(math.isfinite, (q1, q2, v1, v2))):
+            raise PlantError(f'the simulation diverged within this step (torque {torque!r}); state left at t = '
+                             f'{self.time:.6f} s')
         self._state = (q1, q2, v1, v2)
         self.time += dt
 
