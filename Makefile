@@ -22,8 +22,9 @@ $(STAMP): requirements.txt $(SETUP_FILES)
 	for p in $(PACKAGES); do for f in $(VENV)/lib/$$p/*; do [ -f "$$f" ] && ln -sf "../lib/$$p/$$(basename $$f)" $(VENV)/bin/; done; done; true
 	touch $(STAMP)
 
-# Until the ROS demo exists, the demo is the paper's reproduction.
-demo: reproduce
+# The main job: arm_sim, controller and recorder as three ROS 2 processes, then metrics from the bag.
+demo: $(STAMP)
+	$(VENV)/bin/ftde demo --out $(OUT)/demo
 
 reproduce: $(STAMP)
 	$(VENV)/bin/ftde reproduce --out $(OUT)/reproduce

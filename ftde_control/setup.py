@@ -1,3 +1,5 @@
+from glob import glob
+
 from setuptools import find_packages, setup
 
 package_name = 'ftde_control'
@@ -9,6 +11,9 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
+        # the repository's config/ (one level up) and the launch files
+        ('share/' + package_name + '/config', glob('../config/*.yaml')),
+        ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,
@@ -20,6 +25,8 @@ setup(
     entry_points={
         'console_scripts': [
             'ftde = ftde_control.cli:main',
+            'controller = ftde_control.nodes.controller:main',
+            'recorder = ftde_control.nodes.recorder:main',
         ],
     },
 )

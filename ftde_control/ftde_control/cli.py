@@ -1,4 +1,4 @@
-"""The ``ftde`` command line: ``ftde reproduce --out DIR``."""
+"""The ``ftde`` command line: ``ftde reproduce --out DIR`` and ``ftde demo``."""
 
 from __future__ import annotations
 
@@ -27,6 +27,29 @@ def _reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _demo(args: argparse.Namespace) -> int:
+    from .analysis.reproduce import metrics_table
+    from .demo import DemoError, run_demo
+
+    try:
+        summary = run_demo(Path(args.out), args.backend, args.controller, args.duration, args.mode)
+    except DemoError as error:
+        print(f'ftde demo: {error}', file=sys.stderr)
+        return 1
+    print(f'{args.backend} arm, {args.controller}, {args.mode}, {args.duration:g} s simulated in '
+          f'{summary["wall_s"]:.1f} s over DDS (domain {summary["ros_domain_id"]}), {summary["samples"]} samples')
+    print(metrics_table({args.controller: summary['metrics']}))
+    print(f'wrote {args.out}/bag, metrics.json, overview.png, params.yaml and the node logs')
+    failed = {name: code for name, code in summary['exit_codes'].items() if code != 0}
+    if failed:
+        print(f'ftde demo: nodes exited with errors: {failed}', file=sys.stderr)
+        return 1
+    if summary['metrics']['response_time_s'] is None:
+        print('ftde demo: tracking did not converge (|e| > 0.01 rad at the end)', file=sys.stderr)
+        return 1
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog='ftde', description='Robust finite-time TDE control (Zhang & Zhang 2020).')
     commands = parser.add_subparsers(dest='command', required=True)
@@ -37,6 +60,13 @@ def build_parser() -> argparse.ArgumentParser:
     reproduce.add_argument('--no-figures', action='store_true', help='write metrics.json only')
     reproduce.add_argument('--params', help='YAML of per-law parameter overrides (see config/paper_section4.yaml)')
     reproduce.set_defaults(handler=_reproduce)
+    demo = commands.add_parser('demo', help='simulated arm, controller and recorder as ROS 2 processes, then metrics')
+    demo.add_argument('--out', default='out/demo', help='output folder (default out/demo)')
+    demo.add_argument('--backend', choices=('pybullet', 'analytic'), default='pybullet')
+    demo.add_argument('--controller', choices=('ft_tde_ob', 'ft_tde', 'fidc', 'tdc'), default='ft_tde_ob')
+    demo.add_argument('--duration', type=float, default=5.0, help='simulated seconds (default 5)')
+    demo.add_argument('--mode', choices=('lockstep', 'realtime'), default='lockstep')
+    demo.set_defaults(handler=_demo)
     return parser
 
 

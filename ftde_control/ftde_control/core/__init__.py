@@ -12,7 +12,7 @@ from .models import RigidBodyModel
 from .observer import HighGainObserver, observer_correction_gains
 from .params import (PAPER_TWO_LINK_INERTIA_BAR, EffortLimits, FidcGains, FtHinfGains, ObserverGains,
                      PdGains, TdeParams)
-from .references import SineReference, paper_reference
+from .references import HoldReference, MultiSineReference, SineReference, TrajectoryReference, paper_reference
 from .sig import sig, sig_derivative
 from .stability import (configuration_grid, observer_tde_error_matrix, observer_tde_spectral_radius,
                         tde_contraction)
@@ -25,7 +25,7 @@ __all__ = [
     'RigidBodyModel',
     'HighGainObserver', 'observer_correction_gains',
     'PAPER_TWO_LINK_INERTIA_BAR', 'EffortLimits', 'FidcGains', 'FtHinfGains', 'ObserverGains', 'PdGains',
-    'TdeParams', 'SineReference', 'paper_reference', 'sig', 'sig_derivative',
+    'TdeParams', 'HoldReference', 'MultiSineReference', 'SineReference', 'TrajectoryReference', 'paper_reference', 'sig', 'sig_derivative',
     'configuration_grid', 'observer_tde_error_matrix', 'observer_tde_spectral_radius', 'tde_contraction',
     'TimeDelayEstimator',
 ]

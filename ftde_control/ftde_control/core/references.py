@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Tuple
+from typing import Optional, Tuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -53,3 +53,118 @@ class SineReference:
 def paper_reference(n_joints: int = 2) -> SineReference:
     """The reference of the paper's Section 4: ``q_d = sin(2πt)`` on every joint."""
     return SineReference(n_joints, amplitude=1.0, frequency_hz=1.0)
+
+
+@dataclass(frozen=True)
+class HoldReference:
+    """A constant position ``q_d = position`` (rad) with zero velocity and acceleration."""
+
+    n_joints: int
+    position: ArrayLike = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, 'position', joint_vector('position', self.position, self.n_joints, positive=False))
+
+    def sample(self, t) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_d, 0, 0); broadcasts like :meth:`SineReference.sample`."""
+        shape = np.broadcast(np.asarray(t, dtype=float), self.position).shape
+        return np.broadcast_to(self.position, shape).copy(), np.zeros(shape), np.zeros(shape)
+
+
+@dataclass(frozen=True)
+class MultiSineReference:
+    """``q_d = offset + Σ_k a_k sin(2π f_k t + φ_k)``, the same sum on every joint.
+
+    Attributes:
+        n_joints: number of joints n.
+        amplitudes: rad, one per component.
+        frequencies_hz: Hz, one per component.
+        phases: rad, one per component (default zeros).
+        offset: rad, scalar or (n,).
+    """
+
+    n_joints: int
+    amplitudes: Tuple[float, ...] = (0.5, 0.3, 0.2)
+    frequencies_hz: Tuple[float, ...] = (0.2, 0.5, 1.1)
+    phases: Optional[Tuple[float, ...]] = None
+    offset: ArrayLike = 0.0
+
+    def __post_init__(self) -> None:
+        amplitudes = np.asarray(self.amplitudes, dtype=float).ravel()
+        frequencies = np.asarray(self.frequencies_hz, dtype=float).ravel()
+        phases = np.zeros_like(amplitudes) if self.phases is None else np.asarray(self.phases, dtype=float).ravel()
+        if not (amplitudes.size == frequencies.size == phases.size) or amplitudes.size == 0:
+            raise ParameterError('amplitudes, frequencies_hz and phases must have the same, non-zero length')
+        if np.any(frequencies < 0.0) or not np.all(np.isfinite(np.concatenate([amplitudes, frequencies, phases]))):
+            raise ParameterError('multi-sine components must be finite with frequencies >= 0')
+        object.__setattr__(self, 'offset', joint_vector('offset', self.offset, self.n_joints, positive=False))
+        object.__setattr__(self, '_components', (amplitudes, 2.0 * np.pi * frequencies, phases))
+
+    def sample(self, t) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_d, q̇_d, q̈_d); broadcasts like :meth:`SineReference.sample`."""
+        amplitudes, omegas, phases = self._components
+        t = np.asarray(t, dtype=float)[..., np.newaxis]  # components on a new last axis, summed away
+        angle = omegas * t + phases
+        s, c = np.sin(angle), np.cos(angle)
+        q = (amplitudes * s).sum(axis=-1)
+        dq = (amplitudes * omegas * c).sum(axis=-1)
+        ddq = -(amplitudes * omegas ** 2 * s).sum(axis=-1)
+        shape = np.broadcast(q, self.offset).shape
+        return self.offset + q, np.broadcast_to(dq, shape).copy(), np.broadcast_to(ddq, shape).copy()
+
+
+class TrajectoryReference:
+    """A joint trajectory through waypoints, quintic between them (C² where accelerations are given).
+
+    Args:
+        times: waypoint times, s, strictly increasing, shape (m,).
+        positions: (m, n) rad.
+        velocities: (m, n) rad/s, or ``None``: zero at the ends, finite differences inside.
+        accelerations: (m, n) rad/s², or ``None``: zero.
+
+    Before the first waypoint the reference holds it; after the last, it holds the last.
+    """
+
+    def __init__(self, times: ArrayLike, positions: ArrayLike, velocities: Optional[ArrayLike] = None,
+                 accelerations: Optional[ArrayLike] = None) -> None:
+        times = np.asarray(times, dtype=float)
+        positions = np.asarray(positions, dtype=float)
+        if times.ndim != 1 or positions.ndim != 2 or positions.shape[0] != times.size or times.size < 1:
+            raise ParameterError('trajectory needs times (m,) and positions (m, n) with m >= 1')
+        if np.any(np.diff(times) <= 0.0) or not np.all(np.isfinite(positions)) or not np.all(np.isfinite(times)):
+            raise ParameterError('trajectory times must increase strictly and all values be finite')
+        if velocities is None:
+            velocities = np.zeros_like(positions)
+            if times.size > 2:
+                velocities[1:-1] = (positions[2:] - positions[:-2]) / (times[2:] - times[:-2])[:, np.newaxis]
+        velocities = np.asarray(velocities, dtype=float)
+        accelerations = np.zeros_like(positions) if accelerations is None else np.asarray(accelerations, dtype=float)
+        if velocities.shape != positions.shape or accelerations.shape != positions.shape:
+            raise ParameterError('velocities and accelerations must have the shape of positions')
+        self.n_joints = positions.shape[1]
+        self.times, self.positions, self.velocities, self.accelerations = times, positions, velocities, accelerations
+
+    def sample(self, t: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_d, q̇_d, q̈_d) at a scalar time ``t`` (s)."""
+        times = self.times
+        if t <= times[0] or times.size == 1:
+            return self.positions[0].copy(), np.zeros(self.n_joints), np.zeros(self.n_joints)
+        if t >= times[-1]:
+            return self.positions[-1].copy(), np.zeros(self.n_joints), np.zeros(self.n_joints)
+        i = int(np.searchsorted(times, t, side='right')) - 1
+        h = times[i + 1] - times[i]
+        s = (t - times[i]) / h
+        p0, p1 = self.positions[i], self.positions[i + 1]
+        v0, v1 = self.velocities[i] * h, self.velocities[i + 1] * h
+        a0, a1 = self.accelerations[i] * h * h, self.accelerations[i + 1] * h * h
+        # quintic Hermite basis on s in [0, 1] and its first two derivatives
+        c0 = p0
+        c1 = v0
+        c2 = a0 / 2.0
+        c3 = 10 * (p1 - p0) - 6 * v0 - 4 * v1 - 1.5 * a0 + 0.5 * a1
+        c4 = -15 * (p1 - p0) + 8 * v0 + 7 * v1 + 1.5 * a0 - a1
+        c5 = 6 * (p1 - p0) - 3 * (v0 + v1) - 0.5 * a0 + 0.5 * a1
+        q = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        dq = (c1 + s * (2 * c2 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5)))) / h
+        ddq = (2 * c2 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))) / (h * h)
+        return q, dq, ddq

@@ -1,0 +1,94 @@
+"""Runs rebuilt from bags: the same :class:`RunRecord` and metrics as a simulation.
+
+The controller's ``~/state`` carries, per sample, its time and the reference, error,
+velocity estimate, ŵ and torque (labelled); ``/joint_states`` carries the measured
+velocity; the simulator's ``~/ground_truth`` the true acceleration and applied torque,
+from which ``w = q̈ − M̄⁻¹τ``. A bag from a real arm has no ground truth: the record then
+has ``w_true = None`` and the metrics that need it are reported unavailable.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Dict, List, Optional
+
+import numpy as np
+from rclpy.serialization import deserialize_message
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from ftde_msgs_py.bag import BagError, read_messages
+from ftde_msgs_py.conversions import labels_of, time_to_seconds
+
+from ..core.errors import ParameterError
+from .metrics import RunRecord
+
+STATE_TOPIC = '/controller/state'
+JOINT_STATES_TOPIC = '/joint_states'
+GROUND_TRUTH_TOPIC = '/arm_sim/ground_truth'
+
+
+def _labelled_rows(messages: List[Float64MultiArray]) -> Dict[str, np.ndarray]:
+    labels = labels_of(messages[0])
+    data = np.array([m.data for m in messages if labels_of(m) == labels])
+    return {label: data[:, i] for i, label in enumerate(labels)}
+
+
+def load_run(bag: Path, inertia_bar: Optional[np.ndarray] = None, law: str = '',
+             state_topic: str = STATE_TOPIC, joint_states_topic: str = JOINT_STATES_TOPIC,
+             ground_truth_topic: str = GROUND_TRUTH_TOPIC) -> RunRecord:
+    """Rebuild the run recorded in ``bag`` (folder or .mcap file).
+
+    Args:
+        bag: the bag.
+        inertia_bar: M̄ (n, n) that defines w for the ground-truth metric; without it (or
+            without ground truth in the bag) ``w_true`` is ``None``.
+        law: name for the record.
+
+    Raises:
+        BagError: the bag has no controller state.
+    """
+    states, joint_states, truths = [], [], []
+    for topic, _type, _log_time, data in read_messages(bag, [state_topic, joint_states_topic, ground_truth_topic]):
+        if topic == state_topic:
+            states.append(deserialize_message(data, Float64MultiArray))
+        elif topic == joint_states_topic:
+            joint_states.append(deserialize_message(data, JointState))
+        else:
+            truths.append(deserialize_message(data, Float64MultiArray))
+    if not states:
+        raise BagError(f'{bag} has no messages on {state_topic}: nothing to analyse')
+    rows = _labelled_rows(states)
+    t, unique = np.unique(rows['t'], return_index=True)
+    truth = _labelled_rows(truths) if truths and inertia_bar is not None else None
+    if truth is not None:
+        # the simulator publishes the truth of a period when it starts it: the last sample has none
+        keep = np.isin(t, truth['t'])
+        t, unique = t[keep], unique[keep]
+    joints = [label.split(':', 1)[1] for label in rows if label.startswith('error:')]
+
+    def field(name: str) -> np.ndarray:
+        return np.column_stack([rows[f'{name}:{j}'][unique] for j in joints])
+
+    q_ref, error = field('q_ref'), field('error')
+    record = dict(law=law, t=t, q=q_ref + error, q_ref=q_ref, dq_ref=field('dq_ref'), ddq_ref=field('ddq_ref'),
+                  torque=field('torque'), velocity_estimate=field('velocity_estimate'))
+    w_hat = field('uncertainty_estimate')
+    record['w_hat'] = w_hat if np.any(w_hat != 0.0) else None
+    velocity_by_time = {}
+    for msg in joint_states:
+        if len(msg.velocity) == len(msg.name):
+            velocity_by_time[time_to_seconds(msg.header.stamp)] = dict(zip(msg.name, msg.velocity))
+    if all(time in velocity_by_time for time in t):
+        record['dq'] = np.array([[velocity_by_time[time][j] for j in joints] for time in t])
+    if truth is not None and record['w_hat'] is not None:
+        index = {time: i for i, time in enumerate(truth['t'])}
+        if all(time in index for time in t):
+            rows_at = [index[time] for time in t]
+            acceleration = np.column_stack([truth[f'ddq:{j}'][rows_at] for j in joints])
+            applied = np.column_stack([truth[f'tau:{j}'][rows_at] for j in joints])
+            inertia_bar = np.asarray(inertia_bar, dtype=float)
+            if inertia_bar.shape != (len(joints), len(joints)):
+                raise ParameterError(f'inertia_bar must be {len(joints)}x{len(joints)}')
+            record['w_true'] = acceleration - applied @ np.linalg.inv(inertia_bar).T
+    return RunRecord(**record)

@@ -1,0 +1,211 @@
+"""``controller``: FT-TDE(-OB), FIDC or TDC at a fixed rate, from ROS topics.
+
+Thin glue over :mod:`ftde_control.core`: parameters (see :mod:`ftde_control.config`) build
+the law; a timer at ``rate_hz`` computes one torque per new joint-state sample.
+
+Sampling: a timer tick marks a sample as due; it is taken with the newest JointState
+(its header stamp is the sample time, as joint_state_broadcaster and drivers set it)
+whose stamp is newer than the last one used, either at the tick or when such a state
+arrives after it. So the node never commands twice from the same measurement, and in a
+lockstep simulation (which waits for each command) it sends exactly one command per
+simulation step. The law's time is the JointState's stamp: measured sample times.
+
+Safety: a torque is published only if finite and within ``effort_limits`` (the law clips
+to them). Without new feedback for ``feedback_timeout`` the node stops commanding, reports
+ERROR on /diagnostics, and restarts the law when feedback returns.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Optional
+
+import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+from trajectory_msgs.msg import JointTrajectory
+
+from ftde_msgs_py import topics
+from ftde_msgs_py.conversions import (ConversionError, JointStateReader, labelled_array_msg, time_to_seconds,
+                                      torque_msg)
+from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
+
+from ..config import DEFAULTS, ControllerConfig, build_config
+from ..core.errors import FtdeError
+from ..core.references import TrajectoryReference
+
+STATE_FIELDS = ('q_ref', 'dq_ref', 'ddq_ref', 'error', 'velocity_estimate', 'uncertainty_estimate', 'torque')
+
+
+class ControllerNode(Node):
+    """The controller node; see the module docstring."""
+
+    def __init__(self) -> None:
+        super().__init__('controller')
+        for name, (default, description) in DEFAULTS.items():
+            # dynamic typing: YAML's 500 and 500.0 are both fine; build_config converts and validates
+            self.declare_parameter(name, default, ParameterDescriptor(description=description, dynamic_typing=True))
+        self.config = build_config(self._parameter_values())
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._pending_config: Optional[ControllerConfig] = None
+        self._start(self.config)
+        self._command_pub = self.create_publisher(Float64MultiArray, topics.EFFORT_COMMANDS, COMMAND_QOS)
+        self._state_pub = self.create_publisher(Float64MultiArray, topics.CONTROLLER_STATE, STATE_QOS)
+        self._diagnostics_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, 10)
+        self.create_subscription(JointState, topics.JOINT_STATES, self._on_joint_state, STATE_QOS)
+        self.create_subscription(JointTrajectory, topics.REFERENCE, self._on_reference, 10)
+        self._timer = self.create_timer(1.0 / self.config.rate_hz, self._on_tick)
+        self.create_timer(1.0, self._publish_diagnostics)
+        self.get_logger().info(f'{self.config.law} on joints {list(self.config.joints)} at {self.config.rate_hz:g} Hz')
+
+    # -- configuration -------------------------------------------------------------------------
+    def _parameter_values(self, overrides=()) -> dict:
+        values = {name: self.get_parameter(name).value for name in DEFAULTS}
+        values.update({p.name: p.value for p in overrides})
+        return values
+
+    def _on_set_parameters(self, parameters) -> SetParametersResult:
+        try:
+            config = build_config(self._parameter_values(parameters))
+        except (FtdeError, ValueError, TypeError) as error:
+            return SetParametersResult(successful=False, reason=str(error))
+        if config.joints != self.config.joints or config.rate_hz != self.config.rate_hz:
+            return SetParametersResult(successful=False, reason='joints and rate_hz cannot change at runtime')
+        self._pending_config = config
+        return SetParametersResult(successful=True)
+
+    def _start(self, config: ControllerConfig) -> None:
+        self.config = config
+        self.controller = config.make_controller()
+        self.reader = JointStateReader(config.joints)
+        self.reference = config.reference
+        self._limits = config.law_kwargs.get('effort_limits')
+        self._latest: Optional[JointState] = None
+        self._latest_time = -np.inf
+        self._last_used_time: Optional[float] = None
+        self._start_time: Optional[float] = None
+        self._due = True  # the first sample is due at once: a lockstep simulation waits for it
+        self._last_feedback_wall = None
+        self.commands_sent = 0
+        self._status = (DiagnosticStatus.WARN, 'waiting for joint states')
+        self._state_labels = ['t'] + [f'{field}:{joint}' for field in STATE_FIELDS for joint in config.joints]
+
+    # -- inputs --------------------------------------------------------------------------------
+    def _on_joint_state(self, msg: JointState) -> None:
+        self._latest, self._latest_time = msg, time_to_seconds(msg.header.stamp)
+        self._last_feedback_wall = self.get_clock().now()
+        if self._due:
+            self._sample()
+
+    def _on_reference(self, msg: JointTrajectory) -> None:
+        if self.config.reference_type != 'topic':
+            self.get_logger().warn('reference.type is not "topic": ~/reference ignored', throttle_duration_sec=5.0)
+            return
+        try:
+            index = [list(msg.joint_names).index(j) for j in self.config.joints]
+        except ValueError:
+            self.get_logger().error(f'trajectory lacks joints {list(self.config.joints)}')
+            return
+        if not msg.points:
+            return
+        now = self._latest_time if np.isfinite(self._latest_time) else 0.0
+        times = now + np.array([p.time_from_start.sec + p.time_from_start.nanosec * 1e-9 for p in msg.points])
+        pick = lambda values: np.asarray(values, dtype=float)[index] if len(values) else None  # noqa: E731
+        positions = np.array([pick(p.positions) for p in msg.points])
+        velocities = [pick(p.velocities) for p in msg.points]
+        accelerations = [pick(p.accelerations) for p in msg.points]
+        try:
+            self.reference = TrajectoryReference(
+                times - (self._start_time or 0.0), positions,
+                None if any(v is None for v in velocities) else np.array(velocities),
+                None if any(a is None for a in accelerations) else np.array(accelerations))
+        except FtdeError as error:
+            self.get_logger().error(f'trajectory refused: {error}')
+
+    # -- sampling ------------------------------------------------------------------------------
+    def _on_tick(self) -> None:
+        if self._pending_config is not None:
+            config, self._pending_config = self._pending_config, None
+            self._start(config)
+            self.get_logger().info('parameters changed: law restarted')
+        stale = (self._last_feedback_wall is None or
+                 (self.get_clock().now() - self._last_feedback_wall).nanoseconds * 1e-9 > self.config.feedback_timeout)
+        if stale and self._last_used_time is not None:
+            if self._status[0] != DiagnosticStatus.ERROR:
+                self.get_logger().error('joint states stale: commanding stopped')
+            self._status = (DiagnosticStatus.ERROR, 'joint states stale; not commanding')
+            self._last_used_time, self._start_time = None, None
+            return
+        self._due = True
+        self._sample()
+
+    def _sample(self) -> None:
+        msg = self._latest
+        if msg is None or (self._last_used_time is not None and self._latest_time <= self._last_used_time):
+            return
+        self._due = False
+        t = self._latest_time
+        try:
+            q = self.reader.positions(msg)
+            dq = self.reader.velocities(msg) if self.controller.needs_velocity else None
+            if self.controller.needs_velocity and dq is None:
+                raise ConversionError(f'{self.config.law} needs velocities in the JointState')
+            if self._last_used_time is None:
+                self._start_time = t
+                self.controller.reset(t, q)
+            if self.reference is None:  # reference.type 'topic' before any trajectory: hold where we are
+                self.reference = TrajectoryReference([0.0], q[np.newaxis, :])
+            q_ref, dq_ref, ddq_ref = self.reference.sample(t - self._start_time)
+            torque = self.controller.step(t, q, q_ref, dq_ref, ddq_ref, dq)
+        except (ConversionError, FtdeError) as error:
+            self._status = (DiagnosticStatus.ERROR, str(error))
+            self.get_logger().error(f'no command: {error}', throttle_duration_sec=1.0)
+            self._last_used_time = t
+            return
+        if not np.all(np.isfinite(torque)) or (self._limits is not None and np.any(np.abs(torque) > self._limits)):
+            self._status = (DiagnosticStatus.ERROR, f'torque refused: {torque.tolist()}')
+            return
+        self._last_used_time = t
+        self._command_pub.publish(torque_msg(torque))
+        self.commands_sent += 1
+        self._status = (DiagnosticStatus.OK, 'tracking')
+        state = np.concatenate([[t], q_ref, dq_ref, ddq_ref, q - q_ref, self.controller.velocity_estimate,
+                                self.controller.uncertainty_estimate, torque])
+        self._state_pub.publish(labelled_array_msg(self._state_labels, state))
+
+    def _publish_diagnostics(self) -> None:
+        level, message = self._status
+        status = DiagnosticStatus(level=level, name=f'{self.get_name()}: {self.config.law}', message=message,
+                                  hardware_id=','.join(self.config.joints),
+                                  values=[KeyValue(key='commands_sent', value=str(self.commands_sent))])
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.get_clock().now().to_msg()
+        self._diagnostics_pub.publish(array)
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = ControllerNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (FtdeError, ValueError) as error:
+        print(f'controller: {error}', file=sys.stderr)
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,122 @@
+"""``recorder``: writes chosen topics, as received (CDR bytes), to a rosbag2 MCAP bag.
+
+Subscribes raw to each topic in ``topics`` once its type is known from the graph, and
+writes ``<output>/`` (default ``bags/ftde_<local time>``) with ``metadata.yaml``. The bag is
+closed cleanly on SIGINT/SIGTERM. Log times are the node clock's (sim time under
+``use_sim_time``, as ``ros2 bag record --use-sim-time``).
+
+Executor: ``EventsExecutor`` driven by ``spin_once`` — measured here to take 20 000 msg/s
+where the default executor dropped above ~4 000 msg/s (DESIGN.md), and ``spin_once``
+loops stop on SIGINT where its ``spin()`` was seen not to.
+"""
+
+from __future__ import annotations
+
+import importlib
+import signal
+import sys
+from pathlib import Path
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+
+from ftde_msgs_py import topics as default_topics
+from ftde_msgs_py.bag import BagError, BagWriter, default_bag_path, qos_profiles_yaml
+from ftde_msgs_py.qos import RECORDER_QOS
+
+DEFAULT_TOPICS = [default_topics.JOINT_STATES, default_topics.EFFORT_COMMANDS, '/controller/state',
+                  '/arm_sim/ground_truth', default_topics.CLOCK]
+#: types of ftde's own topics, subscribed at start-up so that nothing is lost to discovery
+KNOWN_TYPES = {default_topics.JOINT_STATES: 'sensor_msgs/msg/JointState',
+               default_topics.EFFORT_COMMANDS: 'std_msgs/msg/Float64MultiArray',
+               '/controller/state': 'std_msgs/msg/Float64MultiArray',
+               '/arm_sim/ground_truth': 'std_msgs/msg/Float64MultiArray',
+               default_topics.CLOCK: 'rosgraph_msgs/msg/Clock',
+               default_topics.DIAGNOSTICS: 'diagnostic_msgs/msg/DiagnosticArray'}
+
+
+def message_class(type_name: str):
+    """The Python class of ``pkg/msg/Type``."""
+    package, _, name = type_name.split('/')
+    return getattr(importlib.import_module(f'{package}.msg'), name)
+
+
+class RecorderNode(Node):
+    """Records raw messages; see the module docstring."""
+
+    def __init__(self) -> None:
+        super().__init__('recorder')
+        self.declare_parameter('output', '', ParameterDescriptor(description='bag folder; empty: bags/ftde_<time>'))
+        self.declare_parameter('topics', DEFAULT_TOPICS, ParameterDescriptor(description='topics to record'))
+        self.declare_parameter('compression', 'zstd', ParameterDescriptor(description='zstd | lz4 | none'))
+        output = self.get_parameter('output').value
+        self.wanted = list(self.get_parameter('topics').value)
+        self.path = Path(output) if output else default_bag_path()
+        self.writer = BagWriter(self.path, compression=self.get_parameter('compression').value)
+        self._recorded = {}
+        for name in self.wanted:
+            if name in KNOWN_TYPES:
+                self._subscribe(name, KNOWN_TYPES[name])
+        self.create_timer(0.1, self._discover)
+        self._discover()
+        self.get_logger().info(f'recording {self.wanted} to {self.path}')
+
+    def _discover(self) -> None:
+        for name, types in self.get_topic_names_and_types():
+            if name in self.wanted and name not in self._recorded and types:
+                self._subscribe(name, types[0])
+
+    def _subscribe(self, name: str, type_name: str) -> None:
+        try:
+            cls = message_class(type_name)
+        except (ImportError, AttributeError, ValueError):
+            self.get_logger().error(f'cannot record {name}: unknown type {type_name}')
+            self._recorded[name] = None
+            return
+        self.writer.add_topic(name, type_name, qos_profiles_yaml(depth=RECORDER_QOS.depth))
+        self._recorded[name] = self.create_subscription(
+            cls, name, lambda data, topic=name: self._write(topic, data), RECORDER_QOS, raw=True)
+
+    def _write(self, topic: str, data: bytes) -> None:
+        self.writer.write(topic, data, self.get_clock().now().nanoseconds)
+
+    def close(self) -> None:
+        self.writer.close()
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    stop = []
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda *_: stop.append(True))
+    node = None
+    code = 0
+    try:
+        node = RecorderNode()
+        executor = EventsExecutor()
+        executor.add_node(node)
+        print(f'recorder ready: {node.path}', flush=True)
+        while not stop and rclpy.ok():
+            executor.spin_once(timeout_sec=0.05)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except BagError as error:
+        print(f'recorder: {error}', file=sys.stderr)
+        code = 1
+    finally:
+        if node is not None:
+            try:
+                node.close()
+            except BagError as error:
+                print(f'recorder: {error}', file=sys.stderr)
+                code = 1
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,133 @@
+"""Conversions between ROS messages and numpy arrays: the one place that defines them.
+
+Joints are matched by *name*, never by position: a JointState may list the joints in
+any order and carry extra joints (ignored); a missing joint is an error.
+"""
+
+from __future__ import annotations
+
+from typing import Dict, Optional, Sequence, Tuple
+
+import numpy as np
+from builtin_interfaces.msg import Time
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+
+
+class ConversionError(ValueError):
+    """A message does not match what the receiver expects (joints, sizes, finiteness)."""
+
+
+def seconds_to_time(seconds: float) -> Time:
+    """A ``builtin_interfaces/Time`` for a time in seconds (≥ 0)."""
+    nanoseconds = int(round(seconds * 1e9))
+    return Time(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
+
+
+def time_to_seconds(stamp: Time) -> float:
+    """Seconds of a ``builtin_interfaces/Time``."""
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def time_to_nanoseconds(stamp: Time) -> int:
+    """Integer nanoseconds of a ``builtin_interfaces/Time``."""
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+class JointStateReader:
+    """Extracts one arm's joints, in a fixed order, from JointState messages.
+
+    Args:
+        joint_names: the joints this reader wants, in the order of the arrays it returns.
+    """
+
+    def __init__(self, joint_names: Sequence[str]) -> None:
+        if len(set(joint_names)) != len(joint_names) or not joint_names:
+            raise ConversionError(f'joint names must be non-empty and unique, got {list(joint_names)}')
+        self.joint_names = tuple(joint_names)
+        self._index_cache: Dict[Tuple[str, ...], np.ndarray] = {}
+
+    def _indices(self, names: Sequence[str]) -> np.ndarray:
+        key = tuple(names)
+        indices = self._index_cache.get(key)
+        if indices is None:
+            where = {name: i for i, name in enumerate(key)}
+            missing = [name for name in self.joint_names if name not in where]
+            if missing:
+                raise ConversionError(f'JointState lacks joint(s) {missing}; it has {list(key)}')
+            indices = np.array([where[name] for name in self.joint_names])
+            if len(self._index_cache) > 16:
+                self._index_cache.clear()
+            self._index_cache[key] = indices
+        return indices
+
+    def positions(self, msg: JointState) -> np.ndarray:
+        """Positions (n,) rad of the wanted joints; raises ConversionError if missing or not finite."""
+        return self._field(msg, 'position')
+
+    def velocities(self, msg: JointState) -> Optional[np.ndarray]:
+        """Velocities (n,) rad/s, or ``None`` when the message carries none."""
+        return self._field(msg, 'velocity') if len(msg.velocity) else None
+
+    def efforts(self, msg: JointState) -> Optional[np.ndarray]:
+        """Efforts (n,) N·m, or ``None`` when the message carries none."""
+        return self._field(msg, 'effort') if len(msg.effort) else None
+
+    def _field(self, msg: JointState, field: str) -> np.ndarray:
+        values = getattr(msg, field)
+        if len(values) != len(msg.name):
+            raise ConversionError(f'JointState has {len(msg.name)} names but {len(values)} {field} values')
+        array = np.asarray(values, dtype=float)[self._indices(msg.name)]
+        if not np.all(np.isfinite(array)):
+            raise ConversionError(f'JointState {field} is not finite for {list(self.joint_names)}: {array.tolist()}')
+        return array
+
+
+def joint_state_msg(names: Sequence[str], position: np.ndarray, velocity: Optional[np.ndarray] = None,
+                    effort: Optional[np.ndarray] = None, stamp: Optional[Time] = None) -> JointState:
+    """A JointState with the given arrays (shape (n,)) in the order of ``names``."""
+    msg = JointState()
+    if stamp is not None:
+        msg.header.stamp = stamp
+    msg.name = list(names)
+    msg.position = np.asarray(position, dtype=float).tolist()
+    msg.velocity = [] if velocity is None else np.asarray(velocity, dtype=float).tolist()
+    msg.effort = [] if effort is None else np.asarray(effort, dtype=float).tolist()
+    return msg
+
+
+def torque_msg(torque: np.ndarray, joint_label: str = 'joints') -> Float64MultiArray:
+    """Float64MultiArray of torques (n,) N·m, as ros2_control's JointGroupEffortController takes."""
+    msg = Float64MultiArray()
+    values = np.asarray(torque, dtype=float)
+    msg.layout.dim = [MultiArrayDimension(label=joint_label, size=values.size, stride=values.size)]
+    msg.data = values.tolist()
+    return msg
+
+
+def torque_from_msg(msg: Float64MultiArray, n_joints: int) -> np.ndarray:
+    """Torques (n,) N·m from a command; raises ConversionError on a wrong size or non-finite value."""
+    values = np.asarray(msg.data, dtype=float)
+    if values.shape != (n_joints,):
+        raise ConversionError(f'torque command has {values.size} values, expected {n_joints}')
+    if not np.all(np.isfinite(values)):
+        raise ConversionError(f'torque command is not finite: {values.tolist()}')
+    return values
+
+
+def labelled_array_msg(labels: Sequence[str], values: np.ndarray) -> Float64MultiArray:
+    """A Float64MultiArray whose one dimension's label lists the entries: ``'a,b,c'``."""
+    msg = Float64MultiArray()
+    values = np.asarray(values, dtype=float).ravel()
+    if values.size != len(labels):
+        raise ConversionError(f'{len(labels)} labels for {values.size} values')
+    msg.layout.dim = [MultiArrayDimension(label=','.join(labels), size=values.size, stride=values.size)]
+    msg.data = values.tolist()
+    return msg
+
+
+def labels_of(msg: Float64MultiArray) -> Tuple[str, ...]:
+    """The entry labels of a :func:`labelled_array_msg`."""
+    if not msg.layout.dim:
+        return ()
+    return tuple(msg.layout.dim[0].label.split(','))

@@ -1,0 +1,185 @@
+"""``arm_sim``: a simulated arm that publishes JointState and takes torque commands.
+
+Thin ROS glue over :mod:`ftde_sim.plants`. Backends ``pybullet`` (default, any URDF) and
+``analytic`` (the eq. (23) plant). Modes:
+
+* ``lockstep``: the simulation advances exactly one period per torque command, so a run is
+  the same whatever the machine's load. Until a command arrives it re-publishes the
+  current state every ``command_timeout`` seconds (so late subscribers get started).
+* ``realtime``: a wall-clock timer advances one period per tick, applying the newest
+  command, or zero torque if none arrived within ``command_timeout``.
+
+Publishes ``/joint_states`` (position, velocity, effort = applied torque), ``/clock`` and
+``~/ground_truth`` (labelled Float64MultiArray: ``t``, true ``ddq:<joint>``, disturbance
+``tau_d:<joint>`` and applied ``tau:<joint>`` at the start of each period).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from typing import Optional
+
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rcl_interfaces.msg import ParameterDescriptor
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from ftde_msgs_py import topics
+from ftde_msgs_py.conversions import (ConversionError, joint_state_msg, labelled_array_msg, seconds_to_time,
+                                      time_to_seconds, torque_from_msg)
+from ftde_msgs_py.qos import CLOCK_QOS, COMMAND_QOS, STATE_QOS
+
+from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, PybulletArm, TwoLinkPlant
+from .plants.two_link import TABLE1_ACTUAL, TwoLinkParameters
+
+BACKENDS = ('pybullet', 'analytic')
+MODES = ('lockstep', 'realtime')
+
+
+class ArmSimNode(Node):
+    """Simulated arm node; see the module docstring for topics and modes."""
+
+    def __init__(self) -> None:
+        super().__init__('arm_sim')
+        describe = lambda text: ParameterDescriptor(description=text)  # noqa: E731
+        self.declare_parameter('backend', 'pybullet', describe('pybullet | analytic'))
+        self.declare_parameter('mode', 'lockstep', describe('lockstep | realtime'))
+        self.declare_parameter('urdf', '', describe('URDF path for the pybullet backend; empty: the Table 1 arm'))
+        self.declare_parameter('joints', ['joint1', 'joint2'], describe('joint names, in command order'))
+        self.declare_parameter('rate_hz', 1000.0, describe('simulation period = 1/rate_hz, s'))
+        self.declare_parameter('initial_positions', [0.2, 0.2], describe('q(0), rad'))
+        self.declare_parameter('gravity', 0.0, describe('m/s^2 in the plane of motion; 0: horizontal arm'))
+        self.declare_parameter('disturbance', True, describe("apply the paper's tau_d = 0.5 dq^2 + 0.2 q + 0.1"))
+        self.declare_parameter('command_timeout', 0.05, describe('s without a command before zero torque'))
+        self.declare_parameter('duration', 0.0, describe('simulated seconds before the node exits; 0: forever'))
+        self.declare_parameter('effort_limit', 1e4, describe('commands beyond this magnitude (N m) are refused'))
+        self.declare_parameter('wait_for_subscribers', 0,
+                               describe('publish nothing until /joint_states has this many subscribers'))
+        p = {name: self.get_parameter(name).value for name in (
+            'backend', 'mode', 'urdf', 'joints', 'rate_hz', 'initial_positions', 'gravity', 'disturbance',
+            'command_timeout', 'duration', 'effort_limit', 'wait_for_subscribers')}
+        if p['backend'] not in BACKENDS or p['mode'] not in MODES or not p['rate_hz'] > 0.0:
+            raise ValueError(f"backend must be one of {BACKENDS}, mode one of {MODES}, rate_hz > 0; got {p}")
+        self.joint_names = list(p['joints'])
+        disturbance = PaperDisturbance() if p['disturbance'] else NO_DISTURBANCE
+        if p['backend'] == 'analytic':
+            parameters = TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': float(p['gravity'])})
+            self.plant = TwoLinkPlant(parameters, disturbance, joint_names=self.joint_names)
+        else:
+            self.plant = PybulletArm(p['urdf'] or None, float(p['gravity']), disturbance,
+                                     joint_names=self.joint_names)
+        self.plant.reset(np.asarray(p['initial_positions'], dtype=float), np.zeros(self.plant.n_joints))
+        self.period = 1.0 / float(p['rate_hz'])
+        self.mode = p['mode']
+        self.command_timeout = float(p['command_timeout'])
+        self.duration = float(p['duration'])
+        self.effort_limit = float(p['effort_limit'])
+        self.wait_for_subscribers = int(p['wait_for_subscribers'])
+        self.finished = False
+        self.steps = 0
+        self._command: Optional[np.ndarray] = None
+        self._command_wall_time = -np.inf
+        self._applied = np.zeros(self.plant.n_joints)
+        self._state_pub = self.create_publisher(JointState, topics.JOINT_STATES, STATE_QOS)
+        self._clock_pub = self.create_publisher(Clock, topics.CLOCK, CLOCK_QOS)
+        self._truth_pub = self.create_publisher(Float64MultiArray, '~/ground_truth', STATE_QOS)
+        self._labels = (['t'] + [f'ddq:{n}' for n in self.joint_names] + [f'tau_d:{n}' for n in self.joint_names]
+                        + [f'tau:{n}' for n in self.joint_names])
+        self.create_subscription(Float64MultiArray, topics.EFFORT_COMMANDS, self._on_command, COMMAND_QOS)
+        if self.mode == 'realtime':
+            self.create_timer(self.period, self._advance_realtime)
+        else:
+            self.create_timer(self.command_timeout, self._heartbeat)
+        self.get_logger().info(f'{p["backend"]} arm, {self.mode}, joints {self.joint_names}, '
+                               f'{1.0 / self.period:g} Hz')
+
+    def _on_command(self, msg: Float64MultiArray) -> None:
+        try:
+            torque = torque_from_msg(msg, self.plant.n_joints)
+        except ConversionError as error:
+            self.get_logger().warn(f'ignored command: {error}', throttle_duration_sec=1.0)
+            return
+        if np.any(np.abs(torque) > self.effort_limit):
+            self.get_logger().warn(f'ignored command beyond {self.effort_limit} N m: {torque.tolist()}',
+                                   throttle_duration_sec=1.0)
+            return
+        self._command, self._command_wall_time = torque, time.monotonic()
+        if self.mode == 'lockstep':
+            self._advance(torque)
+
+    def _ready(self) -> bool:
+        return self._state_pub.get_subscription_count() >= self.wait_for_subscribers
+
+    def _heartbeat(self) -> None:
+        if time.monotonic() - self._command_wall_time > self.command_timeout and not self.finished and self._ready():
+            self._publish()
+
+    def _advance_realtime(self) -> None:
+        if not self._ready():
+            return
+        fresh = time.monotonic() - self._command_wall_time <= self.command_timeout
+        self._advance(self._command if fresh and self._command is not None else np.zeros(self.plant.n_joints))
+
+    def _advance(self, torque: np.ndarray) -> None:
+        if self.finished:
+            return
+        self._applied = torque
+        # the time as the JointState stamp carries it (whole ns), so bags join on it exactly
+        t = time_to_seconds(seconds_to_time(self.plant.time))
+        truth = np.concatenate([[t], self.plant.acceleration(torque), self.plant.disturbance(),
+                                torque])
+        self._truth_pub.publish(labelled_array_msg(self._labels, truth))
+        try:
+            self.plant.step(torque, self.period)
+        except PlantError as error:
+            self.get_logger().error(f'simulation stopped: {error}')
+            self.finished = True
+            return
+        self.steps += 1
+        self._publish()
+        if self.duration > 0.0 and self.plant.time >= self.duration - 1e-9:
+            self.finished = True
+
+    def _publish(self) -> None:
+        stamp = seconds_to_time(self.plant.time)
+        self._clock_pub.publish(Clock(clock=stamp))
+        self._state_pub.publish(joint_state_msg(self.joint_names, self.plant.position, self.plant.velocity,
+                                                self._applied, stamp))
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = ArmSimNode()
+        last_report = 0.0
+        while rclpy.ok() and not node.finished:
+            rclpy.spin_once(node, timeout_sec=0.1)
+            if node.duration > 0.0 and node.plant.time - last_report >= 0.5:
+                last_report = node.plant.time
+                print(f'progress {node.plant.time:.2f}/{node.duration:g} s', flush=True)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ValueError, PlantError) as error:
+        print(f'arm_sim: {error}', file=sys.stderr)
+        code = 2
+    finally:
+        if node is not None:
+            deadline = time.monotonic() + 0.3  # let the last state reach reliable subscribers
+            while node.finished and rclpy.ok() and time.monotonic() < deadline:
+                rclpy.spin_once(node, timeout_sec=0.05)
+            if isinstance(node.plant, PybulletArm):
+                node.plant.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,148 @@
+"""A URDF arm simulated by PyBullet (DIRECT mode), behind the :class:`Plant` interface.
+
+Torque control is real: the default velocity motors are disabled (zero force), link and
+joint damping are set to zero, and every substep applies the held torque plus the
+optional disturbance through ``TORQUE_CONTROL``.
+
+For the shipped Table 1 URDF, M(q) differs from eq. (23): link 2's inertia J2 about its
+mass centre adds to m11, m12 and m22, whereas eq. (23) adds J2 to m22 only (a rotor-like
+inertia a rigid link cannot have). So the PyBullet arm is a close plant, and the analytic
+:class:`~ftde_sim.plants.TwoLinkPlant` is the exact one for reproducing the paper.
+"""
+
+from __future__ import annotations
+
+import math
+from importlib import resources
+from pathlib import Path
+from typing import Optional, Sequence
+
+import numpy as np
+import pybullet
+
+from .base import PlantError
+from .two_link import NO_DISTURBANCE, PaperDisturbance
+
+
+def shipped_urdf(name: str = 'two_link.urdf') -> Path:
+    """Path of a URDF shipped in this package (``ftde_sim/urdf/``)."""
+    return Path(str(resources.files('ftde_sim') / 'urdf' / name))
+
+
+class PybulletArm:
+    """An arm from a URDF; its revolute/continuous joints are the actuated ones.
+
+    Args:
+        urdf: URDF path (the Table 1 two-link arm by default).
+        gravity: m/s² along −y (the plane of the shipped arm); 0 for a horizontal arm.
+        disturbance: τ_d per joint from that joint's (q, q̇); :data:`NO_DISTURBANCE` disables it.
+        max_step: largest physics substep, s.
+        joint_names: the joints to actuate, in array order (default: all movable joints).
+    """
+
+    def __init__(self, urdf: Optional[Path] = None, gravity: float = 0.0,
+                 disturbance: PaperDisturbance = NO_DISTURBANCE, max_step: float = 1e-3,
+                 joint_names: Optional[Sequence[str]] = None) -> None:
+        if not max_step > 0.0:
+            raise PlantError(f'max_step must be > 0, got {max_step!r}')
+        urdf = shipped_urdf() if urdf is None else Path(urdf)
+        if not urdf.is_file():
+            raise PlantError(f'URDF not found: {urdf}')
+        self._client = pybullet.connect(pybullet.DIRECT)
+        try:
+            self._robot = pybullet.loadURDF(str(urdf), useFixedBase=True, physicsClientId=self._client,
+                                            flags=pybullet.URDF_USE_INERTIA_FROM_FILE)
+        except pybullet.error as error:
+            pybullet.disconnect(self._client)
+            raise PlantError(f'PyBullet cannot load {urdf}: {error}') from error
+        movable = {}
+        for index in range(pybullet.getNumJoints(self._robot, physicsClientId=self._client)):
+            info = pybullet.getJointInfo(self._robot, index, physicsClientId=self._client)
+            if info[2] == pybullet.JOINT_REVOLUTE:
+                movable[info[1].decode()] = index
+        names = list(movable) if joint_names is None else list(joint_names)
+        missing = [n for n in names if n not in movable]
+        if missing or not names:
+            self.close()
+            raise PlantError(f'URDF {urdf} has no revolute joint(s) {missing or names}; it has {list(movable)}')
+        self.joint_names = tuple(names)
+        self.n_joints = len(names)
+        self._indices = [movable[n] for n in names]
+        self.disturbance_model = disturbance
+        self.max_step = float(max_step)
+        self.gravity = float(gravity)
+        pybullet.setGravity(0.0, -self.gravity, 0.0, physicsClientId=self._client)
+        pybullet.setTimeStep(self.max_step, physicsClientId=self._client)
+        for link in range(-1, pybullet.getNumJoints(self._robot, physicsClientId=self._client)):
+            pybullet.changeDynamics(self._robot, link, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
+                                    physicsClientId=self._client)
+        # disable the default velocity motors, or they would hold the joints
+        pybullet.setJointMotorControlArray(self._robot, self._indices, pybullet.VELOCITY_CONTROL,
+                                           forces=[0.0] * self.n_joints, physicsClientId=self._client)
+        self._step_size = self.max_step
+        self.time = 0.0
+
+    def close(self) -> None:
+        """Disconnect from the physics server."""
+        if self._client is not None and pybullet.isConnected(self._client):
+            pybullet.disconnect(self._client)
+        self._client = None
+
+    def _states(self):
+        return pybullet.getJointStates(self._robot, self._indices, physicsClientId=self._client)
+
+    @property
+    def position(self) -> np.ndarray:
+        return np.array([s[0] for s in self._states()])
+
+    @property
+    def velocity(self) -> np.ndarray:
+        return np.array([s[1] for s in self._states()])
+
+    def reset(self, q: np.ndarray, dq: np.ndarray = None, t: float = 0.0) -> None:
+        q = np.asarray(q, dtype=float)
+        dq = np.zeros(self.n_joints) if dq is None else np.asarray(dq, dtype=float)
+        if q.shape != (self.n_joints,) or dq.shape != (self.n_joints,) or not np.all(np.isfinite([q, dq])):
+            raise PlantError(f'reset needs finite q and dq of shape ({self.n_joints},)')
+        for index, position, velocity in zip(self._indices, q, dq):
+            pybullet.resetJointState(self._robot, index, float(position), float(velocity),
+                                     physicsClientId=self._client)
+        self.time = float(t)
+
+    def disturbance(self) -> np.ndarray:
+        d = self.disturbance_model
+        return np.array([d(s[0], s[1]) for s in self._states()])
+
+    def step(self, torque: np.ndarray, dt: float) -> None:
+        torque = np.asarray(torque, dtype=float)
+        if not dt > 0.0 or not math.isfinite(dt):
+            raise PlantError(f'dt must be finite and > 0, got {dt!r}')
+        if torque.shape != (self.n_joints,) or not np.all(np.isfinite(torque)):
+            raise PlantError(f'torque must be finite with shape ({self.n_joints},), got {torque!r}')
+        substeps = max(1, math.ceil(dt / self.max_step - 1e-9))
+        step_size = dt / substeps
+        if step_size != self._step_size:
+            pybullet.setTimeStep(step_size, physicsClientId=self._client)
+            self._step_size = step_size
+        disturbed = self.disturbance_model is not NO_DISTURBANCE
+        for _ in range(substeps):
+            forces = torque + self.disturbance() if disturbed else torque
+            pybullet.setJointMotorControlArray(self._robot, self._indices, pybullet.TORQUE_CONTROL,
+                                               forces=forces.tolist(), physicsClientId=self._client)
+            pybullet.stepSimulation(physicsClientId=self._client)
+        if not np.all(np.isfinite(self.position)):
+            raise PlantError('the PyBullet simulation diverged')
+        self.time += dt
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """M(q) (n, n), kg·m², from PyBullet's own model of the URDF."""
+        return np.array(pybullet.calculateMassMatrix(self._robot, np.asarray(q, dtype=float).tolist(),
+                                                     physicsClientId=self._client))
+
+    def acceleration(self, torque: np.ndarray) -> np.ndarray:
+        """True q̈ (n,) rad/s² at the current state under ``torque`` plus the disturbance."""
+        q, dq = self.position.tolist(), self.velocity.tolist()
+        bias = pybullet.calculateInverseDynamics(self._robot, q, dq, [0.0] * self.n_joints,
+                                                 physicsClientId=self._client)
+        return np.linalg.solve(self.mass_matrix(q),
+                               np.asarray(torque, dtype=float) + self.disturbance() - np.array(bias))
