@@ -4,14 +4,26 @@
   <name>ftde_control</name>
   <version>0.1.0</version>
   <description>Robust finite-time H-infinity tracking control with time-delay estimation and a high-gain
-    observer (Zhang and Zhang 2020), the FIDC and TDC baselines, analysis and the ftde CLI.</description>
+    observer (Zhang and Zhang 2020), the FIDC and TDC baselines, the controller and recorder nodes,
+    analysis and the ftde CLI.</description>
   <maintainer email="ftde@example.com">ftde developers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>trajectory_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>ftde_msgs_py</exec_depend>
+  <!-- FIDC's nominal two-link model, the plants of the reproduction -->
   <exec_depend>ftde_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-scipy</test_depend>

@@ -3,9 +3,19 @@
 <package format="3">
   <name>ftde_msgs_py</name>
   <version>0.1.0</version>
-  <description>The interface contract of ftde: default topic names shared by every node.</description>
+  <description>The interface contract of ftde: topic names, QoS, message conversions by joint name,
+    message-definition text and rosbag2-compatible MCAP bag I/O.</description>
   <maintainer email="ftde@example.com">ftde developers</maintainer>
   <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <!-- the mcap Python package (PyPI: mcap); no rosdep key in the default sources yet -->
+  <exec_depend>python3-mcap</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

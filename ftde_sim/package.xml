@@ -3,11 +3,19 @@
 <package format="3">
   <name>ftde_sim</name>
   <version>0.1.0</version>
-  <description>Simulated arms for ftde: the analytic two-link arm of eq. (23) with Table 1 parameters.</description>
+  <description>Simulated arms for ftde: the analytic two-link arm of eq. (23) with Table 1 parameters, a
+    PyBullet URDF arm, and the arm_sim node.</description>
   <maintainer email="ftde@example.com">ftde developers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>ftde_msgs_py</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-pybullet</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-scipy</test_depend>

@@ -44,8 +44,9 @@ MODES = ('lockstep', 'realtime')
 class ArmSimNode(Node):
     """Simulated arm node; see the module docstring for topics and modes."""
 
-    def __init__(self) -> None:
-        super().__init__('arm_sim')
+    def __init__(self, **node_options) -> None:
+        """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
+        super().__init__('arm_sim', **node_options)
         describe = lambda text: ParameterDescriptor(description=text)  # noqa: E731
         self.declare_parameter('backend', 'pybullet', describe('pybullet | analytic'))
         self.declare_parameter('mode', 'lockstep', describe('lockstep | realtime'))

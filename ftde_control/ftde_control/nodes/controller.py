@@ -45,8 +45,9 @@ STATE_FIELDS = ('q_ref', 'dq_ref', 'ddq_ref', 'error', 'velocity_estimate', 'unc
 class ControllerNode(Node):
     """The controller node; see the module docstring."""
 
-    def __init__(self) -> None:
-        super().__init__('controller')
+    def __init__(self, **node_options) -> None:
+        """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
+        super().__init__('controller', **node_options)
         for name, (default, description) in DEFAULTS.items():
             # dynamic typing: YAML's 500 and 500.0 are both fine; build_config converts and validates
             self.declare_parameter(name, default, ParameterDescriptor(description=description, dynamic_typing=True))

@@ -47,8 +47,9 @@ def message_class(type_name: str):
 class RecorderNode(Node):
     """Records raw messages; see the module docstring."""
 
-    def __init__(self) -> None:
-        super().__init__('recorder')
+    def __init__(self, **node_options) -> None:
+        """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
+        super().__init__('recorder', **node_options)
         self.declare_parameter('output', '', ParameterDescriptor(description='bag folder; empty: bags/ftde_<time>'))
         self.declare_parameter('topics', DEFAULT_TOPICS, ParameterDescriptor(description='topics to record'))
         self.declare_parameter('compression', 'zstd', ParameterDescriptor(description='zstd | lz4 | none'))

@@ -1,0 +1,60 @@
+"""The packages as a ROS user gets them: `colcon build`, then an executable found the way `ros2 run` does."""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+PACKAGES = ('ftde_msgs_py', 'ftde_sim', 'ftde_control')
+EXECUTABLES = {'ftde_control': ('controller', 'recorder', 'ftde'), 'ftde_sim': ('arm_sim',)}
+
+
+@pytest.fixture(scope='module')
+def workspace(tmp_path_factory):
+    root = tmp_path_factory.mktemp('ws')
+    for package in PACKAGES:
+        shutil.copytree(REPO / package, root / 'src' / package,
+                        ignore=shutil.ignore_patterns('*.egg-info', '__pycache__'))
+    shutil.copytree(REPO / 'config', root / 'src' / 'config')  # setup.py installs ../config
+    colcon = Path(sys.executable).parent / 'colcon'
+    result = subprocess.run([str(colcon), 'build'], cwd=root, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    return root
+
+
+def test_build_installs_executables_config_and_urdf(workspace):
+    install = workspace / 'install'
+    for package, names in EXECUTABLES.items():
+        for name in names:
+            assert os.access(install / package / 'lib' / package / name, os.X_OK), f'{package}/{name}'
+    assert (install / 'ftde_control' / 'share' / 'ftde_control' / 'config' / 'controller.yaml').is_file()
+    assert (install / 'ftde_control' / 'share' / 'ftde_control' / 'launch' / 'demo.launch.py').is_file()
+    assert (install / 'ftde_sim' / 'share' / 'ftde_sim' / 'urdf' / 'two_link.urdf').is_file()
+    for package in PACKAGES:
+        assert (install / package / 'share' / 'ament_index' / 'resource_index' / 'packages' / package).is_file()
+
+
+def test_installed_controller_runs_like_ros2_run(workspace):
+    """Resolve lib/<pkg>/<exe> through the ament index, as `ros2 run ftde_control controller` does."""
+    install = workspace / 'install'
+    prefixes = os.pathsep.join(str(install / p) for p in PACKAGES)
+    env = {**os.environ, 'AMENT_PREFIX_PATH': prefixes, 'ROS_DOMAIN_ID': '77'}
+    locate = ('from ament_index_python.packages import get_package_prefix; '
+              'print(get_package_prefix("ftde_control"))')
+    prefix = subprocess.run([sys.executable, '-c', locate], env=env, capture_output=True, text=True, timeout=60)
+    assert prefix.returncode == 0, prefix.stderr
+    executable = Path(prefix.stdout.strip()) / 'lib' / 'ftde_control' / 'controller'
+    config = install / 'ftde_control' / 'share' / 'ftde_control' / 'config' / 'controller.yaml'
+    process = subprocess.Popen([str(executable), '--ros-args', '--params-file', str(config)], env=env,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        _, stderr = process.communicate(timeout=4)
+    except subprocess.TimeoutExpired:
+        process.send_signal(2)  # SIGINT: the Jazzy shutdown path
+        _, stderr = process.communicate(timeout=10)
+    assert process.returncode == 0, stderr
+    assert 'ft_tde_ob on joints' in stderr

@@ -1,0 +1,114 @@
+"""The controller node in-process over real DDS: inputs by name, position-only, parameters."""
+
+import numpy as np
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from ftde_control.nodes.controller import ControllerNode
+from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
+from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
+
+
+
+class Probe:
+    """A test node that plays a lockstep arm: publish a state, wait for its command."""
+
+    def __init__(self, context, executor, spin_until):
+        self.spin_until = spin_until
+        import rclpy.node
+        self.node = rclpy.node.Node('probe', context=context)
+        self.publisher = self.node.create_publisher(JointState, '/joint_states', STATE_QOS)
+        self.commands = []
+        self.node.create_subscription(Float64MultiArray, '/effort_controller/commands',
+                                      lambda msg: self.commands.append(list(msg.data)), COMMAND_QOS)
+        self.executor = executor
+        executor.add_node(self.node)
+
+    def wait_for(self, controller, count=1):
+        assert self.spin_until(self.executor, lambda: self.publisher.get_subscription_count() >= count
+                          and controller.count_publishers('/effort_controller/commands') >= 1, 10.0)
+
+    def play(self, states):
+        """Publish each JointState and wait for the command it causes."""
+        for msg in states:
+            expected = len(self.commands) + 1
+            self.publisher.publish(msg)
+            assert self.spin_until(self.executor, lambda: len(self.commands) >= expected, 5.0), 'no command came'
+        return self.commands
+
+
+def _states(names=('joint1', 'joint2'), order=(0, 1), velocity=lambda k: [0.0, 0.0], extra=False, count=30):
+    states = []
+    for k in range(count):
+        q = [0.2 + 0.001 * k, 0.2 - 0.0005 * k]
+        dq = velocity(k)
+        effort = [0.0, 0.0]
+        listed = [names[i] for i in order]
+        position = [q[i] for i in order]
+        velocities = [dq[i] for i in order]
+        if extra:
+            listed, position, velocities, effort = listed + ['gripper'], position + [7.0], velocities + [9.0], \
+                effort + [0.0]
+        states.append(joint_state_msg(listed, position, velocities, effort,
+                                      seconds_to_time(k * 1e-3)))
+    return states
+
+
+def _run(context, spin_until, states, **parameters):
+    executor = SingleThreadedExecutor(context=context)
+    overrides = [Parameter(name, value=value) for name, value in parameters.items()]
+    controller = ControllerNode(context=context, parameter_overrides=overrides)
+    executor.add_node(controller)
+    probe = Probe(context, executor, spin_until)
+    probe.wait_for(controller)
+    try:
+        return np.array(probe.play(states))
+    finally:
+        executor.remove_node(controller)
+        controller.destroy_node()
+        probe.node.destroy_node()
+
+
+def test_answers_a_joint_state_with_a_finite_torque(ros_context, spin_until):
+    commands = _run(ros_context, spin_until, _states(count=1))
+    assert commands.shape == (1, 2) and np.all(np.isfinite(commands))
+    assert np.any(commands != 0.0)
+
+
+def test_position_only_ignores_garbage_velocities(ros_context, spin_until):
+    rng = np.random.default_rng(1)
+    honest = _run(ros_context, spin_until, _states(), law='ft_tde_ob')
+    garbage = _run(ros_context, spin_until, _states(velocity=lambda k: list(rng.normal(scale=1e3, size=2))), law='ft_tde_ob')
+    np.testing.assert_array_equal(honest, garbage)
+    # ...whereas a state-feedback law does use them
+    honest_ft = _run(ros_context, spin_until, _states(), law='ft_tde')
+    garbage_ft = _run(ros_context, spin_until, _states(velocity=lambda k: [5.0, -5.0]), law='ft_tde')
+    assert np.abs(honest_ft - garbage_ft).max() > 1.0
+
+
+def test_joints_matched_by_name_in_any_order_with_extra_joints(ros_context, spin_until):
+    ordered = _run(ros_context, spin_until, _states())
+    shuffled = _run(ros_context, spin_until, _states(order=(1, 0), extra=True))
+    np.testing.assert_array_equal(ordered, shuffled)
+
+
+def test_effort_limits_bound_published_torques(ros_context, spin_until):
+    commands = _run(ros_context, spin_until, _states(count=5), effort_limits=[50.0, 20.0])
+    assert np.all(np.abs(commands) <= [50.0, 20.0]) and np.any(np.abs(commands) == 50.0)
+
+
+def test_runtime_parameters_are_validated(ros_context):
+    controller = ControllerNode(context=ros_context)
+    try:
+        refused = controller.set_parameters([Parameter('ft.xi', value=1.5)])[0]
+        assert not refused.successful and 'xi' in refused.reason
+        refused = controller.set_parameters([Parameter('joints', value=['a', 'b'])])[0]
+        assert not refused.successful
+        accepted = controller.set_parameters([Parameter('ft.l1', value=[10.0, 10.0])])[0]
+        assert accepted.successful
+        assert controller.get_parameter('ft.xi').value == 0.8  # the refused value did not stick
+    finally:
+        controller.destroy_node()

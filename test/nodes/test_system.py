@@ -1,0 +1,84 @@
+"""The three nodes as separate processes over real DDS, as `ftde demo` runs them."""
+
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from rclpy.serialization import deserialize_message
+from rosbags.highlevel import AnyReader
+from sensor_msgs.msg import JointState
+
+from ftde_control.demo import find_executable, run_demo
+from ftde_msgs_py.bag import read_messages
+
+
+def _joint_states(bag: Path) -> np.ndarray:
+    rows = []
+    for _topic, _type, _time, data in read_messages(bag, ['/joint_states']):
+        msg = deserialize_message(data, JointState)
+        rows.append([msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, *msg.position, *msg.velocity])
+    return np.unique(np.array(rows), axis=0)
+
+
+@pytest.fixture(scope='module')
+def pybullet_runs(tmp_path_factory):
+    base = tmp_path_factory.mktemp('demo')
+    return [run_demo(base / f'run{i}', backend='pybullet', duration=1.0, show_progress=False) for i in (1, 2)], base
+
+
+def test_full_loop_converges_on_pybullet_and_every_process_exits_cleanly(pybullet_runs):
+    (summary, _), _base = pybullet_runs
+    assert summary['exit_codes'] == {'arm_sim': 0, 'controller': 0, 'recorder': 0}
+    assert summary['samples'] == 1000
+    assert summary['metrics']['response_time_s'] < 0.3
+
+
+def test_lockstep_runs_are_reproducible(pybullet_runs):
+    _, base = pybullet_runs
+    first, second = _joint_states(base / 'run1' / 'bag'), _joint_states(base / 'run2' / 'bag')
+    assert first.shape[0] == 1001  # t = 0 … 1 s at 1 kHz
+    np.testing.assert_array_equal(first, second)
+
+
+def test_demo_bag_reads_in_rosbags_with_counts_of_metadata(pybullet_runs):
+    _, base = pybullet_runs
+    bag = base / 'run1' / 'bag'
+    metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    counts = {t['topic_metadata']['name']: t['message_count'] for t in metadata['topics_with_message_count']}
+    # one command and one controller state per simulation step: exactly 1000 + the first at t = 0
+    assert counts['/effort_controller/commands'] == counts['/controller/state'] == 1001
+    assert counts['/arm_sim/ground_truth'] == 1000
+    decoded = {}
+    with AnyReader([bag]) as reader:
+        for connection, _, raw in reader.messages():
+            reader.deserialize(raw, connection.msgtype)
+            decoded[connection.topic] = decoded.get(connection.topic, 0) + 1
+    assert decoded == counts
+
+
+def test_analytic_backend_over_dds_matches_the_offline_reproduction(tmp_path):
+    """Lockstep over DDS is the same sampled-data loop as `ftde reproduce`: same numbers."""
+    from ftde_control.analysis import compute_metrics, simulate
+    from ftde_control.core import make_controller, paper_reference
+    from ftde_sim.plants import paper_two_link_plant
+    summary = run_demo(tmp_path / 'analytic', backend='analytic', duration=1.0, show_progress=False)
+    assert summary['exit_codes'] == {'arm_sim': 0, 'controller': 0, 'recorder': 0}
+    offline = compute_metrics(simulate(make_controller('ft_tde_ob', 2), paper_two_link_plant(), paper_reference(2),
+                                       0.999))
+    assert summary['metrics']['response_time_s'] == offline['response_time_s']
+    np.testing.assert_allclose(summary['metrics']['peak_torque_nm'], offline['peak_torque_nm'], rtol=1e-9)
+
+
+def test_controller_refuses_bad_parameters_at_startup():
+    result = subprocess.run([find_executable('ftde_control', 'controller'), '--ros-args', '-p', 'ft.xi:=1.5'],
+                            capture_output=True, text=True, timeout=30)
+    assert result.returncode == 2
+    assert 'xi must satisfy 0 < xi < 1' in result.stderr and 'Traceback' not in result.stderr
+
+
+def test_arm_sim_refuses_unknown_backend():
+    result = subprocess.run([find_executable('ftde_sim', 'arm_sim'), '--ros-args', '-p', 'backend:=mujoco'],
+                            capture_output=True, text=True, timeout=30)
+    assert result.returncode == 2 and 'backend' in result.stderr

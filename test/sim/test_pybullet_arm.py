@@ -1,0 +1,75 @@
+"""The PyBullet arm: real torque control, its mass matrix against eq. (23), and (A5) for its M̄."""
+
+import numpy as np
+import pytest
+
+from ftde_control.analysis import compute_metrics, simulate
+from ftde_control.core import PAPER_TWO_LINK_INERTIA_BAR, configuration_grid, make_controller, paper_reference, \
+    tde_contraction
+from ftde_control.demo import INERTIA_BAR
+from ftde_sim.plants import (TABLE1_ACTUAL, PaperDisturbance, PlantError, PybulletArm, TwoLinkModel,
+                             TwoLinkPlant)
+from ftde_sim.plants.two_link import NO_DISTURBANCE
+
+
+@pytest.fixture
+def arm():
+    plant = PybulletArm()
+    yield plant
+    plant.close()
+
+
+def test_mass_matrix_is_eq_23_plus_j2_on_the_first_row(arm):
+    """A rigid link 2 with inertia J2 adds it to m11, m12 and m22; eq. (23) adds it to m22 only."""
+    model = TwoLinkModel(TABLE1_ACTUAL)
+    for q2 in (-2.0, 0.0, 0.7):
+        q = np.array([0.3, q2])
+        expected = model.mass_matrix(q) + TABLE1_ACTUAL.J2 * np.array([[1.0, 1.0], [1.0, 0.0]])
+        np.testing.assert_allclose(arm.mass_matrix(q), expected, rtol=1e-9)
+
+
+def test_torque_control_is_real_and_undamped(arm):
+    """Zero torque from rest stays at rest; a torque accelerates as M⁻¹τ predicts (no motors, no damping)."""
+    arm.reset(np.array([0.2, 0.2]))
+    for _ in range(100):
+        arm.step(np.zeros(2), 1e-3)
+    np.testing.assert_allclose(arm.velocity, 0.0, atol=1e-12)
+    tau = np.array([2.0, -1.0])
+    expected = np.linalg.solve(arm.mass_matrix(arm.position), tau)
+    np.testing.assert_allclose(arm.acceleration(tau), expected, rtol=1e-9)
+    arm.step(tau, 1e-3)
+    np.testing.assert_allclose(arm.velocity / 1e-3, expected, rtol=0.02)
+
+
+def test_free_spin_conserves_momentum_energy_without_damping(arm):
+    arm.reset(np.array([0.0, 0.0]), np.array([1.0, 0.0]))
+    for _ in range(1000):
+        arm.step(np.zeros(2), 1e-3)
+    energy = 0.5 * arm.velocity @ arm.mass_matrix(arm.position) @ arm.velocity
+    assert energy == pytest.approx(0.5 * arm.mass_matrix(np.zeros(2))[0, 0], rel=1e-3)
+
+
+def test_a5_paper_m_bar_fails_on_pybullet_and_the_demo_m_bar_holds(arm):
+    grid = configuration_grid([0.0, -np.pi], [0.0, np.pi], 73)
+    assert tde_contraction(arm.mass_matrix, PAPER_TWO_LINK_INERTIA_BAR, grid) == pytest.approx(2.22, abs=0.01)
+    demo_m_bar = np.array(INERTIA_BAR['pybullet']).reshape(2, 2)
+    assert tde_contraction(arm.mass_matrix, demo_m_bar, grid) == pytest.approx(0.273, abs=0.005)
+
+
+def test_ft_tde_ob_tracks_on_pybullet_with_the_paper_disturbance():
+    arm = PybulletArm(disturbance=PaperDisturbance())
+    try:
+        arm.reset(np.array([0.2, 0.2]))
+        controller = make_controller('ft_tde_ob', 2, inertia_bar=np.array(INERTIA_BAR['pybullet']).reshape(2, 2))
+        metrics = compute_metrics(simulate(controller, arm, paper_reference(2), 3.0))
+    finally:
+        arm.close()
+    assert metrics['response_time_s'] < 0.3
+    assert max(metrics['steady_max_abs_error_rad']) < 1e-3
+
+
+def test_bad_urdf_and_joint_names_are_plant_errors(tmp_path):
+    with pytest.raises(PlantError, match='not found'):
+        PybulletArm(tmp_path / 'missing.urdf')
+    with pytest.raises(PlantError, match='elbow'):
+        PybulletArm(joint_names=['joint1', 'elbow'])
