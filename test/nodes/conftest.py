@@ -15,6 +15,12 @@ def private_domain_id() -> int:
 
 
 @pytest.fixture
+def domain_id():
+    """A private ROS_DOMAIN_ID for one test."""
+    return private_domain_id()
+
+
+@pytest.fixture
 def ros_context():
     context = Context()
     rclpy.init(context=context, domain_id=private_domain_id())

@@ -112,3 +112,65 @@ def test_runtime_parameters_are_validated(ros_context):
         assert controller.get_parameter('ft.xi').value == 0.8  # the refused value did not stick
     finally:
         controller.destroy_node()
+
+
+def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_until):
+    """reference.type 'topic': a JointTrajectory (joints by name) becomes q_d, q̇_d, q̈_d."""
+    import rclpy.node
+    from builtin_interfaces.msg import Duration
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+    executor = SingleThreadedExecutor(context=ros_context)
+    controller = ControllerNode(context=ros_context, parameter_overrides=[
+        Parameter('reference.type', value='topic'), Parameter('law', value='tdc'),
+        Parameter('feedback_timeout', value=10.0)])  # the test pauses between samples
+    executor.add_node(controller)
+    probe = Probe(ros_context, executor, spin_until)
+    states_seen = []
+    probe.node.create_subscription(Float64MultiArray, '/controller/state', lambda m: states_seen.append(m), 10)
+    sender = rclpy.node.Node('planner', context=ros_context)
+    trajectory_pub = sender.create_publisher(JointTrajectory, '/controller/reference', 10)
+    executor.add_node(sender)
+    probe.wait_for(controller)
+    try:
+        probe.play(_states(count=2))  # before any trajectory: hold
+        trajectory = JointTrajectory(joint_names=['joint2', 'joint1'], points=[
+            JointTrajectoryPoint(positions=[-1.0, 1.0], time_from_start=Duration(sec=1))])
+        assert spin_until(executor, lambda: trajectory_pub.get_subscription_count() >= 1, 5.0)
+        trajectory_pub.publish(trajectory)
+        spin_until(executor, lambda: False, 0.3)
+        probe.play(_states(count=30)[2:])
+        assert spin_until(executor, lambda: len(states_seen) >= 30, 5.0)
+    finally:
+        for node in (controller, probe.node, sender):
+            node.destroy_node()
+    labels = list(states_seen[-1].layout.dim[0].label.split(','))
+    last = dict(zip(labels, states_seen[-1].data))
+    first = dict(zip(labels, states_seen[0].data))
+    assert first['dq_ref:joint1'] == 0.0  # holding
+    # 27 ms into a 1 s quintic from (0.2, 0.2) to (1, -1): moving towards the goal, by name
+    assert last['dq_ref:joint1'] > 0.0 > last['dq_ref:joint2']
+
+
+def test_diagnostics_report_tracking(ros_context, spin_until):
+    import rclpy.node
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    executor = SingleThreadedExecutor(context=ros_context)
+    controller = ControllerNode(context=ros_context)
+    executor.add_node(controller)
+    probe = Probe(ros_context, executor, spin_until)
+    reports = []
+    probe.node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: reports.append(m), 10)
+    probe.wait_for(controller)
+    try:
+        assert spin_until(executor, lambda: len(reports) >= 1, 3.0)
+        assert reports[-1].status[0].level == DiagnosticStatus.WARN  # no joint states yet
+        probe.play(_states(count=3))
+        count = len(reports)
+        assert spin_until(executor, lambda: len(reports) > count, 3.0)
+        status = reports[-1].status[0]
+        assert status.level in (DiagnosticStatus.OK, DiagnosticStatus.ERROR)  # ERROR once feedback went stale
+        values = {kv.key: kv.value for kv in status.values}
+        assert values['commands_sent'] == '3'
+    finally:
+        controller.destroy_node()
+        probe.node.destroy_node()

@@ -114,15 +114,28 @@ class ControllerNode(Node):
             return
         if not msg.points:
             return
-        now = self._latest_time if np.isfinite(self._latest_time) else 0.0
-        times = now + np.array([p.time_from_start.sec + p.time_from_start.nanosec * 1e-9 for p in msg.points])
+        if self._start_time is None:
+            self.get_logger().warn('trajectory ignored: no joint states yet')
+            return
+        # times relative to the law's start; like ros2_control's trajectory controller, the
+        # trajectory starts from where the reference is now
+        now = self._latest_time - self._start_time
         pick = lambda values: np.asarray(values, dtype=float)[index] if len(values) else None  # noqa: E731
-        positions = np.array([pick(p.positions) for p in msg.points])
-        velocities = [pick(p.velocities) for p in msg.points]
-        accelerations = [pick(p.accelerations) for p in msg.points]
+        times = [now] + [now + p.time_from_start.sec + p.time_from_start.nanosec * 1e-9 for p in msg.points]
+        try:
+            current = self.reference.sample(now) if self.reference is not None else (
+                self.reader.positions(self._latest), np.zeros(len(index)), np.zeros(len(index)))
+        except ConversionError as error:
+            self.get_logger().error(f'trajectory ignored: {error}')
+            return
+        positions = [current[0]] + [pick(p.positions) for p in msg.points]
+        velocities = [current[1]] + [pick(p.velocities) for p in msg.points]
+        accelerations = [current[2]] + [pick(p.accelerations) for p in msg.points]
+        if times[1] <= now:  # the first point is "now": it replaces the current state
+            times, positions, velocities, accelerations = times[1:], positions[1:], velocities[1:], accelerations[1:]
         try:
             self.reference = TrajectoryReference(
-                times - (self._start_time or 0.0), positions,
+                times, np.array(positions),
                 None if any(v is None for v in velocities) else np.array(velocities),
                 None if any(a is None for a in accelerations) else np.array(accelerations))
         except FtdeError as error:
@@ -140,7 +153,8 @@ class ControllerNode(Node):
             if self._status[0] != DiagnosticStatus.ERROR:
                 self.get_logger().error('joint states stale: commanding stopped')
             self._status = (DiagnosticStatus.ERROR, 'joint states stale; not commanding')
-            self._last_used_time, self._start_time = None, None
+            # restart from the next fresh measurement; the stale one is never used again
+            self._last_used_time, self._start_time, self._latest = None, None, None
             return
         self._due = True
         self._sample()
