@@ -72,3 +72,14 @@ def test_integer_values_are_accepted_like_floats():
     config = build_config({'rate_hz': 500, 'ft.l1': [20, 20], 'effort_limits': [100, 100]})
     assert config.rate_hz == 500.0
     np.testing.assert_array_equal(config.law_kwargs['effort_limits'], [100.0, 100.0])
+
+
+def test_reference_generators():
+    hold = build_config({'reference.type': 'hold', 'reference.offset': [0.5, -0.5]}).reference
+    np.testing.assert_array_equal(hold.sample(3.0)[0], [0.5, -0.5])
+    multi = build_config({'reference.type': 'multisine', 'reference.components_amplitude': [0.1, 0.2],
+                          'reference.components_frequency_hz': [1.0, 2.0]}).reference
+    q, dq, _ = multi.sample(0.125)
+    np.testing.assert_allclose(q, 0.1 * np.sin(2 * np.pi * 0.125) + 0.2 * np.sin(4 * np.pi * 0.125))
+    assert dq[0] == pytest.approx(0.1 * 2 * np.pi * np.cos(np.pi / 4) + 0.2 * 4 * np.pi * np.cos(np.pi / 2))
+    assert build_config({'reference.type': 'topic'}).reference is None

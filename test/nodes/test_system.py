@@ -82,3 +82,10 @@ def test_arm_sim_refuses_unknown_backend():
     result = subprocess.run([find_executable('ftde_sim', 'arm_sim'), '--ros-args', '-p', 'backend:=mujoco'],
                             capture_output=True, text=True, timeout=30)
     assert result.returncode == 2 and 'backend' in result.stderr
+
+
+def test_realtime_mode_runs_at_wall_clock_rate_and_converges(tmp_path):
+    summary = run_demo(tmp_path / 'realtime', backend='analytic', duration=1.0, mode='realtime', show_progress=False)
+    assert summary['exit_codes'] == {'arm_sim': 0, 'controller': 0, 'recorder': 0}
+    assert summary['wall_s'] >= 1.0  # one simulated second takes at least one real one
+    assert summary['metrics']['response_time_s'] is not None and summary['metrics']['response_time_s'] < 0.5
