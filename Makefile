@@ -9,7 +9,7 @@ PACKAGES := ftde_msgs_py ftde_sim ftde_control
 SETUP_FILES := $(foreach p,$(PACKAGES),$(p)/setup.py $(p)/setup.cfg $(p)/package.xml)
 OUT ?= out
 
-.PHONY: venv demo test reproduce bench clean
+.PHONY: venv demo test reproduce bench clean sample-bag
 
 venv: $(STAMP)
 
@@ -37,3 +37,11 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) $(OUT) build install log
+
+# Regenerates bags/paper_pybullet_1s (the sample bag tests and docs use): 1 s of the demo,
+# rewritten under its own name. Deterministic (lockstep), so the bag's content does not change.
+sample-bag: $(STAMP)
+	rm -rf $(OUT)/sample bags/paper_pybullet_1s
+	$(VENV)/bin/ftde demo --out $(OUT)/sample --duration 1
+	$(VENV)/bin/ftde bag recover $(OUT)/sample/bag --out bags/paper_pybullet_1s
+	cp $(OUT)/sample/params.yaml bags/paper_pybullet_1s.params.yaml

@@ -27,6 +27,7 @@ setup(
             'ftde = ftde_control.cli:main',
             'controller = ftde_control.nodes.controller:main',
             'recorder = ftde_control.nodes.recorder:main',
+            'player = ftde_control.nodes.player:main',
         ],
     },
 )

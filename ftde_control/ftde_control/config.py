@@ -17,7 +17,7 @@ numbers use a sentinel (``-1.0`` or ``[]``) that means "the library default".
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Dict, Mapping, Tuple
+from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
 
@@ -89,6 +89,18 @@ def _per_joint(name: str, values, n: int) -> np.ndarray:
     return array
 
 
+def inertia_bar_parameter(values, n: int) -> Optional[np.ndarray]:
+    """M̄ from the ``inertia_bar`` parameter: n values (diagonal) or n·n (row-major); ``[0.0]``: ``None``."""
+    m_bar = np.asarray(values, dtype=float).ravel()
+    if m_bar.size == 1 and m_bar[0] == 0.0:
+        return None
+    if m_bar.size == n:
+        return np.diag(m_bar)
+    if m_bar.size == n * n:
+        return m_bar.reshape(n, n)
+    raise ParameterError(f'inertia_bar must have {n} (diagonal) or {n * n} values, got {m_bar.size}')
+
+
 def build_config(values: Mapping[str, Any]) -> ControllerConfig:
     """Validate parameter values (defaults filled in) and build the configuration.
 
@@ -121,14 +133,9 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
             raise ParameterError('effort_limits: give a limit for every joint, or 0 for none')
         kwargs['effort_limits'] = limits
     if law != 'fidc':
-        m_bar = np.asarray(v['inertia_bar'], dtype=float).ravel()
-        if not (m_bar.size == 1 and m_bar[0] == 0.0):
-            if m_bar.size == n:
-                kwargs['inertia_bar'] = np.diag(m_bar)
-            elif m_bar.size == n * n:
-                kwargs['inertia_bar'] = m_bar.reshape(n, n)
-            else:
-                raise ParameterError(f'inertia_bar must have {n} (diagonal) or {n * n} values, got {m_bar.size}')
+        m_bar = inertia_bar_parameter(v['inertia_bar'], n)
+        if m_bar is not None:
+            kwargs['inertia_bar'] = m_bar
         if float(v['tde.filter_time_constant']) >= 0.0:
             kwargs['tde_filter_time_constant'] = float(v['tde.filter_time_constant'])
     if law in ('ft_tde', 'ft_tde_ob'):

@@ -116,6 +116,9 @@ def run_demo(out: Path, backend: str = 'pybullet', law: str = 'ft_tde_ob', durat
         _wait_for(processes['recorder'], 'recorder ready', 20.0)
         processes['controller'] = _Process('controller', [find_executable('ftde_control', 'controller')] + args,
                                            env, out / 'controller.log')
+        # the simulation starts only once the recorder sees the controller's topics (nothing lost)
+        for topic in ('/effort_controller/commands', '/controller/state'):
+            _wait_for(processes['recorder'], f'recorder matched {topic}', 20.0)
         processes['arm_sim'] = _Process('arm_sim', [find_executable('ftde_sim', 'arm_sim')] + args, env,
                                         out / 'arm_sim.log')
         deadline = time.monotonic() + 120.0 + 60.0 * duration

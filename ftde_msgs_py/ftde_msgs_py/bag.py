@@ -1,25 +1,35 @@
-"""rosbag2-compatible MCAP bags: a folder with ``metadata.yaml`` and ``<name>_0.mcap``.
+"""rosbag2-compatible MCAP bags: a folder with ``metadata.yaml`` and ``<name>_<i>.mcap`` files.
 
 The layout follows rosbag2 (Jazzy, metadata version 9): MCAP profile ``ros2``, schemas
 ``pkg/msg/Type`` in encoding ``ros2msg`` holding the full definition text, channels in
 ``cdr`` with ``offered_qos_profiles`` metadata, and a ``rosbag2`` metadata record with
 the serialized ``metadata.yaml``. Messages are the CDR bytes as they came off the wire.
+
+Durability: chunks go to the file unbuffered and are fsync'ed when written, so after a
+SIGKILL or a power cut every completed chunk is on disk; :func:`recover` rewrites such a
+bag (no summary, no ``metadata.yaml``) into a clean one.
 """
 
 from __future__ import annotations
 
 import datetime
-from dataclasses import dataclass, field
+import os
+import struct
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Dict, Iterator, List, Optional, Tuple
 
 import yaml
+from mcap.exceptions import McapError
 from mcap.reader import make_reader
+from mcap.records import Channel, Message, Schema
+from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
 from .msgdefs import message_definition
 
 ROS_DISTRO = 'jazzy'
+COMPRESSIONS = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4, 'none': CompressionType.NONE}
 
 
 class BagError(OSError):
@@ -28,112 +38,175 @@ class BagError(OSError):
 
 def qos_profiles_yaml(reliability: str = 'reliable', depth: int = 10) -> str:
     """The ``offered_qos_profiles`` text rosbag2 stores for a publisher (one profile)."""
-    profile = {
-        'history': 'keep_last', 'depth': depth, 'reliability': reliability, 'durability': 'volatile',
-        'deadline': {'sec': 9223372036, 'nsec': 854775807}, 'lifespan': {'sec': 9223372036, 'nsec': 854775807},
-        'liveliness': 'automatic', 'liveliness_lease_duration': {'sec': 9223372036, 'nsec': 854775807},
-        'avoid_ros_namespace_conventions': False,
-    }
+    infinite = {'sec': 9223372036, 'nsec': 854775807}
+    profile = {'history': 'keep_last', 'depth': depth, 'reliability': reliability, 'durability': 'volatile',
+               'deadline': infinite, 'lifespan': infinite, 'liveliness': 'automatic',
+               'liveliness_lease_duration': infinite, 'avoid_ros_namespace_conventions': False}
     return yaml.safe_dump([profile], sort_keys=False)
+
+
+class _DurableFile:
+    """An unbuffered file whose large writes (chunks) are fsync'ed: they survive a crash."""
+
+    def __init__(self, path: Path) -> None:
+        self._raw = open(path, 'wb', buffering=0)
+        self.bytes_written = 0
+
+    def write(self, data) -> int:
+        written = self._raw.write(data)
+        self.bytes_written += written
+        if len(data) >= 4096:
+            os.fsync(self._raw.fileno())
+        return written
+
+    def tell(self) -> int:
+        return self._raw.tell()
+
+    def flush(self) -> None:
+        os.fsync(self._raw.fileno())
+
+    def close(self) -> None:
+        self._raw.close()
 
 
 @dataclass
 class _Topic:
     name: str
     type: str
-    channel_id: int
     qos: str
     count: int = 0
 
 
 @dataclass
+class _File:
+    name: str
+    count: int = 0
+    start_ns: Optional[int] = None
+    end_ns: Optional[int] = None
+
+
 class BagWriter:
     """Writes one rosbag2 MCAP bag; use as a context manager or call :meth:`close`.
 
     Args:
         path: the bag folder to create (must not exist yet).
         compression: ``'zstd'``, ``'lz4'`` or ``'none'`` chunk compression.
-        chunk_size: bytes per chunk; a crash loses at most the chunk being written.
+        chunk_size: uncompressed bytes per chunk; a crash loses at most the chunk being filled.
+        max_file_bytes: start a new ``.mcap`` file past this size (0: never).
+        max_file_duration_s: start a new file when a file spans this many seconds (0: never).
+
+    Raises:
+        BagError: the folder exists or cannot be created, an invalid option, or (from
+            :meth:`write`/:meth:`close`) the disk is full or the file became unwritable.
     """
 
-    path: Path
-    compression: str = 'zstd'
-    chunk_size: int = 1 << 20
-    _topics: Dict[str, _Topic] = field(default_factory=dict, init=False)
-    _schemas: Dict[str, int] = field(default_factory=dict, init=False)
-    _start_ns: Optional[int] = field(default=None, init=False)
-    _end_ns: Optional[int] = field(default=None, init=False)
-
-    def __post_init__(self) -> None:
-        self.path = Path(self.path)
-        compressions = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4, 'none': CompressionType.NONE}
-        if self.compression not in compressions:
-            raise BagError(f'compression must be one of {sorted(compressions)}, got {self.compression!r}')
+    def __init__(self, path: Path, compression: str = 'zstd', chunk_size: int = 1 << 20, max_file_bytes: int = 0,
+                 max_file_duration_s: float = 0.0) -> None:
+        self.path = Path(path)
+        if compression not in COMPRESSIONS:
+            raise BagError(f'compression must be one of {sorted(COMPRESSIONS)}, got {compression!r}')
+        if chunk_size < 1024 or max_file_bytes < 0 or max_file_duration_s < 0:
+            raise BagError('chunk_size must be >= 1024 and the split limits >= 0')
         if self.path.exists():
             raise BagError(f'bag folder {self.path} already exists')
+        self.compression = compression
+        self.chunk_size = int(chunk_size)
+        self.max_file_bytes = int(max_file_bytes)
+        self.max_file_duration_ns = int(max_file_duration_s * 1e9)
+        self._topics: Dict[str, _Topic] = {}
+        self._files: List[_File] = []
+        self._closed = False
+        self._failed: Optional[BagError] = None
         try:
             self.path.mkdir(parents=True)
-            self._file_name = f'{self.path.name}_0.mcap'
-            self._stream = open(self.path / self._file_name, 'wb')
         except OSError as error:
             raise BagError(f'cannot create bag {self.path}: {error.strerror or error}') from error
-        self._writer = Writer(self._stream, chunk_size=self.chunk_size, compression=compressions[self.compression])
-        self._writer.start(profile='ros2', library='ftde_msgs_py')
-        self._closed = False
+        self._open_file()
+
+    def _guard(self, action: str, function, *args):
+        if self._failed is not None:
+            raise self._failed
+        try:
+            return function(*args)
+        except OSError as error:
+            self._failed = BagError(f'{action} {self.path}: {error.strerror or error}')
+            raise self._failed from error
+
+    def _open_file(self) -> None:
+        entry = _File(f'{self.path.name}_{len(self._files)}.mcap')
+        self._stream = self._guard('cannot create bag', _DurableFile, self.path / entry.name)
+        self._writer = Writer(self._stream, chunk_size=self.chunk_size, compression=COMPRESSIONS[self.compression])
+        self._guard('writing', self._writer.start, 'ros2', 'ftde_msgs_py')
+        self._files.append(entry)
+        self._schema_ids: Dict[str, int] = {}
+        self._channel_ids: Dict[str, int] = {}
+        for topic in self._topics.values():
+            self._register(topic)
+
+    def _register(self, topic: _Topic) -> None:
+        schema_id = self._schema_ids.get(topic.type)
+        if schema_id is None:
+            schema_id = self._writer.register_schema(topic.type, 'ros2msg', message_definition(topic.type).encode())
+            self._schema_ids[topic.type] = schema_id
+        self._channel_ids[topic.name] = self._writer.register_channel(topic.name, 'cdr', schema_id,
+                                                                      {'offered_qos_profiles': topic.qos})
+
+    def _finish_file(self) -> None:
+        self._guard('writing', self._writer.add_metadata, 'rosbag2',
+                    {'serialized_metadata': yaml.safe_dump(self.metadata(), sort_keys=False)})
+        self._guard('writing', self._writer.finish)
+        self._guard('closing', self._stream.close)
 
     def add_topic(self, name: str, type_name: str, qos: Optional[str] = None) -> None:
         """Declare a topic of type ``pkg/msg/Type`` before writing to it."""
         if name in self._topics:
             return
-        schema_id = self._schemas.get(type_name)
-        if schema_id is None:
-            schema_id = self._writer.register_schema(type_name, 'ros2msg', message_definition(type_name).encode())
-            self._schemas[type_name] = schema_id
-        qos = qos_profiles_yaml() if qos is None else qos
-        channel_id = self._writer.register_channel(name, 'cdr', schema_id, {'offered_qos_profiles': qos})
-        self._topics[name] = _Topic(name, type_name, channel_id, qos)
+        topic = _Topic(name, type_name, qos_profiles_yaml() if qos is None else qos)
+        self._topics[name] = topic
+        self._guard('writing', self._register, topic)
 
     def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
-        """Append one CDR-serialized message received at ``log_time_ns`` (ns since the epoch or sim start)."""
+        """Append one CDR-serialized message received at ``log_time_ns``."""
+        current = self._files[-1]
+        if current.count and ((self.max_file_bytes and self._stream.bytes_written >= self.max_file_bytes) or
+                              (self.max_file_duration_ns and log_time_ns - current.start_ns >=
+                               self.max_file_duration_ns)):
+            self._finish_file()
+            self._open_file()
+            current = self._files[-1]
         entry = self._topics[topic]
-        try:
-            self._writer.add_message(entry.channel_id, log_time_ns, data, log_time_ns, sequence=entry.count)
-        except OSError as error:
-            raise BagError(f'writing {self.path}: {error.strerror or error}') from error
+        self._guard('writing', self._writer.add_message, self._channel_ids[topic], log_time_ns, data, log_time_ns,
+                    entry.count)
         entry.count += 1
-        self._start_ns = log_time_ns if self._start_ns is None else min(self._start_ns, log_time_ns)
-        self._end_ns = log_time_ns if self._end_ns is None else max(self._end_ns, log_time_ns)
+        current.count += 1
+        current.start_ns = log_time_ns if current.start_ns is None else min(current.start_ns, log_time_ns)
+        current.end_ns = log_time_ns if current.end_ns is None else max(current.end_ns, log_time_ns)
 
     def metadata(self) -> dict:
         """The ``rosbag2_bagfile_information`` mapping for what has been written so far."""
-        start = self._start_ns or 0
-        duration = (self._end_ns or 0) - start
-        total = sum(t.count for t in self._topics.values())
-        topics = [{'topic_metadata': {'name': t.name, 'type': t.type, 'serialization_format': 'cdr',
-                                      'offered_qos_profiles': t.qos, 'type_description_hash': ''},
-                   'message_count': t.count} for t in self._topics.values()]
-        return {'rosbag2_bagfile_information': {
-            'version': 9, 'storage_identifier': 'mcap', 'duration': {'nanoseconds': duration},
-            'starting_time': {'nanoseconds_since_epoch': start}, 'message_count': total,
-            'topics_with_message_count': topics, 'compression_format': '', 'compression_mode': '',
-            'relative_file_paths': [self._file_name],
-            'files': [{'path': self._file_name, 'starting_time': {'nanoseconds_since_epoch': start},
-                       'duration': {'nanoseconds': duration}, 'message_count': total}],
-            'custom_data': {}, 'ros_distro': ROS_DISTRO}}
+        return bag_metadata(list(self._topics.values()), self._files)
 
     def close(self) -> None:
-        """Finish the MCAP file (summary, metadata record) and write ``metadata.yaml``."""
+        """Finish the last MCAP file (summary, metadata record) and write ``metadata.yaml``."""
         if self._closed:
             return
         self._closed = True
-        text = yaml.safe_dump(self.metadata(), sort_keys=False)
+        if self._failed is None:
+            self._finish_file()
+        else:
+            try:
+                self._stream.close()
+            except OSError:
+                pass  # already failing; the metadata below is what the chunks on disk hold
+        self._guard_metadata()
+
+    def _guard_metadata(self) -> None:
         try:
-            self._writer.add_metadata('rosbag2', {'serialized_metadata': text})
-            self._writer.finish()
-            self._stream.close()
-            (self.path / 'metadata.yaml').write_text(text)
+            (self.path / 'metadata.yaml').write_text(yaml.safe_dump(self.metadata(), sort_keys=False))
         except OSError as error:
-            raise BagError(f'closing {self.path}: {error.strerror or error}') from error
+            raise BagError(f'writing {self.path / "metadata.yaml"}: {error.strerror or error}') from error
+        if self._failed is not None:
+            raise self._failed
 
     def __enter__(self) -> 'BagWriter':
         return self
@@ -142,23 +215,96 @@ class BagWriter:
         self.close()
 
 
-def bag_file(path: Path) -> Path:
-    """The MCAP file of a bag folder (or the file itself)."""
+def bag_metadata(topics, files) -> dict:
+    """``rosbag2_bagfile_information`` for topics (name, type, qos, count) and files (name, count, times)."""
+    starts = [f.start_ns for f in files if f.start_ns is not None]
+    ends = [f.end_ns for f in files if f.end_ns is not None]
+    start = min(starts) if starts else 0
+    duration = (max(ends) - start) if ends else 0
+    return {'rosbag2_bagfile_information': {
+        'version': 9, 'storage_identifier': 'mcap', 'duration': {'nanoseconds': duration},
+        'starting_time': {'nanoseconds_since_epoch': start}, 'message_count': sum(t.count for t in topics),
+        'topics_with_message_count': [
+            {'topic_metadata': {'name': t.name, 'type': t.type, 'serialization_format': 'cdr',
+                                'offered_qos_profiles': t.qos, 'type_description_hash': ''},
+             'message_count': t.count} for t in topics],
+        'compression_format': '', 'compression_mode': '',
+        'relative_file_paths': [f.name for f in files],
+        'files': [{'path': f.name, 'starting_time': {'nanoseconds_since_epoch': f.start_ns or 0},
+                   'duration': {'nanoseconds': (f.end_ns or 0) - (f.start_ns or 0)}, 'message_count': f.count}
+                  for f in files],
+        'custom_data': {}, 'ros_distro': ROS_DISTRO}}
+
+
+def bag_files(path: Path) -> List[Path]:
+    """The MCAP files of a bag: in ``metadata.yaml`` order, else sorted by index; or the file itself."""
     path = Path(path)
     if path.is_file():
-        return path
-    files = sorted(path.glob('*.mcap'))
+        return [path]
+    if not path.is_dir():
+        raise BagError(f'no bag at {path}')
+    metadata = path / 'metadata.yaml'
+    if metadata.is_file():
+        try:
+            info = yaml.safe_load(metadata.read_text())['rosbag2_bagfile_information']
+            files = [path / name for name in info['relative_file_paths']]
+            if all(f.is_file() for f in files):
+                return files
+        except (yaml.YAMLError, KeyError, TypeError):
+            pass  # fall back to the files present
+    files = sorted(path.glob('*.mcap'), key=lambda p: (len(p.stem), p.stem))
     if not files:
         raise BagError(f'no .mcap file in {path}')
-    return files[0]
+    return files
 
 
 def read_messages(path: Path, topics: Optional[List[str]] = None) -> Iterator[Tuple[str, str, int, bytes]]:
-    """Yield ``(topic, type name, log time ns, CDR bytes)`` in log-time order."""
-    with open(bag_file(path), 'rb') as stream:
-        reader = make_reader(stream)
-        for schema, channel, message in reader.iter_messages(topics=topics, log_time_order=True):
-            yield channel.topic, schema.name, message.log_time, message.data
+    """Yield ``(topic, type name, log time ns, CDR bytes)``, in log-time order within each file."""
+    for file in bag_files(path):
+        with open(file, 'rb') as stream:
+            try:
+                reader = make_reader(stream)
+                for schema, channel, message in reader.iter_messages(topics=topics, log_time_order=True):
+                    yield channel.topic, schema.name, message.log_time, message.data
+            except (McapError, ValueError, EOFError, struct.error) as error:  # a truncated or damaged file
+                raise BagError(f'{file} is not a complete MCAP file ({type(error).__name__}: {error}); '
+                               f'try `ftde bag recover`') from error
+
+
+def recover(path: Path, out: Optional[Path] = None) -> Tuple[Path, int]:
+    """Rewrite a damaged bag (e.g. after SIGKILL) into a clean one with ``metadata.yaml``.
+
+    Every message in a complete chunk (or un-chunked record) is kept; a truncated tail is dropped.
+
+    Returns:
+        (path of the clean bag, number of messages recovered).
+    """
+    path = Path(path)
+    out = Path(out) if out is not None else path.with_name(path.name + '_recovered')
+    writer = BagWriter(out)
+    count = 0
+    try:
+        for file in bag_files(path):
+            schemas: Dict[int, Schema] = {}
+            channels: Dict[int, Channel] = {}
+            with open(file, 'rb') as stream:
+                try:
+                    for record in StreamReader(stream, skip_magic=False, emit_chunks=False).records:
+                        if isinstance(record, Schema):
+                            schemas[record.id] = record
+                        elif isinstance(record, Channel):
+                            channels[record.id] = record
+                        elif isinstance(record, Message) and record.channel_id in channels:
+                            channel = channels[record.channel_id]
+                            writer.add_topic(channel.topic, schemas[channel.schema_id].name,
+                                             channel.metadata.get('offered_qos_profiles'))
+                            writer.write(channel.topic, record.data, record.log_time)
+                            count += 1
+                except (McapError, EOFError, ValueError, KeyError, struct.error):
+                    pass  # the truncated tail: everything before it is kept
+    finally:
+        writer.close()
+    return out, count
 
 
 def local_time_stamp() -> str:
@@ -167,13 +313,10 @@ def local_time_stamp() -> str:
 
 
 def default_bag_path(folder: Path = Path('bags')) -> Path:
-    """``<folder>/ftde_<timestamp>``, unique within the folder."""
-    base = Path(folder) / f"ftde_{local_time_stamp()}"
+    """``<folder>/ftde_<local time>``, unique within the folder."""
+    base = Path(folder) / f'ftde_{local_time_stamp()}'
     candidate, suffix = base, 1
     while candidate.exists():
         candidate = Path(f'{base}_{suffix}')
         suffix += 1
     return candidate
-
-
-__all__ = ['BagError', 'BagWriter', 'bag_file', 'default_bag_path', 'qos_profiles_yaml', 'read_messages']

@@ -114,7 +114,12 @@ class ArmSimNode(Node):
             self._advance(torque)
 
     def _ready(self) -> bool:
-        return self._state_pub.get_subscription_count() >= self.wait_for_subscribers
+        """Whether to start: /joint_states has ``wait_for_subscribers`` subscribers and, if that
+        is not 0, ground truth and /clock have one each (a recorder), so nothing is lost."""
+        if self.wait_for_subscribers <= 0:
+            return True
+        return (self._state_pub.get_subscription_count() >= self.wait_for_subscribers
+                and self._truth_pub.get_subscription_count() >= 1 and self._clock_pub.get_subscription_count() >= 1)
 
     def _heartbeat(self) -> None:
         if time.monotonic() - self._command_wall_time > self.command_timeout and not self.finished and self._ready():

@@ -83,3 +83,85 @@ def test_bad_compression_refused(tmp_path):
     with pytest.raises(BagError, match='compression'):
         BagWriter(tmp_path / 'x', compression='gzip')
     assert not (tmp_path / 'x').exists()
+
+
+def _write_run(path, count, **options):
+    with BagWriter(path, **options) as writer:
+        writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
+        for k in range(count):
+            writer.write('/joint_states', serialize_message(
+                joint_state_msg(['j1'], [k * 1e-3], [0.0], [0.0], seconds_to_time(k * 1e-3))), k * 1_000_000)
+
+
+@pytest.mark.parametrize('options', [dict(max_file_bytes=8_000, chunk_size=4096),
+                                     dict(max_file_duration_s=0.25)])
+def test_split_bags_keep_every_message_across_files(tmp_path, options):
+    path = tmp_path / 'split'
+    _write_run(path, 1000, **options)
+    info = yaml.safe_load((path / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert len(info['relative_file_paths']) >= 3
+    assert [f['path'] for f in info['files']] == info['relative_file_paths']
+    assert sum(f['message_count'] for f in info['files']) == info['message_count'] == 1000
+    with AnyReader([path]) as reader:
+        times = [t for _, t, _ in reader.messages()]
+    assert times == [k * 1_000_000 for k in range(1000)]
+
+
+@pytest.mark.parametrize('compression', ['zstd', 'lz4', 'none'])
+def test_every_compression_reads_back(tmp_path, compression):
+    _write_run(tmp_path / compression, 100, compression=compression)
+    assert len(list(read_messages(tmp_path / compression))) == 100
+
+
+def test_truncated_bag_is_recovered_up_to_the_last_complete_chunk(tmp_path):
+    from ftde_msgs_py.bag import recover
+    path = tmp_path / 'crash'
+    _write_run(path, 2000, chunk_size=4096)
+    data_file = path / 'crash_0.mcap'
+    data = data_file.read_bytes()
+    data_file.write_bytes(data[:len(data) // 2])  # what a SIGKILL or power cut leaves
+    (path / 'metadata.yaml').unlink()
+    with pytest.raises(BagError, match='recover'):
+        list(read_messages(path))
+    clean, count = recover(path)
+    assert 500 < count < 2000
+    with AnyReader([clean]) as reader:
+        positions = [reader.deserialize(raw, c.msgtype).position[0] for c, _, raw in reader.messages()]
+    assert positions == pytest.approx([k * 1e-3 for k in range(count)])  # a prefix, in order, none invented
+
+
+class _FullDisk:
+    """A stream that fails like a full disk after ``limit`` bytes."""
+
+    def __init__(self, inner, limit):
+        self.inner, self.limit, self.bytes_written = inner, limit, 0
+
+    def write(self, data):
+        if self.bytes_written + len(data) > self.limit:
+            raise OSError(28, 'No space left on device')
+        self.bytes_written += len(data)
+        return self.inner.write(data)
+
+    def tell(self):
+        return self.inner.tell()
+
+    def close(self):
+        self.inner.close()
+
+
+def test_full_disk_is_a_clear_error_and_keeps_what_was_written(tmp_path, monkeypatch):
+    import ftde_msgs_py.bag as bag_module
+    real = bag_module._DurableFile
+    monkeypatch.setattr(bag_module, '_DurableFile', lambda path: _FullDisk(real(path), 30_000))
+    writer = BagWriter(tmp_path / 'full', chunk_size=4096)
+    writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
+    with pytest.raises(BagError, match='No space left'):
+        for k in range(10_000):
+            writer.write('/joint_states', serialize_message(joint_state_msg(['j1'], [float(k)], [0.0], [0.0])), k)
+    with pytest.raises(BagError, match='No space left'):
+        writer.close()  # the failure is reported again, not swallowed
+    assert (tmp_path / 'full' / 'metadata.yaml').is_file()
+    monkeypatch.undo()  # the disk has room again
+    from ftde_msgs_py.bag import recover
+    _, count = recover(tmp_path / 'full')
+    assert count > 100  # the chunks that made it to disk

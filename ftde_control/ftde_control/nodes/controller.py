@@ -24,6 +24,7 @@ import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -61,7 +62,8 @@ class ControllerNode(Node):
         self.create_subscription(JointState, topics.JOINT_STATES, self._on_joint_state, STATE_QOS)
         self.create_subscription(JointTrajectory, topics.REFERENCE, self._on_reference, 10)
         self._timer = self.create_timer(1.0 / self.config.rate_hz, self._on_tick)
-        self.create_timer(1.0, self._publish_diagnostics)
+        # health ticks in wall time, also when a simulation (and so sim time) has stopped
+        self.create_timer(1.0, self._publish_diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f'{self.config.law} on joints {list(self.config.joints)} at {self.config.rate_hz:g} Hz')
 
     # -- configuration -------------------------------------------------------------------------
@@ -91,7 +93,7 @@ class ControllerNode(Node):
         self._last_used_time: Optional[float] = None
         self._start_time: Optional[float] = None
         self._due = True  # the first sample is due at once: a lockstep simulation waits for it
-        self._last_feedback_wall = None
+        self._last_feedback_time = None
         self.commands_sent = 0
         self._status = (DiagnosticStatus.WARN, 'waiting for joint states')
         self._state_labels = ['t'] + [f'{field}:{joint}' for field in STATE_FIELDS for joint in config.joints]
@@ -99,7 +101,7 @@ class ControllerNode(Node):
     # -- inputs --------------------------------------------------------------------------------
     def _on_joint_state(self, msg: JointState) -> None:
         self._latest, self._latest_time = msg, time_to_seconds(msg.header.stamp)
-        self._last_feedback_wall = self.get_clock().now()
+        self._last_feedback_time = self.get_clock().now()
         if self._due:
             self._sample()
 
@@ -147,8 +149,8 @@ class ControllerNode(Node):
             config, self._pending_config = self._pending_config, None
             self._start(config)
             self.get_logger().info('parameters changed: law restarted')
-        stale = (self._last_feedback_wall is None or
-                 (self.get_clock().now() - self._last_feedback_wall).nanoseconds * 1e-9 > self.config.feedback_timeout)
+        stale = (self._last_feedback_time is None or
+                 (self.get_clock().now() - self._last_feedback_time).nanoseconds * 1e-9 > self.config.feedback_timeout)
         if stale and self._last_used_time is not None:
             if self._status[0] != DiagnosticStatus.ERROR:
                 self.get_logger().error('joint states stale: commanding stopped')

@@ -16,9 +16,11 @@ import importlib
 import signal
 import sys
 from pathlib import Path
+from typing import Optional
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -53,15 +55,26 @@ class RecorderNode(Node):
         self.declare_parameter('output', '', ParameterDescriptor(description='bag folder; empty: bags/ftde_<time>'))
         self.declare_parameter('topics', DEFAULT_TOPICS, ParameterDescriptor(description='topics to record'))
         self.declare_parameter('compression', 'zstd', ParameterDescriptor(description='zstd | lz4 | none'))
+        self.declare_parameter('chunk_size', 1 << 20, ParameterDescriptor(
+            description='uncompressed bytes per chunk; a crash loses at most the chunk being filled'))
+        self.declare_parameter('max_bag_size', 0, ParameterDescriptor(description='bytes per .mcap file; 0: no split'))
+        self.declare_parameter('max_bag_duration', 0.0, ParameterDescriptor(
+            description='seconds per .mcap file; 0: no split'))
         output = self.get_parameter('output').value
         self.wanted = list(self.get_parameter('topics').value)
         self.path = Path(output) if output else default_bag_path()
-        self.writer = BagWriter(self.path, compression=self.get_parameter('compression').value)
+        self.writer = BagWriter(self.path, compression=self.get_parameter('compression').value,
+                                chunk_size=self.get_parameter('chunk_size').value,
+                                max_file_bytes=self.get_parameter('max_bag_size').value,
+                                max_file_duration_s=float(self.get_parameter('max_bag_duration').value))
+        self.error: Optional[BagError] = None
         self._recorded = {}
+        self._announced = set()
         for name in self.wanted:
             if name in KNOWN_TYPES:
                 self._subscribe(name, KNOWN_TYPES[name])
-        self.create_timer(0.1, self._discover)
+        # graph discovery runs on the steady clock: under use_sim_time there may be no /clock yet
+        self.create_timer(0.1, self._discover, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._discover()
         self.get_logger().info(f'recording {self.wanted} to {self.path}')
 
@@ -69,6 +82,10 @@ class RecorderNode(Node):
         for name, types in self.get_topic_names_and_types():
             if name in self.wanted and name not in self._recorded and types:
                 self._subscribe(name, types[0])
+        for name in self.wanted:
+            if name not in self._announced and self.count_publishers(name) > 0:
+                self._announced.add(name)
+                print(f'recorder matched {name}', flush=True)  # orchestrators wait for this line
 
     def _subscribe(self, name: str, type_name: str) -> None:
         try:
@@ -82,7 +99,13 @@ class RecorderNode(Node):
             cls, name, lambda data, topic=name: self._write(topic, data), RECORDER_QOS, raw=True)
 
     def _write(self, topic: str, data: bytes) -> None:
-        self.writer.write(topic, data, self.get_clock().now().nanoseconds)
+        if self.error is not None:
+            return
+        try:
+            self.writer.write(topic, data, self.get_clock().now().nanoseconds)
+        except BagError as error:  # e.g. the disk is full: stop recording, keep what is on disk
+            self.error = error
+            self.get_logger().error(f'recording stopped: {error}')
 
     def close(self) -> None:
         self.writer.close()
@@ -100,8 +123,11 @@ def main(args=None) -> int:
         executor = EventsExecutor()
         executor.add_node(node)
         print(f'recorder ready: {node.path}', flush=True)
-        while not stop and rclpy.ok():
+        while not stop and rclpy.ok() and node.error is None:
             executor.spin_once(timeout_sec=0.05)
+        if node.error is not None:
+            print(f'recorder: {node.error}', file=sys.stderr)
+            code = 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except BagError as error:

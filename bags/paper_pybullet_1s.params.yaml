@@ -1,0 +1,26 @@
+arm_sim:
+  ros__parameters:
+    backend: pybullet
+    mode: lockstep
+    duration: 1.0
+    rate_hz: 1000.0
+    initial_positions:
+    - 0.2
+    - 0.2
+    disturbance: true
+    wait_for_subscribers: 2
+    use_sim_time: false
+controller:
+  ros__parameters:
+    law: ft_tde_ob
+    rate_hz: 1000.0
+    inertia_bar:
+    - 12.0
+    - 5.5
+    - 5.5
+    - 5.5
+    use_sim_time: true
+recorder:
+  ros__parameters:
+    output: /tmp/sample1/bag
+    use_sim_time: true

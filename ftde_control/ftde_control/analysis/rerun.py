@@ -1,0 +1,78 @@
+"""Re-run a recorded experiment through the controller core with other parameters.
+
+The recorded positions (from ``/joint_states``, exactly as the controller saw them, or
+``q_ref + error`` from its state), velocities, references and sample times are fed to a
+fresh law built from a controller parameter file; the recomputed torque is what those
+parameters would have commanded *on the same measurements* (open loop: the arm's response
+to the new torque is not simulated).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Dict, Optional
+
+import numpy as np
+import yaml
+from rclpy.serialization import deserialize_message
+from sensor_msgs.msg import JointState
+
+from ftde_msgs_py.bag import read_messages
+from ftde_msgs_py.conversions import JointStateReader, time_to_seconds
+
+from ..config import build_config
+from ..core.errors import ParameterError
+from .bags import JOINT_STATES_TOPIC, load_run
+from .metrics import RunRecord
+
+
+def controller_parameters(path: Path) -> Dict[str, object]:
+    """The flat controller parameters of a ROS parameter file (``controller: ros__parameters:``)."""
+    try:
+        content = yaml.safe_load(Path(path).read_text())
+    except yaml.YAMLError as error:
+        raise ParameterError(f'{path}: not valid YAML: {error}') from error
+    try:
+        tree = content['controller']['ros__parameters']
+    except (TypeError, KeyError) as error:
+        raise ParameterError(f'{path}: expected controller: ros__parameters: ...') from error
+
+    def flatten(node, prefix=''):
+        flat = {}
+        for key, value in node.items():
+            if isinstance(value, dict):
+                flat.update(flatten(value, f'{prefix}{key}.'))
+            else:
+                flat[f'{prefix}{key}'] = value
+        return flat
+
+    return {k: v for k, v in flatten(tree).items() if k != 'use_sim_time'}
+
+
+def rerun(bag: Path, params_file: Optional[Path]) -> Dict[str, object]:
+    """Recompute the torques of ``bag`` with the controller parameters in ``params_file``.
+
+    Returns:
+        ``{'record': RunRecord, 'recomputed': (N, n) N·m, 'law': name}``.
+    """
+    config = build_config(controller_parameters(params_file) if params_file else {})
+    record: RunRecord = load_run(bag)
+    if len(config.joints) != record.q.shape[1]:
+        raise ParameterError(f'{params_file} has {len(config.joints)} joints, the bag {record.q.shape[1]}')
+    reader = JointStateReader(config.joints)
+    measured = {}
+    for _topic, _type, _time, data in read_messages(bag, [JOINT_STATES_TOPIC]):
+        msg = deserialize_message(data, JointState)
+        measured[time_to_seconds(msg.header.stamp)] = msg
+    controller = config.make_controller()
+    torques = []
+    for k, t in enumerate(record.t):
+        msg = measured.get(t)
+        q = reader.positions(msg) if msg is not None else record.q[k]
+        dq = (reader.velocities(msg) if msg is not None else record.dq[k] if record.dq is not None else None)
+        if controller.needs_velocity and dq is None:
+            raise ParameterError(f'{config.law} needs velocities, and the bag has none at t = {t}')
+        if k == 0:
+            controller.reset(t, q)
+        torques.append(controller.step(t, q, record.q_ref[k], record.dq_ref[k], record.ddq_ref[k], dq))
+    return {'record': record, 'recomputed': np.array(torques), 'law': config.law}

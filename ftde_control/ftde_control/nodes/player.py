@@ -1,0 +1,129 @@
+"""``player``: replays a rosbag2 MCAP bag onto its topics, with /clock from the recorded times.
+
+Publishes each message's recorded CDR bytes unchanged, at its recorded log time scaled by
+``rate``, starting ``start_offset`` seconds into the bag, optionally looping; ``topics``
+selects (empty: all), and ``--ros-args -r old:=new`` remaps as for any node. With
+``publish_clock`` (default) it publishes ``/clock`` at each replayed time and leaves out a
+recorded ``/clock``, so subscribers with ``use_sim_time`` follow the bag. Works on any
+rosbag2 MCAP bag (or single ``.mcap`` file) whose message types are installed.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+import rclpy.time
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+
+from ftde_msgs_py import topics as default_topics
+from ftde_msgs_py.bag import BagError, read_messages
+from ftde_msgs_py.qos import CLOCK_QOS, RECORDER_QOS
+
+from .recorder import message_class
+
+
+class PlayerNode(Node):
+    """Replays a bag; see the module docstring."""
+
+    def __init__(self, **node_options) -> None:
+        """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
+        super().__init__('player', **node_options)
+        describe = lambda text: ParameterDescriptor(description=text)  # noqa: E731
+        self.declare_parameter('bag', '', describe('bag folder or .mcap file'))
+        self.declare_parameter('rate', 1.0, describe('playback speed factor (> 0)'))
+        self.declare_parameter('start_offset', 0.0, describe('seconds into the bag to start at'))
+        self.declare_parameter('loop', False, describe('start again at the end'))
+        self.declare_parameter('topics', [''], describe('topics to play; [""]: all'))
+        self.declare_parameter('publish_clock', True, describe('publish /clock from the recorded times'))
+        self.declare_parameter('wait_for_subscribers', 0, describe('wait until every topic has this many'))
+        self.bag = Path(self.get_parameter('bag').value)
+        self.rate = float(self.get_parameter('rate').value)
+        self.start_offset = float(self.get_parameter('start_offset').value)
+        self.loop = bool(self.get_parameter('loop').value)
+        self.selected = [t for t in self.get_parameter('topics').value if t]
+        self.publish_clock = bool(self.get_parameter('publish_clock').value)
+        self.wait_for_subscribers = int(self.get_parameter('wait_for_subscribers').value)
+        if not str(self.bag) or not self.rate > 0.0 or self.start_offset < 0.0:
+            raise ValueError('player needs bag:=PATH, rate > 0 and start_offset >= 0')
+        self._topic_publishers = {}
+        types = {}
+        for topic, type_name, _time, _data in read_messages(self.bag, self.selected or None):
+            types.setdefault(topic, type_name)
+        if self.publish_clock:
+            types.pop(default_topics.CLOCK, None)
+        if not types:
+            raise BagError(f'{self.bag} has none of the topics {self.selected or "(any)"}')
+        for topic, type_name in types.items():
+            self._topic_publishers[topic] = self.create_publisher(message_class(type_name), topic, RECORDER_QOS)
+        self._clock = self.create_publisher(Clock, default_topics.CLOCK, CLOCK_QOS) if self.publish_clock else None
+        self.played = 0
+        self.get_logger().info(f'playing {sorted(types)} from {self.bag} at {self.rate:g}x')
+
+    def ready(self) -> bool:
+        return all(p.get_subscription_count() >= self.wait_for_subscribers for p in self._topic_publishers.values())
+
+    def play_once(self, should_stop) -> None:
+        """Publish the bag once, paced by the recorded log times."""
+        first = None
+        wall_start = time.monotonic()
+        last_clock = None
+        for topic, _type, log_time, data in read_messages(self.bag, list(self._topic_publishers)):
+            if first is None:
+                first = log_time
+            offset = (log_time - first) * 1e-9 - self.start_offset
+            if offset < 0.0:
+                continue
+            delay = wall_start + offset / self.rate - time.monotonic()
+            if delay > 0.0:
+                time.sleep(delay)
+            if should_stop():
+                return
+            if self._clock is not None and log_time != last_clock:
+                self._clock.publish(Clock(clock=rclpy.time.Time(nanoseconds=log_time).to_msg()))
+                last_clock = log_time
+            self._topic_publishers[topic].publish(data)
+            self.played += 1
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    stop = []
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda *_: stop.append(True))
+    node = None
+    code = 0
+    try:
+        node = PlayerNode()
+        deadline = time.monotonic() + 30.0
+        while not node.ready() and not stop and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        print('player ready', flush=True)
+        while not stop:
+            node.play_once(lambda: bool(stop))
+            if not node.loop:
+                break
+        end = time.monotonic() + 0.5  # let reliable subscribers take the last messages
+        while time.monotonic() < end and not stop:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        print(f'player done: {node.played} messages', flush=True)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ValueError, BagError) as error:
+        print(f'player: {error}', file=sys.stderr)
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,147 @@
+"""`ftde analyze`, `ftde rerun` and `ftde bag recover` as a user runs them, on real bags."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import rclpy
+import rclpy.executors
+import rclpy.node
+import yaml
+from mcap.reader import make_reader
+from rclpy.context import Context
+from rosbags.highlevel import AnyReader
+from sensor_msgs.msg import JointState
+
+from ftde_msgs_py.bag import BagWriter, read_messages
+from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
+from ftde_msgs_py.qos import RECORDER_QOS
+
+REPO = Path(__file__).resolve().parents[2]
+SAMPLE = REPO / 'bags' / 'paper_pybullet_1s'
+BIN = Path(sys.executable).parent
+
+
+def ftde(*args, timeout=120):
+    return subprocess.run([str(BIN / 'ftde'), *map(str, args)], capture_output=True, text=True, timeout=timeout)
+
+
+def test_sample_bag_is_small_and_readable_by_independent_readers():
+    size = sum(f.stat().st_size for f in SAMPLE.iterdir())
+    assert size < 400_000
+    info = yaml.safe_load((SAMPLE / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    with AnyReader([SAMPLE]) as reader:
+        assert reader.message_count == info['message_count']
+        assert reader.start_time == info['starting_time']['nanoseconds_since_epoch']
+        for connection, _, raw in reader.messages():
+            reader.deserialize(raw, connection.msgtype)
+    with open(SAMPLE / 'paper_pybullet_1s_0.mcap', 'rb') as stream:
+        statistics = make_reader(stream).get_summary().statistics
+    assert statistics.message_count == info['message_count']
+
+
+def test_analyze_the_sample_bag(tmp_path):
+    result = ftde('analyze', SAMPLE, '--out', tmp_path, '--params', REPO / 'config' / 'controller_pybullet.yaml')
+    assert result.returncode == 0, result.stderr
+    metrics = json.loads((tmp_path / 'metrics.json').read_text())
+    assert metrics['response_time_s'] < 0.3
+    assert 0.0 < metrics['dissipation_ratio'] < 1.0
+    assert (tmp_path / 'overview.png').is_file() and (tmp_path / 'error_joint1.png').is_file()
+
+
+def test_analyze_a_real_arm_bag_without_ground_truth(tmp_path):
+    """Only joint states, commands and controller state: metrics that need truth are unavailable."""
+    bag = tmp_path / 'arm'
+    with BagWriter(bag) as writer:
+        for topic, _type, log_time, data in read_messages(SAMPLE, ['/joint_states', '/effort_controller/commands',
+                                                                   '/controller/state']):
+            writer.add_topic(topic, _type)
+            writer.write(topic, data, log_time)
+    result = ftde('analyze', bag, '--out', tmp_path / 'out', '--params', REPO / 'config' / 'controller_pybullet.yaml')
+    assert result.returncode == 0, result.stderr
+    metrics = json.loads((tmp_path / 'out' / 'metrics.json').read_text())
+    assert metrics['dissipation_ratio'] is None and metrics['response_time_s'] < 0.3
+    assert 'unavailable in this bag: ' in result.stdout and 'dissipation_ratio' in result.stdout
+
+
+def test_rerun_with_the_recorded_parameters_reproduces_every_torque(tmp_path):
+    result = ftde('rerun', SAMPLE, '--params', REPO / 'config' / 'controller_pybullet.yaml', '--out', tmp_path)
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / 'rerun.json').read_text())
+    assert summary['samples'] == 1001 and summary['max_abs_difference_nm'] == [0.0, 0.0]
+    assert (tmp_path / 'rerun.png').is_file()
+
+
+def test_rerun_with_other_gains_commands_differently(tmp_path):
+    params = tmp_path / 'soft.yaml'
+    params.write_text(yaml.safe_dump({'controller': {'ros__parameters': {
+        'inertia_bar': [12.0, 5.5, 5.5, 5.5], 'ft': {'l2': [10.0, 10.0]}}}}))
+    result = ftde('rerun', SAMPLE, '--params', params, '--out', tmp_path / 'out')
+    assert result.returncode == 0, result.stderr
+    assert min(json.loads((tmp_path / 'out' / 'rerun.json').read_text())['max_abs_difference_nm']) > 1.0
+
+
+def test_rerun_refuses_bad_parameters(tmp_path):
+    params = tmp_path / 'bad.yaml'
+    params.write_text('controller:\n  ros__parameters:\n    ft:\n      xi: 2.0\n')
+    result = ftde('rerun', SAMPLE, '--params', params, '--out', tmp_path / 'out')
+    assert result.returncode == 2 and 'xi' in result.stderr and 'Traceback' not in result.stderr
+
+
+def test_bag_without_controller_state_is_a_clear_error(tmp_path):
+    bag = tmp_path / 'only_states'
+    with BagWriter(bag) as writer:
+        writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
+        writer.write('/joint_states', bytes(64), 0)
+    result = ftde('analyze', bag, '--out', tmp_path / 'out')
+    assert result.returncode == 1 and '/controller/state' in result.stderr and 'Traceback' not in result.stderr
+
+
+def test_sigkilled_recorder_bag_is_recovered(tmp_path):
+    """A recorder killed with SIGKILL leaves no summary and no metadata.yaml: recover keeps every complete chunk."""
+    from ftde_control.demo import find_executable
+    domain = 90 + os.getpid() % 10
+    bag = tmp_path / 'killed'
+    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
+    recorder = subprocess.Popen([find_executable('ftde_control', 'recorder'), '--ros-args', '-p', f'output:={bag}',
+                                 '-p', 'chunk_size:=4096'], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True)
+    context = Context()
+    rclpy.init(context=context, domain_id=domain)
+    node = rclpy.node.Node('publisher', context=context)
+    publisher = node.create_publisher(JointState, '/joint_states', RECORDER_QOS)
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    try:
+        deadline = time.monotonic() + 15
+        while publisher.get_subscription_count() < 1 and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        settle = time.monotonic() + 0.5  # matching completes on the recorder's side too
+        while time.monotonic() < settle:
+            executor.spin_once(timeout_sec=0.05)
+        for k in range(3000):
+            publisher.publish(joint_state_msg(['j1'], [k * 1e-3], [0.0], [0.0], seconds_to_time(k * 1e-3)))
+            if k % 100 == 0:
+                executor.spin_once(timeout_sec=0.001)
+        end = time.monotonic() + 1.0
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.05)
+        recorder.send_signal(signal.SIGKILL)
+        recorder.communicate(timeout=10)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+    assert not (bag / 'metadata.yaml').exists()
+    result = ftde('bag', 'recover', bag)
+    assert result.returncode == 0, result.stderr
+    clean = Path(str(bag) + '_recovered')
+    with AnyReader([clean]) as reader:
+        positions = [reader.deserialize(raw, c.msgtype).position[0] for c, _, raw in reader.messages()]
+    assert len(positions) > 2000  # all but the chunk being filled (4 KiB ≈ 40 messages)
+    first = round(positions[0] / 1e-3)
+    assert positions == pytest.approx([(first + k) * 1e-3 for k in range(len(positions))])  # a gap-free run

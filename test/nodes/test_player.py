@@ -1,0 +1,109 @@
+"""The player as a process: record → play → record gives the same messages, also for foreign bags."""
+
+import os
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+from rclpy.serialization import serialize_message
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.typesys import Stores, get_typestore
+
+from ftde_control.demo import find_executable
+from ftde_msgs_py.bag import BagWriter, read_messages
+from ftde_msgs_py.conversions import joint_state_msg, labelled_array_msg, seconds_to_time, torque_msg
+
+TOPICS = ['/joint_states', '/effort_controller/commands', '/controller/state']
+
+
+def _own_bag(path: Path, steps: int = 300) -> Path:
+    with BagWriter(path) as writer:
+        writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
+        writer.add_topic('/effort_controller/commands', 'std_msgs/msg/Float64MultiArray')
+        writer.add_topic('/controller/state', 'std_msgs/msg/Float64MultiArray')
+        for k in range(steps):
+            t, stamp = k * 1e-3, seconds_to_time(k * 1e-3)
+            base = 1_000_000_000 + k * 1_000_000
+            writer.write('/joint_states', serialize_message(
+                joint_state_msg(['joint1', 'joint2'], [t, -t], [1.0, -1.0], [0.1 * k, 0.0], stamp)), base)
+            writer.write('/effort_controller/commands', serialize_message(torque_msg([0.1 * k, 0.0])), base + 10)
+            writer.write('/controller/state', serialize_message(labelled_array_msg(['t', 'x'], [t, 2 * t])), base + 20)
+    return path
+
+
+def _foreign_bag(path: Path, steps: int = 300) -> Path:
+    """A rosbag2 MCAP bag written by the rosbags library, not by ftde."""
+    typestore = get_typestore(Stores.ROS2_JAZZY)
+    JointState = typestore.types['sensor_msgs/msg/JointState']
+    Header = typestore.types['std_msgs/msg/Header']
+    Time = typestore.types['builtin_interfaces/msg/Time']
+    import numpy as np
+    with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+        connection = writer.add_connection('/joint_states', JointState.__msgtype__, typestore=typestore)
+        for k in range(steps):
+            msg = JointState(header=Header(stamp=Time(sec=0, nanosec=k * 1_000_000), frame_id=''),
+                             name=['shoulder', 'elbow'], position=np.array([k * 1e-3, 1.0]),
+                             velocity=np.array([0.5, 0.0]), effort=np.array([0.0, 0.0]))
+            writer.write(connection, 2_000_000_000 + k * 1_000_000, typestore.serialize_cdr(msg, JointState.__msgtype__))
+    return path
+
+
+def _record_playback(tmp_path: Path, source: Path, topics, domain: int, rate: float = 2.0):
+    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
+    copy = tmp_path / 'replayed'
+    recorder = subprocess.Popen([find_executable('ftde_control', 'recorder'), '--ros-args', '-p', f'output:={copy}',
+                                 '-p', f'topics:={topics!r}'.replace("'", '"')],
+                                env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert 'recorder ready' in recorder.stdout.readline()
+        player = subprocess.run([find_executable('ftde_control', 'player'), '--ros-args', '-p', f'bag:={source}',
+                                 '-p', f'rate:={rate}', '-p', 'wait_for_subscribers:=1'],
+                                env=env, capture_output=True, text=True, timeout=60)
+        assert player.returncode == 0, player.stderr
+        time.sleep(0.5)
+    finally:
+        recorder.send_signal(2)
+        recorder.communicate(timeout=15)
+    assert recorder.returncode == 0
+    return copy, player.stdout
+
+
+def _by_topic(bag, topics):
+    messages = {}
+    for topic, _type, _time, data in read_messages(bag, topics):
+        messages.setdefault(topic, []).append(data)
+    return messages
+
+
+def test_record_play_record_gives_the_same_messages(tmp_path, domain_id):
+    source = _own_bag(tmp_path / 'source')
+    copy, output = _record_playback(tmp_path, source, TOPICS + ['/clock'], domain_id)
+    assert 'player done: 900 messages' in output
+    original, replayed = _by_topic(source, TOPICS), _by_topic(copy, TOPICS)
+    assert {t: len(m) for t, m in replayed.items()} == {t: 300 for t in TOPICS}
+    assert replayed == original  # byte for byte, in order
+    clock = list(read_messages(copy, ['/clock']))
+    assert len(clock) == 900  # one /clock per replayed time stamp
+
+
+def test_plays_a_bag_written_by_another_library(tmp_path, domain_id):
+    source = _foreign_bag(tmp_path / 'foreign')
+    copy, _ = _record_playback(tmp_path, source, ['/joint_states'], domain_id)
+    assert _by_topic(copy, ['/joint_states']) == _by_topic(source, ['/joint_states'])
+
+
+def test_start_offset_and_topic_selection(tmp_path, domain_id):
+    source = _own_bag(tmp_path / 'source')
+    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain_id)}
+    result = subprocess.run([find_executable('ftde_control', 'player'), '--ros-args', '-p', f'bag:={source}',
+                             '-p', 'start_offset:=0.2', '-p', 'topics:=["/joint_states"]', '-p', 'rate:=10.0'],
+                            env=env, capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert 'player done: 100 messages' in result.stdout  # the last 0.1 s of 0.3 s, one topic
+
+
+def test_missing_bag_is_a_clear_error(tmp_path):
+    result = subprocess.run([find_executable('ftde_control', 'player'), '--ros-args', '-p',
+                             f'bag:={tmp_path / "nothing"}'], capture_output=True, text=True, timeout=30)
+    assert result.returncode == 2 and 'no bag at' in result.stderr
