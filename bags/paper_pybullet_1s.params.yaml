@@ -19,8 +19,9 @@ controller:
     - 5.5
     - 5.5
     - 5.5
+    use_measured_effort: true
     use_sim_time: true
 recorder:
   ros__parameters:
-    output: /tmp/sample1/bag
+    output: out/sample/bag
     use_sim_time: true

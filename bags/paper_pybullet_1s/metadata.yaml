@@ -5,7 +5,7 @@ rosbag2_bagfile_information:
     nanoseconds: 1000000000
   starting_time:
     nanoseconds_since_epoch: 0
-  message_count: 5010
+  message_count: 5004
   topics_with_message_count:
   - topic_metadata:
       name: /clock
@@ -16,7 +16,7 @@ rosbag2_bagfile_information:
         \ 854775807\n  lifespan: *id001\n  liveliness: automatic\n  liveliness_lease_duration:\
         \ *id001\n  avoid_ros_namespace_conventions: false\n"
       type_description_hash: ''
-    message_count: 1004
+    message_count: 1001
   - topic_metadata:
       name: /joint_states
       type: sensor_msgs/msg/JointState
@@ -26,7 +26,7 @@ rosbag2_bagfile_information:
         \ 854775807\n  lifespan: *id001\n  liveliness: automatic\n  liveliness_lease_duration:\
         \ *id001\n  avoid_ros_namespace_conventions: false\n"
       type_description_hash: ''
-    message_count: 1004
+    message_count: 1001
   - topic_metadata:
       name: /effort_controller/commands
       type: std_msgs/msg/Float64MultiArray
@@ -67,6 +67,6 @@ rosbag2_bagfile_information:
       nanoseconds_since_epoch: 0
     duration:
       nanoseconds: 1000000000
-    message_count: 5010
+    message_count: 5004
   custom_data: {}
   ros_distro: jazzy

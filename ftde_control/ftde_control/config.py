@@ -32,6 +32,8 @@ DEFAULTS: Dict[str, Tuple[Any, str]] = {
     'rate_hz': (1000.0, 'control rate, Hz'),
     'effort_limits': ([0.0], 'N m per joint (one value: all joints); 0: unlimited'),
     'feedback_timeout': (0.1, 's without new joint states before the controller stops commanding'),
+    'use_measured_effort': (False, 'TDE uses JointState.effort as the torque that acted (if the driver reports '
+                                   'the applied effort in N m), instead of the last command'),
     'inertia_bar': ([0.0], 'M-bar: n values (diagonal) or n*n (row-major); [0.0]: the two-link default'),
     'ft.xi': (0.8, 'exponent xi of Sig, 0 < xi < 1'),
     'ft.l0': ([1.0], 'L0 diagonal'),
@@ -72,6 +74,7 @@ class ControllerConfig:
     rate_hz: float
     feedback_timeout: float
     law_kwargs: Dict[str, Any]
+    use_measured_effort: bool
     reference_type: str
     reference: Any  # a reference object, or None for 'topic'
 
@@ -173,6 +176,9 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
                                        tuple(v['reference.components_frequency_hz']), offset=offset)
     else:
         reference = None
-    config = ControllerConfig(law, joints, rate_hz, timeout, kwargs, reference_type, reference)
+    if not isinstance(v['use_measured_effort'], bool):
+        raise ParameterError(f"use_measured_effort must be true or false, got {v['use_measured_effort']!r}")
+    config = ControllerConfig(law, joints, rate_hz, timeout, kwargs, v['use_measured_effort'], reference_type,
+                              reference)
     config.make_controller()  # surfaces every validation error of the library now
     return config

@@ -53,8 +53,10 @@ def write_params(out: Path, backend: str, law: str, duration: float, mode: str, 
         'arm_sim': {'ros__parameters': {'backend': backend, 'mode': mode, 'duration': duration, 'rate_hz': 1000.0,
                                         'initial_positions': [0.2, 0.2], 'disturbance': True,
                                         'wait_for_subscribers': 2, 'use_sim_time': False}},
+        # arm_sim reports the torque it applied in JointState.effort: in realtime mode commands
+        # can arrive a period late, and TDE must know what acted (config.py, use_measured_effort)
         'controller': {'ros__parameters': {'law': law, 'rate_hz': 1000.0, 'inertia_bar': INERTIA_BAR[backend],
-                                           'use_sim_time': True}},
+                                           'use_measured_effort': True, 'use_sim_time': True}},
         'recorder': {'ros__parameters': {'output': str(bag), 'use_sim_time': True}},
     }
     path = out / 'params.yaml'

@@ -207,3 +207,30 @@ def test_full_inertia_bar_is_applied_as_a_matrix():
     controller.reset(0.0, np.zeros(2))
     tau = controller.step(0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.array([1.0, -2.0]), dq=np.zeros(2))
     np.testing.assert_allclose(tau, inertia_bar @ np.array([1.0, -2.0]))
+
+
+@pytest.mark.parametrize('law', ['ft_tde', 'ft_tde_ob', 'tdc'])
+def test_applied_torque_equal_to_the_command_changes_nothing(law):
+    a, b = make_controller(law, 2), make_controller(law, 2)
+    for c in (a, b):
+        c.reset(0.0, np.array([0.2, 0.2]))
+    previous = None
+    for k in range(20):
+        t = k * 1e-3
+        args = (t, np.array([0.2 + 0.001 * k, 0.2]), np.zeros(2), np.ones(2), np.zeros(2), np.full(2, 0.01 * k))
+        tau_a = a.step(*args)
+        tau_b = b.step(*args, applied_torque=previous if previous is not None else np.zeros(2))
+        np.testing.assert_array_equal(tau_a, tau_b)
+        previous = tau_b
+
+
+def test_applied_torque_is_what_tde_subtracts():
+    controller = make_controller('ft_tde', 2)
+    z = np.zeros(2)
+    controller.reset(0.0, z)
+    controller.step(0.0, z, z, z, z, dq=z)
+    applied = np.array([3.0, -4.0])  # not what the law returned: e.g. a late command
+    dq1 = np.array([0.01, 0.02])
+    controller.step(1e-3, z, z, z, z, dq=dq1, applied_torque=applied)
+    np.testing.assert_allclose(controller.uncertainty_estimate,
+                               dq1 / 1e-3 - np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, applied))

@@ -74,5 +74,6 @@ def rerun(bag: Path, params_file: Optional[Path]) -> Dict[str, object]:
             raise ParameterError(f'{config.law} needs velocities, and the bag has none at t = {t}')
         if k == 0:
             controller.reset(t, q)
-        torques.append(controller.step(t, q, record.q_ref[k], record.dq_ref[k], record.ddq_ref[k], dq))
+        applied = reader.efforts(msg) if (config.use_measured_effort and msg is not None) else None
+        torques.append(controller.step(t, q, record.q_ref[k], record.dq_ref[k], record.ddq_ref[k], dq, applied))
     return {'record': record, 'recomputed': np.array(torques), 'law': config.law}

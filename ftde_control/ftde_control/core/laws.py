@@ -124,8 +124,13 @@ class Controller(ABC):
         self._reset(q, dq)
 
     def step(self, t: float, q: ArrayLike, q_ref: ArrayLike, dq_ref: ArrayLike, ddq_ref: ArrayLike,
-             dq: Optional[ArrayLike] = None) -> np.ndarray:
+             dq: Optional[ArrayLike] = None, applied_torque: Optional[ArrayLike] = None) -> np.ndarray:
         """One sample of the law at time ``t`` (s); returns the torque (n,) N·m, limited if configured.
+
+        ``applied_torque`` (n,) N·m is the torque that acted on the arm over the period ending at
+        ``t``, when it is measured (e.g. ``JointState.effort`` of a driver that reports the applied
+        effort). TDE (and the observer) then use it instead of assuming that the last returned
+        torque acted, which matters when commands reach the arm late or not at all.
 
         Raises:
             StateError: before :meth:`reset`.
@@ -148,9 +153,11 @@ class Controller(ABC):
             if dq is None:
                 raise InputError(f'{self.name} is a state-feedback law: step() needs the measured velocity dq')
             dq = vector('dq', dq)
-        torque, pending = self._compute(dt, q, q_ref, dq_ref, ddq_ref, dq)
+        if applied_torque is not None:
+            applied_torque = vector('applied_torque', applied_torque)
+        torque, pending = self._compute(dt, q, q_ref, dq_ref, ddq_ref, dq, applied_torque)
         if not all(map(math.isfinite, torque)):
-            self._raise_non_finite(t, q, q_ref, dq_ref, ddq_ref, dq, torque)
+            self._raise_non_finite(t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque, torque)
         limited = [min(max(x, -limit), limit) for x, limit in zip(torque, self._limits)] if self._limited \
             else torque
         self._commit(pending, limited)
@@ -167,10 +174,11 @@ class Controller(ABC):
             raise InputError(f'{self.name}: {name} must have shape ({self.n_joints},), got {array.shape}')
         return array.tolist()
 
-    def _raise_non_finite(self, t, q, q_ref, dq_ref, ddq_ref, dq, torque) -> None:
+    def _raise_non_finite(self, t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque, torque) -> None:
         inputs = {'t': [t], 'q': q, 'q_ref': q_ref, 'dq_ref': dq_ref, 'ddq_ref': ddq_ref}
-        if dq is not None:
-            inputs['dq'] = dq
+        for name, value in (('dq', dq), ('applied_torque', applied_torque)):
+            if value is not None:
+                inputs[name] = value
         bad = [name for name, value in inputs.items() if not all(map(math.isfinite, value))]
         if bad:
             raise InputError(f'{self.name}: non-finite input {", ".join(bad)}; state left unchanged')
@@ -181,8 +189,10 @@ class Controller(ABC):
         """Reset the law's own state."""
 
     @abstractmethod
-    def _compute(self, dt: float, q, q_ref, dq_ref, ddq_ref, dq) -> Tuple[List[float], Any]:
-        """Return (unlimited torque, n floats; pending state) without mutating anything."""
+    def _compute(self, dt: float, q, q_ref, dq_ref, ddq_ref, dq, applied) -> Tuple[List[float], Any]:
+        """Return (unlimited torque, n floats; pending state) without mutating anything.
+
+        ``applied`` is the measured torque of the last period, or ``None``."""
 
     @abstractmethod
     def _commit(self, pending: Any, applied_torque: List[float]) -> None:
@@ -215,9 +225,9 @@ class _TdeController(Controller):
     def _outer_loop(self, x1: List[float], x2: List[float]) -> List[float]:
         """v (n floats, rad/s²) from x1 = q − q_d (rad) and x2 = q̇ − q̇_d (rad/s)."""
 
-    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
+    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq, applied):
         if dt > 0.0 and self._has_history:
-            w_hat = self.tde.propose([(v - v0) / dt for v, v0 in zip(dq, self._previous_velocity)], dt)
+            w_hat = self.tde.propose([(v - v0) / dt for v, v0 in zip(dq, self._previous_velocity)], dt, applied)
         else:
             w_hat = self.tde.estimate_list
         v = self._outer_loop(_difference(q, q_ref), _difference(dq, dq_ref))
@@ -303,14 +313,16 @@ class FtTdeObController(Controller):
         self.tde.reset()
         self._observer_input = [0.0] * self.n_joints
 
-    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
+    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq, applied):
         observer = self.observer
         if dt > 0.0:
-            position, velocity = observer.propose(q, self._observer_input, dt)
+            observer_input = self._observer_input if applied is None else [
+                a + w for a, w in zip(self.tde.normalize(applied), self.tde.estimate_list)]
+            position, velocity = observer.propose(q, observer_input, dt)
         else:
             position, velocity = observer.position_list, observer.velocity_list
         if dt > 0.0 and self._has_history:
-            w_hat = self.tde.propose([(v - v0) / dt for v, v0 in zip(velocity, observer.velocity_list)], dt)
+            w_hat = self.tde.propose([(v - v0) / dt for v, v0 in zip(velocity, observer.velocity_list)], dt, applied)
         else:
             w_hat = self.tde.estimate_list
         v = self._law(_difference(q, q_ref), _difference(velocity, dq_ref))
@@ -347,7 +359,7 @@ class FidcController(Controller):
     def _reset(self, q: List[float], dq: Optional[List[float]]) -> None:
         pass
 
-    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq):
+    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq, applied):
         beta1, beta2, copysign = self.gains.beta1, self.gains.beta2, math.copysign
         acceleration = [dd - kp * copysign(abs(e) ** beta1, e) - kd * copysign(abs(de) ** beta2, de)
                         for e, de, dd, (kp, kd) in zip(_difference(q, q_ref), _difference(dq, dq_ref), ddq_ref,

@@ -17,7 +17,7 @@ observer-based law stable (see :mod:`ftde_control.core.observer`).
 from __future__ import annotations
 
 import math
-from typing import List, Sequence
+from typing import List, Optional, Sequence
 
 import numpy as np
 
@@ -51,19 +51,27 @@ class TimeDelayEstimator:
         """The committed ŵ, shape (n,), rad/s²."""
         return np.array(self.estimate_list)
 
-    def propose(self, mean_acceleration: Sequence[float], dt: float) -> List[float]:
+    def propose(self, mean_acceleration: Sequence[float], dt: float,
+                applied_torque: Optional[Sequence[float]] = None) -> List[float]:
         """The next estimate from the mean acceleration (n) rad/s² over the last ``dt`` s.
 
+        ``applied_torque`` (n, N·m) is the torque that acted over that period if it was
+        measured; by default, the one committed by the last :meth:`accept`.
         Pure: nothing changes until :meth:`accept`, so a step that fails loses nothing.
 
         Returns:
             ŵ, n floats, rad/s².
         """
-        raw = [a - b for a, b in zip(mean_acceleration, self._normalized_torque)]
+        normalized = self._normalized_torque if applied_torque is None else self.normalize(applied_torque)
+        raw = [a - b for a, b in zip(mean_acceleration, normalized)]
         if self._time_constant == 0.0:
             return raw
         beta = -math.expm1(-dt / self._time_constant)
         return [w + beta * (r - w) for w, r in zip(self.estimate_list, raw)]
+
+    def normalize(self, torque: Sequence[float]) -> List[float]:
+        """``M̄⁻¹τ`` for a torque (n) N·m, in rad/s²."""
+        return self._inertia_bar_inv.apply(torque)
 
     def accept(self, estimate: Sequence[float], torque: Sequence[float]) -> List[float]:
         """Commit ``estimate`` (n) and the torque (n) N·m applied from now; returns M̄⁻¹τ."""

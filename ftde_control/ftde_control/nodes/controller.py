@@ -178,7 +178,8 @@ class ControllerNode(Node):
             if self.reference is None:  # reference.type 'topic' before any trajectory: hold where we are
                 self.reference = TrajectoryReference([0.0], q[np.newaxis, :])
             q_ref, dq_ref, ddq_ref = self.reference.sample(t - self._start_time)
-            torque = self.controller.step(t, q, q_ref, dq_ref, ddq_ref, dq)
+            applied = self.reader.efforts(msg) if self.config.use_measured_effort else None
+            torque = self.controller.step(t, q, q_ref, dq_ref, ddq_ref, dq, applied)
         except (ConversionError, FtdeError) as error:
             self._status = (DiagnosticStatus.ERROR, str(error))
             self.get_logger().error(f'no command: {error}', throttle_duration_sec=1.0)
