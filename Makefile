@@ -34,6 +34,7 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_step.py
+	$(PY) benchmarks/bench_bags.py
 
 clean:
 	rm -rf $(VENV) $(OUT) build install log
