@@ -107,3 +107,17 @@ def test_missing_bag_is_a_clear_error(tmp_path):
     result = subprocess.run([find_executable('ftde_control', 'player'), '--ros-args', '-p',
                              f'bag:={tmp_path / "nothing"}'], capture_output=True, text=True, timeout=30)
     assert result.returncode == 2 and 'no bag at' in result.stderr
+
+
+def test_loop_plays_again_until_stopped(tmp_path, domain_id):
+    source = _own_bag(tmp_path / 'source', steps=100)  # 0.1 s of messages
+    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain_id)}
+    player = subprocess.Popen([find_executable('ftde_control', 'player'), '--ros-args', '-p', f'bag:={source}',
+                               '-p', 'loop:=true', '-p', 'rate:=1.0'], env=env, stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True)
+    time.sleep(1.5)
+    player.send_signal(2)
+    stdout, stderr = player.communicate(timeout=15)
+    assert player.returncode == 0, stderr
+    played = int(stdout.split('player done: ')[1].split()[0])
+    assert played > 3 * 300  # several passes over the 300 messages
