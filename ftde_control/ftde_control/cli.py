@@ -42,6 +42,10 @@ def _demo(args: argparse.Namespace) -> int:
           f'{summary["wall_s"]:.1f} s over DDS (domain {summary["ros_domain_id"]}), {summary["samples"]} samples')
     print(metrics_table({args.controller: summary['metrics']}))
     print(f'wrote {args.out}/bag, metrics.json, overview.png, params.yaml and the node logs')
+    if not summary['recording_complete']:
+        print('ftde demo: the bag misses samples (it must start at t = 0 and, in lockstep, hold every step)',
+              file=sys.stderr)
+        return 1
     failed = {name: code for name, code in summary['exit_codes'].items() if code != 0}
     if failed:
         print(f'ftde demo: nodes exited with errors: {failed}', file=sys.stderr)

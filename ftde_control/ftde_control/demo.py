@@ -52,7 +52,7 @@ def write_params(out: Path, backend: str, law: str, duration: float, mode: str, 
     params = {
         'arm_sim': {'ros__parameters': {'backend': backend, 'mode': mode, 'duration': duration, 'rate_hz': 1000.0,
                                         'initial_positions': [0.2, 0.2], 'disturbance': True,
-                                        'wait_for_subscribers': 2, 'use_sim_time': False}},
+                                        'wait_for_subscribers': 2, 'start_delay': 0.5, 'use_sim_time': False}},
         # arm_sim reports the torque it applied in JointState.effort: in realtime mode commands
         # can arrive a period late, and TDE must know what acted (config.py, use_measured_effort)
         'controller': {'ros__parameters': {'law': law, 'rate_hz': 1000.0, 'inertia_bar': INERTIA_BAR[backend],
@@ -146,8 +146,11 @@ def run_demo(out: Path, backend: str = 'pybullet', law: str = 'ft_tde_ob', durat
                 codes[name] = processes[name].stop()
     record = load_run(bag, np.array(INERTIA_BAR[backend]).reshape(2, 2), law=law)
     metrics = compute_metrics(record)
+    expected = int(round(duration * 1000.0))
+    complete = bool(record.t[0] == 0.0 and (mode == 'realtime' or record.t.size == expected))
     summary = {'backend': backend, 'law': law, 'mode': mode, 'duration_s': duration, 'ros_domain_id': domain,
                'wall_s': time.monotonic() - started, 'exit_codes': codes, 'samples': int(record.t.size),
+               'recording_complete': complete,
                'metrics': metrics}
     (out / 'metrics.json').write_text(json.dumps(summary, indent=2) + '\n')
     figure = overview_figure([record])

@@ -61,9 +61,11 @@ class ArmSimNode(Node):
         self.declare_parameter('effort_limit', 1e4, describe('commands beyond this magnitude (N m) are refused'))
         self.declare_parameter('wait_for_subscribers', 0,
                                describe('publish nothing until /joint_states has this many subscribers'))
+        self.declare_parameter('start_delay', 0.0, describe(
+            's to wait once subscribed, so that the subscribers have matched this node too'))
         p = {name: self.get_parameter(name).value for name in (
             'backend', 'mode', 'urdf', 'joints', 'rate_hz', 'initial_positions', 'gravity', 'disturbance',
-            'command_timeout', 'duration', 'effort_limit', 'wait_for_subscribers')}
+            'command_timeout', 'duration', 'effort_limit', 'wait_for_subscribers', 'start_delay')}
         if p['backend'] not in BACKENDS or p['mode'] not in MODES or not p['rate_hz'] > 0.0:
             raise ValueError(f"backend must be one of {BACKENDS}, mode one of {MODES}, rate_hz > 0; got {p}")
         self.joint_names = list(p['joints'])
@@ -81,6 +83,8 @@ class ArmSimNode(Node):
         self.duration = float(p['duration'])
         self.effort_limit = float(p['effort_limit'])
         self.wait_for_subscribers = int(p['wait_for_subscribers'])
+        self.start_delay = float(p['start_delay'])
+        self._subscribed_since: Optional[float] = None
         self.finished = False
         self.steps = 0
         self._command: Optional[np.ndarray] = None
@@ -116,10 +120,16 @@ class ArmSimNode(Node):
     def _ready(self) -> bool:
         """Whether to start: /joint_states has ``wait_for_subscribers`` subscribers and, if that
         is not 0, ground truth and /clock have one each (a recorder), so nothing is lost."""
-        if self.wait_for_subscribers <= 0:
-            return True
-        return (self._state_pub.get_subscription_count() >= self.wait_for_subscribers
-                and self._truth_pub.get_subscription_count() >= 1 and self._clock_pub.get_subscription_count() >= 1)
+        if self.wait_for_subscribers > 0 and self._subscribed_since is None:
+            if not (self._state_pub.get_subscription_count() >= self.wait_for_subscribers
+                    and self._truth_pub.get_subscription_count() >= 1
+                    and self._clock_pub.get_subscription_count() >= 1):
+                return False
+        if self._subscribed_since is None:
+            self._subscribed_since = time.monotonic()
+        # matching is seen first by the writer: give the readers' side time to match too,
+        # or a reliable, volatile topic drops what is published in between
+        return time.monotonic() - self._subscribed_since >= self.start_delay
 
     def _heartbeat(self) -> None:
         if time.monotonic() - self._command_wall_time > self.command_timeout and not self.finished and self._ready():

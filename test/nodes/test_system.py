@@ -31,7 +31,7 @@ def pybullet_runs(tmp_path_factory):
 def test_full_loop_converges_on_pybullet_and_every_process_exits_cleanly(pybullet_runs):
     (summary, _), _base = pybullet_runs
     assert summary['exit_codes'] == {'arm_sim': 0, 'controller': 0, 'recorder': 0}
-    assert summary['samples'] == 1000
+    assert summary['samples'] == 1000 and summary['recording_complete']
     assert summary['metrics']['response_time_s'] < 0.3
 
 
