@@ -43,7 +43,7 @@ def _demo(args: argparse.Namespace) -> int:
     print(metrics_table({args.controller: summary['metrics']}))
     print(f'wrote {args.out}/bag, metrics.json, overview.png, params.yaml and the node logs')
     if not summary['recording_complete']:
-        print('ftde demo: the bag misses samples (it must start at t = 0 and, in lockstep, hold every step)',
+        print('ftde demo: the bag misses samples (in lockstep it must hold every step from t = 0)',
               file=sys.stderr)
         return 1
     failed = {name: code for name, code in summary['exit_codes'].items() if code != 0}

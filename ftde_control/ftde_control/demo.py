@@ -147,7 +147,8 @@ def run_demo(out: Path, backend: str = 'pybullet', law: str = 'ft_tde_ob', durat
     record = load_run(bag, np.array(INERTIA_BAR[backend]).reshape(2, 2), law=law)
     metrics = compute_metrics(record)
     expected = int(round(duration * 1000.0))
-    complete = bool(record.t[0] == 0.0 and (mode == 'realtime' or record.t.size == expected))
+    # in lockstep every step is a sample from t = 0; in realtime the arm starts on its own clock
+    complete = bool(mode == 'realtime' or (record.t[0] == 0.0 and record.t.size == expected))
     summary = {'backend': backend, 'law': law, 'mode': mode, 'duration_s': duration, 'ros_domain_id': domain,
                'wall_s': time.monotonic() - started, 'exit_codes': codes, 'samples': int(record.t.size),
                'recording_complete': complete,

@@ -85,7 +85,11 @@ def test_arm_sim_refuses_unknown_backend():
 
 
 def test_realtime_mode_runs_at_wall_clock_rate_and_converges(tmp_path):
-    summary = run_demo(tmp_path / 'realtime', backend='analytic', duration=1.0, mode='realtime', show_progress=False)
+    # Realtime on a shared 2-core machine is timing-dependent (periods of 1–13 ms were seen, and
+    # commands arrive a period late): the claim tested is that it runs at wall-clock rate and
+    # tracks. An arm left alone drifts by ~0.7 rad RMS on this reference; lockstep gets 4e-5.
+    summary = run_demo(tmp_path / 'realtime', backend='analytic', duration=2.0, mode='realtime', show_progress=False)
     assert summary['exit_codes'] == {'arm_sim': 0, 'controller': 0, 'recorder': 0}
-    assert summary['wall_s'] >= 1.0  # one simulated second takes at least one real one
-    assert summary['metrics']['response_time_s'] is not None and summary['metrics']['response_time_s'] < 0.5
+    assert summary['wall_s'] >= 2.0  # simulated seconds take at least real ones
+    metrics = summary['metrics']
+    assert max(metrics['rms_error_rad']) < 0.05, metrics
