@@ -147,15 +147,15 @@ class ArmSimNode(Node):
         self._applied = torque
         # the time as the JointState stamp carries it (whole ns), so bags join on it exactly
         t = time_to_seconds(seconds_to_time(self.plant.time))
-        truth = np.concatenate([[t], self.plant.acceleration(torque), self.plant.disturbance(),
-                                torque])
-        self._truth_pub.publish(labelled_array_msg(self._labels, truth))
+        disturbance = self.plant.disturbance()
         try:
-            self.plant.step(torque, self.period)
+            acceleration = self.plant.step(torque, self.period)
         except PlantError as error:
             self.get_logger().error(f'simulation stopped: {error}')
             self.finished = True
             return
+        self._truth_pub.publish(labelled_array_msg(self._labels, np.concatenate([[t], acceleration, disturbance,
+                                                                                  torque])))
         self.steps += 1
         self._publish()
         if self.duration > 0.0 and self.plant.time >= self.duration - 1e-9:

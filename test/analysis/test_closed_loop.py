@@ -113,8 +113,10 @@ class ThreeJointArm:
     def step(self, tau, dt):
         def rhs(_t, s):
             return np.concatenate([s[3:], np.linalg.solve(self.mass_matrix(s[:3]), tau - self.bias(s[:3], s[3:]))])
+        start_acceleration = self.acceleration(tau)
         self.state = solve_ivp(rhs, (0.0, dt), self.state, rtol=1e-9, atol=1e-11).y[:, -1]
         self.time += dt
+        return start_acceleration
 
 
 @pytest.mark.parametrize('law', ['ft_tde', 'ft_tde_ob', 'tdc', 'fidc'])

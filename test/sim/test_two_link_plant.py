@@ -121,3 +121,10 @@ def test_divergence_is_an_error_and_keeps_the_last_good_state():
             plant.step(np.array([1e4, 1e4]), 1e-3)
     np.testing.assert_array_equal(plant.position, good_position)
     assert plant.time == good_time and np.all(np.isfinite(plant.position))
+
+
+def test_step_returns_the_acceleration_at_its_start():
+    plant = paper_two_link_plant()
+    tau = np.array([4.0, -2.0])
+    expected = plant.acceleration(tau)
+    np.testing.assert_array_equal(plant.step(tau, 1e-3), expected)

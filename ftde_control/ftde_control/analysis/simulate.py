@@ -52,9 +52,9 @@ def simulate(controller: Controller, plant, reference, duration: float, rate_hz:
         torque.append(tau)
         w_hat.append(controller.uncertainty_estimate)
         dq_hat.append(controller.velocity_estimate)
+        start_acceleration = plant.step(tau, dt)  # the true q̈ at t_k under τ_k
         if inertia_bar_inv is not None:
-            acceleration.append(plant.acceleration(tau))
-        plant.step(tau, dt)
+            acceleration.append(start_acceleration)
     has_w = inertia_bar_inv is not None
     torque = np.array(torque)
     w_true = np.array(acceleration) - torque @ inertia_bar_inv.T if has_w else None

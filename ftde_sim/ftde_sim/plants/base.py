@@ -32,8 +32,13 @@ class Plant(Protocol):
     def reset(self, q: np.ndarray, dq: np.ndarray, t: float = 0.0) -> None:
         """Set the state: q (n,) rad, q̇ (n,) rad/s, at time t (s)."""
 
-    def step(self, torque: np.ndarray, dt: float) -> None:
-        """Apply ``torque`` (n,) N·m, held constant, for ``dt`` seconds."""
+    def step(self, torque: np.ndarray, dt: float) -> np.ndarray:
+        """Apply ``torque`` (n,) N·m, held constant, for ``dt`` seconds.
+
+        Returns:
+            The true q̈ (n,) rad/s² at the start of the step (disturbance included): the ground
+            truth of TDE, which the integrator computes anyway.
+        """
 
     def acceleration(self, torque: np.ndarray) -> np.ndarray:
         """True q̈ (n,) rad/s² at the current state under ``torque`` (n,) N·m, disturbance included."""

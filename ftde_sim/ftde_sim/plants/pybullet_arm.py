@@ -113,12 +113,13 @@ class PybulletArm:
         d = self.disturbance_model
         return np.array([d(s[0], s[1]) for s in self._states()])
 
-    def step(self, torque: np.ndarray, dt: float) -> None:
+    def step(self, torque: np.ndarray, dt: float) -> np.ndarray:
         torque = np.asarray(torque, dtype=float)
         if not dt > 0.0 or not math.isfinite(dt):
             raise PlantError(f'dt must be finite and > 0, got {dt!r}')
         if torque.shape != (self.n_joints,) or not np.all(np.isfinite(torque)):
             raise PlantError(f'torque must be finite with shape ({self.n_joints},), got {torque!r}')
+        start_acceleration = self.acceleration(torque)
         substeps = max(1, math.ceil(dt / self.max_step - 1e-9))
         step_size = dt / substeps
         if step_size != self._step_size:
@@ -133,6 +134,7 @@ class PybulletArm:
         if not np.all(np.isfinite(self.position)):
             raise PlantError('the PyBullet simulation diverged')
         self.time += dt
+        return start_acceleration
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """M(q) (n, n), kg·m², from PyBullet's own model of the URDF."""

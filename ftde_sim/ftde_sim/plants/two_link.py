@@ -185,7 +185,7 @@ class TwoLinkPlant:
         ddq1, ddq2 = self.model.forward_dynamics_scalar(q1, q2, dq1, dq2, tau1 + d(q1, dq1), tau2 + d(q2, dq2))
         return dq1, dq2, ddq1, ddq2
 
-    def step(self, torque: np.ndarray, dt: float) -> None:
+    def step(self, torque: np.ndarray, dt: float) -> np.ndarray:
         if not dt > 0.0 or not math.isfinite(dt):
             raise PlantError(f'dt must be finite and > 0, got {dt!r}')
         tau1, tau2 = float(torque[0]), float(torque[1])
@@ -200,8 +200,11 @@ class TwoLinkPlant:
         d = self.disturbance_model
         a, b, c = d.velocity_squared, d.position, d.constant
         # Classic RK4, unrolled on plain floats: this loop is the reproduction's hot path.
+        start_acceleration = None
         for _ in range(substeps):
             a11, a12 = accel(q1, q2, v1, v2, tau1 + a * v1 * v1 + b * q1 + c, tau2 + a * v2 * v2 + b * q2 + c)
+            if start_acceleration is None:
+                start_acceleration = (a11, a12)
             p1, p2, w1, w2 = q1 + half * v1, q2 + half * v2, v1 + half * a11, v2 + half * a12
             a21, a22 = accel(p1, p2, w1, w2, tau1 + a * w1 * w1 + b * p1 + c, tau2 + a * w2 * w2 + b * p2 + c)
             p1, p2, u1, u2 = q1 + half * w1, q2 + half * w2, v1 + half * a21, v2 + half * a22
@@ -217,6 +220,7 @@ class TwoLinkPlant:
                              f'{self.time:.6f} s')
         self._state = (q1, q2, v1, v2)
         self.time += dt
+        return np.array(start_acceleration)
 
     def acceleration(self, torque: np.ndarray) -> np.ndarray:
         return np.array(self._derivative(self._state, float(torque[0]), float(torque[1]))[2:])
