@@ -63,8 +63,7 @@ def _analyze(args: argparse.Namespace) -> int:
     from .analysis.metrics import compute_metrics
     from .analysis.plots import error_figure, overview_figure, plt, torque_figure
     from .analysis.reproduce import metrics_table
-    from .analysis.rerun import controller_parameters
-    from .config import build_config, inertia_bar_parameter
+    from .config import build_config, controller_parameters, inertia_bar_parameter
     from .core.params import PAPER_TWO_LINK_INERTIA_BAR
 
     record = load_run(Path(args.bag), law=args.law)

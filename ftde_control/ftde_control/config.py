@@ -17,9 +17,11 @@ numbers use a sentinel (``-1.0`` or ``[]``) that means "the library default".
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
+import yaml
 
 from .core.errors import ParameterError
 from .core.laws import LAW_PARAMETERS, Controller, make_controller
@@ -182,3 +184,26 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
                               reference)
     config.make_controller()  # surfaces every validation error of the library now
     return config
+
+
+def controller_parameters(path: Path) -> Dict[str, object]:
+    """The flat controller parameters of a ROS parameter file (``controller: ros__parameters:``)."""
+    try:
+        content = yaml.safe_load(Path(path).read_text())
+    except yaml.YAMLError as error:
+        raise ParameterError(f'{path}: not valid YAML: {error}') from error
+    try:
+        tree = content['controller']['ros__parameters']
+    except (TypeError, KeyError) as error:
+        raise ParameterError(f'{path}: expected controller: ros__parameters: ...') from error
+
+    def flatten(node, prefix=''):
+        flat = {}
+        for key, value in node.items():
+            if isinstance(value, dict):
+                flat.update(flatten(value, f'{prefix}{key}.'))
+            else:
+                flat[f'{prefix}{key}'] = value
+        return flat
+
+    return {k: v for k, v in flatten(tree).items() if k != 'use_sim_time'}

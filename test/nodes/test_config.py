@@ -4,27 +4,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
-from ftde_control.config import DEFAULTS, build_config
+from ftde_control.config import DEFAULTS, build_config, controller_parameters
 from ftde_control.core import ParameterError
 from ftde_control.demo import INERTIA_BAR
 
 CONFIG = Path(__file__).resolve().parents[2] / 'config'
 
 
-def _flatten(tree, prefix=''):
-    flat = {}
-    for key, value in tree.items():
-        if isinstance(value, dict):
-            flat.update(_flatten(value, f'{prefix}{key}.'))
-        else:
-            flat[f'{prefix}{key}'] = value
-    return flat
-
-
 def _controller_params(name):
-    return _flatten(yaml.safe_load((CONFIG / name).read_text())['controller']['ros__parameters'])
+    return controller_parameters(CONFIG / name)
 
 
 def test_defaults_are_the_paper_arm():

@@ -13,40 +13,16 @@ from pathlib import Path
 from typing import Dict, Optional
 
 import numpy as np
-import yaml
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from ftde_msgs_py.bag import read_messages
 from ftde_msgs_py.conversions import JointStateReader, time_to_seconds
 
-from ..config import build_config
+from ..config import build_config, controller_parameters
 from ..core.errors import ParameterError
 from .bags import JOINT_STATES_TOPIC, load_run
 from .metrics import RunRecord
-
-
-def controller_parameters(path: Path) -> Dict[str, object]:
-    """The flat controller parameters of a ROS parameter file (``controller: ros__parameters:``)."""
-    try:
-        content = yaml.safe_load(Path(path).read_text())
-    except yaml.YAMLError as error:
-        raise ParameterError(f'{path}: not valid YAML: {error}') from error
-    try:
-        tree = content['controller']['ros__parameters']
-    except (TypeError, KeyError) as error:
-        raise ParameterError(f'{path}: expected controller: ros__parameters: ...') from error
-
-    def flatten(node, prefix=''):
-        flat = {}
-        for key, value in node.items():
-            if isinstance(value, dict):
-                flat.update(flatten(value, f'{prefix}{key}.'))
-            else:
-                flat[f'{prefix}{key}'] = value
-        return flat
-
-    return {k: v for k, v in flatten(tree).items() if k != 'use_sim_time'}
 
 
 def rerun(bag: Path, params_file: Optional[Path]) -> Dict[str, object]:

@@ -10,7 +10,6 @@ rosbag2 MCAP bag (or single ``.mcap`` file) whose message types are installed.
 
 from __future__ import annotations
 
-import signal
 import sys
 import time
 from pathlib import Path
@@ -26,6 +25,7 @@ from ftde_msgs_py import topics as default_topics
 from ftde_msgs_py.bag import BagError, read_messages
 from ftde_msgs_py.qos import CLOCK_QOS, RECORDER_QOS
 
+from . import init_with_stop_signals
 from .recorder import message_class
 
 
@@ -93,24 +93,21 @@ class PlayerNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    stop = []
-    for signum in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(signum, lambda *_: stop.append(True))
+    stopped = init_with_stop_signals(args)
     node = None
     code = 0
     try:
         node = PlayerNode()
         deadline = time.monotonic() + 30.0
-        while not node.ready() and not stop and time.monotonic() < deadline:
+        while not node.ready() and not stopped() and time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.05)
         print('player ready', flush=True)
-        while not stop:
-            node.play_once(lambda: bool(stop))
+        while not stopped():
+            node.play_once(stopped)
             if not node.loop:
                 break
         end = time.monotonic() + 0.5  # let reliable subscribers take the last messages
-        while time.monotonic() < end and not stop:
+        while time.monotonic() < end and not stopped():
             rclpy.spin_once(node, timeout_sec=0.05)
         print(f'player done: {node.played} messages', flush=True)
     except (KeyboardInterrupt, ExternalShutdownException):

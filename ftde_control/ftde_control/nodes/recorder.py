@@ -13,7 +13,6 @@ loops stop on SIGINT where its ``spin()`` was seen not to.
 from __future__ import annotations
 
 import importlib
-import signal
 import sys
 from pathlib import Path
 from typing import Optional
@@ -28,6 +27,8 @@ from rclpy.node import Node
 from ftde_msgs_py import topics as default_topics
 from ftde_msgs_py.bag import BagError, BagWriter, default_bag_path, qos_profiles_yaml
 from ftde_msgs_py.qos import RECORDER_QOS
+
+from . import init_with_stop_signals
 
 DEFAULT_TOPICS = [default_topics.JOINT_STATES, default_topics.EFFORT_COMMANDS, '/controller/state',
                   '/arm_sim/ground_truth', default_topics.CLOCK]
@@ -112,10 +113,7 @@ class RecorderNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    stop = []
-    for signum in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(signum, lambda *_: stop.append(True))
+    stopped = init_with_stop_signals(args)
     node = None
     code = 0
     try:
@@ -123,7 +121,7 @@ def main(args=None) -> int:
         executor = EventsExecutor()
         executor.add_node(node)
         print(f'recorder ready: {node.path}', flush=True)
-        while not stop and rclpy.ok() and node.error is None:
+        while not stopped() and rclpy.ok() and node.error is None:
             executor.spin_once(timeout_sec=0.05)
         if node.error is not None:
             print(f'recorder: {node.error}', file=sys.stderr)
