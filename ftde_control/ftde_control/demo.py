@@ -1,7 +1,7 @@
 """``ftde demo``: the paper's tracking task as three ROS 2 processes over real DDS.
 
-Starts ``recorder``, ``controller`` and ``arm_sim`` as separate processes on a private
-``ROS_DOMAIN_ID``, runs the scenario for ``--duration`` simulated seconds, stops every
+Starts ``recorder``, ``controller`` and ``arm_sim`` as separate processes on a
+``ROS_DOMAIN_ID`` where no other node is seen, runs the scenario for ``--duration`` simulated seconds, stops every
 process with SIGINT and reaps it, then analyses the bag (the metrics of ``ftde
 reproduce``, from the recording). Exits non-zero if tracking did not converge or any node
 failed.
@@ -45,6 +45,33 @@ def find_executable(package: str, name: str) -> str:
     if found is None:
         raise DemoError(f'cannot find executable {name} of {package}; run `make venv` or source a colcon install')
     return found
+
+
+def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> int:
+    """A ROS_DOMAIN_ID in 1..100 in which no other node is seen within ``listen_s`` seconds."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+
+    generator = random.SystemRandom()
+    domain = generator.randint(1, 100)
+    for _ in range(candidates):
+        context = Context()
+        rclpy.init(context=context, domain_id=domain)
+        node = Node('ftde_demo_probe', context=context)
+        try:
+            deadline = time.monotonic() + listen_s
+            others = []
+            while time.monotonic() < deadline and not others:
+                time.sleep(0.05)
+                others = [name for name in node.get_node_names() if name != 'ftde_demo_probe']
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown(context=context)
+        if not others:
+            return domain
+        domain = generator.randint(1, 100)
+    raise DemoError(f'no free ROS_DOMAIN_ID found in {candidates} tries')
 
 
 def write_params(out: Path, backend: str, law: str, duration: float, mode: str, bag: Path) -> Path:
@@ -106,7 +133,7 @@ def run_demo(out: Path, backend: str = 'pybullet', law: str = 'ft_tde_ob', durat
     if bag.exists():
         shutil.rmtree(bag)
     params = write_params(out, backend, law, duration, mode, bag)
-    domain = domain_id if domain_id is not None else random.SystemRandom().randint(1, 100)
+    domain = domain_id if domain_id is not None else pick_domain_id()
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'}
     args = ['--ros-args', '--params-file', str(params)]
     processes: Dict[str, _Process] = {}

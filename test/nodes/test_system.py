@@ -1,6 +1,7 @@
 """The three nodes as separate processes over real DDS, as `ftde demo` runs them."""
 
 import subprocess
+import time
 from pathlib import Path
 
 import numpy as np
@@ -93,3 +94,29 @@ def test_realtime_mode_runs_at_wall_clock_rate_and_converges(tmp_path):
     assert summary['wall_s'] >= 2.0  # simulated seconds take at least real ones
     metrics = summary['metrics']
     assert max(metrics['rms_error_rad']) < 0.05, metrics
+
+
+def test_picked_domain_is_free(monkeypatch):
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+
+    from ftde_control import demo
+    domain = demo.pick_domain_id(listen_s=0.3)
+    assert 1 <= domain <= 100
+    context = Context()
+    rclpy.init(context=context, domain_id=domain)
+    squatter = Node('squatter', context=context)
+    try:
+        time.sleep(0.3)
+
+        class Always:  # every candidate is the squatted domain
+            def randint(self, a, b):
+                return domain
+
+        monkeypatch.setattr(demo.random, 'SystemRandom', Always)
+        with pytest.raises(demo.DemoError, match='no free'):
+            demo.pick_domain_id(candidates=2, listen_s=1.0)
+    finally:
+        squatter.destroy_node()
+        rclpy.try_shutdown(context=context)

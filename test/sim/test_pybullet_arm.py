@@ -73,3 +73,36 @@ def test_bad_urdf_and_joint_names_are_plant_errors(tmp_path):
         PybulletArm(tmp_path / 'missing.urdf')
     with pytest.raises(PlantError, match='elbow'):
         PybulletArm(joint_names=['joint1', 'elbow'])
+
+
+THREE_LINK_URDF = """<?xml version="1.0"?>
+<robot name="three_link">
+  <link name="base"><inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+""" + ''.join(f"""
+  <link name="l{i}"><inertial><origin xyz="0.5 0 0"/><mass value="1.0"/>
+    <inertia ixx="0.5" ixy="0" ixz="0" iyy="0.5" iyz="0" izz="1.0"/></inertial></link>
+  <joint name="j{i}" type="revolute"><parent link="{'base' if i == 0 else f'l{i - 1}'}"/><child link="l{i}"/>
+    <origin xyz="{0.0 if i == 0 else 0.5} 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="100" velocity="10"/>
+    <dynamics damping="0" friction="0"/></joint>""" for i in range(3)) + "\n</robot>\n"
+
+
+def test_any_urdf_three_joints_with_gravity(tmp_path):
+    """A URDF the project does not ship: three joints, gravity in the plane, FT-TDE-OB tracks."""
+    from ftde_control.core import SineReference
+    urdf = tmp_path / 'three_link.urdf'
+    urdf.write_text(THREE_LINK_URDF)
+    arm = PybulletArm(urdf, gravity=9.81)
+    try:
+        assert arm.joint_names == ('j0', 'j1', 'j2')
+        arm.reset(np.array([0.3, -0.2, 0.1]))
+        grid = configuration_grid([0.0, -1.5, -1.5], [0.0, 1.5, 1.5], 9)
+        # a coupled arm needs a full M̄ (its diagonal alone gives ‖I − M⁻¹M̄‖ = 5): 0.6·M(0) gives 0.80
+        inertia_bar = 0.6 * arm.mass_matrix(np.zeros(3))
+        assert tde_contraction(arm.mass_matrix, inertia_bar, grid) < 1.0  # (A5) for this arm
+        reference = SineReference(3, amplitude=[0.4, 0.3, 0.2], frequency_hz=[0.5, 0.7, 0.9])
+        metrics = compute_metrics(simulate(make_controller('ft_tde_ob', 3, inertia_bar=inertia_bar), arm,
+                                           reference, 2.0), steady_from=1.0)
+    finally:
+        arm.close()
+    assert metrics['response_time_s'] < 0.5
+    assert max(metrics['steady_max_abs_error_rad']) < 1e-3
