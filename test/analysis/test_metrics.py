@@ -10,7 +10,6 @@ from ftde_control.core import FtHinfGains, ParameterError
 
 def _record(error, torque=None, **extra):
     t = np.arange(error.shape[0]) * 0.5
-    n = error.shape[1]
     zeros = np.zeros_like(error)
     return RunRecord(law='x', t=t, q=error, q_ref=zeros, dq_ref=zeros, ddq_ref=zeros,
                      torque=zeros if torque is None else torque, **extra)

@@ -1,6 +1,5 @@
 """rosbag2 MCAP bags, read back by readers the project did not write (rosbags, mcap)."""
 
-import numpy as np
 import pytest
 import yaml
 from mcap.reader import make_reader

@@ -1,7 +1,6 @@
 """The controller node in-process over real DDS: inputs by name, position-only, parameters."""
 
 import numpy as np
-import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
@@ -152,7 +151,6 @@ def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_u
 
 
 def test_diagnostics_report_tracking(ros_context, spin_until):
-    import rclpy.node
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     executor = SingleThreadedExecutor(context=ros_context)
     controller = ControllerNode(context=ros_context)

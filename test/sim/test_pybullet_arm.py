@@ -7,9 +7,7 @@ from ftde_control.analysis import compute_metrics, simulate
 from ftde_control.core import PAPER_TWO_LINK_INERTIA_BAR, configuration_grid, make_controller, paper_reference, \
     tde_contraction
 from ftde_control.demo import INERTIA_BAR
-from ftde_sim.plants import (TABLE1_ACTUAL, PaperDisturbance, PlantError, PybulletArm, TwoLinkModel,
-                             TwoLinkPlant)
-from ftde_sim.plants.two_link import NO_DISTURBANCE
+from ftde_sim.plants import (TABLE1_ACTUAL, PaperDisturbance, PlantError, PybulletArm, TwoLinkModel)
 
 
 @pytest.fixture
