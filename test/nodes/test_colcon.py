@@ -10,7 +10,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 PACKAGES = ('ftde_msgs_py', 'ftde_sim', 'ftde_control')
-EXECUTABLES = {'ftde_control': ('controller', 'recorder', 'ftde'), 'ftde_sim': ('arm_sim',)}
+EXECUTABLES = {'ftde_control': ('controller', 'recorder', 'player', 'ftde'), 'ftde_sim': ('arm_sim',)}
 
 
 @pytest.fixture(scope='module')
