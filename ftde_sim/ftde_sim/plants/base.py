@@ -21,6 +21,10 @@ class Plant(Protocol):
         time: simulated time, s.
         position: q, shape (n,), rad.
         velocity: q̇, shape (n,), rad/s.
+
+    A plant may also offer ``step_floats(torque, dt) -> (q, q̇, q̈_start)``: :meth:`step` on a
+    sequence of n floats, returning the state after the step and the start acceleration as
+    lists of n floats. Offline simulations use it when present, to skip numpy conversions.
     """
 
     n_joints: int

@@ -2,15 +2,23 @@
 
 :class:`TwoLinkModel` satisfies ``ftde_control.core.RigidBodyModel``, so it also serves as
 FIDC's nominal model (with :data:`TABLE1_NOMINAL`) and for the (A5) check of M̄.
+
+The forward dynamics and the RK4 step are compiled with numba: they are the inner loop of
+every offline run (4 evaluations per 1 ms step), where CPython spent ~4 µs a step on a
+hundred float operations and numba spends ~0.3 µs. ``cache=True`` keeps the machine code
+next to this file, so only the first import on a machine pays the ~1 s compilation (later
+imports load it in ~0.2 s). With
+``error_model='numpy'`` a blow-up gives inf/nan (caught by :meth:`TwoLinkPlant.step`), not an exception.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Sequence, Tuple
+from typing import List, Sequence, Tuple
 
 import numpy as np
+from numba import float64, int64, njit, types
 
 from .base import PlantError
 
@@ -54,6 +62,83 @@ TABLE1_ACTUAL = TwoLinkParameters(r1=1.0, r2=0.8, J1=5.0, J2=5.0, m1=0.5, m2=1.5
 TABLE1_NOMINAL = TwoLinkParameters(r1=1.2, r2=0.9, J1=4.5, J2=5.1, m1=0.6, m2=1.3)
 
 
+#: (m11 at q2 = π/2, m12 at q2 = π/2, m22, m2 r1 r2, (m1+m2) g r1, m2 g r2): what eq. (23) needs
+ModelConstants = Tuple[float, float, float, float, float, float]
+
+# Explicit signatures compile (or load from the cache) at import, so no step pays for it later.
+_PAIR, _TRIPLE, _QUAD = types.UniTuple(float64, 2), types.UniTuple(float64, 3), types.UniTuple(float64, 4)
+_CONSTANTS = types.UniTuple(float64, 6)
+_KERNEL = {'cache': True, 'nogil': True, 'error_model': 'numpy'}
+
+
+@njit(_PAIR(_CONSTANTS, float64, float64, float64, float64, float64, float64), **_KERNEL)
+def _forward_dynamics(constants, q1, q2, dq1, dq2, f1, f2):  # pragma: no cover - compiled
+    """Solve ``M q̈ = f − C q̇ − G`` of eq. (23) by the explicit 2×2 inverse (plain floats)."""
+    m11_const, m12_const, m22, coupling, g1, g2 = constants
+    c2 = math.cos(q2)
+    b = coupling * math.sin(q2)
+    m11 = m11_const + 2.0 * coupling * c2
+    m12 = m12_const + coupling * c2
+    r1 = f1 + 2.0 * b * dq2 * dq1 + b * dq2 * dq2
+    r2 = f2 - b * dq1 * dq1
+    if g1 != 0.0 or g2 != 0.0:
+        c12 = math.cos(q1 + q2)
+        r1 -= g1 * math.cos(q1) + g2 * c12
+        r2 -= g2 * c12
+    det = m11 * m22 - m12 * m12
+    return (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
+
+
+@njit(_PAIR(_CONSTANTS, float64, float64, float64, float64, float64, float64), **_KERNEL)
+def _inverse_dynamics(constants, q1, q2, dq1, dq2, ddq1, ddq2):  # pragma: no cover - compiled
+    """``τ = M q̈ + C q̇ + G`` of eq. (23) (plain floats)."""
+    m11_const, m12_const, m22, coupling, g1, g2 = constants
+    c2 = math.cos(q2)
+    b = coupling * math.sin(q2)
+    m11 = m11_const + 2.0 * coupling * c2
+    m12 = m12_const + coupling * c2
+    tau1 = m11 * ddq1 + m12 * ddq2 - 2.0 * b * dq2 * dq1 - b * dq2 * dq2
+    tau2 = m12 * ddq1 + m22 * ddq2 + b * dq1 * dq1
+    if g1 != 0.0 or g2 != 0.0:
+        c12 = math.cos(q1 + q2)
+        tau1 += g1 * math.cos(q1) + g2 * c12
+        tau2 += g2 * c12
+    return tau1, tau2
+
+
+@njit(types.Tuple((_QUAD, _PAIR))(_CONSTANTS, _TRIPLE, _QUAD, float64, float64, float64, int64), **_KERNEL)
+def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):  # pragma: no cover - compiled
+    """``substeps`` classic RK4 steps of length h (s) under the held torque τ plus τ_d.
+
+    ``disturbance`` is (a, b, c) of ``τ_d = a q̇² + b q + c`` per joint; ``state`` is
+    (q1, q2, q̇1, q̇2). Returns the new state and the acceleration at the start (rad/s²).
+    """
+    a, b, c = disturbance
+    q1, q2, v1, v2 = state
+    half = 0.5 * h
+    sixth = h / 6.0
+    start1, start2 = 0.0, 0.0
+    for i in range(substeps):
+        a11, a12 = _forward_dynamics(constants, q1, q2, v1, v2,
+                                     tau1 + a * v1 * v1 + b * q1 + c, tau2 + a * v2 * v2 + b * q2 + c)
+        if i == 0:
+            start1, start2 = a11, a12
+        p1, p2, w1, w2 = q1 + half * v1, q2 + half * v2, v1 + half * a11, v2 + half * a12
+        a21, a22 = _forward_dynamics(constants, p1, p2, w1, w2,
+                                     tau1 + a * w1 * w1 + b * p1 + c, tau2 + a * w2 * w2 + b * p2 + c)
+        p1, p2, u1, u2 = q1 + half * w1, q2 + half * w2, v1 + half * a21, v2 + half * a22
+        a31, a32 = _forward_dynamics(constants, p1, p2, u1, u2,
+                                     tau1 + a * u1 * u1 + b * p1 + c, tau2 + a * u2 * u2 + b * p2 + c)
+        p1, p2, s1, s2 = q1 + h * u1, q2 + h * u2, v1 + h * a31, v2 + h * a32
+        a41, a42 = _forward_dynamics(constants, p1, p2, s1, s2,
+                                     tau1 + a * s1 * s1 + b * p1 + c, tau2 + a * s2 * s2 + b * p2 + c)
+        q1 += sixth * (v1 + 2.0 * w1 + 2.0 * u1 + s1)
+        q2 += sixth * (v2 + 2.0 * w2 + 2.0 * u2 + s2)
+        v1 += sixth * (a11 + 2.0 * a21 + 2.0 * a31 + a41)
+        v2 += sixth * (a12 + 2.0 * a22 + 2.0 * a32 + a42)
+    return (q1, q2, v1, v2), (start1, start2)
+
+
 class TwoLinkModel:
     """Eq. (23) for given parameters, plus the gravity term ``G(q)`` of point masses.
 
@@ -74,6 +159,8 @@ class TwoLinkModel:
         self._coupling = p.m2 * p.r1 * p.r2
         self._g1 = (p.m1 + p.m2) * p.gravity * p.r1
         self._g2 = p.m2 * p.gravity * p.r2
+        self.constants: ModelConstants = (self._m11_const, self._m12_const, self._m22, self._coupling,
+                                          self._g1, self._g2)
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         c2 = math.cos(q[1])
@@ -91,24 +178,16 @@ class TwoLinkModel:
 
     def forward_dynamics_scalar(self, q1: float, q2: float, dq1: float, dq2: float,
                                 f1: float, f2: float) -> tuple:
-        """q̈ for generalized force ``f`` (τ + τ_d), in plain floats: the plant's hot path.
+        """q̈ for generalized force ``f`` (τ + τ_d), in plain floats (rad, rad/s, N·m -> rad/s²).
 
-        Solves ``M q̈ = f − C q̇ − G`` by the explicit 2×2 inverse; returns (q̈1, q̈2) in rad/s².
+        Solves ``M q̈ = f − C q̇ − G`` by the explicit 2×2 inverse; returns (q̈1, q̈2).
         """
-        c2 = math.cos(q2)
-        b = self._coupling * math.sin(q2)
-        m11 = self._m11_const + 2.0 * self._coupling * c2
-        m12 = self._m12_const + self._coupling * c2
-        m22 = self._m22
-        r1 = f1 + 2.0 * b * dq2 * dq1 + b * dq2 * dq2
-        r2 = f2 - b * dq1 * dq1
-        if self._g1 or self._g2:
-            c12 = math.cos(q1 + q2)
-            r1 -= self._g1 * math.cos(q1) + self._g2 * c12
-            r2 -= self._g2 * c12
-        det = m11 * m22 - m12 * m12
-        return (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
+        return _forward_dynamics(self.constants, q1, q2, dq1, dq2, f1, f2)
 
+    def inverse_dynamics(self, q: Sequence[float], dq: Sequence[float], ddq: Sequence[float]) -> Tuple[float, float]:
+        """``τ = M(q) q̈ + C(q, q̇) q̇ + G(q)`` (N·m) for sequences of 2 floats: FIDC's hot path."""
+        return _inverse_dynamics(self.constants, float(q[0]), float(q[1]), float(dq[0]), float(dq[1]),
+                                 float(ddq[0]), float(ddq[1]))
 
 
 @dataclass(frozen=True)
@@ -157,6 +236,8 @@ class TwoLinkPlant:
         self.model = TwoLinkModel(parameters)
         self.parameters = parameters
         self.disturbance_model = disturbance
+        self._disturbance_constants = (float(disturbance.velocity_squared), float(disturbance.position),
+                                       float(disturbance.constant))
         self.max_step = float(max_step)
         self.joint_names = tuple(joint_names)
         self.time = 0.0
@@ -178,52 +259,32 @@ class TwoLinkPlant:
         self._state = (float(q[0]), float(q[1]), float(dq[0]), float(dq[1]))
         self.time = float(t)
 
-    def _derivative(self, state: Tuple[float, float, float, float], tau1: float,
-                    tau2: float) -> Tuple[float, float, float, float]:
-        q1, q2, dq1, dq2 = state
-        d = self.disturbance_model
-        ddq1, ddq2 = self.model.forward_dynamics_scalar(q1, q2, dq1, dq2, tau1 + d(q1, dq1), tau2 + d(q2, dq2))
-        return dq1, dq2, ddq1, ddq2
-
     def step(self, torque: np.ndarray, dt: float) -> np.ndarray:
+        return np.array(self.step_floats(torque, dt)[2])
+
+    def step_floats(self, torque: Sequence[float], dt: float) -> Tuple[List[float], List[float], List[float]]:
+        """:meth:`step` on 2 floats (N·m): returns (q rad, q̇ rad/s after the step; q̈ rad/s² at its start)."""
         if not dt > 0.0 or not math.isfinite(dt):
             raise PlantError(f'dt must be finite and > 0, got {dt!r}')
         tau1, tau2 = float(torque[0]), float(torque[1])
         if not (math.isfinite(tau1) and math.isfinite(tau2)):
             raise PlantError(f'torque must be finite, got {torque!r}')
-        substeps = max(1, math.ceil(dt / self.max_step - 1e-9))
-        h = dt / substeps
-        half = 0.5 * h
-        sixth = h / 6.0
-        q1, q2, v1, v2 = self._state
-        accel = self.model.forward_dynamics_scalar
-        d = self.disturbance_model
-        a, b, c = d.velocity_squared, d.position, d.constant
-        # Classic RK4, unrolled on plain floats: this loop is the reproduction's hot path.
-        start_acceleration = None
-        for _ in range(substeps):
-            a11, a12 = accel(q1, q2, v1, v2, tau1 + a * v1 * v1 + b * q1 + c, tau2 + a * v2 * v2 + b * q2 + c)
-            if start_acceleration is None:
-                start_acceleration = (a11, a12)
-            p1, p2, w1, w2 = q1 + half * v1, q2 + half * v2, v1 + half * a11, v2 + half * a12
-            a21, a22 = accel(p1, p2, w1, w2, tau1 + a * w1 * w1 + b * p1 + c, tau2 + a * w2 * w2 + b * p2 + c)
-            p1, p2, u1, u2 = q1 + half * w1, q2 + half * w2, v1 + half * a21, v2 + half * a22
-            a31, a32 = accel(p1, p2, u1, u2, tau1 + a * u1 * u1 + b * p1 + c, tau2 + a * u2 * u2 + b * p2 + c)
-            p1, p2, s1, s2 = q1 + h * u1, q2 + h * u2, v1 + h * a31, v2 + h * a32
-            a41, a42 = accel(p1, p2, s1, s2, tau1 + a * s1 * s1 + b * p1 + c, tau2 + a * s2 * s2 + b * p2 + c)
-            q1 += sixth * (v1 + 2.0 * w1 + 2.0 * u1 + s1)
-            q2 += sixth * (v2 + 2.0 * w2 + 2.0 * u2 + s2)
-            v1 += sixth * (a11 + 2.0 * a21 + 2.0 * a31 + a41)
-            v2 += sixth * (a12 + 2.0 * a22 + 2.0 * a32 + a42)
-        if not all(map(math.isfinite, (q1, q2, v1, v2))):
+        substeps = 1 if dt <= self.max_step else math.ceil(dt / self.max_step - 1e-9)
+        state, start_acceleration = _rk4_held_torque(self.model.constants, self._disturbance_constants,
+                                                     self._state, tau1, tau2, dt / substeps, substeps)
+        q1, q2, v1, v2 = state
+        if not (math.isfinite(q1) and math.isfinite(q2) and math.isfinite(v1) and math.isfinite(v2)):
             raise PlantError(f'the simulation diverged within this step (torque {torque!r}); state left at t = '
                              f'{self.time:.6f} s')
-        self._state = (q1, q2, v1, v2)
+        self._state = state
         self.time += dt
-        return np.array(start_acceleration)
+        return [q1, q2], [v1, v2], list(start_acceleration)
 
     def acceleration(self, torque: np.ndarray) -> np.ndarray:
-        return np.array(self._derivative(self._state, float(torque[0]), float(torque[1]))[2:])
+        q1, q2, dq1, dq2 = self._state
+        d = self.disturbance_model
+        return np.array(self.model.forward_dynamics_scalar(q1, q2, dq1, dq2, float(torque[0]) + d(q1, dq1),
+                                                           float(torque[1]) + d(q2, dq2)))
 
     def disturbance(self) -> np.ndarray:
         q1, q2, dq1, dq2 = self._state
