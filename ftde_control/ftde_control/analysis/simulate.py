@@ -2,11 +2,26 @@
 
 from __future__ import annotations
 
+from typing import Callable, List, Tuple
+
 import numpy as np
 
 from ..core.errors import ParameterError
 from ..core.laws import Controller
 from .metrics import RunRecord
+
+
+def _float_stepper(plant) -> Callable[[List[float], float], Tuple[List[float], List[float], List[float]]]:
+    """``plant.step_floats`` if the plant has that fast path, else the same built on the array interface."""
+    fast = getattr(plant, 'step_floats', None)
+    if fast is not None:
+        return fast
+
+    def step_floats(torque: List[float], dt: float):
+        start_acceleration = plant.step(np.array(torque), dt)
+        return plant.position.tolist(), plant.velocity.tolist(), np.asarray(start_acceleration, dtype=float).tolist()
+
+    return step_floats
 
 
 def simulate(controller: Controller, plant, reference, duration: float, rate_hz: float = 1000.0,
@@ -41,23 +56,31 @@ def simulate(controller: Controller, plant, reference, duration: float, rate_hz:
     inertia_bar_inv = None if inertia_bar is None else np.linalg.inv(np.asarray(inertia_bar, dtype=float))
     # references are analytic in t: sample the whole grid at once (t as a column broadcasts)
     q_ref, dq_ref, ddq_ref = (np.broadcast_to(a, (count, n)) for a in reference.sample(times[:, np.newaxis]))
+    # The loop runs on plain floats (Controller.step_floats): at n = 2, numpy conversions
+    # would cost as much as the law and the compiled plant together.
+    q_ref_rows, dq_ref_rows, ddq_ref_rows = q_ref.tolist(), dq_ref.tolist(), ddq_ref.tolist()
+    # Logs are flat lists of floats, reshaped at the end: lists of per-step rows would be
+    # thousands of long-lived containers for the garbage collector to traverse again and again.
     q, dq, torque, w_hat, dq_hat, acceleration = [], [], [], [], [], []
     controller.reset(times[0], plant.position)
-    step = controller.step
+    step, plant_step = controller.step_floats, _float_stepper(plant)
+    position, velocity = plant.position.tolist(), plant.velocity.tolist()
     for k, t in enumerate(times.tolist()):
-        position, velocity = plant.position, plant.velocity
-        tau = step(t, position, q_ref[k], dq_ref[k], ddq_ref[k], velocity)
-        q.append(position)
-        dq.append(velocity)
-        torque.append(tau)
-        w_hat.append(controller.uncertainty_estimate)
-        dq_hat.append(controller.velocity_estimate)
-        start_acceleration = plant.step(tau, dt)  # the true q̈ at t_k under τ_k
-        if inertia_bar_inv is not None:
-            acceleration.append(start_acceleration)
+        tau = step(t, position, q_ref_rows[k], dq_ref_rows[k], ddq_ref_rows[k], velocity)
+        q.extend(position)
+        dq.extend(velocity)
+        torque.extend(tau)
+        w_hat.extend(controller.uncertainty_estimate_list)
+        dq_hat.extend(controller.velocity_estimate_list)
+        position, velocity, start_acceleration = plant_step(tau, dt)
+        acceleration.extend(start_acceleration)  # the true q̈ at t_k under τ_k
+
+    def rows(flat):
+        return np.array(flat).reshape(count, n)
+
     has_w = inertia_bar_inv is not None
-    torque = np.array(torque)
-    w_true = np.array(acceleration) - torque @ inertia_bar_inv.T if has_w else None
-    return RunRecord(law=controller.name, t=times, q=np.array(q), q_ref=np.array(q_ref), dq_ref=np.array(dq_ref),
-                     ddq_ref=np.array(ddq_ref), torque=torque, dq=np.array(dq),
-                     velocity_estimate=np.array(dq_hat), w_hat=np.array(w_hat) if has_w else None, w_true=w_true)
+    torque = rows(torque)
+    w_true = rows(acceleration) - torque @ inertia_bar_inv.T if has_w else None
+    return RunRecord(law=controller.name, t=times, q=rows(q), q_ref=np.array(q_ref), dq_ref=np.array(dq_ref),
+                     ddq_ref=np.array(ddq_ref), torque=torque, dq=rows(dq), velocity_estimate=rows(dq_hat),
+                     w_hat=rows(w_hat) if has_w else None, w_true=w_true)

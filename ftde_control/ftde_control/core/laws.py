@@ -46,21 +46,34 @@ class FtHinfLaw:
     def __init__(self, gains: FtHinfGains) -> None:
         self.gains = gains
         self._per_joint = list(zip(gains.l0.tolist(), gains.l1.tolist(), gains.l2.tolist()))
+        self._constants = (gains.xi, gains.xi - 1.0, gains.zeta, gains.delta, gains.eta_gain)
 
     def __call__(self, x1: Sequence[float], x2: Sequence[float]) -> List[float]:
         """v for x1 = q − q_d (n floats, rad) and x2 ≈ q̇ − q̇_d (rad/s); returns n floats, rad/s²."""
-        g = self.gains
-        xi, zeta, delta, eta_gain = g.xi, g.zeta, g.delta, g.eta_gain
-        xi_minus_one = xi - 1.0
+        zeros = [0.0] * len(x1)
+        return self.command(x1, zeros, x2, zeros, zeros, zeros)
+
+    def command(self, q: Sequence[float], q_ref: Sequence[float], velocity: Sequence[float],
+                dq_ref: Sequence[float], ddq_ref: Sequence[float], w_hat: Sequence[float]) -> List[float]:
+        """The bracket of eqs. (12) and (22), ``q̈_d + v(q − q_d, q̇ − q̇_d) − ŵ``, n floats in rad/s².
+
+        ``velocity`` is the measured q̇ (eq. 12) or the observer's estimate (eq. 22), rad/s;
+        ``w_hat`` is the TDE estimate, rad/s². One pass over the joints: this is the law's hot path.
+        """
+        xi, xi_minus_one, zeta, delta, eta_gain = self._constants
         copysign = math.copysign
-        v = []
-        for e1, e2, (l0, l1, l2) in zip(x1, x2, self._per_joint):
+        bracket = []
+        for position, reference, speed, reference_speed, reference_acceleration, w, (l0, l1, l2) in zip(
+                q, q_ref, velocity, dq_ref, ddq_ref, w_hat, self._per_joint):
+            e1 = position - reference  # x1
+            e2 = speed - reference_speed  # x2
             magnitude = abs(e1)
             eta1 = e2 + l0 * e1 + l1 * copysign(magnitude ** xi, e1)  # η1 = x2 − ρ1(x1)
             sig_slope = xi * (magnitude if magnitude >= zeta else delta) ** xi_minus_one  # (20)
             rho1_dot = -l0 * e2 - l1 * sig_slope * e2
-            v.append(-l2 * copysign(abs(eta1) ** xi, eta1) - e1 - eta_gain * eta1 + rho1_dot)
-        return v
+            v = -l2 * copysign(abs(eta1) ** xi, eta1) - e1 - eta_gain * eta1 + rho1_dot  # (11)
+            bracket.append(reference_acceleration + v - w)
+        return bracket
 
 
 def ft_hinf_acceleration(gains: FtHinfGains, x1: np.ndarray, x2: np.ndarray) -> np.ndarray:
@@ -107,6 +120,16 @@ class Controller(ABC):
         return np.array(self._last_velocity)
 
     @property
+    def uncertainty_estimate_list(self) -> List[float]:
+        """:attr:`uncertainty_estimate` as n floats, for callers of :meth:`step_floats` (do not mutate)."""
+        return self._last_uncertainty
+
+    @property
+    def velocity_estimate_list(self) -> List[float]:
+        """:attr:`velocity_estimate` as n floats, for callers of :meth:`step_floats` (do not mutate)."""
+        return self._last_velocity
+
+    @property
     def unlimited_torque(self) -> np.ndarray:
         """The torque of the last step before limiting, shape (n,), N·m."""
         return np.array(self._last_unlimited)
@@ -138,6 +161,36 @@ class Controller(ABC):
             InputError: wrong shape or non-finite input, or ``dq`` missing for a state-feedback law.
             NumericalError: the law produced a non-finite torque from finite inputs.
         """
+        vector = self._vector
+        q, q_ref, dq_ref, ddq_ref = vector('q', q), vector('q_ref', q_ref), vector('dq_ref', dq_ref), \
+            vector('ddq_ref', ddq_ref)
+        dq = vector('dq', dq) if dq is not None and self.needs_velocity else None
+        applied_torque = None if applied_torque is None else vector('applied_torque', applied_torque)
+        return np.array(self._advance(t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque))
+
+    def step_floats(self, t: float, q: Sequence[float], q_ref: Sequence[float], dq_ref: Sequence[float],
+                    ddq_ref: Sequence[float], dq: Optional[Sequence[float]] = None,
+                    applied_torque: Optional[Sequence[float]] = None) -> List[float]:
+        """:meth:`step` on sequences of n Python floats, returning a list of n floats (N·m).
+
+        For callers that already hold plain floats, such as simulators and bag replays: it skips
+        the numpy conversions, which at n = 2 cost about as much as the law itself. Lengths are
+        checked; the values are checked, as in :meth:`step`, whenever the torque is not finite.
+        Same errors, limits and transactional state as :meth:`step`.
+        """
+        n = self.n_joints
+        if not self.needs_velocity:
+            dq = None
+        if not (len(q) == len(q_ref) == len(dq_ref) == len(ddq_ref) == n
+                and (dq is None or len(dq) == n) and (applied_torque is None or len(applied_torque) == n)):
+            lengths = {name: len(value) for name, value in (
+                ('q', q), ('q_ref', q_ref), ('dq_ref', dq_ref), ('ddq_ref', ddq_ref), ('dq', dq),
+                ('applied_torque', applied_torque)) if value is not None}
+            raise InputError(f'{self.name}: every vector must have {n} values, got lengths {lengths}')
+        return self._advance(t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque)
+
+    def _advance(self, t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque) -> List[float]:
+        """The step proper, on lists of n floats of checked length."""
         if self._t_previous is None:
             raise StateError(f'{self.name}: call reset(t, q) before step()')
         if not math.isfinite(t):
@@ -146,15 +199,8 @@ class Controller(ABC):
         if not dt > 0.0 and (self._has_history or dt != 0.0):
             raise SampleTimeError(
                 f'{self.name}: step time {t!r} does not advance past the previous time {self._t_previous!r}')
-        vector = self._vector
-        q, q_ref, dq_ref, ddq_ref = vector('q', q), vector('q_ref', q_ref), vector('dq_ref', dq_ref), \
-            vector('ddq_ref', ddq_ref)
-        if self.needs_velocity:
-            if dq is None:
-                raise InputError(f'{self.name} is a state-feedback law: step() needs the measured velocity dq')
-            dq = vector('dq', dq)
-        if applied_torque is not None:
-            applied_torque = vector('applied_torque', applied_torque)
+        if dq is None and self.needs_velocity:
+            raise InputError(f'{self.name} is a state-feedback law: step() needs the measured velocity dq')
         torque, pending = self._compute(dt, q, q_ref, dq_ref, ddq_ref, dq, applied_torque)
         if not all(map(math.isfinite, torque)):
             self._raise_non_finite(t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque, torque)
@@ -164,7 +210,7 @@ class Controller(ABC):
         self._last_unlimited = torque
         self._t_previous = float(t)
         self._has_history = True
-        return np.array(limited)
+        return limited
 
     def _vector(self, name: str, value: ArrayLike) -> List[float]:
         if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == self._shape:
@@ -206,8 +252,8 @@ def _difference(a: List[float], b: List[float]) -> List[float]:
 class _TdeController(Controller):
     """Shared parts of the laws that estimate the uncertainty by TDE from measured velocity.
 
-    Subclasses give the outer-loop acceleration ``v`` (:meth:`_outer_loop`); the torque is
-    ``τ = M̄ [q̈_d + v − ŵ]``.
+    Subclasses give the bracket ``q̈_d + v − ŵ`` with their outer loop v (:meth:`_command`);
+    the torque is ``τ = M̄ [q̈_d + v − ŵ]``.
     """
 
     def __init__(self, n_joints: int, tde: TdeParams, effort_limits: EffortLimits) -> None:
@@ -222,17 +268,15 @@ class _TdeController(Controller):
         self._previous_velocity = [0.0] * self.n_joints if dq is None else dq
 
     @abstractmethod
-    def _outer_loop(self, x1: List[float], x2: List[float]) -> List[float]:
-        """v (n floats, rad/s²) from x1 = q − q_d (rad) and x2 = q̇ − q̇_d (rad/s)."""
+    def _command(self, q, q_ref, dq, dq_ref, ddq_ref, w_hat) -> List[float]:
+        """``q̈_d + v − ŵ`` (n floats, rad/s²), with the outer loop v of the law."""
 
     def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq, applied):
         if dt > 0.0 and self._has_history:
-            w_hat = self.tde.propose([(v - v0) / dt for v, v0 in zip(dq, self._previous_velocity)], dt, applied)
+            w_hat = self.tde.propose_from_velocity(dq, self._previous_velocity, dt, applied)
         else:
             w_hat = self.tde.estimate_list
-        v = self._outer_loop(_difference(q, q_ref), _difference(dq, dq_ref))
-        command = [a + b - c for a, b, c in zip(ddq_ref, v, w_hat)]
-        return self._inertia_bar.apply(command), (w_hat, dq)
+        return self._inertia_bar.apply(self._command(q, q_ref, dq, dq_ref, ddq_ref, w_hat)), (w_hat, dq)
 
     def _commit(self, pending: Any, applied_torque: List[float]) -> None:
         w_hat, velocity = pending
@@ -256,8 +300,8 @@ class FtTdeController(_TdeController):
         self.gains = gains
         self._law = FtHinfLaw(gains)
 
-    def _outer_loop(self, x1, x2):
-        return self._law(x1, x2)
+    def _command(self, q, q_ref, dq, dq_ref, ddq_ref, w_hat):
+        return self._law.command(q, q_ref, dq, dq_ref, ddq_ref, w_hat)
 
 
 class TdcController(_TdeController):
@@ -271,8 +315,9 @@ class TdcController(_TdeController):
         self.gains = gains
         self._gains = list(zip(gains.kp.tolist(), gains.kd.tolist()))
 
-    def _outer_loop(self, x1, x2):
-        return [-kp * e - kd * de for e, de, (kp, kd) in zip(x1, x2, self._gains)]
+    def _command(self, q, q_ref, dq, dq_ref, ddq_ref, w_hat):
+        return [dd - kp * (p - pr) - kd * (v - vr) - w
+                for p, pr, v, vr, dd, w, (kp, kd) in zip(q, q_ref, dq, dq_ref, ddq_ref, w_hat, self._gains)]
 
 
 class FtTdeObController(Controller):
@@ -322,11 +367,10 @@ class FtTdeObController(Controller):
         else:
             position, velocity = observer.position_list, observer.velocity_list
         if dt > 0.0 and self._has_history:
-            w_hat = self.tde.propose([(v - v0) / dt for v, v0 in zip(velocity, observer.velocity_list)], dt, applied)
+            w_hat = self.tde.propose_from_velocity(velocity, observer.velocity_list, dt, applied)
         else:
             w_hat = self.tde.estimate_list
-        v = self._law(_difference(q, q_ref), _difference(velocity, dq_ref))
-        command = [a + b - c for a, b, c in zip(ddq_ref, v, w_hat)]
+        command = self._law.command(q, q_ref, velocity, dq_ref, ddq_ref, w_hat)
         return self._inertia_bar.apply(command), (position, velocity, w_hat)
 
     def _commit(self, pending: Any, applied_torque: List[float]) -> None:
@@ -355,6 +399,7 @@ class FidcController(Controller):
         self.gains = gains
         self.model = model
         self._gains = list(zip(gains.kp.tolist(), gains.kd.tolist()))
+        self._inverse_dynamics = getattr(model, 'inverse_dynamics', None)
 
     def _reset(self, q: List[float], dq: Optional[List[float]]) -> None:
         pass
@@ -364,6 +409,8 @@ class FidcController(Controller):
         acceleration = [dd - kp * copysign(abs(e) ** beta1, e) - kd * copysign(abs(de) ** beta2, de)
                         for e, de, dd, (kp, kd) in zip(_difference(q, q_ref), _difference(dq, dq_ref), ddq_ref,
                                                        self._gains)]
+        if self._inverse_dynamics is not None:
+            return list(self._inverse_dynamics(q, dq, acceleration)), dq
         model, position, velocity = self.model, np.array(q), np.array(dq)
         torque = (model.mass_matrix(position) @ np.array(acceleration) + model.coriolis_vector(position, velocity)
                   + model.gravity_vector(position))

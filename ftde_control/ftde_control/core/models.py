@@ -14,7 +14,12 @@ import numpy as np
 
 @runtime_checkable
 class RigidBodyModel(Protocol):
-    """Joint-space dynamics ``M(q) q̈ + C(q, q̇) q̇ + G(q) = τ`` of an n-joint arm."""
+    """Joint-space dynamics ``M(q) q̈ + C(q, q̇) q̇ + G(q) = τ`` of an n-joint arm.
+
+    A model may also offer ``inverse_dynamics(q, dq, ddq) -> τ`` on sequences of n floats
+    (rad, rad/s, rad/s² -> N·m), equal to ``M q̈ + C q̇ + G``; FIDC then calls it once a
+    step instead of composing the three terms with numpy.
+    """
 
     n_joints: int
 

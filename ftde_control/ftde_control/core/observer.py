@@ -54,11 +54,14 @@ The price is an uncertainty estimate with a ~4 ms lag, which the H∞ term absor
 from __future__ import annotations
 
 import math
-from typing import List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from .params import ObserverGains
+
+
+_GAIN_CACHE_SIZE = 64
 
 
 def observer_correction_gains(gains: ObserverGains, dt: float) -> Tuple[float, float]:
@@ -98,9 +101,8 @@ class HighGainObserver:
     def __init__(self, gains: ObserverGains, n_joints: int) -> None:
         self.gains = gains
         self.n_joints = n_joints
-        self._dt_cached = -1.0
-        self._k1 = 0.0
-        self._k2 = 0.0
+        # gains by period: a fixed-rate loop measures only a few distinct float periods
+        self._gains_by_period: Dict[float, Tuple[float, float]] = {}
         self.reset([0.0] * n_joints)
 
     def reset(self, q: Sequence[float], dq: Optional[Sequence[float]] = None) -> None:
@@ -131,10 +133,13 @@ class HighGainObserver:
         Returns:
             (position estimate, n floats in rad; velocity estimate, n floats in rad/s).
         """
-        if dt != self._dt_cached:
-            self._k1, self._k2 = observer_correction_gains(self.gains, dt)
-            self._dt_cached = dt
-        k1, k2, half_dt = self._k1, self._k2, 0.5 * dt
+        gains = self._gains_by_period.get(dt)
+        if gains is None:
+            if len(self._gains_by_period) >= _GAIN_CACHE_SIZE:  # jittery periods: keep it bounded
+                self._gains_by_period.clear()
+            gains = self._gains_by_period[dt] = observer_correction_gains(self.gains, dt)
+        k1, k2 = gains
+        half_dt = 0.5 * dt
         positions, velocities = [], []
         for position, velocity, measured, acceleration in zip(self.position_list, self.velocity_list, q, u):
             velocity_prior = velocity + dt * acceleration

@@ -63,11 +63,23 @@ class TimeDelayEstimator:
             ŵ, n floats, rad/s².
         """
         normalized = self._normalized_torque if applied_torque is None else self.normalize(applied_torque)
-        raw = [a - b for a, b in zip(mean_acceleration, normalized)]
         if self._time_constant == 0.0:
-            return raw
+            return [a - b for a, b in zip(mean_acceleration, normalized)]
         beta = -math.expm1(-dt / self._time_constant)
-        return [w + beta * (r - w) for w, r in zip(self.estimate_list, raw)]
+        return [w + beta * (a - b - w) for w, a, b in zip(self.estimate_list, mean_acceleration, normalized)]
+
+    def propose_from_velocity(self, velocity: Sequence[float], previous_velocity: Sequence[float], dt: float,
+                              applied_torque: Optional[Sequence[float]] = None) -> List[float]:
+        """:meth:`propose` with the mean acceleration ``(q̇_k − q̇_{k−1}) / dt`` of two velocities (n, rad/s).
+
+        The same arithmetic in one pass, since this is what the laws call every step.
+        """
+        normalized = self._normalized_torque if applied_torque is None else self.normalize(applied_torque)
+        if self._time_constant == 0.0:
+            return [(v - v0) / dt - b for v, v0, b in zip(velocity, previous_velocity, normalized)]
+        beta = -math.expm1(-dt / self._time_constant)
+        return [w + beta * ((v - v0) / dt - b - w)
+                for w, v, v0, b in zip(self.estimate_list, velocity, previous_velocity, normalized)]
 
     def normalize(self, torque: Sequence[float]) -> List[float]:
         """``M̄⁻¹τ`` for a torque (n) N·m, in rad/s²."""
