@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import gc
 import sys
 from pathlib import Path
 from typing import Optional, Sequence
@@ -12,8 +13,22 @@ from ftde_msgs_py.conversions import ConversionError
 from .core.errors import FtdeError
 
 
+def freeze_loaded_objects() -> None:
+    """Exempt every object alive now (mostly imported modules) from cyclic garbage collection.
+
+    With numpy, numba and matplotlib loaded a process holds ~10^5 objects, and each full
+    collection re-traverses all of them (≈50 ms, as long as a whole simulated run of 5 s).
+    The simulations create no cycles, so this only spares them that unrelated work.
+    """
+    gc.freeze()
+
+
 def _reproduce(args: argparse.Namespace) -> int:
     from .analysis.reproduce import load_law_parameters, metrics_table, reproduce
+
+    if not args.no_figures:
+        from .analysis import plots  # noqa: F401  (loaded before freezing, see freeze_loaded_objects)
+    freeze_loaded_objects()
 
     if args.duration < 5.0:
         print(f'ftde reproduce: --duration must be at least 5 s (the paper\'s run), got {args.duration}',

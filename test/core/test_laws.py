@@ -234,3 +234,68 @@ def test_applied_torque_is_what_tde_subtracts():
     controller.step(1e-3, z, z, z, z, dq=dq1, applied_torque=applied)
     np.testing.assert_allclose(controller.uncertainty_estimate,
                                dq1 / 1e-3 - np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, applied))
+
+
+def _paper_like_inputs(k, n=2):
+    """Inputs of sample k of a sine-tracking run, as lists of floats."""
+    t = k * 1e-3
+    q = [0.2 + 0.01 * math.sin(3.0 * t + j) for j in range(n)]
+    dq = [0.03 * math.cos(3.0 * t + j) for j in range(n)]
+    q_ref = [math.sin(2 * math.pi * t)] * n
+    dq_ref = [2 * math.pi * math.cos(2 * math.pi * t)] * n
+    ddq_ref = [-(2 * math.pi) ** 2 * math.sin(2 * math.pi * t)] * n
+    return t, q, q_ref, dq_ref, ddq_ref, dq
+
+
+@pytest.mark.parametrize('law', LAWS)
+def test_step_floats_is_step_on_lists(law):
+    arrays, floats = make_controller(law, 2, effort_limits=300.0), make_controller(law, 2, effort_limits=300.0)
+    for c in (arrays, floats):
+        c.reset(0.0, np.array([0.2, 0.2]))
+    for k in range(50):
+        t, q, q_ref, dq_ref, ddq_ref, dq = _paper_like_inputs(k)
+        expected = arrays.step(t, np.array(q), np.array(q_ref), np.array(dq_ref), np.array(ddq_ref), np.array(dq))
+        got = floats.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq)
+        assert type(got) is list
+        np.testing.assert_array_equal(got, expected)
+        assert floats.uncertainty_estimate_list == arrays.uncertainty_estimate.tolist()
+        assert floats.velocity_estimate_list == arrays.velocity_estimate.tolist()
+
+
+_LONG_Q_REF = (lambda q_ref, dq: (q_ref + [0.0], dq), "every vector must have 2 values.*'q_ref': 3")
+_NAN_DQ = (lambda q_ref, dq: (q_ref, [math.nan, 0.0]), 'non-finite input dq')
+
+
+# ft_tde_ob ignores dq, so a non-finite dq is no error for it (test_ob_output_ignores_velocity_entirely)
+@pytest.mark.parametrize('law, corrupt, message', [(law, *_LONG_Q_REF) for law in LAWS]
+                         + [(law, *_NAN_DQ) for law in LAWS if law != 'ft_tde_ob'])
+def test_step_floats_refuses_bad_input_and_loses_nothing(law, corrupt, message):
+    twin, victim = make_controller(law, 2), make_controller(law, 2)
+    for c in (twin, victim):
+        c.reset(0.0, np.array([0.2, 0.2]))
+        c.step_floats(*_paper_like_inputs(0))
+    t, q, q_ref, dq_ref, ddq_ref, dq = _paper_like_inputs(1)
+    bad_q_ref, bad_dq = corrupt(q_ref, dq)
+    with pytest.raises(InputError, match=message):
+        victim.step_floats(t, q, bad_q_ref, dq_ref, ddq_ref, bad_dq)
+    assert victim.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq) == twin.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq)
+
+
+def test_fidc_uses_a_models_inverse_dynamics_and_agrees_with_composing_m_c_g():
+    class ComposedOnly:
+        """The same model without the inverse_dynamics fast path."""
+        n_joints = 2
+
+        def __init__(self, model):
+            self.mass_matrix, self.coriolis_vector = model.mass_matrix, model.coriolis_vector
+            self.gravity_vector = model.gravity_vector
+
+    from ftde_sim.plants import TwoLinkParameters
+    model = TwoLinkModel(TwoLinkParameters(**{**TABLE1_NOMINAL.__dict__, 'gravity': 9.81}))
+    fast, composed = _make_controller('fidc', 2, model=model), _make_controller('fidc', 2, model=ComposedOnly(model))
+    for c in (fast, composed):
+        c.reset(0.0, np.array([0.2, 0.2]))
+    for k in range(20):
+        t, q, q_ref, dq_ref, ddq_ref, dq = _paper_like_inputs(k)
+        np.testing.assert_allclose(fast.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq),
+                                   composed.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq), rtol=1e-13, atol=1e-12)

@@ -100,3 +100,19 @@ def test_error_matrix_predicts_simulated_loop():
         estimator.accept(w_hat, np.array([u_known]))
         error = matrix @ error
         np.testing.assert_allclose([q - position[0], v - velocity[0], w - w_hat[0]], error, atol=1e-9)
+
+
+def test_cached_gains_are_the_gains_of_each_measured_period():
+    """Periods that differ in the last bits (as t_k − t_{k−1} does) each get their own exact gains."""
+    gains = ObserverGains()
+    cached, fresh = HighGainObserver(gains, 1), HighGainObserver(gains, 1)
+    times = (np.arange(200) * 1e-3).tolist() + [0.25, 0.2513, 0.2531]  # irregular periods at the end
+    for t_previous, t in zip(times, times[1:]):
+        dt = t - t_previous
+        q = [math.sin(t)]
+        position, velocity = cached.propose(q, [0.0], dt)
+        cached.accept(position, velocity)
+        fresh._gains_by_period.clear()  # recompute every time
+        assert (position, velocity) == fresh.propose(q, [0.0], dt)
+        fresh.accept(position, velocity)
+    assert len(cached._gains_by_period) <= 64

@@ -60,3 +60,15 @@ def test_estimate_uses_given_period(dt):
     estimator = TimeDelayEstimator(TdeParams(1, inertia_bar=1.0, filter_time_constant=1e-2))
     expected = (1.0 - math.exp(-dt / 1e-2)) * 1.0
     assert estimator.propose(np.array([1.0]), dt)[0] == pytest.approx(expected)
+
+
+@pytest.mark.parametrize('time_constant', [0.0, 4e-3])
+def test_propose_from_velocity_is_propose_on_the_mean_acceleration(time_constant):
+    estimator = TimeDelayEstimator(TdeParams(2, inertia_bar=[[3.0, 0.5], [0.5, 2.0]],
+                                             filter_time_constant=time_constant))
+    estimator.accept([0.3, -0.1], torque=[2.0, 4.0])
+    velocity, previous, dt = [0.012, -0.4], [0.01, -0.39], 1.3e-3
+    mean_acceleration = [(v - v0) / dt for v, v0 in zip(velocity, previous)]
+    for applied in (None, [1.0, -1.0]):
+        np.testing.assert_allclose(estimator.propose_from_velocity(velocity, previous, dt, applied),
+                                   estimator.propose(mean_acceleration, dt, applied), rtol=1e-13)

@@ -128,3 +128,27 @@ def test_step_returns_the_acceleration_at_its_start():
     tau = np.array([4.0, -2.0])
     expected = plant.acceleration(tau)
     np.testing.assert_array_equal(plant.step(tau, 1e-3), expected)
+
+
+def test_step_floats_is_step_on_lists():
+    arrays, floats = paper_two_link_plant(gravity=9.81), paper_two_link_plant(gravity=9.81)
+    rng = np.random.default_rng(5)
+    for tau in rng.uniform(-20.0, 20.0, size=(50, 2)):
+        start_acceleration = arrays.step(tau, 1.5e-3)  # two substeps
+        q, dq, got = floats.step_floats(tau.tolist(), 1.5e-3)
+        assert all(type(x) is float for x in q + dq + got)
+        np.testing.assert_array_equal(got, start_acceleration)
+        np.testing.assert_array_equal(q, arrays.position)
+        np.testing.assert_array_equal(dq, arrays.velocity)
+    with pytest.raises(PlantError, match='torque'):
+        floats.step_floats([math.inf, 0.0], 1e-3)
+
+
+def test_inverse_dynamics_is_m_ddq_plus_c_dq_plus_g():
+    model = TwoLinkModel(TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': 9.81}))
+    q, dq, ddq = np.array([0.4, -1.1]), np.array([1.5, -2.0]), np.array([-3.0, 7.0])
+    expected = model.mass_matrix(q) @ ddq + model.coriolis_vector(q, dq) + model.gravity_vector(q)
+    np.testing.assert_allclose(model.inverse_dynamics(q, dq, ddq), expected, rtol=1e-13)
+    # and it inverts the forward dynamics the plant integrates
+    ddq_back = model.forward_dynamics_scalar(*q, *dq, *model.inverse_dynamics(q, dq, ddq))
+    np.testing.assert_allclose(ddq_back, ddq, rtol=1e-12)
