@@ -152,3 +152,31 @@ def test_inverse_dynamics_is_m_ddq_plus_c_dq_plus_g():
     # and it inverts the forward dynamics the plant integrates
     ddq_back = model.forward_dynamics_scalar(*q, *dq, *model.inverse_dynamics(q, dq, ddq))
     np.testing.assert_allclose(ddq_back, ddq, rtol=1e-12)
+
+
+_INTERPRETED_RUN = '''
+import json, types, numpy as np
+from ftde_sim.plants import paper_two_link_plant, two_link
+assert isinstance(two_link._rk4_held_torque, types.FunctionType)  # really interpreted
+plant = paper_two_link_plant(gravity=9.81)
+accelerations = [plant.step(tau, 1e-3).tolist() for tau in np.random.default_rng(11).uniform(-30, 30, (500, 2))]
+print(json.dumps({'q': plant.position.tolist(), 'dq': plant.velocity.tolist(), 'a': accelerations}))
+'''
+
+
+def test_the_compiled_arm_is_the_same_python_run_interpreted():
+    """The numba kernels are plain Python: with NUMBA_DISABLE_JIT they run as such and agree."""
+    import json
+    import os
+    import subprocess
+    import sys
+    result = subprocess.run([sys.executable, '-c', _INTERPRETED_RUN], env={**os.environ, 'NUMBA_DISABLE_JIT': '1'},
+                            capture_output=True, text=True, timeout=120, check=True)
+    interpreted = json.loads(result.stdout)
+    from ftde_sim.plants import two_link
+    assert hasattr(two_link._rk4_held_torque, 'signatures')  # and here compiled
+    plant = paper_two_link_plant(gravity=9.81)
+    accelerations = [plant.step(tau, 1e-3) for tau in np.random.default_rng(11).uniform(-30, 30, (500, 2))]
+    np.testing.assert_allclose(accelerations, interpreted['a'], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(plant.position, interpreted['q'], rtol=1e-12)
+    np.testing.assert_allclose(plant.velocity, interpreted['dq'], rtol=1e-12)
