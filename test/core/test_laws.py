@@ -266,6 +266,21 @@ _LONG_Q_REF = (lambda q_ref, dq: (q_ref + [0.0], dq), "every vector must have 2 
 _NAN_DQ = (lambda q_ref, dq: (q_ref, [math.nan, 0.0]), 'non-finite input dq')
 
 
+@pytest.mark.parametrize('law', LAWS)
+def test_step_floats_keeps_nothing_of_the_callers_buffers(law):
+    fresh, reused = make_controller(law, 2), make_controller(law, 2)
+    buffers = [[0.0, 0.0] for _ in range(5)]
+    for c in (fresh, reused):
+        c.reset(0.0, np.array([0.2, 0.2]))
+    for k in range(10):
+        t, *vectors = _paper_like_inputs(k)
+        for buffer, vector in zip(buffers, vectors):
+            buffer[:] = vector  # a caller that refills the same lists every sample
+        assert reused.step_floats(t, *buffers) == fresh.step_floats(t, *(list(v) for v in vectors))
+        for buffer in buffers:
+            buffer[:] = [math.nan, math.nan]
+
+
 # ft_tde_ob ignores dq, so a non-finite dq is no error for it (test_ob_output_ignores_velocity_entirely)
 @pytest.mark.parametrize('law, corrupt, message', [(law, *_LONG_Q_REF) for law in LAWS]
                          + [(law, *_NAN_DQ) for law in LAWS if law != 'ft_tde_ob'])

@@ -179,8 +179,8 @@ class Controller(ABC):
         Same errors, limits and transactional state as :meth:`step`.
         """
         n = self.n_joints
-        if not self.needs_velocity:
-            dq = None
+        # the law keeps the velocity for the next period's TDE: copy it, since callers may reuse buffers
+        dq = list(dq) if dq is not None and self.needs_velocity else None
         if not (len(q) == len(q_ref) == len(dq_ref) == len(ddq_ref) == n
                 and (dq is None or len(dq) == n) and (applied_torque is None or len(applied_torque) == n)):
             lengths = {name: len(value) for name, value in (
