@@ -12,6 +12,9 @@ Thin ROS glue over :mod:`ftde_sim.plants`. Backends ``pybullet`` (default, any U
 Publishes ``/joint_states`` (position, velocity, effort = applied torque), ``/clock`` and
 ``~/ground_truth`` (labelled Float64MultiArray: ``t``, true ``ddq:<joint>``, disturbance
 ``tau_d:<joint>`` and applied ``tau:<joint>`` at the start of each period).
+
+Executor: ``EventsExecutor`` driven by ``spin_once``; at 1 kHz realtime it takes about half
+a core, where rclpy's default executor took 93 % of one (benchmarks/bench_realtime.py).
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ from typing import Optional
 import numpy as np
 import rclpy
 from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rcl_interfaces.msg import ParameterDescriptor
 from rosgraph_msgs.msg import Clock
@@ -174,9 +178,11 @@ def main(args=None) -> int:
     code = 0
     try:
         node = ArmSimNode()
+        executor = EventsExecutor()
+        executor.add_node(node)
         last_report = 0.0
         while rclpy.ok() and not node.finished:
-            rclpy.spin_once(node, timeout_sec=0.1)
+            executor.spin_once(timeout_sec=0.1)
             if node.duration > 0.0 and node.plant.time - last_report >= 0.5:
                 last_report = node.plant.time
                 print(f'progress {node.plant.time:.2f}/{node.duration:g} s', flush=True)
@@ -189,7 +195,7 @@ def main(args=None) -> int:
         if node is not None:
             deadline = time.monotonic() + 0.3  # let the last state reach reliable subscribers
             while node.finished and rclpy.ok() and time.monotonic() < deadline:
-                rclpy.spin_once(node, timeout_sec=0.05)
+                executor.spin_once(timeout_sec=0.05)
             if isinstance(node.plant, PybulletArm):
                 node.plant.close()
             node.destroy_node()

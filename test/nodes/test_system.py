@@ -86,14 +86,17 @@ def test_arm_sim_refuses_unknown_backend():
 
 
 def test_realtime_mode_runs_at_wall_clock_rate_and_converges(tmp_path):
-    # Realtime on a shared 2-core machine is timing-dependent (periods of 1–13 ms were seen, and
-    # commands arrive a period late): the claim tested is that it runs at wall-clock rate and
-    # tracks. An arm left alone drifts by ~0.7 rad RMS on this reference; lockstep gets 4e-5.
+    # Realtime on a shared 2-core machine is timing-dependent: the arm steps on the wall clock
+    # whether or not a command came in time. With the EventsExecutor in arm_sim and controller,
+    # 2 s runs answered 86-98 % of the steps with RMS errors of 5e-5 to 2e-4 rad (6 runs); with
+    # the default executor 3 runs in 5 took over 2 s to converge, at RMS 1e-3 to 1e-2 rad
+    # (benchmarks/bench_realtime.py). An arm left alone drifts by ~0.7 rad RMS; lockstep gets 4e-5.
     summary = run_demo(tmp_path / 'realtime', backend='analytic', duration=2.0, mode='realtime', show_progress=False)
     assert summary['exit_codes'] == {'arm_sim': 0, 'controller': 0, 'recorder': 0}
     assert summary['wall_s'] >= 2.0  # simulated seconds take at least real ones
     metrics = summary['metrics']
-    assert max(metrics['rms_error_rad']) < 0.05, metrics
+    assert metrics['response_time_s'] is not None and metrics['response_time_s'] < 0.3, metrics
+    assert max(metrics['rms_error_rad']) < 2e-3, metrics
 
 
 def test_picked_domain_is_free(monkeypatch):

@@ -13,6 +13,10 @@ simulation step. The law's time is the JointState's stamp: measured sample times
 Safety: a torque is published only if finite and within ``effort_limits`` (the law clips
 to them). Without new feedback for ``feedback_timeout`` the node stops commanding, reports
 ERROR on /diagnostics, and restarts the law when feedback returns.
+
+Executor: ``EventsExecutor`` driven by ``spin_once``. Against rclpy's default executor it
+raised the share of 1 kHz realtime steps answered from 74 % to 93 % on 2 cores
+(benchmarks/bench_realtime.py); its ``spin()`` ignores SIGINT, ``spin_once`` loops do not.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -212,7 +217,10 @@ def main(args=None) -> int:
     code = 0
     try:
         node = ControllerNode()
-        rclpy.spin(node)
+        executor = EventsExecutor()
+        executor.add_node(node)
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (FtdeError, ValueError) as error:
