@@ -114,7 +114,8 @@ def test_runtime_parameters_are_validated(ros_context):
 
 
 def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_until):
-    """reference.type 'topic': a JointTrajectory (joints by name) becomes q_d, q̇_d, q̈_d."""
+    """reference.type 'topic': a JointTrajectory (joints by name) becomes q_d, q̇_d, q̈_d; a new one
+    mid-motion starts from the current reference state; a malformed one is refused."""
     import rclpy.node
     from builtin_interfaces.msg import Duration
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -130,24 +131,41 @@ def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_u
     trajectory_pub = sender.create_publisher(JointTrajectory, '/controller/reference', 10)
     executor.add_node(sender)
     probe.wait_for(controller)
-    try:
-        probe.play(_states(count=2))  # before any trajectory: hold
-        trajectory = JointTrajectory(joint_names=['joint2', 'joint1'], points=[
-            JointTrajectoryPoint(positions=[-1.0, 1.0], time_from_start=Duration(sec=1))])
-        assert spin_until(executor, lambda: trajectory_pub.get_subscription_count() >= 1, 5.0)
+    states = _states(count=60)
+
+    def send(trajectory):
         trajectory_pub.publish(trajectory)
         spin_until(executor, lambda: False, 0.3)
-        probe.play(_states(count=30)[2:])
-        assert spin_until(executor, lambda: len(states_seen) >= 30, 5.0)
+
+    try:
+        probe.play(states[:2])  # before any trajectory: hold
+        assert spin_until(executor, lambda: trajectory_pub.get_subscription_count() >= 1, 5.0)
+        send(JointTrajectory(joint_names=['joint2', 'joint1'], points=[
+            JointTrajectoryPoint(positions=[-1.0, 1.0], time_from_start=Duration(sec=1))]))
+        probe.play(states[2:30])
+        send(JointTrajectory(joint_names=['joint1', 'joint2'], points=[  # one value for two joints
+            JointTrajectoryPoint(positions=[0.5], time_from_start=Duration(sec=1))]))
+        probe.play(states[30:31])
+        send(JointTrajectory(joint_names=['joint1', 'joint2'], points=[  # no velocities given
+            JointTrajectoryPoint(positions=[0.0, 0.0], time_from_start=Duration(sec=2)),
+            JointTrajectoryPoint(positions=[0.5, 0.5], time_from_start=Duration(sec=3))]))
+        probe.play(states[31:60])
+        assert spin_until(executor, lambda: len(states_seen) >= 60, 5.0)
     finally:
         for node in (controller, probe.node, sender):
             node.destroy_node()
-    labels = list(states_seen[-1].layout.dim[0].label.split(','))
-    last = dict(zip(labels, states_seen[-1].data))
-    first = dict(zip(labels, states_seen[0].data))
-    assert first['dq_ref:joint1'] == 0.0  # holding
+    rows = [dict(zip(m.layout.dim[0].label.split(','), m.data)) for m in states_seen]
+    assert rows[0]['dq_ref:joint1'] == 0.0  # holding
     # 27 ms into a 1 s quintic from (0.2, 0.2) to (1, -1): moving towards the goal, by name
-    assert last['dq_ref:joint1'] > 0.0 > last['dq_ref:joint2']
+    assert rows[29]['dq_ref:joint1'] > 0.0 > rows[29]['dq_ref:joint2']
+    # the malformed trajectory changed nothing: sample 30 continues the first quintic
+    assert rows[30]['dq_ref:joint1'] > rows[29]['dq_ref:joint1'] > 0.0
+    # the second trajectory starts from the reference's state at sample 30: its velocity and
+    # acceleration are kept, so over the next 1 ms q̇_d moves by about q̈_d·1 ms (not to 0)
+    for joint in ('joint1', 'joint2'):
+        before, after = rows[30][f'dq_ref:{joint}'], rows[31][f'dq_ref:{joint}']
+        acceleration = rows[30][f'ddq_ref:{joint}']
+        assert abs(after - before) <= 2e-3 * abs(acceleration) + 1e-9 < 0.5 * abs(before), (joint, before, after)
 
 
 def test_diagnostics_report_tracking(ros_context, spin_until):

@@ -119,10 +119,17 @@ class TrajectoryReference:
     Args:
         times: waypoint times, s, strictly increasing, shape (m,).
         positions: (m, n) rad.
-        velocities: (m, n) rad/s, or ``None``: zero at the ends, finite differences inside.
-        accelerations: (m, n) rad/s², or ``None``: zero.
+        velocities: (m, n) rad/s, or ``None`` for all unknown. Unknown (NaN) entries are filled
+            in: by central differences of the positions at interior waypoints, zero at the ends.
+        accelerations: (m, n) rad/s², or ``None``; unknown (NaN) entries are zero.
 
+    Known values are kept as given, so a trajectory that starts from the current reference
+    state (as the controller's ``~/reference`` does) keeps its velocity and acceleration there.
     Before the first waypoint the reference holds it; after the last, it holds the last.
+
+    Raises:
+        ParameterError: shapes disagree, times do not increase strictly, or a value is infinite
+            (or a position unknown).
     """
 
     def __init__(self, times: ArrayLike, positions: ArrayLike, velocities: Optional[ArrayLike] = None,
@@ -133,14 +140,18 @@ class TrajectoryReference:
             raise ParameterError('trajectory needs times (m,) and positions (m, n) with m >= 1')
         if np.any(np.diff(times) <= 0.0) or not np.all(np.isfinite(positions)) or not np.all(np.isfinite(times)):
             raise ParameterError('trajectory times must increase strictly and all values be finite')
-        if velocities is None:
-            velocities = np.zeros_like(positions)
-            if times.size > 2:
-                velocities[1:-1] = (positions[2:] - positions[:-2]) / (times[2:] - times[:-2])[:, np.newaxis]
-        velocities = np.asarray(velocities, dtype=float)
-        accelerations = np.zeros_like(positions) if accelerations is None else np.asarray(accelerations, dtype=float)
+        unknown = np.full_like(positions, np.nan)
+        velocities = unknown if velocities is None else np.asarray(velocities, dtype=float)
+        accelerations = unknown if accelerations is None else np.asarray(accelerations, dtype=float)
         if velocities.shape != positions.shape or accelerations.shape != positions.shape:
             raise ParameterError('velocities and accelerations must have the shape of positions')
+        estimated = np.zeros_like(positions)
+        if times.size > 2:
+            estimated[1:-1] = (positions[2:] - positions[:-2]) / (times[2:] - times[:-2])[:, np.newaxis]
+        velocities = np.where(np.isnan(velocities), estimated, velocities)
+        accelerations = np.where(np.isnan(accelerations), 0.0, accelerations)
+        if not (np.all(np.isfinite(velocities)) and np.all(np.isfinite(accelerations))):
+            raise ParameterError('trajectory velocities and accelerations must be finite (or NaN for unknown)')
         self.n_joints = positions.shape[1]
         self.times, self.positions, self.velocities, self.accelerations = times, positions, velocities, accelerations
 

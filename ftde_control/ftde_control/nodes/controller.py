@@ -121,13 +121,21 @@ class ControllerNode(Node):
             return
         if not msg.points:
             return
+        width = len(msg.joint_names)
+        for number, point in enumerate(msg.points):
+            lengths = {len(point.positions)} | {len(v) for v in (point.velocities, point.accelerations) if len(v)}
+            if lengths != {width}:
+                self.get_logger().error(f'trajectory refused: point {number} has positions/velocities/accelerations '
+                                        f'of lengths {sorted(lengths)}, not one per joint name ({width})')
+                return
         if self._start_time is None:
             self.get_logger().warn('trajectory ignored: no joint states yet')
             return
         # times relative to the law's start; like ros2_control's trajectory controller, the
         # trajectory starts from where the reference is now
         now = self._latest_time - self._start_time
-        pick = lambda values: np.asarray(values, dtype=float)[index] if len(values) else None  # noqa: E731
+        unknown = np.full(len(index), np.nan)  # TrajectoryReference fills these in
+        pick = lambda values: np.asarray(values, dtype=float)[index] if len(values) else unknown  # noqa: E731
         times = [now] + [now + p.time_from_start.sec + p.time_from_start.nanosec * 1e-9 for p in msg.points]
         try:
             current = self.reference.sample(now) if self.reference is not None else (
@@ -141,10 +149,8 @@ class ControllerNode(Node):
         if times[1] <= now:  # the first point is "now": it replaces the current state
             times, positions, velocities, accelerations = times[1:], positions[1:], velocities[1:], accelerations[1:]
         try:
-            self.reference = TrajectoryReference(
-                times, np.array(positions),
-                None if any(v is None for v in velocities) else np.array(velocities),
-                None if any(a is None for a in accelerations) else np.array(accelerations))
+            self.reference = TrajectoryReference(times, np.array(positions), np.array(velocities),
+                                                 np.array(accelerations))
         except FtdeError as error:
             self.get_logger().error(f'trajectory refused: {error}')
 
