@@ -6,7 +6,7 @@ closed cleanly on SIGINT/SIGTERM. Log times are the node clock's (sim time under
 ``use_sim_time``, as ``ros2 bag record --use-sim-time``).
 
 Executor: ``EventsExecutor`` driven by ``spin_once`` — measured here to take 20 000 msg/s
-where the default executor dropped above ~4 000 msg/s (DESIGN.md), and ``spin_once``
+where the default executor dropped above ~4 000 msg/s (measured on 2 cores), and ``spin_once``
 loops stop on SIGINT where its ``spin()`` was seen not to.
 """
 
