@@ -18,7 +18,8 @@ def freeze_loaded_objects() -> None:
 
     With numpy, numba and matplotlib loaded a process holds ~10^5 objects, and each full
     collection re-traverses all of them (≈50 ms, as long as a whole simulated run of 5 s).
-    The simulations create no cycles, so this only spares them that unrelated work.
+    Right after the imports they are modules, classes and functions that live as long as the
+    process anyway, so freezing them loses nothing collectable.
     """
     gc.freeze()
 
@@ -26,14 +27,13 @@ def freeze_loaded_objects() -> None:
 def _reproduce(args: argparse.Namespace) -> int:
     from .analysis.reproduce import load_law_parameters, metrics_table, reproduce
 
-    if not args.no_figures:
-        from .analysis import plots  # noqa: F401  (loaded before freezing, see freeze_loaded_objects)
-    freeze_loaded_objects()
-
     if args.duration < 5.0:
         print(f'ftde reproduce: --duration must be at least 5 s (the paper\'s run), got {args.duration}',
               file=sys.stderr)
         return 2
+    if not args.no_figures:
+        from .analysis import plots  # noqa: F401  (loaded before freezing, see freeze_loaded_objects)
+    freeze_loaded_objects()
     law_parameters = load_law_parameters(Path(args.params)) if args.params else None
     metrics, speed = reproduce(Path(args.out), args.duration, args.rate, figures=not args.no_figures,
                                law_parameters=law_parameters)

@@ -7,8 +7,9 @@ The forward dynamics and the RK4 step are compiled with numba: they are the inne
 every offline run (4 evaluations per 1 ms step), where CPython spent ~4 µs a step on a
 hundred float operations and numba spends ~0.3 µs. ``cache=True`` keeps the machine code
 next to this file, so only the first import on a machine pays the ~1 s compilation (later
-imports load it in ~0.2 s). With
-``error_model='numpy'`` a blow-up gives inf/nan (caught by :meth:`TwoLinkPlant.step`), not an exception.
+imports load it in ~0.2 s). With ``error_model='numpy'`` a blow-up gives inf/nan, which
+:meth:`TwoLinkPlant.step` reports as divergence, rather than a ZeroDivisionError.
+The kernels are plain Python: ``NUMBA_DISABLE_JIT=1`` runs them interpreted (a test compares).
 """
 
 from __future__ import annotations
@@ -72,7 +73,7 @@ _KERNEL = {'cache': True, 'nogil': True, 'error_model': 'numpy'}
 
 
 @njit(_PAIR(_CONSTANTS, float64, float64, float64, float64, float64, float64), **_KERNEL)
-def _forward_dynamics(constants, q1, q2, dq1, dq2, f1, f2):  # pragma: no cover - compiled
+def _forward_dynamics(constants, q1, q2, dq1, dq2, f1, f2):
     """Solve ``M q̈ = f − C q̇ − G`` of eq. (23) by the explicit 2×2 inverse (plain floats)."""
     m11_const, m12_const, m22, coupling, g1, g2 = constants
     c2 = math.cos(q2)
@@ -90,7 +91,7 @@ def _forward_dynamics(constants, q1, q2, dq1, dq2, f1, f2):  # pragma: no cover 
 
 
 @njit(_PAIR(_CONSTANTS, float64, float64, float64, float64, float64, float64), **_KERNEL)
-def _inverse_dynamics(constants, q1, q2, dq1, dq2, ddq1, ddq2):  # pragma: no cover - compiled
+def _inverse_dynamics(constants, q1, q2, dq1, dq2, ddq1, ddq2):
     """``τ = M q̈ + C q̇ + G`` of eq. (23) (plain floats)."""
     m11_const, m12_const, m22, coupling, g1, g2 = constants
     c2 = math.cos(q2)
@@ -107,7 +108,7 @@ def _inverse_dynamics(constants, q1, q2, dq1, dq2, ddq1, ddq2):  # pragma: no co
 
 
 @njit(types.Tuple((_QUAD, _PAIR))(_CONSTANTS, _TRIPLE, _QUAD, float64, float64, float64, int64), **_KERNEL)
-def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):  # pragma: no cover - compiled
+def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):
     """``substeps`` classic RK4 steps of length h (s) under the held torque τ plus τ_d.
 
     ``disturbance`` is (a, b, c) of ``τ_d = a q̇² + b q + c`` per joint; ``state`` is
