@@ -13,7 +13,7 @@ setup(
     ],
     package_data={'ftde_sim': ['urdf/*.urdf']},
     install_requires=['setuptools'],
-    zip_safe=True,
+    zip_safe=False,  # numba caches compiled code next to plants/two_link.py
     maintainer='ftde developers',
     maintainer_email='ftde@example.com',
     description='Simulated arms for ftde: the analytic two-link arm of the paper and a PyBullet URDF arm, and the arm_sim node.',
