@@ -72,20 +72,34 @@ _CONSTANTS = types.UniTuple(float64, 6)
 _KERNEL = {'cache': True, 'nogil': True, 'error_model': 'numpy'}
 
 
+@njit(_TRIPLE(_CONSTANTS, float64), **_KERNEL)
+def _inertia(constants, q2):
+    """``(m11, m12, m22)`` of eq. (23) at q2 (kg·m²)."""
+    m11_const, m12_const, m22, coupling, _, _ = constants
+    c2 = math.cos(q2)
+    return m11_const + 2.0 * coupling * c2, m12_const + coupling * c2, m22
+
+
+@njit(_PAIR(_CONSTANTS, float64, float64, float64, float64), **_KERNEL)
+def _bias(constants, q1, q2, dq1, dq2):
+    """``C(q, q̇) q̇ + G(q)`` of eq. (23) (N·m), with ``b = m2 r1 r2 sin q2``."""
+    _, _, _, coupling, g1, g2 = constants
+    b = coupling * math.sin(q2)
+    h1 = -2.0 * b * dq2 * dq1 - b * dq2 * dq2
+    h2 = b * dq1 * dq1
+    if g1 != 0.0 or g2 != 0.0:
+        c12 = math.cos(q1 + q2)
+        h1 += g1 * math.cos(q1) + g2 * c12
+        h2 += g2 * c12
+    return h1, h2
+
+
 @njit(_PAIR(_CONSTANTS, float64, float64, float64, float64, float64, float64), **_KERNEL)
 def _forward_dynamics(constants, q1, q2, dq1, dq2, f1, f2):
     """Solve ``M q̈ = f − C q̇ − G`` of eq. (23) by the explicit 2×2 inverse (plain floats)."""
-    m11_const, m12_const, m22, coupling, g1, g2 = constants
-    c2 = math.cos(q2)
-    b = coupling * math.sin(q2)
-    m11 = m11_const + 2.0 * coupling * c2
-    m12 = m12_const + coupling * c2
-    r1 = f1 + 2.0 * b * dq2 * dq1 + b * dq2 * dq2
-    r2 = f2 - b * dq1 * dq1
-    if g1 != 0.0 or g2 != 0.0:
-        c12 = math.cos(q1 + q2)
-        r1 -= g1 * math.cos(q1) + g2 * c12
-        r2 -= g2 * c12
+    m11, m12, m22 = _inertia(constants, q2)
+    h1, h2 = _bias(constants, q1, q2, dq1, dq2)
+    r1, r2 = f1 - h1, f2 - h2
     det = m11 * m22 - m12 * m12
     return (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
 
@@ -93,18 +107,9 @@ def _forward_dynamics(constants, q1, q2, dq1, dq2, f1, f2):
 @njit(_PAIR(_CONSTANTS, float64, float64, float64, float64, float64, float64), **_KERNEL)
 def _inverse_dynamics(constants, q1, q2, dq1, dq2, ddq1, ddq2):
     """``τ = M q̈ + C q̇ + G`` of eq. (23) (plain floats)."""
-    m11_const, m12_const, m22, coupling, g1, g2 = constants
-    c2 = math.cos(q2)
-    b = coupling * math.sin(q2)
-    m11 = m11_const + 2.0 * coupling * c2
-    m12 = m12_const + coupling * c2
-    tau1 = m11 * ddq1 + m12 * ddq2 - 2.0 * b * dq2 * dq1 - b * dq2 * dq2
-    tau2 = m12 * ddq1 + m22 * ddq2 + b * dq1 * dq1
-    if g1 != 0.0 or g2 != 0.0:
-        c12 = math.cos(q1 + q2)
-        tau1 += g1 * math.cos(q1) + g2 * c12
-        tau2 += g2 * c12
-    return tau1, tau2
+    m11, m12, m22 = _inertia(constants, q2)
+    h1, h2 = _bias(constants, q1, q2, dq1, dq2)
+    return m11 * ddq1 + m12 * ddq2 + h1, m12 * ddq1 + m22 * ddq2 + h2
 
 
 @njit(types.Tuple((_QUAD, _PAIR))(_CONSTANTS, _TRIPLE, _QUAD, float64, float64, float64, int64), **_KERNEL)
