@@ -80,18 +80,29 @@ def _inertia(constants, q2):
     return m11_const + 2.0 * coupling * c2, m12_const + coupling * c2, m22
 
 
+@njit(_PAIR(_CONSTANTS, float64, float64, float64), **_KERNEL)
+def _coriolis(constants, q2, dq1, dq2):
+    """``C(q, q̇) q̇`` of eq. (23) (N·m), with ``b = m2 r1 r2 sin q2``."""
+    b = constants[3] * math.sin(q2)
+    return -2.0 * b * dq2 * dq1 - b * dq2 * dq2, b * dq1 * dq1
+
+
+@njit(_PAIR(_CONSTANTS, float64, float64), **_KERNEL)
+def _gravity(constants, q1, q2):
+    """``G(q)`` of point masses (N·m); zero without gravity, as in eq. (23)."""
+    g1, g2 = constants[4], constants[5]
+    if g1 == 0.0 and g2 == 0.0:
+        return 0.0, 0.0
+    c12 = math.cos(q1 + q2)
+    return g1 * math.cos(q1) + g2 * c12, g2 * c12
+
+
 @njit(_PAIR(_CONSTANTS, float64, float64, float64, float64), **_KERNEL)
 def _bias(constants, q1, q2, dq1, dq2):
-    """``C(q, q̇) q̇ + G(q)`` of eq. (23) (N·m), with ``b = m2 r1 r2 sin q2``."""
-    _, _, _, coupling, g1, g2 = constants
-    b = coupling * math.sin(q2)
-    h1 = -2.0 * b * dq2 * dq1 - b * dq2 * dq2
-    h2 = b * dq1 * dq1
-    if g1 != 0.0 or g2 != 0.0:
-        c12 = math.cos(q1 + q2)
-        h1 += g1 * math.cos(q1) + g2 * c12
-        h2 += g2 * c12
-    return h1, h2
+    """``C(q, q̇) q̇ + G(q)`` of eq. (23) (N·m)."""
+    c1, c2 = _coriolis(constants, q2, dq1, dq2)
+    g1, g2 = _gravity(constants, q1, q2)
+    return c1 + g1, c2 + g2
 
 
 @njit(_PAIR(_CONSTANTS, float64, float64, float64, float64, float64, float64), **_KERNEL)
@@ -159,28 +170,23 @@ class TwoLinkModel:
     def __init__(self, parameters: TwoLinkParameters) -> None:
         self.parameters = parameters
         p = parameters
-        self._m11_const = (p.m1 + p.m2) * p.r1 ** 2 + p.m2 * p.r2 ** 2 + p.J1
-        self._m12_const = p.m2 * p.r2 ** 2
-        self._m22 = p.m2 * p.r2 ** 2 + p.J2
-        self._coupling = p.m2 * p.r1 * p.r2
-        self._g1 = (p.m1 + p.m2) * p.gravity * p.r1
-        self._g2 = p.m2 * p.gravity * p.r2
-        self.constants: ModelConstants = (self._m11_const, self._m12_const, self._m22, self._coupling,
-                                          self._g1, self._g2)
+        self.constants: ModelConstants = (
+            (p.m1 + p.m2) * p.r1 ** 2 + p.m2 * p.r2 ** 2 + p.J1,  # m11 without its cos q2 term
+            p.m2 * p.r2 ** 2,  # m12 without its cos q2 term
+            p.m2 * p.r2 ** 2 + p.J2,  # m22
+            p.m2 * p.r1 * p.r2,  # the coupling m2 r1 r2
+            (p.m1 + p.m2) * p.gravity * p.r1,
+            p.m2 * p.gravity * p.r2)
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        c2 = math.cos(q[1])
-        m12 = self._m12_const + self._coupling * c2
-        return np.array([[self._m11_const + 2.0 * self._coupling * c2, m12], [m12, self._m22]])
+        m11, m12, m22 = _inertia(self.constants, float(q[1]))
+        return np.array([[m11, m12], [m12, m22]])
 
     def coriolis_vector(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-        b = self._coupling * math.sin(q[1])
-        dq1, dq2 = float(dq[0]), float(dq[1])
-        return np.array([-2.0 * b * dq2 * dq1 - b * dq2 * dq2, b * dq1 * dq1])
+        return np.array(_coriolis(self.constants, float(q[1]), float(dq[0]), float(dq[1])))
 
     def gravity_vector(self, q: np.ndarray) -> np.ndarray:
-        c12 = math.cos(q[0] + q[1])
-        return np.array([self._g1 * math.cos(q[0]) + self._g2 * c12, self._g2 * c12])
+        return np.array(_gravity(self.constants, float(q[0]), float(q[1])))
 
     def forward_dynamics_scalar(self, q1: float, q2: float, dq1: float, dq2: float,
                                 f1: float, f2: float) -> tuple:
