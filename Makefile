@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 # The two commands of the README: `make demo` and `make test`. Each creates .venv/ from the
 # machine's python3 and installs everything first; the install step re-runs only when
 # requirements.txt or a package's setup files change.

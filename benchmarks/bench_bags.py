@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Benchmark: recorder throughput without drops, and bag reading speed.
 
 For each load (topics × rate), a publisher in this process sends JointState messages
@@ -39,9 +41,20 @@ def record_load(folder: Path, topics: int, rate: float) -> tuple:
     names = [f'/bench{i}' for i in range(topics)]
     bag = folder / f'load_{topics}x{int(rate)}'
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
-    recorder = subprocess.Popen([find_executable('ftde_control', 'recorder'), '--ros-args', '-p', f'output:={bag}',
-                                 '-p', 'topics:=[' + ','.join(f'"{n}"' for n in names) + ']'],
-                                env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    recorder = subprocess.Popen(
+        [
+            find_executable('ftde_control', 'recorder'),
+            '--ros-args',
+            '-p',
+            f'output:={bag}',
+            '-p',
+            'topics:=[' + ','.join(f'"{n}"' for n in names) + ']',
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+    )
     context = Context()
     rclpy.init(context=context, domain_id=domain)
     node = rclpy.node.Node('bench_publisher', context=context)
@@ -66,8 +79,13 @@ def record_load(folder: Path, topics: int, rate: float) -> tuple:
             break
         if due > now:
             time.sleep(due - now)
-        message = joint_state_msg(['joint1', 'joint2'], [tick * 1e-3, 0.0], [0.0, 0.0], [0.0, 0.0],
-                                  seconds_to_time(tick * period))
+        message = joint_state_msg(
+            ['joint1', 'joint2'],
+            [tick * 1e-3, 0.0],
+            [0.0, 0.0],
+            [0.0, 0.0],
+            seconds_to_time(tick * period),
+        )
         for publisher in publishers:
             publisher.publish(message)
             sent += 1
@@ -98,15 +116,21 @@ def read_speed(bag: Path, repeats: int = 3) -> tuple:
 def main() -> None:
     with tempfile.TemporaryDirectory() as folder:
         print(f'recorder over FastDDS, {SECONDS:g} s per load, JointState with 2 joints')
-        print(f'{"topics":>6} {"rate/topic":>10} {"sent msg/s":>11} {"sent":>7} {"recorded":>9} {"dropped":>8}')
+        print(
+            f'{"topics":>6} {"rate/topic":>10} {"sent msg/s":>11} {"sent":>7} {"recorded":>9} {"dropped":>8}'
+        )
         largest = None
         for topics, rate in LOADS:
             sent, recorded, achieved, bag = record_load(Path(folder), topics, rate)
-            print(f'{topics:>6} {rate:>10.0f} {achieved:>11.0f} {sent:>7} {recorded:>9} {sent - recorded:>8}')
+            print(
+                f'{topics:>6} {rate:>10.0f} {achieved:>11.0f} {sent:>7} {recorded:>9} {sent - recorded:>8}'
+            )
             largest = bag
         raw, decoded, count = read_speed(largest)
         print()
-        print(f'reading {count} messages: {raw:,.0f} msg/s raw, {decoded:,.0f} msg/s decoded (median of 3)')
+        print(
+            f'reading {count} messages: {raw:,.0f} msg/s raw, {decoded:,.0f} msg/s decoded (median of 3)'
+        )
 
 
 if __name__ == '__main__':

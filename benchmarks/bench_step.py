@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Benchmark: median µs per controller step (n = 2 and n = 7) and reproduction speed.
 
 Run with ``make bench`` (or ``.venv/bin/python benchmarks/bench_step.py``). Timings are
@@ -53,7 +55,9 @@ def _controller(law: str, n: int):
     return make_controller(law, n, **params)
 
 
-def step_time_us(law: str, n: int, floats: bool = False, batch: int = 2000, repeats: int = 15) -> float:
+def step_time_us(
+    law: str, n: int, floats: bool = False, batch: int = 2000, repeats: int = 15
+) -> float:
     """Median over ``repeats`` batches of the mean wall time of one ``step`` (or ``step_floats``) call, µs."""
     controller = _controller(law, n)
     rng = np.random.default_rng(0)
@@ -93,30 +97,47 @@ def reproduction_speed(repeats: int = 7, duration: float = 5.0):
 def import_seconds(module: str, repeats: int = 5) -> float:
     """Median wall seconds of importing ``module`` in a fresh interpreter (numba's cache warm)."""
     code = f'import time; t = time.perf_counter(); import {module}; print(time.perf_counter() - t)'
-    runs = [float(subprocess.run([sys.executable, '-c', code], check=True, capture_output=True, text=True).stdout)
-            for _ in range(repeats)]
+    runs = [
+        float(
+            subprocess.run(
+                [sys.executable, '-c', code], check=True, capture_output=True, text=True
+            ).stdout
+        )
+        for _ in range(repeats)
+    ]
     return statistics.median(runs)
 
 
 def main() -> None:
     print(f'python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}')
-    print(f'{"law":<10} {"step() n=2":>11} {"step() n=7":>11} {"step_floats n=2":>16} {"n=7":>6}'
-          f'   µs per call; goal step() <= {GOAL_STEP_US:g} µs at n=7')
+    print(
+        f'{"law":<10} {"step() n=2":>11} {"step() n=7":>11} {"step_floats n=2":>16} {"n=7":>6}'
+        f'   µs per call; goal step() <= {GOAL_STEP_US:g} µs at n=7'
+    )
     for law in LAWS:
         small, large = step_time_us(law, 2), step_time_us(law, 7)
-        small_floats, large_floats = step_time_us(law, 2, floats=True), step_time_us(law, 7, floats=True)
+        small_floats, large_floats = (
+            step_time_us(law, 2, floats=True),
+            step_time_us(law, 7, floats=True),
+        )
         verdict = 'ok' if large <= GOAL_STEP_US else 'MISSED'
-        print(f'{law:<10} {small:>11.2f} {large:>11.2f} {small_floats:>16.2f} {large_floats:>6.2f}   {verdict}')
+        print(
+            f'{law:<10} {small:>11.2f} {large:>11.2f} {small_floats:>16.2f} {large_floats:>6.2f}   {verdict}'
+        )
     print()
-    print(f'{"paper run":<10} {"wall s / sim s":>14} {"x real time":>12} {"slowest run":>12}'
-          f'   median of 7 runs of 5 s; goal >= {GOAL_SPEEDUP:g}x')
+    print(
+        f'{"paper run":<10} {"wall s / sim s":>14} {"x real time":>12} {"slowest run":>12}'
+        f'   median of 7 runs of 5 s; goal >= {GOAL_SPEEDUP:g}x'
+    )
     for law, (ratio, worst) in reproduction_speed().items():
         speedup = 1.0 / ratio
         verdict = 'ok' if speedup >= GOAL_SPEEDUP else 'MISSED'
         print(f'{law:<10} {ratio:>14.4f} {speedup:>11.0f}x {1.0 / worst:>11.0f}x   {verdict}')
     print()
-    print(f'one-time cost: import ftde_sim.plants (numba loads the compiled arm) {import_seconds("ftde_sim.plants"):.2f} s'
-          f', import numpy {import_seconds("numpy"):.2f} s (fresh interpreters, medians of 5)')
+    print(
+        f'one-time cost: import ftde_sim.plants (numba loads the compiled arm) {import_seconds("ftde_sim.plants"):.2f} s'
+        f', import numpy {import_seconds("numpy"):.2f} s (fresh interpreters, medians of 5)'
+    )
 
 
 if __name__ == '__main__':

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 # The simulated arm: PyBullet Table 1 arm in lockstep with the paper's disturbance.
 arm_sim:
   ros__parameters:

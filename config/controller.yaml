@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 # The controller node on the paper's arm (the analytic eq. (23) plant): the paper's Section 4
 # parameters, which are also the node's defaults. Use with
 #   ros2 run ftde_control controller --ros-args --params-file config/controller.yaml

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 # The controller node on the PyBullet Table 1 arm. Its M(q) differs from eq. (23) (link 2's
 # inertia also enters m11 and m12), and the analytic arm's M-bar violates (A5) on it
 # (||I - M^-1 M-bar|| = 2.2); this full M-bar gives 0.27 over the workspace.

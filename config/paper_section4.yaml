@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 # Controller parameters of the paper's Section 4, per law, as `ftde reproduce --params` reads
 # them (these are also the library's defaults). Copy and edit to study other gains; any key that
 # make_controller() takes for that law is accepted, and anything else is an error.

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 recorder:
   ros__parameters:
     output: ''                  # empty: bags/ftde_<local time>

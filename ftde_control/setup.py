@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 from glob import glob
 
 from setuptools import find_packages, setup
@@ -20,7 +22,7 @@ setup(
     maintainer='ftde developers',
     maintainer_email='ftde@example.com',
     description='Robust finite-time H-infinity tracking control with time-delay estimation and a '
-                'high-gain observer (Zhang & Zhang 2020), its baselines, analysis and CLI.',
+    'high-gain observer (Zhang & Zhang 2020), its baselines, analysis and CLI.',
     license='Apache-2.0',
     entry_points={
         'console_scripts': [

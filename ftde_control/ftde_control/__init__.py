@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """ftde_control: robust finite-time TDE control for robot arms (Zhang & Zhang 2020).
 
 ``ftde_control.core`` is the pure numpy library; ``ftde_control.analysis`` holds the

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The controller node's parameters as plain data: defaults, validation, and the law they build.
 
 Pure Python (no rclpy), so the mapping from ROS parameters to the library is tested
@@ -34,9 +36,15 @@ DEFAULTS: Dict[str, Tuple[Any, str]] = {
     'rate_hz': (1000.0, 'control rate, Hz'),
     'effort_limits': ([0.0], 'N m per joint (one value: all joints); 0: unlimited'),
     'feedback_timeout': (0.1, 's without new joint states before the controller stops commanding'),
-    'use_measured_effort': (False, 'TDE uses JointState.effort as the torque that acted (if the driver reports '
-                                   'the applied effort in N m), instead of the last command'),
-    'inertia_bar': ([0.0], 'M-bar: n values (diagonal) or n*n (row-major); [0.0]: the two-link default'),
+    'use_measured_effort': (
+        False,
+        'TDE uses JointState.effort as the torque that acted (if the driver reports '
+        'the applied effort in N m), instead of the last command',
+    ),
+    'inertia_bar': (
+        [0.0],
+        'M-bar: n values (diagonal) or n*n (row-major); [0.0]: the two-link default',
+    ),
     'ft.xi': (0.8, 'exponent xi of Sig, 0 < xi < 1'),
     'ft.l0': ([1.0], 'L0 diagonal'),
     'ft.l1': ([20.0], 'L1 diagonal'),
@@ -49,14 +57,20 @@ DEFAULTS: Dict[str, Tuple[Any, str]] = {
     'observer.h1': (1.0, 'high-gain observer h1'),
     'observer.h2': (1.0, 'high-gain observer h2'),
     'observer.epsilon': (1e-3, 'high-gain observer epsilon, s'),
-    'tde.filter_time_constant': (-1.0, 'TDE low-pass T_w, s; -1: the law default (4 ms for ft_tde_ob, else 0)'),
+    'tde.filter_time_constant': (
+        -1.0,
+        'TDE low-pass T_w, s; -1: the law default (4 ms for ft_tde_ob, else 0)',
+    ),
     'fidc.kp': ([100.0], 'FIDC k_p'),
     'fidc.kd': ([50.0], 'FIDC k_d'),
     'fidc.beta1': (0.7, 'FIDC beta1'),
     'fidc.beta2': (-1.0, 'FIDC beta2; -1: 2 beta1/(beta1+1)'),
     'tdc.kp': ([100.0], 'TDC k_p'),
     'tdc.kd': ([20.0], 'TDC k_d'),
-    'reference.type': ('sine', 'sine | hold | multisine | topic (trajectory_msgs/JointTrajectory on ~/reference)'),
+    'reference.type': (
+        'sine',
+        'sine | hold | multisine | topic (trajectory_msgs/JointTrajectory on ~/reference)',
+    ),
     'reference.amplitude': ([1.0], 'sine amplitude, rad'),
     'reference.frequency_hz': ([1.0], 'sine frequency, Hz'),
     'reference.offset': ([0.0], 'sine/multisine offset or hold position, rad'),
@@ -103,7 +117,9 @@ def inertia_bar_parameter(values, n: int) -> Optional[np.ndarray]:
         return np.diag(m_bar)
     if m_bar.size == n * n:
         return m_bar.reshape(n, n)
-    raise ParameterError(f'inertia_bar must have {n} (diagonal) or {n * n} values, got {m_bar.size}')
+    raise ParameterError(
+        f'inertia_bar must have {n} (diagonal) or {n * n} values, got {m_bar.size}'
+    )
 
 
 def build_config(values: Mapping[str, Any]) -> ControllerConfig:
@@ -121,7 +137,11 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
     if law not in LAW_PARAMETERS:
         raise ParameterError(f'law must be one of {sorted(LAW_PARAMETERS)}, got {law!r}')
     joints = tuple(v['joints'])
-    if not joints or len(set(joints)) != len(joints) or not all(isinstance(j, str) and j for j in joints):
+    if (
+        not joints
+        or len(set(joints)) != len(joints)
+        or not all(isinstance(j, str) and j for j in joints)
+    ):
         raise ParameterError(f'joints must be unique non-empty names, got {list(joints)}')
     n = len(joints)
     rate_hz, timeout = float(v['rate_hz']), float(v['feedback_timeout'])
@@ -151,37 +171,61 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
     if law == 'ft_tde_ob':
         for key in ('h1', 'h2', 'epsilon'):
             kwargs[key] = float(v[f'observer.{key}'])
-        kwargs['design_period'] = 1.0 / rate_hz  # the observer/TDE loop is checked at the rate it runs
+        kwargs['design_period'] = (
+            1.0 / rate_hz
+        )  # the observer/TDE loop is checked at the rate it runs
     if law == 'fidc':
         if n != 2:
-            raise ParameterError('the fidc node law has a nominal model only for the two-link arm (2 joints)')
+            raise ParameterError(
+                'the fidc node law has a nominal model only for the two-link arm (2 joints)'
+            )
         from ftde_sim.plants import TABLE1_NOMINAL, TwoLinkModel
+
         kwargs['model'] = TwoLinkModel(TABLE1_NOMINAL)
-        kwargs['kp'], kwargs['kd'] = _per_joint('fidc.kp', v['fidc.kp'], n), _per_joint('fidc.kd', v['fidc.kd'], n)
+        kwargs['kp'], kwargs['kd'] = (
+            _per_joint('fidc.kp', v['fidc.kp'], n),
+            _per_joint('fidc.kd', v['fidc.kd'], n),
+        )
         kwargs['beta1'] = float(v['fidc.beta1'])
         if float(v['fidc.beta2']) >= 0.0:
             kwargs['beta2'] = float(v['fidc.beta2'])
     if law == 'tdc':
-        kwargs['kp'], kwargs['kd'] = _per_joint('tdc.kp', v['tdc.kp'], n), _per_joint('tdc.kd', v['tdc.kd'], n)
+        kwargs['kp'], kwargs['kd'] = (
+            _per_joint('tdc.kp', v['tdc.kp'], n),
+            _per_joint('tdc.kd', v['tdc.kd'], n),
+        )
     reference_type = v['reference.type']
     if reference_type not in REFERENCE_TYPES:
-        raise ParameterError(f'reference.type must be one of {REFERENCE_TYPES}, got {reference_type!r}')
+        raise ParameterError(
+            f'reference.type must be one of {REFERENCE_TYPES}, got {reference_type!r}'
+        )
     offset = _per_joint('reference.offset', v['reference.offset'], n)
     if reference_type == 'sine':
-        reference = SineReference(n, _per_joint('reference.amplitude', v['reference.amplitude'], n),
-                                  _per_joint('reference.frequency_hz', v['reference.frequency_hz'], n), offset,
-                                  _per_joint('reference.phase', v['reference.phase'], n))
+        reference = SineReference(
+            n,
+            _per_joint('reference.amplitude', v['reference.amplitude'], n),
+            _per_joint('reference.frequency_hz', v['reference.frequency_hz'], n),
+            offset,
+            _per_joint('reference.phase', v['reference.phase'], n),
+        )
     elif reference_type == 'hold':
         reference = HoldReference(n, offset)
     elif reference_type == 'multisine':
-        reference = MultiSineReference(n, tuple(v['reference.components_amplitude']),
-                                       tuple(v['reference.components_frequency_hz']), offset=offset)
+        reference = MultiSineReference(
+            n,
+            tuple(v['reference.components_amplitude']),
+            tuple(v['reference.components_frequency_hz']),
+            offset=offset,
+        )
     else:
         reference = None
     if not isinstance(v['use_measured_effort'], bool):
-        raise ParameterError(f"use_measured_effort must be true or false, got {v['use_measured_effort']!r}")
-    config = ControllerConfig(law, joints, rate_hz, timeout, kwargs, v['use_measured_effort'], reference_type,
-                              reference)
+        raise ParameterError(
+            f'use_measured_effort must be true or false, got {v["use_measured_effort"]!r}'
+        )
+    config = ControllerConfig(
+        law, joints, rate_hz, timeout, kwargs, v['use_measured_effort'], reference_type, reference
+    )
     config.make_controller()  # surfaces every validation error of the library now
     return config
 

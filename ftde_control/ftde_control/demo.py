@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """``ftde demo``: the paper's tracking task as three ROS 2 processes over real DDS.
 
 Starts ``recorder``, ``controller`` and ``arm_sim`` as separate processes on a
@@ -36,14 +38,18 @@ class DemoError(RuntimeError):
 
 def find_executable(package: str, name: str) -> str:
     """The executable as ``ros2 run`` finds it (``<prefix>/lib/<package>/<name>``), else next to python."""
-    prefixes = [p for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p] + [sys.prefix]
+    prefixes = [p for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p] + [
+        sys.prefix
+    ]
     for prefix in prefixes:
         candidate = Path(prefix) / 'lib' / package / name
         if candidate.is_file() and os.access(candidate, os.X_OK):
             return str(candidate)
     found = shutil.which(name, path=str(Path(sys.executable).parent)) or shutil.which(name)
     if found is None:
-        raise DemoError(f'cannot find executable {name} of {package}; run `make venv` or source a colcon install')
+        raise DemoError(
+            f'cannot find executable {name} of {package}; run `make venv` or source a colcon install'
+        )
     return found
 
 
@@ -77,13 +83,30 @@ def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> int:
 def write_params(out: Path, backend: str, law: str, duration: float, mode: str, bag: Path) -> Path:
     """The parameter file all three nodes read (kept next to the bag as a record of the run)."""
     params = {
-        'arm_sim': {'ros__parameters': {'backend': backend, 'mode': mode, 'duration': duration, 'rate_hz': 1000.0,
-                                        'initial_positions': [0.2, 0.2], 'disturbance': True,
-                                        'wait_for_subscribers': 2, 'start_delay': 0.5, 'use_sim_time': False}},
+        'arm_sim': {
+            'ros__parameters': {
+                'backend': backend,
+                'mode': mode,
+                'duration': duration,
+                'rate_hz': 1000.0,
+                'initial_positions': [0.2, 0.2],
+                'disturbance': True,
+                'wait_for_subscribers': 2,
+                'start_delay': 0.5,
+                'use_sim_time': False,
+            }
+        },
         # arm_sim reports the torque it applied in JointState.effort: in realtime mode commands
         # can arrive a period late, and TDE must know what acted (config.py, use_measured_effort)
-        'controller': {'ros__parameters': {'law': law, 'rate_hz': 1000.0, 'inertia_bar': INERTIA_BAR[backend],
-                                           'use_measured_effort': True, 'use_sim_time': True}},
+        'controller': {
+            'ros__parameters': {
+                'law': law,
+                'rate_hz': 1000.0,
+                'inertia_bar': INERTIA_BAR[backend],
+                'use_measured_effort': True,
+                'use_sim_time': True,
+            }
+        },
         'recorder': {'ros__parameters': {'output': str(bag), 'use_sim_time': True}},
     }
     path = out / 'params.yaml'
@@ -92,13 +115,21 @@ def write_params(out: Path, backend: str, law: str, duration: float, mode: str, 
 
 
 class _Process:
-    def __init__(self, name: str, argv: List[str], env: Dict[str, str], log: Path, watch: bool = False) -> None:
+    def __init__(
+        self, name: str, argv: List[str], env: Dict[str, str], log: Path, watch: bool = False
+    ) -> None:
         self.name = name
         self.log_path = log
         self._log = open(log, 'w')
         self.lines: List[str] = []
-        self.proc = subprocess.Popen(argv, env=env, stdout=subprocess.PIPE, stderr=self._log, text=True,
-                                     start_new_session=True)
+        self.proc = subprocess.Popen(
+            argv,
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=self._log,
+            text=True,
+            start_new_session=True,
+        )
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()
 
@@ -121,8 +152,15 @@ class _Process:
         return self.proc.returncode
 
 
-def run_demo(out: Path, backend: str = 'pybullet', law: str = 'ft_tde_ob', duration: float = 5.0,
-             mode: str = 'lockstep', domain_id: Optional[int] = None, show_progress: bool = True) -> dict:
+def run_demo(
+    out: Path,
+    backend: str = 'pybullet',
+    law: str = 'ft_tde_ob',
+    duration: float = 5.0,
+    mode: str = 'lockstep',
+    domain_id: Optional[int] = None,
+    show_progress: bool = True,
+) -> dict:
     """Run the three nodes, analyse the bag; returns a summary with metrics and exit codes."""
     from .analysis.bags import load_run
     from .analysis.metrics import compute_metrics
@@ -140,16 +178,25 @@ def run_demo(out: Path, backend: str = 'pybullet', law: str = 'ft_tde_ob', durat
     codes: Dict[str, int] = {}
     started = time.monotonic()
     try:
-        processes['recorder'] = _Process('recorder', [find_executable('ftde_control', 'recorder')] + args, env,
-                                         out / 'recorder.log')
+        processes['recorder'] = _Process(
+            'recorder',
+            [find_executable('ftde_control', 'recorder')] + args,
+            env,
+            out / 'recorder.log',
+        )
         _wait_for(processes['recorder'], 'recorder ready', 20.0)
-        processes['controller'] = _Process('controller', [find_executable('ftde_control', 'controller')] + args,
-                                           env, out / 'controller.log')
+        processes['controller'] = _Process(
+            'controller',
+            [find_executable('ftde_control', 'controller')] + args,
+            env,
+            out / 'controller.log',
+        )
         # the simulation starts only once the recorder sees the controller's topics (nothing lost)
         for topic in ('/effort_controller/commands', '/controller/state'):
             _wait_for(processes['recorder'], f'recorder matched {topic}', 20.0)
-        processes['arm_sim'] = _Process('arm_sim', [find_executable('ftde_sim', 'arm_sim')] + args, env,
-                                        out / 'arm_sim.log')
+        processes['arm_sim'] = _Process(
+            'arm_sim', [find_executable('ftde_sim', 'arm_sim')] + args, env, out / 'arm_sim.log'
+        )
         deadline = time.monotonic() + 120.0 + 60.0 * duration
         last = ''
         while processes['arm_sim'].proc.poll() is None:
@@ -157,12 +204,24 @@ def run_demo(out: Path, backend: str = 'pybullet', law: str = 'ft_tde_ob', durat
                 raise DemoError(f'simulation did not finish within {deadline - started:.0f} s')
             for name in ('controller', 'recorder'):
                 if processes[name].proc.poll() is not None:
-                    raise DemoError(f'{name} exited early with code {processes[name].proc.returncode}; '
-                                    f'see {processes[name].log_path}')
-            progress = next((line for line in reversed(processes['arm_sim'].lines) if line.startswith('progress')),
-                            '')
+                    raise DemoError(
+                        f'{name} exited early with code {processes[name].proc.returncode}; '
+                        f'see {processes[name].log_path}'
+                    )
+            progress = next(
+                (
+                    line
+                    for line in reversed(processes['arm_sim'].lines)
+                    if line.startswith('progress')
+                ),
+                '',
+            )
             if show_progress and progress != last:
-                print(f'\r[domain {domain}] {backend}/{law}/{mode}: {progress[9:]}', end='', flush=True)
+                print(
+                    f'\r[domain {domain}] {backend}/{law}/{mode}: {progress[9:]}',
+                    end='',
+                    flush=True,
+                )
                 last = progress
             time.sleep(0.1)
         if show_progress:
@@ -176,10 +235,18 @@ def run_demo(out: Path, backend: str = 'pybullet', law: str = 'ft_tde_ob', durat
     expected = int(round(duration * 1000.0))
     # in lockstep every step is a sample from t = 0; in realtime the arm starts on its own clock
     complete = bool(mode == 'realtime' or (record.t[0] == 0.0 and record.t.size == expected))
-    summary = {'backend': backend, 'law': law, 'mode': mode, 'duration_s': duration, 'ros_domain_id': domain,
-               'wall_s': time.monotonic() - started, 'exit_codes': codes, 'samples': int(record.t.size),
-               'recording_complete': complete,
-               'metrics': metrics}
+    summary = {
+        'backend': backend,
+        'law': law,
+        'mode': mode,
+        'duration_s': duration,
+        'ros_domain_id': domain,
+        'wall_s': time.monotonic() - started,
+        'exit_codes': codes,
+        'samples': int(record.t.size),
+        'recording_complete': complete,
+        'metrics': metrics,
+    }
     (out / 'metrics.json').write_text(json.dumps(summary, indent=2) + '\n')
     figure = overview_figure([record])
     figure.savefig(out / 'overview.png', dpi=110)
@@ -191,7 +258,9 @@ def _wait_for(process: _Process, text: str, timeout: float) -> None:
     deadline = time.monotonic() + timeout
     while not any(text in line for line in process.lines):
         if process.proc.poll() is not None:
-            raise DemoError(f'{process.name} exited with code {process.proc.returncode}; see {process.log_path}')
+            raise DemoError(
+                f'{process.name} exited with code {process.proc.returncode}; see {process.log_path}'
+            )
         if time.monotonic() > deadline:
             raise DemoError(f'{process.name} did not start within {timeout:g} s')
         time.sleep(0.05)

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """rosbag2-compatible MCAP bags: a folder with ``metadata.yaml`` and ``<name>_<i>.mcap`` files.
 
 The layout follows rosbag2 (Jazzy, metadata version 9): MCAP profile ``ros2``, schemas
@@ -29,7 +31,11 @@ from mcap.writer import CompressionType, Writer
 from .msgdefs import message_definition
 
 ROS_DISTRO = 'jazzy'
-COMPRESSIONS = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4, 'none': CompressionType.NONE}
+COMPRESSIONS = {
+    'zstd': CompressionType.ZSTD,
+    'lz4': CompressionType.LZ4,
+    'none': CompressionType.NONE,
+}
 
 
 class BagError(OSError):
@@ -39,9 +45,17 @@ class BagError(OSError):
 def qos_profiles_yaml(reliability: str = 'reliable', depth: int = 10) -> str:
     """The ``offered_qos_profiles`` text rosbag2 stores for a publisher (one profile)."""
     infinite = {'sec': 9223372036, 'nsec': 854775807}
-    profile = {'history': 'keep_last', 'depth': depth, 'reliability': reliability, 'durability': 'volatile',
-               'deadline': infinite, 'lifespan': infinite, 'liveliness': 'automatic',
-               'liveliness_lease_duration': infinite, 'avoid_ros_namespace_conventions': False}
+    profile = {
+        'history': 'keep_last',
+        'depth': depth,
+        'reliability': reliability,
+        'durability': 'volatile',
+        'deadline': infinite,
+        'lifespan': infinite,
+        'liveliness': 'automatic',
+        'liveliness_lease_duration': infinite,
+        'avoid_ros_namespace_conventions': False,
+    }
     return yaml.safe_dump([profile], sort_keys=False)
 
 
@@ -100,11 +114,19 @@ class BagWriter:
             :meth:`write`/:meth:`close`) the disk is full or the file became unwritable.
     """
 
-    def __init__(self, path: Path, compression: str = 'zstd', chunk_size: int = 1 << 20, max_file_bytes: int = 0,
-                 max_file_duration_s: float = 0.0) -> None:
+    def __init__(
+        self,
+        path: Path,
+        compression: str = 'zstd',
+        chunk_size: int = 1 << 20,
+        max_file_bytes: int = 0,
+        max_file_duration_s: float = 0.0,
+    ) -> None:
         self.path = Path(path)
         if compression not in COMPRESSIONS:
-            raise BagError(f'compression must be one of {sorted(COMPRESSIONS)}, got {compression!r}')
+            raise BagError(
+                f'compression must be one of {sorted(COMPRESSIONS)}, got {compression!r}'
+            )
         if chunk_size < 1024 or max_file_bytes < 0 or max_file_duration_s < 0:
             raise BagError('chunk_size must be >= 1024 and the split limits >= 0')
         if self.path.exists():
@@ -135,7 +157,9 @@ class BagWriter:
     def _open_file(self) -> None:
         entry = _File(f'{self.path.name}_{len(self._files)}.mcap')
         self._stream = self._guard('cannot create bag', _DurableFile, self.path / entry.name)
-        self._writer = Writer(self._stream, chunk_size=self.chunk_size, compression=COMPRESSIONS[self.compression])
+        self._writer = Writer(
+            self._stream, chunk_size=self.chunk_size, compression=COMPRESSIONS[self.compression]
+        )
         self._guard('writing', self._writer.start, 'ros2', 'ftde_msgs_py')
         self._files.append(entry)
         self._schema_ids: Dict[str, int] = {}
@@ -146,14 +170,21 @@ class BagWriter:
     def _register(self, topic: _Topic) -> None:
         schema_id = self._schema_ids.get(topic.type)
         if schema_id is None:
-            schema_id = self._writer.register_schema(topic.type, 'ros2msg', message_definition(topic.type).encode())
+            schema_id = self._writer.register_schema(
+                topic.type, 'ros2msg', message_definition(topic.type).encode()
+            )
             self._schema_ids[topic.type] = schema_id
-        self._channel_ids[topic.name] = self._writer.register_channel(topic.name, 'cdr', schema_id,
-                                                                      {'offered_qos_profiles': topic.qos})
+        self._channel_ids[topic.name] = self._writer.register_channel(
+            topic.name, 'cdr', schema_id, {'offered_qos_profiles': topic.qos}
+        )
 
     def _finish_file(self) -> None:
-        self._guard('writing', self._writer.add_metadata, 'rosbag2',
-                    {'serialized_metadata': yaml.safe_dump(self.metadata(), sort_keys=False)})
+        self._guard(
+            'writing',
+            self._writer.add_metadata,
+            'rosbag2',
+            {'serialized_metadata': yaml.safe_dump(self.metadata(), sort_keys=False)},
+        )
         self._guard('writing', self._writer.finish)
         self._guard('closing', self._stream.close)
 
@@ -168,18 +199,31 @@ class BagWriter:
     def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
         """Append one CDR-serialized message received at ``log_time_ns``."""
         current = self._files[-1]
-        if current.count and ((self.max_file_bytes and self._stream.bytes_written >= self.max_file_bytes) or
-                              (self.max_file_duration_ns and log_time_ns - current.start_ns >=
-                               self.max_file_duration_ns)):
+        if current.count and (
+            (self.max_file_bytes and self._stream.bytes_written >= self.max_file_bytes)
+            or (
+                self.max_file_duration_ns
+                and log_time_ns - current.start_ns >= self.max_file_duration_ns
+            )
+        ):
             self._finish_file()
             self._open_file()
             current = self._files[-1]
         entry = self._topics[topic]
-        self._guard('writing', self._writer.add_message, self._channel_ids[topic], log_time_ns, data, log_time_ns,
-                    entry.count)
+        self._guard(
+            'writing',
+            self._writer.add_message,
+            self._channel_ids[topic],
+            log_time_ns,
+            data,
+            log_time_ns,
+            entry.count,
+        )
         entry.count += 1
         current.count += 1
-        current.start_ns = log_time_ns if current.start_ns is None else min(current.start_ns, log_time_ns)
+        current.start_ns = (
+            log_time_ns if current.start_ns is None else min(current.start_ns, log_time_ns)
+        )
         current.end_ns = log_time_ns if current.end_ns is None else max(current.end_ns, log_time_ns)
 
     def metadata(self) -> dict:
@@ -202,9 +246,13 @@ class BagWriter:
 
     def _guard_metadata(self) -> None:
         try:
-            (self.path / 'metadata.yaml').write_text(yaml.safe_dump(self.metadata(), sort_keys=False))
+            (self.path / 'metadata.yaml').write_text(
+                yaml.safe_dump(self.metadata(), sort_keys=False)
+            )
         except OSError as error:
-            raise BagError(f'writing {self.path / "metadata.yaml"}: {error.strerror or error}') from error
+            raise BagError(
+                f'writing {self.path / "metadata.yaml"}: {error.strerror or error}'
+            ) from error
         if self._failed is not None:
             raise self._failed
 
@@ -221,19 +269,42 @@ def bag_metadata(topics, files) -> dict:
     ends = [f.end_ns for f in files if f.end_ns is not None]
     start = min(starts) if starts else 0
     duration = (max(ends) - start) if ends else 0
-    return {'rosbag2_bagfile_information': {
-        'version': 9, 'storage_identifier': 'mcap', 'duration': {'nanoseconds': duration},
-        'starting_time': {'nanoseconds_since_epoch': start}, 'message_count': sum(t.count for t in topics),
-        'topics_with_message_count': [
-            {'topic_metadata': {'name': t.name, 'type': t.type, 'serialization_format': 'cdr',
-                                'offered_qos_profiles': t.qos, 'type_description_hash': ''},
-             'message_count': t.count} for t in topics],
-        'compression_format': '', 'compression_mode': '',
-        'relative_file_paths': [f.name for f in files],
-        'files': [{'path': f.name, 'starting_time': {'nanoseconds_since_epoch': f.start_ns or 0},
-                   'duration': {'nanoseconds': (f.end_ns or 0) - (f.start_ns or 0)}, 'message_count': f.count}
-                  for f in files],
-        'custom_data': {}, 'ros_distro': ROS_DISTRO}}
+    return {
+        'rosbag2_bagfile_information': {
+            'version': 9,
+            'storage_identifier': 'mcap',
+            'duration': {'nanoseconds': duration},
+            'starting_time': {'nanoseconds_since_epoch': start},
+            'message_count': sum(t.count for t in topics),
+            'topics_with_message_count': [
+                {
+                    'topic_metadata': {
+                        'name': t.name,
+                        'type': t.type,
+                        'serialization_format': 'cdr',
+                        'offered_qos_profiles': t.qos,
+                        'type_description_hash': '',
+                    },
+                    'message_count': t.count,
+                }
+                for t in topics
+            ],
+            'compression_format': '',
+            'compression_mode': '',
+            'relative_file_paths': [f.name for f in files],
+            'files': [
+                {
+                    'path': f.name,
+                    'starting_time': {'nanoseconds_since_epoch': f.start_ns or 0},
+                    'duration': {'nanoseconds': (f.end_ns or 0) - (f.start_ns or 0)},
+                    'message_count': f.count,
+                }
+                for f in files
+            ],
+            'custom_data': {},
+            'ros_distro': ROS_DISTRO,
+        }
+    }
 
 
 def bag_files(path: Path) -> List[Path]:
@@ -258,17 +329,28 @@ def bag_files(path: Path) -> List[Path]:
     return files
 
 
-def read_messages(path: Path, topics: Optional[List[str]] = None) -> Iterator[Tuple[str, str, int, bytes]]:
+def read_messages(
+    path: Path, topics: Optional[List[str]] = None
+) -> Iterator[Tuple[str, str, int, bytes]]:
     """Yield ``(topic, type name, log time ns, CDR bytes)``, in log-time order within each file."""
     for file in bag_files(path):
         with open(file, 'rb') as stream:
             try:
                 reader = make_reader(stream)
-                for schema, channel, message in reader.iter_messages(topics=topics, log_time_order=True):
+                for schema, channel, message in reader.iter_messages(
+                    topics=topics, log_time_order=True
+                ):
                     yield channel.topic, schema.name, message.log_time, message.data
-            except (McapError, ValueError, EOFError, struct.error) as error:  # a truncated or damaged file
-                raise BagError(f'{file} is not a complete MCAP file ({type(error).__name__}: {error}); '
-                               f'try `ftde bag recover`') from error
+            except (
+                McapError,
+                ValueError,
+                EOFError,
+                struct.error,
+            ) as error:  # a truncated or damaged file
+                raise BagError(
+                    f'{file} is not a complete MCAP file ({type(error).__name__}: {error}); '
+                    f'try `ftde bag recover`'
+                ) from error
 
 
 def recover(path: Path, out: Optional[Path] = None) -> Tuple[Path, int]:
@@ -296,8 +378,11 @@ def recover(path: Path, out: Optional[Path] = None) -> Tuple[Path, int]:
                             channels[record.id] = record
                         elif isinstance(record, Message) and record.channel_id in channels:
                             channel = channels[record.channel_id]
-                            writer.add_topic(channel.topic, schemas[channel.schema_id].name,
-                                             channel.metadata.get('offered_qos_profiles'))
+                            writer.add_topic(
+                                channel.topic,
+                                schemas[channel.schema_id].name,
+                                channel.metadata.get('offered_qos_profiles'),
+                            )
                             writer.write(channel.topic, record.data, record.log_time)
                             count += 1
                 except (McapError, EOFError, ValueError, KeyError, struct.error):

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Conversions between ROS messages and numpy arrays: the one place that defines them.
 
 Joints are matched by *name*, never by position: a JointState may list the joints in
@@ -43,7 +45,9 @@ class JointStateReader:
 
     def __init__(self, joint_names: Sequence[str]) -> None:
         if len(set(joint_names)) != len(joint_names) or not joint_names:
-            raise ConversionError(f'joint names must be non-empty and unique, got {list(joint_names)}')
+            raise ConversionError(
+                f'joint names must be non-empty and unique, got {list(joint_names)}'
+            )
         self.joint_names = tuple(joint_names)
         self._index_cache: Dict[Tuple[str, ...], np.ndarray] = {}
 
@@ -76,15 +80,24 @@ class JointStateReader:
     def _field(self, msg: JointState, field: str) -> np.ndarray:
         values = getattr(msg, field)
         if len(values) != len(msg.name):
-            raise ConversionError(f'JointState has {len(msg.name)} names but {len(values)} {field} values')
+            raise ConversionError(
+                f'JointState has {len(msg.name)} names but {len(values)} {field} values'
+            )
         array = np.asarray(values, dtype=float)[self._indices(msg.name)]
         if not np.all(np.isfinite(array)):
-            raise ConversionError(f'JointState {field} is not finite for {list(self.joint_names)}: {array.tolist()}')
+            raise ConversionError(
+                f'JointState {field} is not finite for {list(self.joint_names)}: {array.tolist()}'
+            )
         return array
 
 
-def joint_state_msg(names: Sequence[str], position: np.ndarray, velocity: Optional[np.ndarray] = None,
-                    effort: Optional[np.ndarray] = None, stamp: Optional[Time] = None) -> JointState:
+def joint_state_msg(
+    names: Sequence[str],
+    position: np.ndarray,
+    velocity: Optional[np.ndarray] = None,
+    effort: Optional[np.ndarray] = None,
+    stamp: Optional[Time] = None,
+) -> JointState:
     """A JointState with the given arrays (shape (n,)) in the order of ``names``."""
     msg = JointState()
     if stamp is not None:
@@ -121,7 +134,9 @@ def labelled_array_msg(labels: Sequence[str], values: np.ndarray) -> Float64Mult
     values = np.asarray(values, dtype=float).ravel()
     if values.size != len(labels):
         raise ConversionError(f'{len(labels)} labels for {values.size} values')
-    msg.layout.dim = [MultiArrayDimension(label=','.join(labels), size=values.size, stride=values.size)]
+    msg.layout.dim = [
+        MultiArrayDimension(label=','.join(labels), size=values.size, stride=values.size)
+    ]
     msg.data = values.tolist()
     return msg
 

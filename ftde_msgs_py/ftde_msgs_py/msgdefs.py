@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Full message-definition text of ROS 2 types, for MCAP schemas (encoding ``ros2msg``).
 
 rosbag2 stores a type's ``.msg`` text followed, for each type it depends on, by a line
@@ -12,8 +14,23 @@ import sys
 from pathlib import Path
 from typing import Dict, List
 
-PRIMITIVES = {'bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8', 'int16', 'uint16', 'int32', 'uint32',
-              'int64', 'uint64', 'string', 'wstring'}
+PRIMITIVES = {
+    'bool',
+    'byte',
+    'char',
+    'float32',
+    'float64',
+    'int8',
+    'uint8',
+    'int16',
+    'uint16',
+    'int32',
+    'uint32',
+    'int64',
+    'uint64',
+    'string',
+    'wstring',
+}
 SEPARATOR = '=' * 80
 
 
@@ -33,7 +50,9 @@ def msg_file(type_name: str) -> Path:
         candidate = prefix / 'share' / package / 'msg' / f'{name}.msg'
         if candidate.is_file():
             return candidate
-    raise MessageDefinitionError(f'no {package}/msg/{name}.msg under {[str(p) for p in _prefixes()]}')
+    raise MessageDefinitionError(
+        f'no {package}/msg/{name}.msg under {[str(p) for p in _prefixes()]}'
+    )
 
 
 def _split(type_name: str):

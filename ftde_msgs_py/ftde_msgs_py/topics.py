@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Default topic names (every one is a parameter or a remap in the nodes).
 
 They follow what the ROS 2 ecosystem already uses, so a real arm plugs in:

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """``arm_sim``: a simulated arm that publishes JointState and takes torque commands.
 
 Thin ROS glue over :mod:`ftde_sim.plants`. Backends ``pybullet`` (default, any URDF) and
@@ -25,17 +27,23 @@ from typing import Optional
 
 import numpy as np
 import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
-from rcl_interfaces.msg import ParameterDescriptor
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_msgs_py import topics
-from ftde_msgs_py.conversions import (ConversionError, joint_state_msg, labelled_array_msg, seconds_to_time,
-                                      time_to_seconds, torque_from_msg)
+from ftde_msgs_py.conversions import (
+    ConversionError,
+    joint_state_msg,
+    labelled_array_msg,
+    seconds_to_time,
+    time_to_seconds,
+    torque_from_msg,
+)
 from ftde_msgs_py.qos import CLOCK_QOS, COMMAND_QOS, STATE_QOS
 
 from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, PybulletArm, TwoLinkPlant
@@ -54,33 +62,77 @@ class ArmSimNode(Node):
         describe = lambda text: ParameterDescriptor(description=text)  # noqa: E731
         self.declare_parameter('backend', 'pybullet', describe('pybullet | analytic'))
         self.declare_parameter('mode', 'lockstep', describe('lockstep | realtime'))
-        self.declare_parameter('urdf', '', describe('URDF path for the pybullet backend; empty: the Table 1 arm'))
-        self.declare_parameter('joints', ['joint1', 'joint2'], describe('joint names, in command order'))
+        self.declare_parameter(
+            'urdf', '', describe('URDF path for the pybullet backend; empty: the Table 1 arm')
+        )
+        self.declare_parameter(
+            'joints', ['joint1', 'joint2'], describe('joint names, in command order')
+        )
         self.declare_parameter('rate_hz', 1000.0, describe('simulation period = 1/rate_hz, s'))
         self.declare_parameter('initial_positions', [0.2, 0.2], describe('q(0), rad'))
-        self.declare_parameter('gravity', 0.0, describe('m/s^2 in the plane of motion; 0: horizontal arm'))
-        self.declare_parameter('disturbance', True, describe("apply the paper's tau_d = 0.5 dq^2 + 0.2 q + 0.1"))
-        self.declare_parameter('command_timeout', 0.05, describe('s without a command before zero torque'))
-        self.declare_parameter('duration', 0.0, describe('simulated seconds before the node exits; 0: forever'))
-        self.declare_parameter('effort_limit', 1e4, describe('commands beyond this magnitude (N m) are refused'))
-        self.declare_parameter('wait_for_subscribers', 0,
-                               describe('publish nothing until /joint_states has this many subscribers'))
-        self.declare_parameter('start_delay', 0.0, describe(
-            's to wait once subscribed, so that the subscribers have matched this node too'))
-        p = {name: self.get_parameter(name).value for name in (
-            'backend', 'mode', 'urdf', 'joints', 'rate_hz', 'initial_positions', 'gravity', 'disturbance',
-            'command_timeout', 'duration', 'effort_limit', 'wait_for_subscribers', 'start_delay')}
+        self.declare_parameter(
+            'gravity', 0.0, describe('m/s^2 in the plane of motion; 0: horizontal arm')
+        )
+        self.declare_parameter(
+            'disturbance', True, describe("apply the paper's tau_d = 0.5 dq^2 + 0.2 q + 0.1")
+        )
+        self.declare_parameter(
+            'command_timeout', 0.05, describe('s without a command before zero torque')
+        )
+        self.declare_parameter(
+            'duration', 0.0, describe('simulated seconds before the node exits; 0: forever')
+        )
+        self.declare_parameter(
+            'effort_limit', 1e4, describe('commands beyond this magnitude (N m) are refused')
+        )
+        self.declare_parameter(
+            'wait_for_subscribers',
+            0,
+            describe('publish nothing until /joint_states has this many subscribers'),
+        )
+        self.declare_parameter(
+            'start_delay',
+            0.0,
+            describe(
+                's to wait once subscribed, so that the subscribers have matched this node too'
+            ),
+        )
+        p = {
+            name: self.get_parameter(name).value
+            for name in (
+                'backend',
+                'mode',
+                'urdf',
+                'joints',
+                'rate_hz',
+                'initial_positions',
+                'gravity',
+                'disturbance',
+                'command_timeout',
+                'duration',
+                'effort_limit',
+                'wait_for_subscribers',
+                'start_delay',
+            )
+        }
         if p['backend'] not in BACKENDS or p['mode'] not in MODES or not p['rate_hz'] > 0.0:
-            raise ValueError(f"backend must be one of {BACKENDS}, mode one of {MODES}, rate_hz > 0; got {p}")
+            raise ValueError(
+                f'backend must be one of {BACKENDS}, mode one of {MODES}, rate_hz > 0; got {p}'
+            )
         self.joint_names = list(p['joints'])
         disturbance = PaperDisturbance() if p['disturbance'] else NO_DISTURBANCE
         if p['backend'] == 'analytic':
-            parameters = TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': float(p['gravity'])})
+            parameters = TwoLinkParameters(
+                **{**TABLE1_ACTUAL.__dict__, 'gravity': float(p['gravity'])}
+            )
             self.plant = TwoLinkPlant(parameters, disturbance, joint_names=self.joint_names)
         else:
-            self.plant = PybulletArm(p['urdf'] or None, float(p['gravity']), disturbance,
-                                     joint_names=self.joint_names)
-        self.plant.reset(np.asarray(p['initial_positions'], dtype=float), np.zeros(self.plant.n_joints))
+            self.plant = PybulletArm(
+                p['urdf'] or None, float(p['gravity']), disturbance, joint_names=self.joint_names
+            )
+        self.plant.reset(
+            np.asarray(p['initial_positions'], dtype=float), np.zeros(self.plant.n_joints)
+        )
         self.period = 1.0 / float(p['rate_hz'])
         self.mode = p['mode']
         self.command_timeout = float(p['command_timeout'])
@@ -97,15 +149,22 @@ class ArmSimNode(Node):
         self._state_pub = self.create_publisher(JointState, topics.JOINT_STATES, STATE_QOS)
         self._clock_pub = self.create_publisher(Clock, topics.CLOCK, CLOCK_QOS)
         self._truth_pub = self.create_publisher(Float64MultiArray, '~/ground_truth', STATE_QOS)
-        self._labels = (['t'] + [f'ddq:{n}' for n in self.joint_names] + [f'tau_d:{n}' for n in self.joint_names]
-                        + [f'tau:{n}' for n in self.joint_names])
-        self.create_subscription(Float64MultiArray, topics.EFFORT_COMMANDS, self._on_command, COMMAND_QOS)
+        self._labels = (
+            ['t']
+            + [f'ddq:{n}' for n in self.joint_names]
+            + [f'tau_d:{n}' for n in self.joint_names]
+            + [f'tau:{n}' for n in self.joint_names]
+        )
+        self.create_subscription(
+            Float64MultiArray, topics.EFFORT_COMMANDS, self._on_command, COMMAND_QOS
+        )
         if self.mode == 'realtime':
             self.create_timer(self.period, self._advance_realtime)
         else:
             self.create_timer(self.command_timeout, self._heartbeat)
-        self.get_logger().info(f'{p["backend"]} arm, {self.mode}, joints {self.joint_names}, '
-                               f'{1.0 / self.period:g} Hz')
+        self.get_logger().info(
+            f'{p["backend"]} arm, {self.mode}, joints {self.joint_names}, {1.0 / self.period:g} Hz'
+        )
 
     def _on_command(self, msg: Float64MultiArray) -> None:
         try:
@@ -114,8 +173,10 @@ class ArmSimNode(Node):
             self.get_logger().warn(f'ignored command: {error}', throttle_duration_sec=1.0)
             return
         if np.any(np.abs(torque) > self.effort_limit):
-            self.get_logger().warn(f'ignored command beyond {self.effort_limit} N m: {torque.tolist()}',
-                                   throttle_duration_sec=1.0)
+            self.get_logger().warn(
+                f'ignored command beyond {self.effort_limit} N m: {torque.tolist()}',
+                throttle_duration_sec=1.0,
+            )
             return
         self._command, self._command_wall_time = torque, time.monotonic()
         if self.mode == 'lockstep':
@@ -123,11 +184,14 @@ class ArmSimNode(Node):
 
     def _ready(self) -> bool:
         """Whether to start: /joint_states has ``wait_for_subscribers`` subscribers and, if that
-        is not 0, ground truth and /clock have one each (a recorder), so nothing is lost."""
+        is not 0, ground truth and /clock have one each (a recorder), so nothing is lost.
+        """
         if self.wait_for_subscribers > 0 and self._subscribed_since is None:
-            if not (self._state_pub.get_subscription_count() >= self.wait_for_subscribers
-                    and self._truth_pub.get_subscription_count() >= 1
-                    and self._clock_pub.get_subscription_count() >= 1):
+            if not (
+                self._state_pub.get_subscription_count() >= self.wait_for_subscribers
+                and self._truth_pub.get_subscription_count() >= 1
+                and self._clock_pub.get_subscription_count() >= 1
+            ):
                 return False
         if self._subscribed_since is None:
             self._subscribed_since = time.monotonic()
@@ -136,14 +200,20 @@ class ArmSimNode(Node):
         return time.monotonic() - self._subscribed_since >= self.start_delay
 
     def _heartbeat(self) -> None:
-        if time.monotonic() - self._command_wall_time > self.command_timeout and not self.finished and self._ready():
+        if (
+            time.monotonic() - self._command_wall_time > self.command_timeout
+            and not self.finished
+            and self._ready()
+        ):
             self._publish()
 
     def _advance_realtime(self) -> None:
         if not self._ready():
             return
         fresh = time.monotonic() - self._command_wall_time <= self.command_timeout
-        self._advance(self._command if fresh and self._command is not None else np.zeros(self.plant.n_joints))
+        self._advance(
+            self._command if fresh and self._command is not None else np.zeros(self.plant.n_joints)
+        )
 
     def _advance(self, torque: np.ndarray) -> None:
         if self.finished:
@@ -158,8 +228,11 @@ class ArmSimNode(Node):
             self.get_logger().error(f'simulation stopped: {error}')
             self.finished = True
             return
-        self._truth_pub.publish(labelled_array_msg(self._labels, np.concatenate([[t], acceleration, disturbance,
-                                                                                  torque])))
+        self._truth_pub.publish(
+            labelled_array_msg(
+                self._labels, np.concatenate([[t], acceleration, disturbance, torque])
+            )
+        )
         self.steps += 1
         self._publish()
         if self.duration > 0.0 and self.plant.time >= self.duration - 1e-9:
@@ -168,8 +241,11 @@ class ArmSimNode(Node):
     def _publish(self) -> None:
         stamp = seconds_to_time(self.plant.time)
         self._clock_pub.publish(Clock(clock=stamp))
-        self._state_pub.publish(joint_state_msg(self.joint_names, self.plant.position, self.plant.velocity,
-                                                self._applied, stamp))
+        self._state_pub.publish(
+            joint_state_msg(
+                self.joint_names, self.plant.position, self.plant.velocity, self._applied, stamp
+            )
+        )
 
 
 def main(args=None) -> int:

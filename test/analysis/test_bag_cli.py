@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """`ftde analyze`, `ftde rerun` and `ftde bag recover` as a user runs them, on real bags."""
 
 import json
@@ -28,7 +30,9 @@ BIN = Path(sys.executable).parent
 
 
 def ftde(*args, timeout=120):
-    return subprocess.run([str(BIN / 'ftde'), *map(str, args)], capture_output=True, text=True, timeout=timeout)
+    return subprocess.run(
+        [str(BIN / 'ftde'), *map(str, args)], capture_output=True, text=True, timeout=timeout
+    )
 
 
 def test_sample_bag_is_small_and_readable_by_independent_readers():
@@ -46,7 +50,14 @@ def test_sample_bag_is_small_and_readable_by_independent_readers():
 
 
 def test_analyze_the_sample_bag(tmp_path):
-    result = ftde('analyze', SAMPLE, '--out', tmp_path, '--params', REPO / 'config' / 'controller_pybullet.yaml')
+    result = ftde(
+        'analyze',
+        SAMPLE,
+        '--out',
+        tmp_path,
+        '--params',
+        REPO / 'config' / 'controller_pybullet.yaml',
+    )
     assert result.returncode == 0, result.stderr
     metrics = json.loads((tmp_path / 'metrics.json').read_text())
     assert metrics['response_time_s'] < 0.3
@@ -58,11 +69,19 @@ def test_analyze_a_real_arm_bag_without_ground_truth(tmp_path):
     """Only joint states, commands and controller state: metrics that need truth are unavailable."""
     bag = tmp_path / 'arm'
     with BagWriter(bag) as writer:
-        for topic, _type, log_time, data in read_messages(SAMPLE, ['/joint_states', '/effort_controller/commands',
-                                                                   '/controller/state']):
+        for topic, _type, log_time, data in read_messages(
+            SAMPLE, ['/joint_states', '/effort_controller/commands', '/controller/state']
+        ):
             writer.add_topic(topic, _type)
             writer.write(topic, data, log_time)
-    result = ftde('analyze', bag, '--out', tmp_path / 'out', '--params', REPO / 'config' / 'controller_pybullet.yaml')
+    result = ftde(
+        'analyze',
+        bag,
+        '--out',
+        tmp_path / 'out',
+        '--params',
+        REPO / 'config' / 'controller_pybullet.yaml',
+    )
     assert result.returncode == 0, result.stderr
     metrics = json.loads((tmp_path / 'out' / 'metrics.json').read_text())
     assert metrics['dissipation_ratio'] is None and metrics['response_time_s'] < 0.3
@@ -70,7 +89,9 @@ def test_analyze_a_real_arm_bag_without_ground_truth(tmp_path):
 
 
 def test_rerun_with_the_recorded_parameters_reproduces_every_torque(tmp_path):
-    result = ftde('rerun', SAMPLE, '--params', REPO / 'config' / 'controller_pybullet.yaml', '--out', tmp_path)
+    result = ftde(
+        'rerun', SAMPLE, '--params', REPO / 'config' / 'controller_pybullet.yaml', '--out', tmp_path
+    )
     assert result.returncode == 0, result.stderr
     summary = json.loads((tmp_path / 'rerun.json').read_text())
     assert summary['samples'] == 1001 and summary['max_abs_difference_nm'] == [0.0, 0.0]
@@ -79,11 +100,24 @@ def test_rerun_with_the_recorded_parameters_reproduces_every_torque(tmp_path):
 
 def test_rerun_with_other_gains_commands_differently(tmp_path):
     params = tmp_path / 'soft.yaml'
-    params.write_text(yaml.safe_dump({'controller': {'ros__parameters': {
-        'inertia_bar': [12.0, 5.5, 5.5, 5.5], 'ft': {'l2': [10.0, 10.0]}}}}))
+    params.write_text(
+        yaml.safe_dump(
+            {
+                'controller': {
+                    'ros__parameters': {
+                        'inertia_bar': [12.0, 5.5, 5.5, 5.5],
+                        'ft': {'l2': [10.0, 10.0]},
+                    }
+                }
+            }
+        )
+    )
     result = ftde('rerun', SAMPLE, '--params', params, '--out', tmp_path / 'out')
     assert result.returncode == 0, result.stderr
-    assert min(json.loads((tmp_path / 'out' / 'rerun.json').read_text())['max_abs_difference_nm']) > 1.0
+    assert (
+        min(json.loads((tmp_path / 'out' / 'rerun.json').read_text())['max_abs_difference_nm'])
+        > 1.0
+    )
 
 
 def test_rerun_refuses_bad_parameters(tmp_path):
@@ -99,18 +133,34 @@ def test_bag_without_controller_state_is_a_clear_error(tmp_path):
         writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
         writer.write('/joint_states', bytes(64), 0)
     result = ftde('analyze', bag, '--out', tmp_path / 'out')
-    assert result.returncode == 1 and '/controller/state' in result.stderr and 'Traceback' not in result.stderr
+    assert (
+        result.returncode == 1
+        and '/controller/state' in result.stderr
+        and 'Traceback' not in result.stderr
+    )
 
 
 def test_sigkilled_recorder_bag_is_recovered(tmp_path):
     """A recorder killed with SIGKILL leaves no summary and no metadata.yaml: recover keeps every complete chunk."""
     from ftde_control.demo import find_executable
+
     domain = 90 + os.getpid() % 10
     bag = tmp_path / 'killed'
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
-    recorder = subprocess.Popen([find_executable('ftde_control', 'recorder'), '--ros-args', '-p', f'output:={bag}',
-                                 '-p', 'chunk_size:=4096'], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                text=True)
+    recorder = subprocess.Popen(
+        [
+            find_executable('ftde_control', 'recorder'),
+            '--ros-args',
+            '-p',
+            f'output:={bag}',
+            '-p',
+            'chunk_size:=4096',
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     context = Context()
     rclpy.init(context=context, domain_id=domain)
     node = rclpy.node.Node('publisher', context=context)
@@ -125,7 +175,9 @@ def test_sigkilled_recorder_bag_is_recovered(tmp_path):
         while time.monotonic() < settle:
             executor.spin_once(timeout_sec=0.05)
         for k in range(3000):
-            publisher.publish(joint_state_msg(['j1'], [k * 1e-3], [0.0], [0.0], seconds_to_time(k * 1e-3)))
+            publisher.publish(
+                joint_state_msg(['j1'], [k * 1e-3], [0.0], [0.0], seconds_to_time(k * 1e-3))
+            )
             if k % 100 == 0:
                 executor.spin_once(timeout_sec=0.001)
         end = time.monotonic() + 1.0
@@ -141,7 +193,11 @@ def test_sigkilled_recorder_bag_is_recovered(tmp_path):
     assert result.returncode == 0, result.stderr
     clean = Path(str(bag) + '_recovered')
     with AnyReader([clean]) as reader:
-        positions = [reader.deserialize(raw, c.msgtype).position[0] for c, _, raw in reader.messages()]
+        positions = [
+            reader.deserialize(raw, c.msgtype).position[0] for c, _, raw in reader.messages()
+        ]
     assert len(positions) > 2000  # all but the chunk being filled (4 KiB ≈ 40 messages)
     first = round(positions[0] / 1e-3)
-    assert positions == pytest.approx([(first + k) * 1e-3 for k in range(len(positions))])  # a gap-free run
+    assert positions == pytest.approx(
+        [(first + k) * 1e-3 for k in range(len(positions))]
+    )  # a gap-free run

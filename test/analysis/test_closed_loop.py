@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The paper's claims, checked on the analytic plant, and an n = 3 arm."""
 
 import math
@@ -25,7 +27,10 @@ def test_ft_tde_responds_within_0_3_s(paper_runs):
 
 def test_ft_tde_steady_error_below_fidc(paper_runs):
     _, metrics = paper_runs
-    ft, fidc = metrics['ft_tde']['steady_max_abs_error_rad'], metrics['fidc']['steady_max_abs_error_rad']
+    ft, fidc = (
+        metrics['ft_tde']['steady_max_abs_error_rad'],
+        metrics['fidc']['steady_max_abs_error_rad'],
+    )
     assert all(a < b for a, b in zip(ft, fidc))
 
 
@@ -69,7 +74,9 @@ def test_observer_velocity_tracks_true_velocity(paper_runs):
 
 def test_ft_tde_ob_converges_at_200_hz():
     plant = paper_two_link_plant()
-    record = simulate(make_controller('ft_tde_ob', 2, design_period=5e-3), plant, paper_reference(2), 3.0, 200.0)
+    record = simulate(
+        make_controller('ft_tde_ob', 2, design_period=5e-3), plant, paper_reference(2), 3.0, 200.0
+    )
     metrics = compute_metrics(record)
     assert metrics['response_time_s'] is not None and metrics['response_time_s'] < 1.0
     assert max(metrics['steady_max_abs_error_rad']) < 0.01
@@ -90,13 +97,17 @@ class ThreeJointArm:
     @staticmethod
     def mass_matrix(q):
         c1, c2 = math.cos(q[1]), math.cos(q[2])
-        return np.array([[6.0 + 1.5 * c1, 0.8 * c1, 0.2 * c2],
-                         [0.8 * c1, 4.0 + 0.5 * c2, 0.3 * c2],
-                         [0.2 * c2, 0.3 * c2, 2.0]])
+        return np.array(
+            [
+                [6.0 + 1.5 * c1, 0.8 * c1, 0.2 * c2],
+                [0.8 * c1, 4.0 + 0.5 * c2, 0.3 * c2],
+                [0.2 * c2, 0.3 * c2, 2.0],
+            ]
+        )
 
     @staticmethod
     def bias(q, dq):
-        return 0.4 * np.sin(q) * dq ** 2 + 0.3 * dq + 3.0 * np.cos(q) + np.array([0.5, -0.3, 0.2])
+        return 0.4 * np.sin(q) * dq**2 + 0.3 * dq + 3.0 * np.cos(q) + np.array([0.5, -0.3, 0.2])
 
     @property
     def position(self):
@@ -112,7 +123,10 @@ class ThreeJointArm:
 
     def step(self, tau, dt):
         def rhs(_t, s):
-            return np.concatenate([s[3:], np.linalg.solve(self.mass_matrix(s[:3]), tau - self.bias(s[:3], s[3:]))])
+            return np.concatenate(
+                [s[3:], np.linalg.solve(self.mass_matrix(s[:3]), tau - self.bias(s[:3], s[3:]))]
+            )
+
         start_acceleration = self.acceleration(tau)
         self.state = solve_ivp(rhs, (0.0, dt), self.state, rtol=1e-9, atol=1e-11).y[:, -1]
         self.time += dt
@@ -122,6 +136,7 @@ class ThreeJointArm:
 @pytest.mark.parametrize('law', ['ft_tde', 'ft_tde_ob', 'tdc', 'fidc'])
 def test_three_joint_arm_tracks(law):
     from ftde_control.core import configuration_grid, tde_contraction
+
     inertia_bar = np.diag([5.0, 3.5, 1.8])
     grid = configuration_grid([-np.pi] * 3, [np.pi] * 3, 9)
     assert tde_contraction(ThreeJointArm.mass_matrix, inertia_bar, grid) < 1.0  # (A5) for this arm

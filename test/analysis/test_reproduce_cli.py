@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """`ftde reproduce` as a user runs it: the installed console script, files on disk."""
 
 import json
@@ -10,14 +12,25 @@ import matplotlib.image
 import pytest
 
 FTDE = Path(sys.executable).parent / 'ftde'
-KEYS = {'response_time_s', 'steady_max_abs_error_rad', 'rms_error_rad', 'peak_torque_nm', 'dissipation_ratio'}
+KEYS = {
+    'response_time_s',
+    'steady_max_abs_error_rad',
+    'rms_error_rad',
+    'peak_torque_nm',
+    'dissipation_ratio',
+}
 
 
 @pytest.fixture(scope='module')
 def reproduction(tmp_path_factory):
     out = tmp_path_factory.mktemp('reproduce')
-    result = subprocess.run([str(FTDE), 'reproduce', '--out', str(out)], capture_output=True, text=True,
-                            timeout=120, env={**os.environ, 'MPLBACKEND': 'Agg'})
+    result = subprocess.run(
+        [str(FTDE), 'reproduce', '--out', str(out)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, 'MPLBACKEND': 'Agg'},
+    )
     return out, result
 
 
@@ -47,8 +60,12 @@ def test_writes_eight_figures_that_are_images(reproduction):
 
 
 def test_refuses_short_runs(tmp_path):
-    result = subprocess.run([str(FTDE), 'reproduce', '--out', str(tmp_path), '--duration', '1'],
-                            capture_output=True, text=True, timeout=60)
+    result = subprocess.run(
+        [str(FTDE), 'reproduce', '--out', str(tmp_path), '--duration', '1'],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert result.returncode == 2
     assert 'at least 5 s' in result.stderr
     assert not (tmp_path / 'metrics.json').exists()
@@ -58,31 +75,53 @@ def test_paper_parameter_file_reproduces_the_defaults(tmp_path, reproduction):
     """config/paper_section4.yaml states the defaults: running with it gives the same metrics."""
     default_out, _ = reproduction
     config = Path(__file__).resolve().parents[2] / 'config' / 'paper_section4.yaml'
-    result = subprocess.run([str(FTDE), 'reproduce', '--out', str(tmp_path), '--no-figures', '--params', str(config)],
-                            capture_output=True, text=True, timeout=120)
+    result = subprocess.run(
+        [str(FTDE), 'reproduce', '--out', str(tmp_path), '--no-figures', '--params', str(config)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert result.returncode == 0, result.stderr
-    assert json.loads((tmp_path / 'metrics.json').read_text()) == \
-        json.loads((default_out / 'metrics.json').read_text())
+    assert json.loads((tmp_path / 'metrics.json').read_text()) == json.loads(
+        (default_out / 'metrics.json').read_text()
+    )
 
 
 def test_parameter_file_changes_the_run(tmp_path, reproduction):
     default_out, _ = reproduction
     params = tmp_path / 'slow.yaml'
     params.write_text('ft_tde:\n  l1: 2.0\n  l2: 5.0\n')
-    result = subprocess.run([str(FTDE), 'reproduce', '--out', str(tmp_path), '--no-figures', '--params', str(params)],
-                            capture_output=True, text=True, timeout=120)
+    result = subprocess.run(
+        [str(FTDE), 'reproduce', '--out', str(tmp_path), '--no-figures', '--params', str(params)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert result.returncode == 0, result.stderr
     slow = json.loads((tmp_path / 'metrics.json').read_text())['ft_tde']['response_time_s']
-    assert slow > json.loads((default_out / 'metrics.json').read_text())['ft_tde']['response_time_s']
+    assert (
+        slow > json.loads((default_out / 'metrics.json').read_text())['ft_tde']['response_time_s']
+    )
 
 
-@pytest.mark.parametrize('text, words', [('ft_tde:\n  xi: 1.5\n', 'xi'), ('pid:\n  kp: 1\n', 'unknown law'),
-                                         ('ft_tde:\n  h1: 1.0\n', 'does not take'), ('[1, 2]\n', 'mapping')])
+@pytest.mark.parametrize(
+    'text, words',
+    [
+        ('ft_tde:\n  xi: 1.5\n', 'xi'),
+        ('pid:\n  kp: 1\n', 'unknown law'),
+        ('ft_tde:\n  h1: 1.0\n', 'does not take'),
+        ('[1, 2]\n', 'mapping'),
+    ],
+)
 def test_bad_parameter_file_is_a_clear_error(tmp_path, text, words):
     params = tmp_path / 'bad.yaml'
     params.write_text(text)
-    result = subprocess.run([str(FTDE), 'reproduce', '--out', str(tmp_path / 'out'), '--params', str(params)],
-                            capture_output=True, text=True, timeout=60)
+    result = subprocess.run(
+        [str(FTDE), 'reproduce', '--out', str(tmp_path / 'out'), '--params', str(params)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert result.returncode == 2
     assert words in result.stderr and 'Traceback' not in result.stderr
     assert not (tmp_path / 'out' / 'metrics.json').exists()

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The control laws: hand-computed values, calling convention, and input handling."""
 
 import math
@@ -5,8 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from ftde_control.core import (PAPER_TWO_LINK_INERTIA_BAR, FtHinfGains, InputError, SampleTimeError, StateError,
-                               ft_hinf_acceleration)
+from ftde_control.core import (
+    PAPER_TWO_LINK_INERTIA_BAR,
+    FtHinfGains,
+    InputError,
+    SampleTimeError,
+    StateError,
+    ft_hinf_acceleration,
+)
 from ftde_control.core import make_controller as _make_controller
 from ftde_sim.plants import TABLE1_NOMINAL, TwoLinkModel
 
@@ -20,14 +28,16 @@ def make_controller(law, n, **params):
     return _make_controller(law, n, **params)
 
 
-def _hand_v(x1, x2, l0=1.0, l1=20.0, l2=50.0, xi=0.8, zeta=1e-3, delta=1e-3, gamma=1.0, lambda2=1.0):
+def _hand_v(
+    x1, x2, l0=1.0, l1=20.0, l2=50.0, xi=0.8, zeta=1e-3, delta=1e-3, gamma=1.0, lambda2=1.0
+):
     """Eq. (11) for one joint, written out with math only."""
     sig = lambda x: math.copysign(abs(x) ** xi, x)  # noqa: E731
     rho1 = -l0 * x1 - l1 * sig(x1)
     eta1 = x2 - rho1
     base = abs(x1) if abs(x1) >= zeta else delta
     rho1_dot = -l0 * x2 - l1 * xi * base ** (xi - 1.0) * x2
-    return -l2 * sig(eta1) - x1 - (1.0 / (2.0 * gamma ** 2) + lambda2 ** 2 / 2.0) * eta1 + rho1_dot
+    return -l2 * sig(eta1) - x1 - (1.0 / (2.0 * gamma**2) + lambda2**2 / 2.0) * eta1 + rho1_dot
 
 
 def test_ft_hinf_acceleration_matches_hand_computation():
@@ -64,10 +74,17 @@ def test_ft_tde_second_step_uses_tde_with_measured_period():
 def test_tdc_is_pd_plus_tde():
     controller = make_controller('tdc', 2, kp=4.0, kd=3.0, inertia_bar=2.0)
     controller.reset(0.0, np.zeros(2))
-    tau = controller.step(0.0, np.array([0.1, 0.0]), np.zeros(2), np.zeros(2), np.array([1.0, 1.0]),
-                          dq=np.array([0.0, 0.2]))
-    np.testing.assert_allclose(tau, 2.0 * (np.array([1.0, 1.0]) - 4.0 * np.array([0.1, 0.0])
-                                           - 3.0 * np.array([0.0, 0.2])))
+    tau = controller.step(
+        0.0,
+        np.array([0.1, 0.0]),
+        np.zeros(2),
+        np.zeros(2),
+        np.array([1.0, 1.0]),
+        dq=np.array([0.0, 0.2]),
+    )
+    np.testing.assert_allclose(
+        tau, 2.0 * (np.array([1.0, 1.0]) - 4.0 * np.array([0.1, 0.0]) - 3.0 * np.array([0.0, 0.2]))
+    )
 
 
 def test_fidc_is_eq_24_on_the_nominal_model():
@@ -80,7 +97,9 @@ def test_fidc_is_eq_24_on_the_nominal_model():
     e, de = q - q_ref, dq - dq_ref
     sig = lambda x, b: np.sign(x) * np.abs(x) ** b  # noqa: E731
     acceleration = ddq_ref - 100.0 * sig(e, 0.7) - 50.0 * sig(de, 2 * 0.7 / 1.7)
-    np.testing.assert_allclose(tau, model.mass_matrix(q) @ acceleration + model.coriolis_vector(q, dq))
+    np.testing.assert_allclose(
+        tau, model.mass_matrix(q) @ acceleration + model.coriolis_vector(q, dq)
+    )
 
 
 def test_ob_output_ignores_velocity_entirely():
@@ -98,7 +117,9 @@ def test_ob_output_ignores_velocity_entirely():
 @pytest.mark.parametrize('law', LAWS)
 def test_step_before_reset_is_a_state_error(law):
     with pytest.raises(StateError, match='reset'):
-        make_controller(law, 2).step(0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+        make_controller(law, 2).step(
+            0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)
+        )
 
 
 @pytest.mark.parametrize('law', LAWS)
@@ -137,10 +158,14 @@ def test_non_finite_input_raises_and_loses_nothing(law, bad_input):
         c.reset(0.0, np.array([0.2, 0.2]))
     sequence = [(k * 1e-3, np.array([0.2, 0.2]) + 0.001 * k) for k in range(5)]
     for t, q in sequence[:3]:
-        args = dict(q=q, q_ref=np.zeros(2), dq_ref=np.ones(2), ddq_ref=np.zeros(2), dq=np.full(2, 0.1 * t))
+        args = dict(
+            q=q, q_ref=np.zeros(2), dq_ref=np.ones(2), ddq_ref=np.zeros(2), dq=np.full(2, 0.1 * t)
+        )
         np.testing.assert_array_equal(twin.step(t, **args), victim.step(t, **args))
     t, q = sequence[3]
-    good = dict(q=q, q_ref=np.zeros(2), dq_ref=np.ones(2), ddq_ref=np.zeros(2), dq=np.full(2, 0.1 * t))
+    good = dict(
+        q=q, q_ref=np.zeros(2), dq_ref=np.ones(2), ddq_ref=np.zeros(2), dq=np.full(2, 0.1 * t)
+    )
     bad = dict(good, **{bad_input: np.array([np.nan, 0.0])})
     with pytest.raises(InputError, match=bad_input):
         victim.step(t, **bad)
@@ -151,7 +176,9 @@ def test_non_finite_input_raises_and_loses_nothing(law, bad_input):
 def test_effort_limits_bound_the_torque(law):
     controller = make_controller(law, 2, effort_limits=[5.0, 7.0])
     controller.reset(0.0, np.array([0.2, 0.2]))
-    tau = controller.step(0.0, np.array([0.2, 0.2]), np.zeros(2), np.full(2, 6.0), np.zeros(2), np.zeros(2))
+    tau = controller.step(
+        0.0, np.array([0.2, 0.2]), np.zeros(2), np.full(2, 6.0), np.zeros(2), np.zeros(2)
+    )
     assert np.all(np.abs(tau) <= [5.0, 7.0])
     assert np.any(np.abs(controller.unlimited_torque) > [5.0, 7.0])  # the limit really acted
 
@@ -163,8 +190,9 @@ def test_tde_sees_the_limited_torque():
     controller.reset(0.0, z)
     tau0 = controller.step(0.0, np.array([0.2, 0.2]), z, z, z, dq=z)
     controller.step(1e-3, np.array([0.2, 0.2]), z, z, z, dq=z)
-    np.testing.assert_allclose(controller.uncertainty_estimate,
-                               -np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, tau0))
+    np.testing.assert_allclose(
+        controller.uncertainty_estimate, -np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, tau0)
+    )
     assert np.all(np.abs(tau0) == 1.0)
 
 
@@ -173,7 +201,9 @@ def test_non_finite_time_is_an_input_error(law):
     controller = make_controller(law, 2)
     controller.reset(0.0, np.zeros(2))
     with pytest.raises(InputError, match='time'):
-        controller.step(float('nan'), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+        controller.step(
+            float('nan'), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)
+        )
 
 
 def test_observer_follows_a_first_step_taken_after_the_reset_time():
@@ -189,23 +219,36 @@ def test_observer_follows_a_first_step_taken_after_the_reset_time():
 def test_per_joint_law_agrees_with_the_vectorized_building_blocks():
     """FtHinfLaw evaluates eq. (11) on floats; the numpy sig/sig_derivative must give the same v."""
     from ftde_control.core import sig, sig_derivative
-    gains = FtHinfGains(4, l0=[1.0, 2.0, 1.5, 1.0], l1=[20.0, 5.0, 10.0, 30.0], l2=[50.0, 40.0, 10.0, 5.0],
-                        zeta=1e-3, delta=2e-3)
+
+    gains = FtHinfGains(
+        4,
+        l0=[1.0, 2.0, 1.5, 1.0],
+        l1=[20.0, 5.0, 10.0, 30.0],
+        l2=[50.0, 40.0, 10.0, 5.0],
+        zeta=1e-3,
+        delta=2e-3,
+    )
     rng = np.random.default_rng(7)
     for scale in (1e-5, 1e-3, 1.0):
         x1, x2 = rng.normal(scale=scale, size=4), rng.normal(size=4)
         rho1 = -gains.l0 * x1 - gains.l1 * sig(x1, gains.xi)
         eta1 = x2 - rho1
-        rho1_dot = -gains.l0 * x2 - gains.l1 * sig_derivative(x1, x2, gains.xi, gains.zeta, gains.delta)
+        rho1_dot = -gains.l0 * x2 - gains.l1 * sig_derivative(
+            x1, x2, gains.xi, gains.zeta, gains.delta
+        )
         expected = -gains.l2 * sig(eta1, gains.xi) - x1 - gains.eta_gain * eta1 + rho1_dot
-        np.testing.assert_allclose(ft_hinf_acceleration(gains, x1, x2), expected, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(
+            ft_hinf_acceleration(gains, x1, x2), expected, rtol=1e-12, atol=1e-12
+        )
 
 
 def test_full_inertia_bar_is_applied_as_a_matrix():
     inertia_bar = np.array([[3.0, 0.5], [0.5, 2.0]])
     controller = make_controller('tdc', 2, kp=1.0, kd=1.0, inertia_bar=inertia_bar)
     controller.reset(0.0, np.zeros(2))
-    tau = controller.step(0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.array([1.0, -2.0]), dq=np.zeros(2))
+    tau = controller.step(
+        0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.array([1.0, -2.0]), dq=np.zeros(2)
+    )
     np.testing.assert_allclose(tau, inertia_bar @ np.array([1.0, -2.0]))
 
 
@@ -217,7 +260,14 @@ def test_applied_torque_equal_to_the_command_changes_nothing(law):
     previous = None
     for k in range(20):
         t = k * 1e-3
-        args = (t, np.array([0.2 + 0.001 * k, 0.2]), np.zeros(2), np.ones(2), np.zeros(2), np.full(2, 0.01 * k))
+        args = (
+            t,
+            np.array([0.2 + 0.001 * k, 0.2]),
+            np.zeros(2),
+            np.ones(2),
+            np.zeros(2),
+            np.full(2, 0.01 * k),
+        )
         tau_a = a.step(*args)
         tau_b = b.step(*args, applied_torque=previous if previous is not None else np.zeros(2))
         np.testing.assert_array_equal(tau_a, tau_b)
@@ -232,8 +282,10 @@ def test_applied_torque_is_what_tde_subtracts():
     applied = np.array([3.0, -4.0])  # not what the law returned: e.g. a late command
     dq1 = np.array([0.01, 0.02])
     controller.step(1e-3, z, z, z, z, dq=dq1, applied_torque=applied)
-    np.testing.assert_allclose(controller.uncertainty_estimate,
-                               dq1 / 1e-3 - np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, applied))
+    np.testing.assert_allclose(
+        controller.uncertainty_estimate,
+        dq1 / 1e-3 - np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, applied),
+    )
 
 
 def _paper_like_inputs(k, n=2):
@@ -243,18 +295,23 @@ def _paper_like_inputs(k, n=2):
     dq = [0.03 * math.cos(3.0 * t + j) for j in range(n)]
     q_ref = [math.sin(2 * math.pi * t)] * n
     dq_ref = [2 * math.pi * math.cos(2 * math.pi * t)] * n
-    ddq_ref = [-(2 * math.pi) ** 2 * math.sin(2 * math.pi * t)] * n
+    ddq_ref = [-((2 * math.pi) ** 2) * math.sin(2 * math.pi * t)] * n
     return t, q, q_ref, dq_ref, ddq_ref, dq
 
 
 @pytest.mark.parametrize('law', LAWS)
 def test_step_floats_is_step_on_lists(law):
-    arrays, floats = make_controller(law, 2, effort_limits=300.0), make_controller(law, 2, effort_limits=300.0)
+    arrays, floats = (
+        make_controller(law, 2, effort_limits=300.0),
+        make_controller(law, 2, effort_limits=300.0),
+    )
     for c in (arrays, floats):
         c.reset(0.0, np.array([0.2, 0.2]))
     for k in range(50):
         t, q, q_ref, dq_ref, ddq_ref, dq = _paper_like_inputs(k)
-        expected = arrays.step(t, np.array(q), np.array(q_ref), np.array(dq_ref), np.array(ddq_ref), np.array(dq))
+        expected = arrays.step(
+            t, np.array(q), np.array(q_ref), np.array(dq_ref), np.array(ddq_ref), np.array(dq)
+        )
         got = floats.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq)
         assert type(got) is list
         np.testing.assert_array_equal(got, expected)
@@ -282,8 +339,10 @@ def test_step_floats_keeps_nothing_of_the_callers_buffers(law):
 
 
 # ft_tde_ob ignores dq, so a non-finite dq is no error for it (test_ob_output_ignores_velocity_entirely)
-@pytest.mark.parametrize('law, corrupt, message', [(law, *_LONG_Q_REF) for law in LAWS]
-                         + [(law, *_NAN_DQ) for law in LAWS if law != 'ft_tde_ob'])
+@pytest.mark.parametrize(
+    'law, corrupt, message',
+    [(law, *_LONG_Q_REF) for law in LAWS] + [(law, *_NAN_DQ) for law in LAWS if law != 'ft_tde_ob'],
+)
 def test_step_floats_refuses_bad_input_and_loses_nothing(law, corrupt, message):
     twin, victim = make_controller(law, 2), make_controller(law, 2)
     for c in (twin, victim):
@@ -293,12 +352,15 @@ def test_step_floats_refuses_bad_input_and_loses_nothing(law, corrupt, message):
     bad_q_ref, bad_dq = corrupt(q_ref, dq)
     with pytest.raises(InputError, match=message):
         victim.step_floats(t, q, bad_q_ref, dq_ref, ddq_ref, bad_dq)
-    assert victim.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq) == twin.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq)
+    assert victim.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq) == twin.step_floats(
+        t, q, q_ref, dq_ref, ddq_ref, dq
+    )
 
 
 def test_fidc_uses_a_models_inverse_dynamics_and_agrees_with_composing_m_c_g():
     class ComposedOnly:
         """The same model without the inverse_dynamics fast path."""
+
         n_joints = 2
 
         def __init__(self, model):
@@ -306,11 +368,19 @@ def test_fidc_uses_a_models_inverse_dynamics_and_agrees_with_composing_m_c_g():
             self.gravity_vector = model.gravity_vector
 
     from ftde_sim.plants import TwoLinkParameters
+
     model = TwoLinkModel(TwoLinkParameters(**{**TABLE1_NOMINAL.__dict__, 'gravity': 9.81}))
-    fast, composed = _make_controller('fidc', 2, model=model), _make_controller('fidc', 2, model=ComposedOnly(model))
+    fast, composed = (
+        _make_controller('fidc', 2, model=model),
+        _make_controller('fidc', 2, model=ComposedOnly(model)),
+    )
     for c in (fast, composed):
         c.reset(0.0, np.array([0.2, 0.2]))
     for k in range(20):
         t, q, q_ref, dq_ref, ddq_ref, dq = _paper_like_inputs(k)
-        np.testing.assert_allclose(fast.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq),
-                                   composed.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq), rtol=1e-13, atol=1e-12)
+        np.testing.assert_allclose(
+            fast.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq),
+            composed.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq),
+            rtol=1e-13,
+            atol=1e-12,
+        )

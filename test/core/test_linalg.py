@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """ConstantMatrix: every storage path (diagonal, small dense, numpy dense) is the matrix product."""
 
 import numpy as np

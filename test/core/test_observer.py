@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """High-gain observer: stable discretization at any period, convergence, TDE-loop stability."""
 
 import math
@@ -5,8 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from ftde_control.core import (HighGainObserver, ObserverGains, observer_correction_gains,
-                               observer_tde_error_matrix, observer_tde_spectral_radius)
+from ftde_control.core import (
+    HighGainObserver,
+    ObserverGains,
+    observer_correction_gains,
+    observer_tde_error_matrix,
+    observer_tde_spectral_radius,
+)
 
 
 def _track_sine(rate_hz, gains=ObserverGains(), duration=0.5, input_known=True):
@@ -20,8 +27,11 @@ def _track_sine(rate_hz, gains=ObserverGains(), duration=0.5, input_known=True):
     for k in range(1, steps + 1):
         t_previous, t = (k - 1) * dt, k * dt
         # mean acceleration over the period, as a held torque produces
-        u = np.array([omega * (math.cos(omega * t) - math.cos(omega * t_previous)) / dt]) if input_known \
+        u = (
+            np.array([omega * (math.cos(omega * t) - math.cos(omega * t_previous)) / dt])
+            if input_known
             else np.zeros(1)
+        )
         position, velocity = observer.propose(np.array([math.sin(omega * t)]), u, dt)
         observer.accept(position, velocity)
         errors.append(abs(velocity[0] - omega * math.cos(omega * t)))
@@ -32,32 +42,39 @@ def _track_sine(rate_hz, gains=ObserverGains(), duration=0.5, input_known=True):
 def test_velocity_error_converges_with_known_input(rate_hz):
     errors = _track_sine(rate_hz)  # starts 1 rad/s off
     assert errors[0] < 1.0
-    assert errors[int(0.1 * rate_hz):].max() < 1e-3
+    assert errors[int(0.1 * rate_hz) :].max() < 1e-3
 
 
 @pytest.mark.parametrize('rate_hz', [1000.0, 200.0])
 def test_velocity_error_stays_small_without_input(rate_hz):
     # Without u the observer still tracks, with an error of order ε²·q⃛-ish: bounded and small.
     errors = _track_sine(rate_hz, input_known=False)
-    assert errors[int(0.1 * rate_hz):].max() < 0.1
+    assert errors[int(0.1 * rate_hz) :].max() < 0.1
 
 
 def test_error_poles_are_the_mapped_continuous_poles():
     gains = ObserverGains()
     for dt in (1e-4, 1e-3, 5e-3):
         k1, k2 = observer_correction_gains(gains, dt)
-        error_map = (np.eye(2) - np.array([[k1], [k2]]) @ np.array([[1.0, 0.0]])) @ np.array([[1.0, dt], [0.0, 1.0]])
-        np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(error_map)),
-                                   np.sort_complex(np.exp(gains.continuous_poles * dt)), atol=1e-12)
+        error_map = (np.eye(2) - np.array([[k1], [k2]]) @ np.array([[1.0, 0.0]])) @ np.array(
+            [[1.0, dt], [0.0, 1.0]]
+        )
+        np.testing.assert_allclose(
+            np.sort_complex(np.linalg.eigvals(error_map)),
+            np.sort_complex(np.exp(gains.continuous_poles * dt)),
+            atol=1e-12,
+        )
 
 
-@pytest.mark.parametrize('h1, h2', [(1.0, 1.0), (2.0, 1.0), (3.0, 1.0)])  # complex, repeated, real poles
+@pytest.mark.parametrize(
+    'h1, h2', [(1.0, 1.0), (2.0, 1.0), (3.0, 1.0)]
+)  # complex, repeated, real poles
 def test_gains_tend_to_continuous_observer_as_dt_vanishes(h1, h2):
     gains = ObserverGains(h1=h1, h2=h2)
     dt = 1e-7
     k1, k2 = observer_correction_gains(gains, dt)
     assert k1 / dt == pytest.approx(h1 / gains.epsilon, rel=1e-3)
-    assert k2 / dt == pytest.approx(h2 / gains.epsilon ** 2, rel=1e-3)
+    assert k2 / dt == pytest.approx(h2 / gains.epsilon**2, rel=1e-3)
 
 
 def test_explicit_euler_would_sit_on_the_stability_boundary():
@@ -78,12 +95,15 @@ def test_default_filtered_loop_is_stable_at_every_period(dt):
 
 
 def test_loop_radius_at_1khz_matches_documented_value():
-    assert observer_tde_spectral_radius(ObserverGains(), 4e-3, 1e-3) == pytest.approx(0.752, abs=1e-3)
+    assert observer_tde_spectral_radius(ObserverGains(), 4e-3, 1e-3) == pytest.approx(
+        0.752, abs=1e-3
+    )
 
 
 def test_error_matrix_predicts_simulated_loop():
     """The 3×3 map is the real loop: simulate observer + TDE on a constant-w double integrator."""
     from ftde_control.core import TdeParams, TimeDelayEstimator
+
     gains, dt, w = ObserverGains(), 1e-3, 3.0
     observer = HighGainObserver(gains, 1)
     observer.reset(np.array([0.1]), np.array([0.0]))  # position error 0.1 rad, w unknown
@@ -94,19 +114,27 @@ def test_error_matrix_predicts_simulated_loop():
     for _ in range(20):
         q, v = q + dt * v + 0.5 * dt * dt * (u_known + w), v + dt * (u_known + w)
         previous_velocity = observer.velocity
-        position, velocity = observer.propose(np.array([q]), np.array([u_known]) + estimator.estimate, dt)
+        position, velocity = observer.propose(
+            np.array([q]), np.array([u_known]) + estimator.estimate, dt
+        )
         w_hat = estimator.propose((velocity - previous_velocity) / dt, dt)
         observer.accept(position, velocity)
         estimator.accept(w_hat, np.array([u_known]))
         error = matrix @ error
-        np.testing.assert_allclose([q - position[0], v - velocity[0], w - w_hat[0]], error, atol=1e-9)
+        np.testing.assert_allclose(
+            [q - position[0], v - velocity[0], w - w_hat[0]], error, atol=1e-9
+        )
 
 
 def test_cached_gains_are_the_gains_of_each_measured_period():
     """Periods that differ in the last bits (as t_k − t_{k−1} does) each get their own exact gains."""
     gains = ObserverGains()
     cached, fresh = HighGainObserver(gains, 1), HighGainObserver(gains, 1)
-    times = (np.arange(200) * 1e-3).tolist() + [0.25, 0.2513, 0.2531]  # irregular periods at the end
+    times = (np.arange(200) * 1e-3).tolist() + [
+        0.25,
+        0.2513,
+        0.2531,
+    ]  # irregular periods at the end
     for t_previous, t in zip(times, times[1:]):
         dt = t - t_previous
         q = [math.sin(t)]

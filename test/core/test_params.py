@@ -1,10 +1,19 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Parameter validation: every invalid value is refused with a message naming it."""
 
 import numpy as np
 import pytest
 
-from ftde_control.core import (EffortLimits, FidcGains, FtHinfGains, ObserverGains, ParameterError, TdeParams,
-                               make_controller)
+from ftde_control.core import (
+    EffortLimits,
+    FidcGains,
+    FtHinfGains,
+    ObserverGains,
+    ParameterError,
+    TdeParams,
+    make_controller,
+)
 
 
 def test_paper_defaults():
@@ -23,13 +32,24 @@ def test_paper_defaults():
     assert fidc.beta2 == pytest.approx(0.82, abs=0.005)
 
 
-@pytest.mark.parametrize('kwargs, words', [
-    (dict(xi=0.0), 'xi'), (dict(xi=1.0), 'xi'), (dict(xi=1.5), 'xi'),
-    (dict(gamma=0.0), 'gamma'), (dict(gamma=-1.0), 'gamma'), (dict(gamma=float('nan')), 'gamma'),
-    (dict(l1=[20.0, -1.0]), 'l1'), (dict(l2=0.0), 'l2'), (dict(l0=[1.0, 1.0, 1.0]), 'l0'),
-    (dict(lambda1=2.0), 'lambda1**2/2'),  # l0 = 1 < 2²/2
-    (dict(lambda2=0.0), 'lambda2'), (dict(zeta=0.0), 'zeta'), (dict(delta=-1.0), 'delta'),
-])
+@pytest.mark.parametrize(
+    'kwargs, words',
+    [
+        (dict(xi=0.0), 'xi'),
+        (dict(xi=1.0), 'xi'),
+        (dict(xi=1.5), 'xi'),
+        (dict(gamma=0.0), 'gamma'),
+        (dict(gamma=-1.0), 'gamma'),
+        (dict(gamma=float('nan')), 'gamma'),
+        (dict(l1=[20.0, -1.0]), 'l1'),
+        (dict(l2=0.0), 'l2'),
+        (dict(l0=[1.0, 1.0, 1.0]), 'l0'),
+        (dict(lambda1=2.0), 'lambda1**2/2'),  # l0 = 1 < 2²/2
+        (dict(lambda2=0.0), 'lambda2'),
+        (dict(zeta=0.0), 'zeta'),
+        (dict(delta=-1.0), 'delta'),
+    ],
+)
 def test_ft_gains_refuse_invalid_values(kwargs, words):
     with pytest.raises(ParameterError, match=words.replace('*', r'\*')):
         FtHinfGains(2, **kwargs)
@@ -50,13 +70,16 @@ def test_observer_requires_positive_epsilon():
         ObserverGains(epsilon=0.0)
 
 
-@pytest.mark.parametrize('inertia_bar, words', [
-    ([[1.0, 2.0], [0.0, 1.0]], 'symmetric'),
-    ([[1.0, 2.0], [2.0, 1.0]], 'positive definite'),
-    (-1.0, 'positive definite'),
-    ([1.0, 2.0, 3.0], 'entries'),
-    (np.eye(3), '2x2'),
-])
+@pytest.mark.parametrize(
+    'inertia_bar, words',
+    [
+        ([[1.0, 2.0], [0.0, 1.0]], 'symmetric'),
+        ([[1.0, 2.0], [2.0, 1.0]], 'positive definite'),
+        (-1.0, 'positive definite'),
+        ([1.0, 2.0, 3.0], 'entries'),
+        (np.eye(3), '2x2'),
+    ],
+)
 def test_inertia_bar_must_be_spd_of_right_size(inertia_bar, words):
     with pytest.raises(ParameterError, match=words):
         TdeParams(2, inertia_bar)

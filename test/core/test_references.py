@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """References: the paper's sine, multi-sine, hold, and quintic trajectories through waypoints."""
 
 import math
@@ -5,8 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from ftde_control.core import (HoldReference, MultiSineReference, ParameterError, SineReference, TrajectoryReference,
-                               paper_reference)
+from ftde_control.core import (
+    HoldReference,
+    MultiSineReference,
+    ParameterError,
+    SineReference,
+    TrajectoryReference,
+    paper_reference,
+)
 
 
 def _numeric_derivative(function, t, h=1e-6):
@@ -21,15 +29,27 @@ def test_paper_reference_is_sin_2_pi_t_on_every_joint():
     np.testing.assert_allclose(ddq, [-w * w * math.sin(w * 0.1)] * 3)
 
 
-@pytest.mark.parametrize('reference', [
-    SineReference(2, amplitude=[1.0, 0.5], frequency_hz=[1.0, 0.3], phase=[0.0, 1.0], offset=[0.1, -0.2]),
-    MultiSineReference(2, amplitudes=[0.3, 0.1], frequencies_hz=[0.5, 2.0], phases=[0.0, 0.4], offset=0.2),
-], ids=['sine', 'multisine'])
+@pytest.mark.parametrize(
+    'reference',
+    [
+        SineReference(
+            2, amplitude=[1.0, 0.5], frequency_hz=[1.0, 0.3], phase=[0.0, 1.0], offset=[0.1, -0.2]
+        ),
+        MultiSineReference(
+            2, amplitudes=[0.3, 0.1], frequencies_hz=[0.5, 2.0], phases=[0.0, 0.4], offset=0.2
+        ),
+    ],
+    ids=['sine', 'multisine'],
+)
 def test_analytic_references_are_consistent_and_broadcast(reference):
     t = 0.37
     q, dq, ddq = reference.sample(t)
-    np.testing.assert_allclose(dq, _numeric_derivative(lambda s: reference.sample(s)[0], t), rtol=1e-6)
-    np.testing.assert_allclose(ddq, _numeric_derivative(lambda s: reference.sample(s)[1], t), rtol=1e-6)
+    np.testing.assert_allclose(
+        dq, _numeric_derivative(lambda s: reference.sample(s)[0], t), rtol=1e-6
+    )
+    np.testing.assert_allclose(
+        ddq, _numeric_derivative(lambda s: reference.sample(s)[1], t), rtol=1e-6
+    )
     grid = np.array([[0.0], [t]])  # a column of times gives one row per time
     np.testing.assert_allclose(reference.sample(grid)[0][1], q)
 
@@ -66,10 +86,18 @@ def test_trajectory_passes_through_its_waypoints_with_their_derivatives():
 def test_trajectory_derivatives_are_derivatives():
     reference = TrajectoryReference(*_trajectory())
     for t in (0.2, 0.9, 1.3):
-        np.testing.assert_allclose(reference.sample(t)[1], _numeric_derivative(lambda s: reference.sample(s)[0], t),
-                                   rtol=1e-6, atol=1e-8)
-        np.testing.assert_allclose(reference.sample(t)[2], _numeric_derivative(lambda s: reference.sample(s)[1], t),
-                                   rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(
+            reference.sample(t)[1],
+            _numeric_derivative(lambda s: reference.sample(s)[0], t),
+            rtol=1e-6,
+            atol=1e-8,
+        )
+        np.testing.assert_allclose(
+            reference.sample(t)[2],
+            _numeric_derivative(lambda s: reference.sample(s)[1], t),
+            rtol=1e-5,
+            atol=1e-6,
+        )
 
 
 def test_trajectory_holds_outside_its_span():
@@ -97,20 +125,27 @@ def test_known_velocities_are_kept_and_only_nan_ones_filled_in():
     accelerations = [[3.0, nan], [nan, nan], [nan, nan]]
     reference = TrajectoryReference(times, positions, velocities, accelerations)
     expected_middle_joint1 = (positions[2][0] - positions[0][0]) / (times[2] - times[0])
-    np.testing.assert_allclose(reference.velocities, [[0.7, -0.2], [expected_middle_joint1, 0.25], [0.0, 0.0]])
+    np.testing.assert_allclose(
+        reference.velocities, [[0.7, -0.2], [expected_middle_joint1, 0.25], [0.0, 0.0]]
+    )
     np.testing.assert_allclose(reference.accelerations, [[3.0, 0.0], [0.0, 0.0], [0.0, 0.0]])
     _, dq, ddq = reference.sample(1e-12)
-    np.testing.assert_allclose(dq, [0.7, -0.2], atol=1e-9)  # continuous with the state it started from
+    np.testing.assert_allclose(
+        dq, [0.7, -0.2], atol=1e-9
+    )  # continuous with the state it started from
     np.testing.assert_allclose(ddq, [3.0, 0.0], atol=1e-8)
 
 
-@pytest.mark.parametrize('times, positions, velocities, message', [
-    ([0.0, 0.0], [[0.0], [1.0]], None, 'increase strictly'),
-    ([0.0, 1.0], [[0.0], [math.nan]], None, 'finite'),
-    ([0.0, 1.0], [[0.0], [1.0]], [[0.0], [math.inf]], 'finite'),
-    ([0.0, 1.0], [[0.0], [1.0]], [[0.0, 0.0], [0.0, 0.0]], 'shape'),
-    ([0.0, 1.0], [0.0, 1.0], None, r'positions \(m, n\)'),
-])
+@pytest.mark.parametrize(
+    'times, positions, velocities, message',
+    [
+        ([0.0, 0.0], [[0.0], [1.0]], None, 'increase strictly'),
+        ([0.0, 1.0], [[0.0], [math.nan]], None, 'finite'),
+        ([0.0, 1.0], [[0.0], [1.0]], [[0.0], [math.inf]], 'finite'),
+        ([0.0, 1.0], [[0.0], [1.0]], [[0.0, 0.0], [0.0, 0.0]], 'shape'),
+        ([0.0, 1.0], [0.0, 1.0], None, r'positions \(m, n\)'),
+    ],
+)
 def test_invalid_trajectories_are_refused(times, positions, velocities, message):
     with pytest.raises(ParameterError, match=message):
         TrajectoryReference(times, positions, velocities)

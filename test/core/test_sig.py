@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Sig^ξ and its singularity-free derivative (eq. 20) against hand-computed values."""
 
 import numpy as np
@@ -37,7 +39,9 @@ def test_derivative_inside_band_uses_delta_and_stays_bounded():
 
 
 def test_derivative_is_zero_when_signal_is_constant():
-    np.testing.assert_array_equal(sig_derivative(np.array([0.0, 0.3]), np.zeros(2), 0.8, 1e-3, 1e-3), [0.0, 0.0])
+    np.testing.assert_array_equal(
+        sig_derivative(np.array([0.0, 0.3]), np.zeros(2), 0.8, 1e-3, 1e-3), [0.0, 0.0]
+    )
 
 
 @pytest.mark.parametrize('x', [0.999e-3, 1.001e-3])

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Condition (A5) for the default M̄ and the grid helper."""
 
 import numpy as np
@@ -22,8 +24,9 @@ def test_contraction_flags_a_bad_inertia_bar():
 
 
 def test_contraction_hand_value_for_constant_mass():
-    assert tde_contraction(lambda q: np.diag([2.0, 4.0]), np.diag([1.0, 1.0]), [np.zeros(2)]) == \
-        pytest.approx(0.75)  # I − diag(1/2, 1/4) has norm 3/4
+    assert tde_contraction(
+        lambda q: np.diag([2.0, 4.0]), np.diag([1.0, 1.0]), [np.zeros(2)]
+    ) == pytest.approx(0.75)  # I − diag(1/2, 1/4) has norm 3/4
 
 
 def test_grid_shape_and_corners():

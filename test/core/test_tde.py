@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """TDE: the estimate derived from (2)–(4), against hand values and a known plant."""
 
 import math
@@ -23,7 +25,9 @@ def test_propose_is_pure_until_accept():
 def test_low_pass_is_exactly_discretized():
     estimator = TimeDelayEstimator(TdeParams(2, inertia_bar=1.0, filter_time_constant=2e-3))
     beta = 1.0 - math.exp(-0.5)  # dt / T_w = 1 ms / 2 ms
-    np.testing.assert_allclose(estimator.propose(np.array([2.0, -4.0]), 1e-3), beta * np.array([2.0, -4.0]))
+    np.testing.assert_allclose(
+        estimator.propose(np.array([2.0, -4.0]), 1e-3), beta * np.array([2.0, -4.0])
+    )
 
 
 def test_constant_uncertainty_is_recovered_exactly_on_a_linear_plant():
@@ -44,7 +48,9 @@ def test_constant_uncertainty_is_recovered_exactly_on_a_linear_plant():
         w_hat = estimator.propose((new_velocity - velocity) / dt, dt)
         estimator.accept(w_hat, torque)
         velocity = new_velocity
-    np.testing.assert_allclose(w_hat, acceleration - np.linalg.solve(inertia_bar, torque), rtol=1e-9)
+    np.testing.assert_allclose(
+        w_hat, acceleration - np.linalg.solve(inertia_bar, torque), rtol=1e-9
+    )
 
 
 def test_reset_forgets_history():
@@ -64,11 +70,15 @@ def test_estimate_uses_given_period(dt):
 
 @pytest.mark.parametrize('time_constant', [0.0, 4e-3])
 def test_propose_from_velocity_is_propose_on_the_mean_acceleration(time_constant):
-    estimator = TimeDelayEstimator(TdeParams(2, inertia_bar=[[3.0, 0.5], [0.5, 2.0]],
-                                             filter_time_constant=time_constant))
+    estimator = TimeDelayEstimator(
+        TdeParams(2, inertia_bar=[[3.0, 0.5], [0.5, 2.0]], filter_time_constant=time_constant)
+    )
     estimator.accept([0.3, -0.1], torque=[2.0, 4.0])
     velocity, previous, dt = [0.012, -0.4], [0.01, -0.39], 1.3e-3
     mean_acceleration = [(v - v0) / dt for v, v0 in zip(velocity, previous)]
     for applied in (None, [1.0, -1.0]):
-        np.testing.assert_allclose(estimator.propose_from_velocity(velocity, previous, dt, applied),
-                                   estimator.propose(mean_acceleration, dt, applied), rtol=1e-13)
+        np.testing.assert_allclose(
+            estimator.propose_from_velocity(velocity, previous, dt, applied),
+            estimator.propose(mean_acceleration, dt, applied),
+            rtol=1e-13,
+        )

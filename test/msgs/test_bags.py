@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """rosbag2 MCAP bags, read back by readers the project did not write (rosbags, mcap)."""
 
 import pytest
@@ -22,23 +24,36 @@ def bag(tmp_path):
             t = k * 1e-3
             stamp = seconds_to_time(t)
             writer.write('/clock', serialize_message(Clock(clock=stamp)), k * 1_000_000)
-            writer.write('/joint_states', serialize_message(
-                joint_state_msg(['j1', 'j2'], [t, -t], [1.0, -1.0], [0.5, 0.25], stamp)), k * 1_000_000 + 10)
+            writer.write(
+                '/joint_states',
+                serialize_message(
+                    joint_state_msg(['j1', 'j2'], [t, -t], [1.0, -1.0], [0.5, 0.25], stamp)
+                ),
+                k * 1_000_000 + 10,
+            )
             if k % 2 == 0:
-                writer.write('/effort_controller/commands', serialize_message(torque_msg([float(k), 0.0])),
-                             k * 1_000_000 + 20)
+                writer.write(
+                    '/effort_controller/commands',
+                    serialize_message(torque_msg([float(k), 0.0])),
+                    k * 1_000_000 + 20,
+                )
     return path
 
 
 def test_rosbags_reads_every_message_with_the_embedded_schemas(bag):
     metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
-    counts = {t['topic_metadata']['name']: t['message_count'] for t in metadata['topics_with_message_count']}
+    counts = {
+        t['topic_metadata']['name']: t['message_count']
+        for t in metadata['topics_with_message_count']
+    }
     assert counts == {'/joint_states': 50, '/effort_controller/commands': 25, '/clock': 50}
     seen = {}
     with AnyReader([bag]) as reader:
         assert reader.message_count == metadata['message_count'] == 125
         assert reader.start_time == metadata['starting_time']['nanoseconds_since_epoch']
-        assert reader.duration == metadata['duration']['nanoseconds'] + 1  # rosbags counts inclusively
+        assert (
+            reader.duration == metadata['duration']['nanoseconds'] + 1
+        )  # rosbags counts inclusively
         for connection, _, raw in reader.messages():
             message = reader.deserialize(raw, connection.msgtype)
             seen.setdefault(connection.topic, []).append(message)
@@ -55,10 +70,16 @@ def test_mcap_container_is_ros2_profile_with_schemas_and_metadata(bag):
         summary = reader.get_summary()
         assert header.profile == 'ros2'
         schemas = {s.name: s for s in summary.schemas.values()}
-        assert set(schemas) == {'sensor_msgs/msg/JointState', 'std_msgs/msg/Float64MultiArray', 'rosgraph_msgs/msg/Clock'}
+        assert set(schemas) == {
+            'sensor_msgs/msg/JointState',
+            'std_msgs/msg/Float64MultiArray',
+            'rosgraph_msgs/msg/Clock',
+        }
         assert all(s.encoding == 'ros2msg' for s in schemas.values())
-        assert all(c.message_encoding == 'cdr' and 'offered_qos_profiles' in c.metadata
-                   for c in summary.channels.values())
+        assert all(
+            c.message_encoding == 'cdr' and 'offered_qos_profiles' in c.metadata
+            for c in summary.channels.values()
+        )
         records = list(reader.iter_metadata())
         assert [m.name for m in records] == ['rosbag2']
         assert 'rosbag2_bagfile_information' in records[0].metadata['serialized_metadata']
@@ -88,12 +109,18 @@ def _write_run(path, count, **options):
     with BagWriter(path, **options) as writer:
         writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
         for k in range(count):
-            writer.write('/joint_states', serialize_message(
-                joint_state_msg(['j1'], [k * 1e-3], [0.0], [0.0], seconds_to_time(k * 1e-3))), k * 1_000_000)
+            writer.write(
+                '/joint_states',
+                serialize_message(
+                    joint_state_msg(['j1'], [k * 1e-3], [0.0], [0.0], seconds_to_time(k * 1e-3))
+                ),
+                k * 1_000_000,
+            )
 
 
-@pytest.mark.parametrize('options', [dict(max_file_bytes=8_000, chunk_size=4096),
-                                     dict(max_file_duration_s=0.25)])
+@pytest.mark.parametrize(
+    'options', [dict(max_file_bytes=8_000, chunk_size=4096), dict(max_file_duration_s=0.25)]
+)
 def test_split_bags_keep_every_message_across_files(tmp_path, options):
     path = tmp_path / 'split'
     _write_run(path, 1000, **options)
@@ -114,19 +141,24 @@ def test_every_compression_reads_back(tmp_path, compression):
 
 def test_truncated_bag_is_recovered_up_to_the_last_complete_chunk(tmp_path):
     from ftde_msgs_py.bag import recover
+
     path = tmp_path / 'crash'
     _write_run(path, 2000, chunk_size=4096)
     data_file = path / 'crash_0.mcap'
     data = data_file.read_bytes()
-    data_file.write_bytes(data[:len(data) // 2])  # what a SIGKILL or power cut leaves
+    data_file.write_bytes(data[: len(data) // 2])  # what a SIGKILL or power cut leaves
     (path / 'metadata.yaml').unlink()
     with pytest.raises(BagError, match='recover'):
         list(read_messages(path))
     clean, count = recover(path)
     assert 500 < count < 2000
     with AnyReader([clean]) as reader:
-        positions = [reader.deserialize(raw, c.msgtype).position[0] for c, _, raw in reader.messages()]
-    assert positions == pytest.approx([k * 1e-3 for k in range(count)])  # a prefix, in order, none invented
+        positions = [
+            reader.deserialize(raw, c.msgtype).position[0] for c, _, raw in reader.messages()
+        ]
+    assert positions == pytest.approx(
+        [k * 1e-3 for k in range(count)]
+    )  # a prefix, in order, none invented
 
 
 class _FullDisk:
@@ -150,17 +182,23 @@ class _FullDisk:
 
 def test_full_disk_is_a_clear_error_and_keeps_what_was_written(tmp_path, monkeypatch):
     import ftde_msgs_py.bag as bag_module
+
     real = bag_module._DurableFile
     monkeypatch.setattr(bag_module, '_DurableFile', lambda path: _FullDisk(real(path), 30_000))
     writer = BagWriter(tmp_path / 'full', chunk_size=4096)
     writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
     with pytest.raises(BagError, match='No space left'):
         for k in range(10_000):
-            writer.write('/joint_states', serialize_message(joint_state_msg(['j1'], [float(k)], [0.0], [0.0])), k)
+            writer.write(
+                '/joint_states',
+                serialize_message(joint_state_msg(['j1'], [float(k)], [0.0], [0.0])),
+                k,
+            )
     with pytest.raises(BagError, match='No space left'):
         writer.close()  # the failure is reported again, not swallowed
     assert (tmp_path / 'full' / 'metadata.yaml').is_file()
     monkeypatch.undo()  # the disk has room again
     from ftde_msgs_py.bag import recover
+
     _, count = recover(tmp_path / 'full')
     assert count > 100  # the chunks that made it to disk

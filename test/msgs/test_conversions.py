@@ -1,18 +1,31 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Message conversions: joints matched by name, sizes and finiteness checked, schemas complete."""
 
 import numpy as np
 import pytest
 from sensor_msgs.msg import JointState
 
-from ftde_msgs_py.conversions import (ConversionError, JointStateReader, joint_state_msg, labelled_array_msg,
-                                      labels_of, seconds_to_time, time_to_nanoseconds, time_to_seconds,
-                                      torque_from_msg, torque_msg)
+from ftde_msgs_py.conversions import (
+    ConversionError,
+    JointStateReader,
+    joint_state_msg,
+    labelled_array_msg,
+    labels_of,
+    seconds_to_time,
+    time_to_nanoseconds,
+    time_to_seconds,
+    torque_from_msg,
+    torque_msg,
+)
 from ftde_msgs_py.msgdefs import SEPARATOR, MessageDefinitionError, message_definition
 
 
 def test_reader_matches_by_name_in_any_order_and_ignores_extra_joints():
     reader = JointStateReader(['joint1', 'joint2'])
-    msg = joint_state_msg(['gripper', 'joint2', 'joint1'], [9.0, 2.0, 1.0], [0.9, 0.2, 0.1], [90.0, 20.0, 10.0])
+    msg = joint_state_msg(
+        ['gripper', 'joint2', 'joint1'], [9.0, 2.0, 1.0], [0.9, 0.2, 0.1], [90.0, 20.0, 10.0]
+    )
     np.testing.assert_array_equal(reader.positions(msg), [1.0, 2.0])
     np.testing.assert_array_equal(reader.velocities(msg), [0.1, 0.2])
     np.testing.assert_array_equal(reader.efforts(msg), [10.0, 20.0])
@@ -61,7 +74,10 @@ def test_joint_state_schema_has_every_dependency_once():
     text = message_definition('sensor_msgs/msg/JointState')
     assert text.startswith('# This is a message that holds data')
     sections = text.split(SEPARATOR + '\n')
-    assert [s.splitlines()[0] for s in sections[1:]] == ['MSG: std_msgs/Header', 'MSG: builtin_interfaces/Time']
+    assert [s.splitlines()[0] for s in sections[1:]] == [
+        'MSG: std_msgs/Header',
+        'MSG: builtin_interfaces/Time',
+    ]
     assert 'float64[] position' in sections[0]
 
 

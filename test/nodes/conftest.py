@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Fixtures for tests over real DDS: a private ROS domain per test, and helpers to spin."""
 
 import random

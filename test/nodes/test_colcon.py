@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The packages as a ROS user gets them: `colcon build`, then an executable found the way `ros2 run` does."""
 
 import os
@@ -10,18 +12,26 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 PACKAGES = ('ftde_msgs_py', 'ftde_sim', 'ftde_control')
-EXECUTABLES = {'ftde_control': ('controller', 'recorder', 'player', 'ftde'), 'ftde_sim': ('arm_sim',)}
+EXECUTABLES = {
+    'ftde_control': ('controller', 'recorder', 'player', 'ftde'),
+    'ftde_sim': ('arm_sim',),
+}
 
 
 @pytest.fixture(scope='module')
 def workspace(tmp_path_factory):
     root = tmp_path_factory.mktemp('ws')
     for package in PACKAGES:
-        shutil.copytree(REPO / package, root / 'src' / package,
-                        ignore=shutil.ignore_patterns('*.egg-info', '__pycache__'))
+        shutil.copytree(
+            REPO / package,
+            root / 'src' / package,
+            ignore=shutil.ignore_patterns('*.egg-info', '__pycache__'),
+        )
     shutil.copytree(REPO / 'config', root / 'src' / 'config')  # setup.py installs ../config
     colcon = Path(sys.executable).parent / 'colcon'
-    result = subprocess.run([str(colcon), 'build'], cwd=root, capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [str(colcon), 'build'], cwd=root, capture_output=True, text=True, timeout=300
+    )
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     return root
 
@@ -30,12 +40,20 @@ def test_build_installs_executables_config_and_urdf(workspace):
     install = workspace / 'install'
     for package, names in EXECUTABLES.items():
         for name in names:
-            assert os.access(install / package / 'lib' / package / name, os.X_OK), f'{package}/{name}'
-    assert (install / 'ftde_control' / 'share' / 'ftde_control' / 'config' / 'controller.yaml').is_file()
-    assert (install / 'ftde_control' / 'share' / 'ftde_control' / 'launch' / 'demo.launch.py').is_file()
+            assert os.access(install / package / 'lib' / package / name, os.X_OK), (
+                f'{package}/{name}'
+            )
+    assert (
+        install / 'ftde_control' / 'share' / 'ftde_control' / 'config' / 'controller.yaml'
+    ).is_file()
+    assert (
+        install / 'ftde_control' / 'share' / 'ftde_control' / 'launch' / 'demo.launch.py'
+    ).is_file()
     assert (install / 'ftde_sim' / 'share' / 'ftde_sim' / 'urdf' / 'two_link.urdf').is_file()
     for package in PACKAGES:
-        assert (install / package / 'share' / 'ament_index' / 'resource_index' / 'packages' / package).is_file()
+        assert (
+            install / package / 'share' / 'ament_index' / 'resource_index' / 'packages' / package
+        ).is_file()
 
 
 def test_installed_controller_runs_like_ros2_run(workspace):
@@ -43,14 +61,23 @@ def test_installed_controller_runs_like_ros2_run(workspace):
     install = workspace / 'install'
     prefixes = os.pathsep.join(str(install / p) for p in PACKAGES)
     env = {**os.environ, 'AMENT_PREFIX_PATH': prefixes, 'ROS_DOMAIN_ID': '77'}
-    locate = ('from ament_index_python.packages import get_package_prefix; '
-              'print(get_package_prefix("ftde_control"))')
-    prefix = subprocess.run([sys.executable, '-c', locate], env=env, capture_output=True, text=True, timeout=60)
+    locate = (
+        'from ament_index_python.packages import get_package_prefix; '
+        'print(get_package_prefix("ftde_control"))'
+    )
+    prefix = subprocess.run(
+        [sys.executable, '-c', locate], env=env, capture_output=True, text=True, timeout=60
+    )
     assert prefix.returncode == 0, prefix.stderr
     executable = Path(prefix.stdout.strip()) / 'lib' / 'ftde_control' / 'controller'
     config = install / 'ftde_control' / 'share' / 'ftde_control' / 'config' / 'controller.yaml'
-    process = subprocess.Popen([str(executable), '--ros-args', '--params-file', str(config)], env=env,
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [str(executable), '--ros-args', '--params-file', str(config)],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         _, stderr = process.communicate(timeout=4)
     except subprocess.TimeoutExpired:

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The controller node in-process over real DDS: inputs by name, position-only, parameters."""
 
 import numpy as np
@@ -11,35 +13,49 @@ from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
 
 
-
 class Probe:
     """A test node that plays a lockstep arm: publish a state, wait for its command."""
 
     def __init__(self, context, executor, spin_until):
         self.spin_until = spin_until
         import rclpy.node
+
         self.node = rclpy.node.Node('probe', context=context)
         self.publisher = self.node.create_publisher(JointState, '/joint_states', STATE_QOS)
         self.commands = []
-        self.node.create_subscription(Float64MultiArray, '/effort_controller/commands',
-                                      lambda msg: self.commands.append(list(msg.data)), COMMAND_QOS)
+        self.node.create_subscription(
+            Float64MultiArray,
+            '/effort_controller/commands',
+            lambda msg: self.commands.append(list(msg.data)),
+            COMMAND_QOS,
+        )
         self.executor = executor
         executor.add_node(self.node)
 
     def wait_for(self, controller, count=1):
-        assert self.spin_until(self.executor, lambda: self.publisher.get_subscription_count() >= count
-                          and controller.count_publishers('/effort_controller/commands') >= 1, 10.0)
+        assert self.spin_until(
+            self.executor,
+            lambda: (
+                self.publisher.get_subscription_count() >= count
+                and controller.count_publishers('/effort_controller/commands') >= 1
+            ),
+            10.0,
+        )
 
     def play(self, states):
         """Publish each JointState and wait for the command it causes."""
         for msg in states:
             expected = len(self.commands) + 1
             self.publisher.publish(msg)
-            assert self.spin_until(self.executor, lambda: len(self.commands) >= expected, 5.0), 'no command came'
+            assert self.spin_until(self.executor, lambda: len(self.commands) >= expected, 5.0), (
+                'no command came'
+            )
         return self.commands
 
 
-def _states(names=('joint1', 'joint2'), order=(0, 1), velocity=lambda k: [0.0, 0.0], extra=False, count=30):
+def _states(
+    names=('joint1', 'joint2'), order=(0, 1), velocity=lambda k: [0.0, 0.0], extra=False, count=30
+):
     states = []
     for k in range(count):
         q = [0.2 + 0.001 * k, 0.2 - 0.0005 * k]
@@ -49,10 +65,15 @@ def _states(names=('joint1', 'joint2'), order=(0, 1), velocity=lambda k: [0.0, 0
         position = [q[i] for i in order]
         velocities = [dq[i] for i in order]
         if extra:
-            listed, position, velocities, effort = listed + ['gripper'], position + [7.0], velocities + [9.0], \
-                effort + [0.0]
-        states.append(joint_state_msg(listed, position, velocities, effort,
-                                      seconds_to_time(k * 1e-3)))
+            listed, position, velocities, effort = (
+                listed + ['gripper'],
+                position + [7.0],
+                velocities + [9.0],
+                effort + [0.0],
+            )
+        states.append(
+            joint_state_msg(listed, position, velocities, effort, seconds_to_time(k * 1e-3))
+        )
     return states
 
 
@@ -80,11 +101,18 @@ def test_answers_a_joint_state_with_a_finite_torque(ros_context, spin_until):
 def test_position_only_ignores_garbage_velocities(ros_context, spin_until):
     rng = np.random.default_rng(1)
     honest = _run(ros_context, spin_until, _states(), law='ft_tde_ob')
-    garbage = _run(ros_context, spin_until, _states(velocity=lambda k: list(rng.normal(scale=1e3, size=2))), law='ft_tde_ob')
+    garbage = _run(
+        ros_context,
+        spin_until,
+        _states(velocity=lambda k: list(rng.normal(scale=1e3, size=2))),
+        law='ft_tde_ob',
+    )
     np.testing.assert_array_equal(honest, garbage)
     # ...whereas a state-feedback law does use them
     honest_ft = _run(ros_context, spin_until, _states(), law='ft_tde')
-    garbage_ft = _run(ros_context, spin_until, _states(velocity=lambda k: [5.0, -5.0]), law='ft_tde')
+    garbage_ft = _run(
+        ros_context, spin_until, _states(velocity=lambda k: [5.0, -5.0]), law='ft_tde'
+    )
     assert np.abs(honest_ft - garbage_ft).max() > 1.0
 
 
@@ -115,18 +143,27 @@ def test_runtime_parameters_are_validated(ros_context):
 
 def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_until):
     """reference.type 'topic': a JointTrajectory (joints by name) becomes q_d, q̇_d, q̈_d; a new one
-    mid-motion starts from the current reference state; a malformed one is refused."""
+    mid-motion starts from the current reference state; a malformed one is refused.
+    """
     import rclpy.node
     from builtin_interfaces.msg import Duration
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
     executor = SingleThreadedExecutor(context=ros_context)
-    controller = ControllerNode(context=ros_context, parameter_overrides=[
-        Parameter('reference.type', value='topic'), Parameter('law', value='tdc'),
-        Parameter('feedback_timeout', value=10.0)])  # the test pauses between samples
+    controller = ControllerNode(
+        context=ros_context,
+        parameter_overrides=[
+            Parameter('reference.type', value='topic'),
+            Parameter('law', value='tdc'),
+            Parameter('feedback_timeout', value=10.0),
+        ],
+    )  # the test pauses between samples
     executor.add_node(controller)
     probe = Probe(ros_context, executor, spin_until)
     states_seen = []
-    probe.node.create_subscription(Float64MultiArray, '/controller/state', lambda m: states_seen.append(m), 10)
+    probe.node.create_subscription(
+        Float64MultiArray, '/controller/state', lambda m: states_seen.append(m), 10
+    )
     sender = rclpy.node.Node('planner', context=ros_context)
     trajectory_pub = sender.create_publisher(JointTrajectory, '/controller/reference', 10)
     executor.add_node(sender)
@@ -140,15 +177,33 @@ def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_u
     try:
         probe.play(states[:2])  # before any trajectory: hold
         assert spin_until(executor, lambda: trajectory_pub.get_subscription_count() >= 1, 5.0)
-        send(JointTrajectory(joint_names=['joint2', 'joint1'], points=[
-            JointTrajectoryPoint(positions=[-1.0, 1.0], time_from_start=Duration(sec=1))]))
+        send(
+            JointTrajectory(
+                joint_names=['joint2', 'joint1'],
+                points=[
+                    JointTrajectoryPoint(positions=[-1.0, 1.0], time_from_start=Duration(sec=1))
+                ],
+            )
+        )
         probe.play(states[2:30])
-        send(JointTrajectory(joint_names=['joint1', 'joint2'], points=[  # one value for two joints
-            JointTrajectoryPoint(positions=[0.5], time_from_start=Duration(sec=1))]))
+        send(
+            JointTrajectory(
+                joint_names=['joint1', 'joint2'],
+                points=[  # one value for two joints
+                    JointTrajectoryPoint(positions=[0.5], time_from_start=Duration(sec=1))
+                ],
+            )
+        )
         probe.play(states[30:31])
-        send(JointTrajectory(joint_names=['joint1', 'joint2'], points=[  # no velocities given
-            JointTrajectoryPoint(positions=[0.0, 0.0], time_from_start=Duration(sec=2)),
-            JointTrajectoryPoint(positions=[0.5, 0.5], time_from_start=Duration(sec=3))]))
+        send(
+            JointTrajectory(
+                joint_names=['joint1', 'joint2'],
+                points=[  # no velocities given
+                    JointTrajectoryPoint(positions=[0.0, 0.0], time_from_start=Duration(sec=2)),
+                    JointTrajectoryPoint(positions=[0.5, 0.5], time_from_start=Duration(sec=3)),
+                ],
+            )
+        )
         probe.play(states[31:60])
         assert spin_until(executor, lambda: len(states_seen) >= 60, 5.0)
     finally:
@@ -165,11 +220,16 @@ def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_u
     for joint in ('joint1', 'joint2'):
         before, after = rows[30][f'dq_ref:{joint}'], rows[31][f'dq_ref:{joint}']
         acceleration = rows[30][f'ddq_ref:{joint}']
-        assert abs(after - before) <= 2e-3 * abs(acceleration) + 1e-9 < 0.5 * abs(before), (joint, before, after)
+        assert abs(after - before) <= 2e-3 * abs(acceleration) + 1e-9 < 0.5 * abs(before), (
+            joint,
+            before,
+            after,
+        )
 
 
 def test_diagnostics_report_tracking(ros_context, spin_until):
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+
     executor = SingleThreadedExecutor(context=ros_context)
     controller = ControllerNode(context=ros_context)
     executor.add_node(controller)
@@ -184,7 +244,10 @@ def test_diagnostics_report_tracking(ros_context, spin_until):
         count = len(reports)
         assert spin_until(executor, lambda: len(reports) > count, 3.0)
         status = reports[-1].status[0]
-        assert status.level in (DiagnosticStatus.OK, DiagnosticStatus.ERROR)  # ERROR once feedback went stale
+        assert status.level in (
+            DiagnosticStatus.OK,
+            DiagnosticStatus.ERROR,
+        )  # ERROR once feedback went stale
         values = {kv.key: kv.value for kv in status.values}
         assert values['commands_sent'] == '3'
     finally:

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The player as a process: record → play → record gives the same messages, also for foreign bags."""
 
 import os
@@ -11,7 +13,12 @@ from rosbags.typesys import Stores, get_typestore
 
 from ftde_control.demo import find_executable
 from ftde_msgs_py.bag import BagWriter, read_messages
-from ftde_msgs_py.conversions import joint_state_msg, labelled_array_msg, seconds_to_time, torque_msg
+from ftde_msgs_py.conversions import (
+    joint_state_msg,
+    labelled_array_msg,
+    seconds_to_time,
+    torque_msg,
+)
 
 TOPICS = ['/joint_states', '/effort_controller/commands', '/controller/state']
 
@@ -24,10 +31,25 @@ def _own_bag(path: Path, steps: int = 300) -> Path:
         for k in range(steps):
             t, stamp = k * 1e-3, seconds_to_time(k * 1e-3)
             base = 1_000_000_000 + k * 1_000_000
-            writer.write('/joint_states', serialize_message(
-                joint_state_msg(['joint1', 'joint2'], [t, -t], [1.0, -1.0], [0.1 * k, 0.0], stamp)), base)
-            writer.write('/effort_controller/commands', serialize_message(torque_msg([0.1 * k, 0.0])), base + 10)
-            writer.write('/controller/state', serialize_message(labelled_array_msg(['t', 'x'], [t, 2 * t])), base + 20)
+            writer.write(
+                '/joint_states',
+                serialize_message(
+                    joint_state_msg(
+                        ['joint1', 'joint2'], [t, -t], [1.0, -1.0], [0.1 * k, 0.0], stamp
+                    )
+                ),
+                base,
+            )
+            writer.write(
+                '/effort_controller/commands',
+                serialize_message(torque_msg([0.1 * k, 0.0])),
+                base + 10,
+            )
+            writer.write(
+                '/controller/state',
+                serialize_message(labelled_array_msg(['t', 'x'], [t, 2 * t])),
+                base + 20,
+            )
     return path
 
 
@@ -38,27 +60,62 @@ def _foreign_bag(path: Path, steps: int = 300) -> Path:
     Header = typestore.types['std_msgs/msg/Header']
     Time = typestore.types['builtin_interfaces/msg/Time']
     import numpy as np
+
     with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
-        connection = writer.add_connection('/joint_states', JointState.__msgtype__, typestore=typestore)
+        connection = writer.add_connection(
+            '/joint_states', JointState.__msgtype__, typestore=typestore
+        )
         for k in range(steps):
-            msg = JointState(header=Header(stamp=Time(sec=0, nanosec=k * 1_000_000), frame_id=''),
-                             name=['shoulder', 'elbow'], position=np.array([k * 1e-3, 1.0]),
-                             velocity=np.array([0.5, 0.0]), effort=np.array([0.0, 0.0]))
-            writer.write(connection, 2_000_000_000 + k * 1_000_000, typestore.serialize_cdr(msg, JointState.__msgtype__))
+            msg = JointState(
+                header=Header(stamp=Time(sec=0, nanosec=k * 1_000_000), frame_id=''),
+                name=['shoulder', 'elbow'],
+                position=np.array([k * 1e-3, 1.0]),
+                velocity=np.array([0.5, 0.0]),
+                effort=np.array([0.0, 0.0]),
+            )
+            writer.write(
+                connection,
+                2_000_000_000 + k * 1_000_000,
+                typestore.serialize_cdr(msg, JointState.__msgtype__),
+            )
     return path
 
 
 def _record_playback(tmp_path: Path, source: Path, topics, domain: int, rate: float = 2.0):
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
     copy = tmp_path / 'replayed'
-    recorder = subprocess.Popen([find_executable('ftde_control', 'recorder'), '--ros-args', '-p', f'output:={copy}',
-                                 '-p', f'topics:={topics!r}'.replace("'", '"')],
-                                env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    recorder = subprocess.Popen(
+        [
+            find_executable('ftde_control', 'recorder'),
+            '--ros-args',
+            '-p',
+            f'output:={copy}',
+            '-p',
+            f'topics:={topics!r}'.replace("'", '"'),
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         assert 'recorder ready' in recorder.stdout.readline()
-        player = subprocess.run([find_executable('ftde_control', 'player'), '--ros-args', '-p', f'bag:={source}',
-                                 '-p', f'rate:={rate}', '-p', 'wait_for_subscribers:=1'],
-                                env=env, capture_output=True, text=True, timeout=60)
+        player = subprocess.run(
+            [
+                find_executable('ftde_control', 'player'),
+                '--ros-args',
+                '-p',
+                f'bag:={source}',
+                '-p',
+                f'rate:={rate}',
+                '-p',
+                'wait_for_subscribers:=1',
+            ],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
         assert player.returncode == 0, player.stderr
         time.sleep(0.5)
     finally:
@@ -95,25 +152,62 @@ def test_plays_a_bag_written_by_another_library(tmp_path, domain_id):
 def test_start_offset_and_topic_selection(tmp_path, domain_id):
     source = _own_bag(tmp_path / 'source')
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain_id)}
-    result = subprocess.run([find_executable('ftde_control', 'player'), '--ros-args', '-p', f'bag:={source}',
-                             '-p', 'start_offset:=0.2', '-p', 'topics:=["/joint_states"]', '-p', 'rate:=10.0'],
-                            env=env, capture_output=True, text=True, timeout=60)
+    result = subprocess.run(
+        [
+            find_executable('ftde_control', 'player'),
+            '--ros-args',
+            '-p',
+            f'bag:={source}',
+            '-p',
+            'start_offset:=0.2',
+            '-p',
+            'topics:=["/joint_states"]',
+            '-p',
+            'rate:=10.0',
+        ],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert result.returncode == 0, result.stderr
     assert 'player done: 100 messages' in result.stdout  # the last 0.1 s of 0.3 s, one topic
 
 
 def test_missing_bag_is_a_clear_error(tmp_path):
-    result = subprocess.run([find_executable('ftde_control', 'player'), '--ros-args', '-p',
-                             f'bag:={tmp_path / "nothing"}'], capture_output=True, text=True, timeout=30)
+    result = subprocess.run(
+        [
+            find_executable('ftde_control', 'player'),
+            '--ros-args',
+            '-p',
+            f'bag:={tmp_path / "nothing"}',
+        ],
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
     assert result.returncode == 2 and 'no bag at' in result.stderr
 
 
 def test_loop_plays_again_until_stopped(tmp_path, domain_id):
     source = _own_bag(tmp_path / 'source', steps=100)  # 0.1 s of messages
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain_id)}
-    player = subprocess.Popen([find_executable('ftde_control', 'player'), '--ros-args', '-p', f'bag:={source}',
-                               '-p', 'loop:=true', '-p', 'rate:=1.0'], env=env, stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, text=True)
+    player = subprocess.Popen(
+        [
+            find_executable('ftde_control', 'player'),
+            '--ros-args',
+            '-p',
+            f'bag:={source}',
+            '-p',
+            'loop:=true',
+            '-p',
+            'rate:=1.0',
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     time.sleep(1.5)
     player.send_signal(2)
     stdout, stderr = player.communicate(timeout=15)

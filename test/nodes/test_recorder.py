@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The recorder as a separate process: records what is published, closes the bag on SIGTERM and SIGINT."""
 
 import os
@@ -20,19 +22,29 @@ from ftde_msgs_py.qos import RECORDER_QOS
 @pytest.mark.parametrize('signum', [signal.SIGTERM, signal.SIGINT])
 def test_records_and_closes_cleanly_on_signal(tmp_path, signum, spin_until, domain_id):
     bag = tmp_path / 'bag'
-    recorder = subprocess.Popen([find_executable('ftde_control', 'recorder'), '--ros-args', '-p', f'output:={bag}'],
-                                env={**os.environ, 'ROS_DOMAIN_ID': str(domain_id)},
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    recorder = subprocess.Popen(
+        [find_executable('ftde_control', 'recorder'), '--ros-args', '-p', f'output:={bag}'],
+        env={**os.environ, 'ROS_DOMAIN_ID': str(domain_id)},
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     context = Context()
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.node.Node('publisher', context=context)
-    publisher = node.create_publisher(JointState, '/joint_states', RECORDER_QOS)  # deep: the test bursts
+    publisher = node.create_publisher(
+        JointState, '/joint_states', RECORDER_QOS
+    )  # deep: the test bursts
     executor = rclpy.executors.SingleThreadedExecutor(context=context)
     executor.add_node(node)
     try:
-        assert spin_until(executor, lambda: publisher.get_subscription_count() >= 1, 15.0), 'recorder never subscribed'
+        assert spin_until(executor, lambda: publisher.get_subscription_count() >= 1, 15.0), (
+            'recorder never subscribed'
+        )
         for k in range(200):
-            publisher.publish(joint_state_msg(['j1'], [k * 1e-3], [0.0], [0.0], seconds_to_time(k * 1e-3)))
+            publisher.publish(
+                joint_state_msg(['j1'], [k * 1e-3], [0.0], [0.0], seconds_to_time(k * 1e-3))
+            )
         spin_until(executor, lambda: False, 0.5)  # let the messages arrive
         recorder.send_signal(signum)
         _, stderr = recorder.communicate(timeout=15)
@@ -45,14 +57,25 @@ def test_records_and_closes_cleanly_on_signal(tmp_path, signum, spin_until, doma
     metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert metadata['topics_with_message_count'][0]['message_count'] == 200
     with AnyReader([bag]) as reader:
-        positions = [reader.deserialize(raw, c.msgtype).position[0] for c, _, raw in reader.messages()]
+        positions = [
+            reader.deserialize(raw, c.msgtype).position[0] for c, _, raw in reader.messages()
+        ]
     assert positions == pytest.approx([k * 1e-3 for k in range(200)])
 
 
 def test_unwritable_output_is_a_clear_error(tmp_path):
     blocker = tmp_path / 'file'
     blocker.write_text('x')
-    result = subprocess.run([find_executable('ftde_control', 'recorder'), '--ros-args', '-p',
-                             f'output:={blocker / "bag"}'], capture_output=True, text=True, timeout=30)
+    result = subprocess.run(
+        [
+            find_executable('ftde_control', 'recorder'),
+            '--ros-args',
+            '-p',
+            f'output:={blocker / "bag"}',
+        ],
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
     assert result.returncode == 1
     assert 'cannot create bag' in result.stderr and 'Traceback' not in result.stderr

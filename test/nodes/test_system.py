@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The three nodes as separate processes over real DDS, as `ftde demo` runs them."""
 
 import subprocess
@@ -19,14 +21,19 @@ def _joint_states(bag: Path) -> np.ndarray:
     rows = []
     for _topic, _type, _time, data in read_messages(bag, ['/joint_states']):
         msg = deserialize_message(data, JointState)
-        rows.append([msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, *msg.position, *msg.velocity])
+        rows.append(
+            [msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, *msg.position, *msg.velocity]
+        )
     return np.unique(np.array(rows), axis=0)
 
 
 @pytest.fixture(scope='module')
 def pybullet_runs(tmp_path_factory):
     base = tmp_path_factory.mktemp('demo')
-    return [run_demo(base / f'run{i}', backend='pybullet', duration=1.0, show_progress=False) for i in (1, 2)], base
+    return [
+        run_demo(base / f'run{i}', backend='pybullet', duration=1.0, show_progress=False)
+        for i in (1, 2)
+    ], base
 
 
 def test_full_loop_converges_on_pybullet_and_every_process_exits_cleanly(pybullet_runs):
@@ -47,7 +54,10 @@ def test_demo_bag_reads_in_rosbags_with_counts_of_metadata(pybullet_runs):
     _, base = pybullet_runs
     bag = base / 'run1' / 'bag'
     metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
-    counts = {t['topic_metadata']['name']: t['message_count'] for t in metadata['topics_with_message_count']}
+    counts = {
+        t['topic_metadata']['name']: t['message_count']
+        for t in metadata['topics_with_message_count']
+    }
     # one command and one controller state per simulation step: exactly 1000 + the first at t = 0
     assert counts['/effort_controller/commands'] == counts['/controller/state'] == 1001
     assert counts['/arm_sim/ground_truth'] == 1000
@@ -64,24 +74,36 @@ def test_analytic_backend_over_dds_matches_the_offline_reproduction(tmp_path):
     from ftde_control.analysis import compute_metrics, simulate
     from ftde_control.core import make_controller, paper_reference
     from ftde_sim.plants import paper_two_link_plant
+
     summary = run_demo(tmp_path / 'analytic', backend='analytic', duration=1.0, show_progress=False)
     assert summary['exit_codes'] == {'arm_sim': 0, 'controller': 0, 'recorder': 0}
-    offline = compute_metrics(simulate(make_controller('ft_tde_ob', 2), paper_two_link_plant(), paper_reference(2),
-                                       0.999))
+    offline = compute_metrics(
+        simulate(make_controller('ft_tde_ob', 2), paper_two_link_plant(), paper_reference(2), 0.999)
+    )
     assert summary['metrics']['response_time_s'] == offline['response_time_s']
-    np.testing.assert_allclose(summary['metrics']['peak_torque_nm'], offline['peak_torque_nm'], rtol=1e-9)
+    np.testing.assert_allclose(
+        summary['metrics']['peak_torque_nm'], offline['peak_torque_nm'], rtol=1e-9
+    )
 
 
 def test_controller_refuses_bad_parameters_at_startup():
-    result = subprocess.run([find_executable('ftde_control', 'controller'), '--ros-args', '-p', 'ft.xi:=1.5'],
-                            capture_output=True, text=True, timeout=30)
+    result = subprocess.run(
+        [find_executable('ftde_control', 'controller'), '--ros-args', '-p', 'ft.xi:=1.5'],
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
     assert result.returncode == 2
     assert 'xi must satisfy 0 < xi < 1' in result.stderr and 'Traceback' not in result.stderr
 
 
 def test_arm_sim_refuses_unknown_backend():
-    result = subprocess.run([find_executable('ftde_sim', 'arm_sim'), '--ros-args', '-p', 'backend:=mujoco'],
-                            capture_output=True, text=True, timeout=30)
+    result = subprocess.run(
+        [find_executable('ftde_sim', 'arm_sim'), '--ros-args', '-p', 'backend:=mujoco'],
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
     assert result.returncode == 2 and 'backend' in result.stderr
 
 
@@ -91,7 +113,13 @@ def test_realtime_mode_runs_at_wall_clock_rate_and_converges(tmp_path):
     # 2 s runs answered 86-98 % of the steps with RMS errors of 5e-5 to 2e-4 rad (6 runs); with
     # the default executor 3 runs in 5 took over 2 s to converge, at RMS 1e-3 to 1e-2 rad
     # (benchmarks/bench_realtime.py). An arm left alone drifts by ~0.7 rad RMS; lockstep gets 4e-5.
-    summary = run_demo(tmp_path / 'realtime', backend='analytic', duration=2.0, mode='realtime', show_progress=False)
+    summary = run_demo(
+        tmp_path / 'realtime',
+        backend='analytic',
+        duration=2.0,
+        mode='realtime',
+        show_progress=False,
+    )
     assert summary['exit_codes'] == {'arm_sim': 0, 'controller': 0, 'recorder': 0}
     assert summary['wall_s'] >= 2.0  # simulated seconds take at least real ones
     metrics = summary['metrics']
@@ -105,6 +133,7 @@ def test_picked_domain_is_free(monkeypatch):
     from rclpy.node import Node
 
     from ftde_control import demo
+
     domain = demo.pick_domain_id(listen_s=0.3)
     assert 1 <= domain <= 100
     context = Context()

@@ -1,13 +1,20 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The PyBullet arm: real torque control, its mass matrix against eq. (23), and (A5) for its M̄."""
 
 import numpy as np
 import pytest
 
 from ftde_control.analysis import compute_metrics, simulate
-from ftde_control.core import PAPER_TWO_LINK_INERTIA_BAR, configuration_grid, make_controller, paper_reference, \
-    tde_contraction
+from ftde_control.core import (
+    PAPER_TWO_LINK_INERTIA_BAR,
+    configuration_grid,
+    make_controller,
+    paper_reference,
+    tde_contraction,
+)
 from ftde_control.demo import INERTIA_BAR
-from ftde_sim.plants import (TABLE1_ACTUAL, PaperDisturbance, PlantError, PybulletArm, TwoLinkModel)
+from ftde_sim.plants import TABLE1_ACTUAL, PaperDisturbance, PlantError, PybulletArm, TwoLinkModel
 
 
 @pytest.fixture
@@ -49,7 +56,9 @@ def test_free_spin_conserves_momentum_energy_without_damping(arm):
 
 def test_a5_paper_m_bar_fails_on_pybullet_and_the_demo_m_bar_holds(arm):
     grid = configuration_grid([0.0, -np.pi], [0.0, np.pi], 73)
-    assert tde_contraction(arm.mass_matrix, PAPER_TWO_LINK_INERTIA_BAR, grid) == pytest.approx(2.22, abs=0.01)
+    assert tde_contraction(arm.mass_matrix, PAPER_TWO_LINK_INERTIA_BAR, grid) == pytest.approx(
+        2.22, abs=0.01
+    )
     demo_m_bar = np.array(INERTIA_BAR['pybullet']).reshape(2, 2)
     assert tde_contraction(arm.mass_matrix, demo_m_bar, grid) == pytest.approx(0.273, abs=0.005)
 
@@ -58,7 +67,9 @@ def test_ft_tde_ob_tracks_on_pybullet_with_the_paper_disturbance():
     arm = PybulletArm(disturbance=PaperDisturbance())
     try:
         arm.reset(np.array([0.2, 0.2]))
-        controller = make_controller('ft_tde_ob', 2, inertia_bar=np.array(INERTIA_BAR['pybullet']).reshape(2, 2))
+        controller = make_controller(
+            'ft_tde_ob', 2, inertia_bar=np.array(INERTIA_BAR['pybullet']).reshape(2, 2)
+        )
         metrics = compute_metrics(simulate(controller, arm, paper_reference(2), 3.0))
     finally:
         arm.close()
@@ -73,20 +84,28 @@ def test_bad_urdf_and_joint_names_are_plant_errors(tmp_path):
         PybulletArm(joint_names=['joint1', 'elbow'])
 
 
-THREE_LINK_URDF = """<?xml version="1.0"?>
+THREE_LINK_URDF = (
+    """<?xml version="1.0"?>
 <robot name="three_link">
   <link name="base"><inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
-""" + ''.join(f"""
+"""
+    + ''.join(
+        f"""
   <link name="l{i}"><inertial><origin xyz="0.5 0 0"/><mass value="1.0"/>
     <inertia ixx="0.5" ixy="0" ixz="0" iyy="0.5" iyz="0" izz="1.0"/></inertial></link>
   <joint name="j{i}" type="revolute"><parent link="{'base' if i == 0 else f'l{i - 1}'}"/><child link="l{i}"/>
     <origin xyz="{0.0 if i == 0 else 0.5} 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="100" velocity="10"/>
-    <dynamics damping="0" friction="0"/></joint>""" for i in range(3)) + "\n</robot>\n"
+    <dynamics damping="0" friction="0"/></joint>"""
+        for i in range(3)
+    )
+    + '\n</robot>\n'
+)
 
 
 def test_any_urdf_three_joints_with_gravity(tmp_path):
     """A URDF the project does not ship: three joints, gravity in the plane, FT-TDE-OB tracks."""
     from ftde_control.core import SineReference
+
     urdf = tmp_path / 'three_link.urdf'
     urdf.write_text(THREE_LINK_URDF)
     arm = PybulletArm(urdf, gravity=9.81)
@@ -98,8 +117,10 @@ def test_any_urdf_three_joints_with_gravity(tmp_path):
         inertia_bar = 0.6 * arm.mass_matrix(np.zeros(3))
         assert tde_contraction(arm.mass_matrix, inertia_bar, grid) < 1.0  # (A5) for this arm
         reference = SineReference(3, amplitude=[0.4, 0.3, 0.2], frequency_hz=[0.5, 0.7, 0.9])
-        metrics = compute_metrics(simulate(make_controller('ft_tde_ob', 3, inertia_bar=inertia_bar), arm,
-                                           reference, 2.0), steady_from=1.0)
+        metrics = compute_metrics(
+            simulate(make_controller('ft_tde_ob', 3, inertia_bar=inertia_bar), arm, reference, 2.0),
+            steady_from=1.0,
+        )
     finally:
         arm.close()
     assert metrics['response_time_s'] < 0.5

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The analytic two-link plant: eq. (23) values, physics, and integration accuracy."""
 
 import math
@@ -6,13 +8,24 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from ftde_sim.plants import (NO_DISTURBANCE, TABLE1_ACTUAL, ModelError, PaperDisturbance, PlantError, TwoLinkModel,
-                             TwoLinkParameters, TwoLinkPlant, paper_two_link_plant)
+from ftde_sim.plants import (
+    NO_DISTURBANCE,
+    TABLE1_ACTUAL,
+    ModelError,
+    PaperDisturbance,
+    PlantError,
+    TwoLinkModel,
+    TwoLinkParameters,
+    TwoLinkPlant,
+    paper_two_link_plant,
+)
 
 
 def test_mass_matrix_table1_at_straight_arm():
     # m11 = 2·1 + 1.5·0.64 + 2·1.5·0.8 + 5 = 10.36, m12 = 0.96 + 1.2 = 2.16, m22 = 0.96 + 5 = 5.96
-    np.testing.assert_allclose(TwoLinkModel(TABLE1_ACTUAL).mass_matrix(np.zeros(2)), [[10.36, 2.16], [2.16, 5.96]])
+    np.testing.assert_allclose(
+        TwoLinkModel(TABLE1_ACTUAL).mass_matrix(np.zeros(2)), [[10.36, 2.16], [2.16, 5.96]]
+    )
 
 
 def test_coriolis_vector_is_eq_23():
@@ -26,7 +39,9 @@ def test_gravity_of_point_masses():
     params = TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': 9.81})
     g = TwoLinkModel(params).gravity_vector(np.zeros(2))
     np.testing.assert_allclose(g, [2.0 * 9.81 * 1.0 + 1.5 * 9.81 * 0.8, 1.5 * 9.81 * 0.8])
-    np.testing.assert_allclose(TwoLinkModel(TABLE1_ACTUAL).gravity_vector(np.array([0.3, 0.1])), [0.0, 0.0])
+    np.testing.assert_allclose(
+        TwoLinkModel(TABLE1_ACTUAL).gravity_vector(np.array([0.3, 0.1])), [0.0, 0.0]
+    )
 
 
 def test_free_motion_conserves_kinetic_energy():
@@ -52,9 +67,11 @@ def test_rk4_matches_dop853_under_held_torque():
     torques = rng.uniform(-20.0, 20.0, size=(1000, 2))
     state = np.array([0.2, 0.2, 0.0, 0.0])
     for tau in torques:
+
         def rhs(_t, s, tau=tau):
             f = tau + np.array([disturbance(s[0], s[2]), disturbance(s[1], s[3])])
             return [s[2], s[3], *model.forward_dynamics_scalar(s[0], s[1], s[2], s[3], f[0], f[1])]
+
         state = solve_ivp(rhs, (0.0, 1e-3), state, method='DOP853', rtol=1e-12, atol=1e-13).y[:, -1]
         plant.step(tau, 1e-3)
     np.testing.assert_allclose(plant.position, state[:2], atol=1e-9)
@@ -83,8 +100,10 @@ def test_acceleration_solves_the_dynamics():
     tau = np.array([5.0, 1.0])
     q, dq = plant.position, plant.velocity
     model = plant.model
-    expected = np.linalg.solve(model.mass_matrix(q),
-                               tau + plant.disturbance() - model.coriolis_vector(q, dq) - model.gravity_vector(q))
+    expected = np.linalg.solve(
+        model.mass_matrix(q),
+        tau + plant.disturbance() - model.coriolis_vector(q, dq) - model.gravity_vector(q),
+    )
     np.testing.assert_allclose(plant.acceleration(tau), expected)
 
 
@@ -108,8 +127,13 @@ def test_closed_loop_result_does_not_depend_on_the_integration_step():
     """The plant's accuracy is set by max_step, not by the controller: 1 ms vs 0.1 ms substeps."""
     from ftde_control.analysis import simulate
     from ftde_control.core import make_controller, paper_reference
-    runs = [simulate(make_controller('ft_tde', 2), paper_two_link_plant(max_step=h), paper_reference(2), 2.0)
-            for h in (1e-3, 1e-4)]
+
+    runs = [
+        simulate(
+            make_controller('ft_tde', 2), paper_two_link_plant(max_step=h), paper_reference(2), 2.0
+        )
+        for h in (1e-3, 1e-4)
+    ]
     np.testing.assert_allclose(runs[0].q, runs[1].q, atol=1e-9)
 
 
@@ -154,14 +178,14 @@ def test_inverse_dynamics_is_m_ddq_plus_c_dq_plus_g():
     np.testing.assert_allclose(ddq_back, ddq, rtol=1e-12)
 
 
-_INTERPRETED_RUN = '''
+_INTERPRETED_RUN = """
 import json, types, numpy as np
 from ftde_sim.plants import paper_two_link_plant, two_link
 assert isinstance(two_link._rk4_held_torque, types.FunctionType)  # really interpreted
 plant = paper_two_link_plant(gravity=9.81)
 accelerations = [plant.step(tau, 1e-3).tolist() for tau in np.random.default_rng(11).uniform(-30, 30, (500, 2))]
 print(json.dumps({'q': plant.position.tolist(), 'dq': plant.velocity.tolist(), 'a': accelerations}))
-'''
+"""
 
 
 def test_the_compiled_arm_is_the_same_python_run_interpreted():
@@ -170,13 +194,23 @@ def test_the_compiled_arm_is_the_same_python_run_interpreted():
     import os
     import subprocess
     import sys
-    result = subprocess.run([sys.executable, '-c', _INTERPRETED_RUN], env={**os.environ, 'NUMBA_DISABLE_JIT': '1'},
-                            capture_output=True, text=True, timeout=120, check=True)
+
+    result = subprocess.run(
+        [sys.executable, '-c', _INTERPRETED_RUN],
+        env={**os.environ, 'NUMBA_DISABLE_JIT': '1'},
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=True,
+    )
     interpreted = json.loads(result.stdout)
     from ftde_sim.plants import two_link
+
     assert hasattr(two_link._rk4_held_torque, 'signatures')  # and here compiled
     plant = paper_two_link_plant(gravity=9.81)
-    accelerations = [plant.step(tau, 1e-3) for tau in np.random.default_rng(11).uniform(-30, 30, (500, 2))]
+    accelerations = [
+        plant.step(tau, 1e-3) for tau in np.random.default_rng(11).uniform(-30, 30, (500, 2))
+    ]
     np.testing.assert_allclose(accelerations, interpreted['a'], rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(plant.position, interpreted['q'], rtol=1e-12)
     np.testing.assert_allclose(plant.velocity, interpreted['dq'], rtol=1e-12)

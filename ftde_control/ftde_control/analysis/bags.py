@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Runs rebuilt from bags: the same :class:`RunRecord` and metrics as a simulation.
 
 The controller's ``~/state`` carries, per sample, its time and the reference, error,
@@ -34,9 +36,14 @@ def _labelled_rows(messages: List[Float64MultiArray]) -> Dict[str, np.ndarray]:
     return {label: data[:, i] for i, label in enumerate(labels)}
 
 
-def load_run(bag: Path, inertia_bar: Optional[np.ndarray] = None, law: str = '',
-             state_topic: str = STATE_TOPIC, joint_states_topic: str = JOINT_STATES_TOPIC,
-             ground_truth_topic: str = GROUND_TRUTH_TOPIC) -> RunRecord:
+def load_run(
+    bag: Path,
+    inertia_bar: Optional[np.ndarray] = None,
+    law: str = '',
+    state_topic: str = STATE_TOPIC,
+    joint_states_topic: str = JOINT_STATES_TOPIC,
+    ground_truth_topic: str = GROUND_TRUTH_TOPIC,
+) -> RunRecord:
     """Rebuild the run recorded in ``bag`` (folder or .mcap file).
 
     Args:
@@ -49,7 +56,9 @@ def load_run(bag: Path, inertia_bar: Optional[np.ndarray] = None, law: str = '',
         BagError: the bag has no controller state.
     """
     states, joint_states, truths = [], [], []
-    for topic, _type, _log_time, data in read_messages(bag, [state_topic, joint_states_topic, ground_truth_topic]):
+    for topic, _type, _log_time, data in read_messages(
+        bag, [state_topic, joint_states_topic, ground_truth_topic]
+    ):
         if topic == state_topic:
             states.append(deserialize_message(data, Float64MultiArray))
         elif topic == joint_states_topic:
@@ -71,8 +80,16 @@ def load_run(bag: Path, inertia_bar: Optional[np.ndarray] = None, law: str = '',
         return np.column_stack([rows[f'{name}:{j}'][unique] for j in joints])
 
     q_ref, error = field('q_ref'), field('error')
-    record = dict(law=law, t=t, q=q_ref + error, q_ref=q_ref, dq_ref=field('dq_ref'), ddq_ref=field('ddq_ref'),
-                  torque=field('torque'), velocity_estimate=field('velocity_estimate'))
+    record = dict(
+        law=law,
+        t=t,
+        q=q_ref + error,
+        q_ref=q_ref,
+        dq_ref=field('dq_ref'),
+        ddq_ref=field('ddq_ref'),
+        torque=field('torque'),
+        velocity_estimate=field('velocity_estimate'),
+    )
     w_hat = field('uncertainty_estimate')
     record['w_hat'] = w_hat if np.any(w_hat != 0.0) else None
     velocity_by_time = {}

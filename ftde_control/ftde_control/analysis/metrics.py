@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Tracking metrics of a run, from simulation or from any recording.
 
 The metrics need only sampled arrays, so they apply equally to a simulated
@@ -49,13 +51,25 @@ class RunRecord:
         self.t = np.asarray(self.t, dtype=float)
         if self.t.ndim != 1 or self.t.size < 2 or np.any(np.diff(self.t) <= 0.0):
             raise ParameterError('t must be a strictly increasing vector of at least 2 samples')
-        for name in ('q', 'q_ref', 'dq_ref', 'ddq_ref', 'torque', 'dq', 'velocity_estimate', 'w_hat', 'w_true'):
+        for name in (
+            'q',
+            'q_ref',
+            'dq_ref',
+            'ddq_ref',
+            'torque',
+            'dq',
+            'velocity_estimate',
+            'w_hat',
+            'w_true',
+        ):
             value = getattr(self, name)
             if value is None:
                 continue
             value = np.asarray(value, dtype=float)
             if value.ndim != 2 or value.shape[0] != self.t.size:
-                raise ParameterError(f'{name} must have shape ({self.t.size}, n), got {value.shape}')
+                raise ParameterError(
+                    f'{name} must have shape ({self.t.size}, n), got {value.shape}'
+                )
             setattr(self, name, value)
 
     @property
@@ -96,15 +110,22 @@ def dissipation_ratio(record: RunRecord, gains: FtHinfGains) -> Optional[float]:
     x2 = record.dq - record.dq_ref
     rho1 = -gains.l0 * x1 - gains.l1 * sig(x1, gains.xi)
     eta1 = x2 - rho1
-    z_squared = gains.lambda1 ** 2 * np.sum(x1 ** 2, axis=1) + gains.lambda2 ** 2 * np.sum(eta1 ** 2, axis=1)
+    z_squared = gains.lambda1**2 * np.sum(x1**2, axis=1) + gains.lambda2**2 * np.sum(
+        eta1**2, axis=1
+    )
     w_tilde_squared = np.sum((record.w_true - record.w_hat) ** 2, axis=1)
     initial_storage = 0.5 * (np.sum(x1[0] ** 2) + np.sum(eta1[0] ** 2))
-    denominator = gains.gamma ** 2 * np.trapezoid(w_tilde_squared, record.t) + 2.0 * initial_storage
+    denominator = gains.gamma**2 * np.trapezoid(w_tilde_squared, record.t) + 2.0 * initial_storage
     return float(np.trapezoid(z_squared, record.t) / denominator)
 
 
-def compute_metrics(record: RunRecord, gains: Optional[FtHinfGains] = None, tolerance: float = 0.01,
-                    steady_from: float = 2.0, rms_from: float = 1.0) -> Dict[str, object]:
+def compute_metrics(
+    record: RunRecord,
+    gains: Optional[FtHinfGains] = None,
+    tolerance: float = 0.01,
+    steady_from: float = 2.0,
+    rms_from: float = 1.0,
+) -> Dict[str, object]:
     """The metrics of the paper comparison for one run.
 
     Args:
@@ -128,8 +149,12 @@ def compute_metrics(record: RunRecord, gains: Optional[FtHinfGains] = None, tole
     rms_window = elapsed >= rms_from - 1e-9
     return {
         'response_time_s': response_time(elapsed, error, tolerance),
-        'steady_max_abs_error_rad': np.abs(error[steady]).max(axis=0).tolist() if steady.any() else None,
-        'rms_error_rad': np.sqrt(np.mean(error[rms_window] ** 2, axis=0)).tolist() if rms_window.any() else None,
+        'steady_max_abs_error_rad': np.abs(error[steady]).max(axis=0).tolist()
+        if steady.any()
+        else None,
+        'rms_error_rad': np.sqrt(np.mean(error[rms_window] ** 2, axis=0)).tolist()
+        if rms_window.any()
+        else None,
         'peak_torque_nm': np.abs(record.torque).max(axis=0).tolist(),
         'dissipation_ratio': dissipation_ratio(record, gains),
     }

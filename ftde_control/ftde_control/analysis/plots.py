@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Figures in the style of the paper's Figs. 1–8: error and torque per joint, laws overlaid."""
 
 from __future__ import annotations
@@ -14,8 +16,12 @@ import numpy as np  # noqa: E402
 from .metrics import RunRecord  # noqa: E402
 
 LABELS = {'ft_tde': 'FT-TDE', 'ft_tde_ob': 'FT-TDE-OB', 'fidc': 'FIDC', 'tdc': 'TDC'}
-STYLES = {'ft_tde': dict(color='tab:red'), 'ft_tde_ob': dict(color='tab:green'),
-          'fidc': dict(color='tab:blue', linestyle='--'), 'tdc': dict(color='tab:purple', linestyle=':')}
+STYLES = {
+    'ft_tde': dict(color='tab:red'),
+    'ft_tde_ob': dict(color='tab:green'),
+    'fidc': dict(color='tab:blue', linestyle='--'),
+    'tdc': dict(color='tab:purple', linestyle=':'),
+}
 
 
 def _label(law: str) -> str:
@@ -31,8 +37,13 @@ def error_figure(records: Sequence[RunRecord], joint: int, title: str):
         style = STYLES.get(record.law, {})
         window = elapsed <= 1.0
         transient.plot(elapsed[window], error[window], label=_label(record.law), **style)
-        log_axis.semilogy(elapsed, np.maximum(np.abs(error), 1e-12), label=_label(record.law), linewidth=0.8,
-                          **style)
+        log_axis.semilogy(
+            elapsed,
+            np.maximum(np.abs(error), 1e-12),
+            label=_label(record.law),
+            linewidth=0.8,
+            **style,
+        )
     transient.set(title=title, xlabel='t (s)', ylabel=f'e{joint + 1} (rad)')
     transient.axhline(0.0, color='0.6', linewidth=0.5)
     log_axis.set(title='zoom: |e| on a log scale', xlabel='t (s)', ylabel=f'|e{joint + 1}| (rad)')
@@ -76,11 +87,20 @@ def overview_figure(records: Sequence[RunRecord]):
         elapsed = record.t - record.t[0]
         style = STYLES.get(record.law, {})
         for joint in range(n):
-            axes[0, joint].semilogy(elapsed, np.maximum(np.abs(record.error[:, joint]), 1e-12),
-                                    label=_label(record.law), linewidth=0.8, **style)
-            axes[1, joint].plot(elapsed, record.torque[:, joint], label=_label(record.law), linewidth=0.8, **style)
+            axes[0, joint].semilogy(
+                elapsed,
+                np.maximum(np.abs(record.error[:, joint]), 1e-12),
+                label=_label(record.law),
+                linewidth=0.8,
+                **style,
+            )
+            axes[1, joint].plot(
+                elapsed, record.torque[:, joint], label=_label(record.law), linewidth=0.8, **style
+            )
     for joint in range(n):
-        axes[0, joint].set(title=f'joint {joint + 1}: tracking error', xlabel='t (s)', ylabel='|e| (rad)')
+        axes[0, joint].set(
+            title=f'joint {joint + 1}: tracking error', xlabel='t (s)', ylabel='|e| (rad)'
+        )
         axes[1, joint].set(title=f'joint {joint + 1}: torque', xlabel='t (s)', ylabel='τ (N·m)')
         for axis in axes[:, joint]:
             axis.grid(True, alpha=0.3)
@@ -100,11 +120,40 @@ def write_paper_figures(records: Dict[str, RunRecord], out_dir: Path) -> List[Pa
     state_feedback = [records[name] for name in ('ft_tde', 'fidc') if name in records]
     output_feedback = [records[name] for name in ('ft_tde_ob', 'ft_tde', 'fidc') if name in records]
     plan = []
-    for offset, group, tag in ((0, state_feedback, 'FT-TDE vs FIDC'), (4, output_feedback, 'FT-TDE-OB vs FIDC')):
-        plan += [(offset + 1, error_figure, group, 0, f'Fig. {offset + 1}: tracking error of joint 1 ({tag})'),
-                 (offset + 2, error_figure, group, 1, f'Fig. {offset + 2}: tracking error of joint 2 ({tag})'),
-                 (offset + 3, torque_figure, group, 0, f'Fig. {offset + 3}: control input of joint 1 ({tag})'),
-                 (offset + 4, torque_figure, group, 1, f'Fig. {offset + 4}: control input of joint 2 ({tag})')]
+    for offset, group, tag in (
+        (0, state_feedback, 'FT-TDE vs FIDC'),
+        (4, output_feedback, 'FT-TDE-OB vs FIDC'),
+    ):
+        plan += [
+            (
+                offset + 1,
+                error_figure,
+                group,
+                0,
+                f'Fig. {offset + 1}: tracking error of joint 1 ({tag})',
+            ),
+            (
+                offset + 2,
+                error_figure,
+                group,
+                1,
+                f'Fig. {offset + 2}: tracking error of joint 2 ({tag})',
+            ),
+            (
+                offset + 3,
+                torque_figure,
+                group,
+                0,
+                f'Fig. {offset + 3}: control input of joint 1 ({tag})',
+            ),
+            (
+                offset + 4,
+                torque_figure,
+                group,
+                1,
+                f'Fig. {offset + 4}: control input of joint 2 ({tag})',
+            ),
+        ]
     written = []
     for number, make, group, joint, title in plan:
         figure = make(group, joint, title)

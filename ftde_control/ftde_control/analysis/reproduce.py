@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The paper's Section 4 two-link comparison, reproduced without ROS."""
 
 from __future__ import annotations
@@ -38,13 +40,18 @@ def load_law_parameters(path: Path) -> Dict[str, dict]:
         raise ParameterError(f'{path}: expected a mapping of law name -> mapping of parameters')
     unknown = sorted(set(content) - set(PAPER_LAWS))
     if unknown:
-        raise ParameterError(f'{path}: unknown law(s) {unknown}; the paper compares {list(PAPER_LAWS)}')
+        raise ParameterError(
+            f'{path}: unknown law(s) {unknown}; the paper compares {list(PAPER_LAWS)}'
+        )
     return content
 
 
-def run_paper_scenario(laws: Sequence[str] = PAPER_LAWS, duration: float = 5.0, rate_hz: float = 1000.0,
-                       law_parameters: Optional[Dict[str, dict]] = None
-                       ) -> Tuple[Dict[str, RunRecord], Dict[str, float]]:
+def run_paper_scenario(
+    laws: Sequence[str] = PAPER_LAWS,
+    duration: float = 5.0,
+    rate_hz: float = 1000.0,
+    law_parameters: Optional[Dict[str, dict]] = None,
+) -> Tuple[Dict[str, RunRecord], Dict[str, float]]:
     """Simulate each law on the Table 1 arm tracking ``q_d = sin 2πt`` from q(0) = 0.2 rad.
 
     Args:
@@ -75,6 +82,7 @@ def run_paper_scenario(laws: Sequence[str] = PAPER_LAWS, duration: float = 5.0, 
 
 def metrics_table(metrics: Dict[str, Dict[str, object]]) -> str:
     """A fixed-width text table of the metrics, one row per law."""
+
     def fmt(value, spec='.3g'):
         if value is None:
             return 'n/a'
@@ -82,18 +90,27 @@ def metrics_table(metrics: Dict[str, Dict[str, object]]) -> str:
             return ' / '.join(format(v, spec) for v in value)
         return format(value, spec)
 
-    header = (f'{"law":<10} {"response (s)":>12} {"steady max |e| (rad)":>22} {"RMS e, t>=1s (rad)":>22} '
-              f'{"peak |tau| (N m)":>18} {"L2 ratio":>9}')
+    header = (
+        f'{"law":<10} {"response (s)":>12} {"steady max |e| (rad)":>22} {"RMS e, t>=1s (rad)":>22} '
+        f'{"peak |tau| (N m)":>18} {"L2 ratio":>9}'
+    )
     rows = [header, '-' * len(header)]
     for law, m in metrics.items():
-        rows.append(f'{law:<10} {fmt(m["response_time_s"], ".3f"):>12} {fmt(m["steady_max_abs_error_rad"]):>22} '
-                    f'{fmt(m["rms_error_rad"]):>22} {fmt(m["peak_torque_nm"], ".4g"):>18} '
-                    f'{fmt(m["dissipation_ratio"], ".3g"):>9}')
+        rows.append(
+            f'{law:<10} {fmt(m["response_time_s"], ".3f"):>12} {fmt(m["steady_max_abs_error_rad"]):>22} '
+            f'{fmt(m["rms_error_rad"]):>22} {fmt(m["peak_torque_nm"], ".4g"):>18} '
+            f'{fmt(m["dissipation_ratio"], ".3g"):>9}'
+        )
     return '\n'.join(rows)
 
 
-def reproduce(out_dir: Path, duration: float = 5.0, rate_hz: float = 1000.0, figures: bool = True,
-              law_parameters: Optional[Dict[str, dict]] = None) -> Tuple[Dict[str, dict], Dict[str, float]]:
+def reproduce(
+    out_dir: Path,
+    duration: float = 5.0,
+    rate_hz: float = 1000.0,
+    figures: bool = True,
+    law_parameters: Optional[Dict[str, dict]] = None,
+) -> Tuple[Dict[str, dict], Dict[str, float]]:
     """Run the comparison, write ``metrics.json`` (and Figs. 1–8 as PNG) under ``out_dir``.
 
     FIDC has no TDE estimate ŵ, so eq. (19) says nothing about it: its ``dissipation_ratio``

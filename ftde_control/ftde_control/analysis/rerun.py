@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Re-run a recorded experiment through the controller core with other parameters.
 
 The recorded positions (from ``/joint_states``, exactly as the controller saw them, or
@@ -34,7 +36,9 @@ def rerun(bag: Path, params_file: Optional[Path]) -> Dict[str, object]:
     config = build_config(controller_parameters(params_file) if params_file else {})
     record: RunRecord = load_run(bag)
     if len(config.joints) != record.q.shape[1]:
-        raise ParameterError(f'{params_file} has {len(config.joints)} joints, the bag {record.q.shape[1]}')
+        raise ParameterError(
+            f'{params_file} has {len(config.joints)} joints, the bag {record.q.shape[1]}'
+        )
     reader = JointStateReader(config.joints)
     measured = {}
     for _topic, _type, _time, data in read_messages(bag, [JOINT_STATES_TOPIC]):
@@ -45,11 +49,19 @@ def rerun(bag: Path, params_file: Optional[Path]) -> Dict[str, object]:
     for k, t in enumerate(record.t):
         msg = measured.get(t)
         q = reader.positions(msg) if msg is not None else record.q[k]
-        dq = (reader.velocities(msg) if msg is not None else record.dq[k] if record.dq is not None else None)
+        dq = (
+            reader.velocities(msg)
+            if msg is not None
+            else record.dq[k]
+            if record.dq is not None
+            else None
+        )
         if controller.needs_velocity and dq is None:
             raise ParameterError(f'{config.law} needs velocities, and the bag has none at t = {t}')
         if k == 0:
             controller.reset(t, q)
         applied = reader.efforts(msg) if (config.use_measured_effort and msg is not None) else None
-        torques.append(controller.step(t, q, record.q_ref[k], record.dq_ref[k], record.ddq_ref[k], dq, applied))
+        torques.append(
+            controller.step(t, q, record.q_ref[k], record.dq_ref[k], record.ddq_ref[k], dq, applied)
+        )
     return {'record': record, 'recomputed': np.array(torques), 'law': config.law}

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Sampled-data closed loop: a controller at a fixed rate on a plant with held torque."""
 
 from __future__ import annotations
@@ -11,7 +13,9 @@ from ..core.laws import Controller
 from .metrics import RunRecord
 
 
-def _float_stepper(plant) -> Callable[[List[float], float], Tuple[List[float], List[float], List[float]]]:
+def _float_stepper(
+    plant,
+) -> Callable[[List[float], float], Tuple[List[float], List[float], List[float]]]:
     """``plant.step_floats`` if the plant has that fast path, else the same built on the array interface."""
     fast = getattr(plant, 'step_floats', None)
     if fast is not None:
@@ -19,13 +23,23 @@ def _float_stepper(plant) -> Callable[[List[float], float], Tuple[List[float], L
 
     def step_floats(torque: List[float], dt: float):
         start_acceleration = plant.step(np.array(torque), dt)
-        return plant.position.tolist(), plant.velocity.tolist(), np.asarray(start_acceleration, dtype=float).tolist()
+        return (
+            plant.position.tolist(),
+            plant.velocity.tolist(),
+            np.asarray(start_acceleration, dtype=float).tolist(),
+        )
 
     return step_floats
 
 
-def simulate(controller: Controller, plant, reference, duration: float, rate_hz: float = 1000.0,
-             inertia_bar=None) -> RunRecord:
+def simulate(
+    controller: Controller,
+    plant,
+    reference,
+    duration: float,
+    rate_hz: float = 1000.0,
+    inertia_bar=None,
+) -> RunRecord:
     """Run ``controller`` on ``plant`` for ``duration`` seconds at ``rate_hz``.
 
     At each sample t_k the controller reads the plant's position (and velocity, if it is a
@@ -53,9 +67,13 @@ def simulate(controller: Controller, plant, reference, duration: float, rate_hz:
     times = plant.time + dt * np.arange(count)
     if inertia_bar is None:
         inertia_bar = getattr(controller, 'inertia_bar', None)
-    inertia_bar_inv = None if inertia_bar is None else np.linalg.inv(np.asarray(inertia_bar, dtype=float))
+    inertia_bar_inv = (
+        None if inertia_bar is None else np.linalg.inv(np.asarray(inertia_bar, dtype=float))
+    )
     # references are analytic in t: sample the whole grid at once (t as a column broadcasts)
-    q_ref, dq_ref, ddq_ref = (np.broadcast_to(a, (count, n)) for a in reference.sample(times[:, np.newaxis]))
+    q_ref, dq_ref, ddq_ref = (
+        np.broadcast_to(a, (count, n)) for a in reference.sample(times[:, np.newaxis])
+    )
     # The loop runs on plain floats (Controller.step_floats): at n = 2, numpy conversions
     # would cost as much as the law and the compiled plant together.
     q_ref_rows, dq_ref_rows, ddq_ref_rows = q_ref.tolist(), dq_ref.tolist(), ddq_ref.tolist()
@@ -81,6 +99,16 @@ def simulate(controller: Controller, plant, reference, duration: float, rate_hz:
     has_w = inertia_bar_inv is not None
     torque = rows(torque)
     w_true = rows(acceleration) - torque @ inertia_bar_inv.T if has_w else None
-    return RunRecord(law=controller.name, t=times, q=rows(q), q_ref=np.array(q_ref), dq_ref=np.array(dq_ref),
-                     ddq_ref=np.array(ddq_ref), torque=torque, dq=rows(dq), velocity_estimate=rows(dq_hat),
-                     w_hat=rows(w_hat) if has_w else None, w_true=w_true)
+    return RunRecord(
+        law=controller.name,
+        t=times,
+        q=rows(q),
+        q_ref=np.array(q_ref),
+        dq_ref=np.array(dq_ref),
+        ddq_ref=np.array(ddq_ref),
+        torque=torque,
+        dq=rows(dq),
+        velocity_estimate=rows(dq_hat),
+        w_hat=rows(w_hat) if has_w else None,
+        w_true=w_true,
+    )

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Pure numpy core of ftde: no ROS below this package.
 
 The public entry point is :func:`make_controller`; the parameter dataclasses, the
@@ -5,27 +7,88 @@ building blocks (Sig, TDE, observer) and the stability checks are exported for
 users who compose their own loops.
 """
 
-from .errors import FtdeError, InputError, NumericalError, ParameterError, SampleTimeError, StateError
-from .laws import (LAW_PARAMETERS, Controller, FidcController, FtTdeController, FtTdeObController,
-                   TdcController, FtHinfLaw, ft_hinf_acceleration, make_controller)
+from .errors import (
+    FtdeError,
+    InputError,
+    NumericalError,
+    ParameterError,
+    SampleTimeError,
+    StateError,
+)
+from .laws import (
+    LAW_PARAMETERS,
+    Controller,
+    FidcController,
+    FtHinfLaw,
+    FtTdeController,
+    FtTdeObController,
+    TdcController,
+    ft_hinf_acceleration,
+    make_controller,
+)
 from .models import RigidBodyModel
 from .observer import HighGainObserver, observer_correction_gains
-from .params import (PAPER_TWO_LINK_INERTIA_BAR, EffortLimits, FidcGains, FtHinfGains, ObserverGains,
-                     PdGains, TdeParams)
-from .references import HoldReference, MultiSineReference, SineReference, TrajectoryReference, paper_reference
+from .params import (
+    PAPER_TWO_LINK_INERTIA_BAR,
+    EffortLimits,
+    FidcGains,
+    FtHinfGains,
+    ObserverGains,
+    PdGains,
+    TdeParams,
+)
+from .references import (
+    HoldReference,
+    MultiSineReference,
+    SineReference,
+    TrajectoryReference,
+    paper_reference,
+)
 from .sig import sig, sig_derivative
-from .stability import (configuration_grid, observer_tde_error_matrix, observer_tde_spectral_radius,
-                        tde_contraction)
+from .stability import (
+    configuration_grid,
+    observer_tde_error_matrix,
+    observer_tde_spectral_radius,
+    tde_contraction,
+)
 from .tde import TimeDelayEstimator
 
 __all__ = [
-    'FtdeError', 'InputError', 'NumericalError', 'ParameterError', 'SampleTimeError', 'StateError',
-    'LAW_PARAMETERS', 'Controller', 'FidcController', 'FtTdeController', 'FtTdeObController',
-    'TdcController', 'FtHinfLaw', 'ft_hinf_acceleration', 'make_controller',
+    'FtdeError',
+    'InputError',
+    'NumericalError',
+    'ParameterError',
+    'SampleTimeError',
+    'StateError',
+    'LAW_PARAMETERS',
+    'Controller',
+    'FidcController',
+    'FtTdeController',
+    'FtTdeObController',
+    'TdcController',
+    'FtHinfLaw',
+    'ft_hinf_acceleration',
+    'make_controller',
     'RigidBodyModel',
-    'HighGainObserver', 'observer_correction_gains',
-    'PAPER_TWO_LINK_INERTIA_BAR', 'EffortLimits', 'FidcGains', 'FtHinfGains', 'ObserverGains', 'PdGains',
-    'TdeParams', 'HoldReference', 'MultiSineReference', 'SineReference', 'TrajectoryReference', 'paper_reference', 'sig', 'sig_derivative',
-    'configuration_grid', 'observer_tde_error_matrix', 'observer_tde_spectral_radius', 'tde_contraction',
+    'HighGainObserver',
+    'observer_correction_gains',
+    'PAPER_TWO_LINK_INERTIA_BAR',
+    'EffortLimits',
+    'FidcGains',
+    'FtHinfGains',
+    'ObserverGains',
+    'PdGains',
+    'TdeParams',
+    'HoldReference',
+    'MultiSineReference',
+    'SineReference',
+    'TrajectoryReference',
+    'paper_reference',
+    'sig',
+    'sig_derivative',
+    'configuration_grid',
+    'observer_tde_error_matrix',
+    'observer_tde_spectral_radius',
+    'tde_contraction',
     'TimeDelayEstimator',
 ]

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Exception hierarchy of the ftde control core.
 
 Every error raised on purpose by :mod:`ftde_control.core` derives from

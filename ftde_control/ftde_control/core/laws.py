@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The control laws: FT-TDE (eq. 12), FT-TDE-OB (eqs. 21–22), FIDC (eq. 24), classic TDC.
 
 All laws share one calling convention::
@@ -49,12 +51,19 @@ class FtHinfLaw:
         self._constants = (gains.xi, gains.xi - 1.0, gains.zeta, gains.delta, gains.eta_gain)
 
     def __call__(self, x1: Sequence[float], x2: Sequence[float]) -> List[float]:
-        """v for x1 = q − q_d (n floats, rad) and x2 ≈ q̇ − q̇_d (rad/s); returns n floats, rad/s²."""
+        """V for x1 = q − q_d (n floats, rad) and x2 ≈ q̇ − q̇_d (rad/s); returns n floats, rad/s²."""
         zeros = [0.0] * len(x1)
         return self.command(x1, zeros, x2, zeros, zeros, zeros)
 
-    def command(self, q: Sequence[float], q_ref: Sequence[float], velocity: Sequence[float],
-                dq_ref: Sequence[float], ddq_ref: Sequence[float], w_hat: Sequence[float]) -> List[float]:
+    def command(
+        self,
+        q: Sequence[float],
+        q_ref: Sequence[float],
+        velocity: Sequence[float],
+        dq_ref: Sequence[float],
+        ddq_ref: Sequence[float],
+        w_hat: Sequence[float],
+    ) -> List[float]:
         """The bracket of eqs. (12) and (22), ``q̈_d + v(q − q_d, q̇ − q̇_d) − ŵ``, n floats in rad/s².
 
         ``velocity`` is the measured q̇ (eq. 12) or the observer's estimate (eq. 22), rad/s;
@@ -63,12 +72,15 @@ class FtHinfLaw:
         xi, xi_minus_one, zeta, delta, eta_gain = self._constants
         copysign = math.copysign
         bracket = []
-        for position, reference, speed, reference_speed, reference_acceleration, w, (l0, l1, l2) in zip(
-                q, q_ref, velocity, dq_ref, ddq_ref, w_hat, self._per_joint):
+        for position, reference, speed, reference_speed, reference_acceleration, w, (
+            l0,
+            l1,
+            l2,
+        ) in zip(q, q_ref, velocity, dq_ref, ddq_ref, w_hat, self._per_joint):
             e1 = position - reference  # x1
             e2 = speed - reference_speed  # x2
             magnitude = abs(e1)
-            eta1 = e2 + l0 * e1 + l1 * copysign(magnitude ** xi, e1)  # η1 = x2 − ρ1(x1)
+            eta1 = e2 + l0 * e1 + l1 * copysign(magnitude**xi, e1)  # η1 = x2 − ρ1(x1)
             sig_slope = xi * (magnitude if magnitude >= zeta else delta) ** xi_minus_one  # (20)
             rho1_dot = -l0 * e2 - l1 * sig_slope * e2
             v = -l2 * copysign(abs(eta1) ** xi, eta1) - e1 - eta_gain * eta1 + rho1_dot  # (11)
@@ -78,7 +90,9 @@ class FtHinfLaw:
 
 def ft_hinf_acceleration(gains: FtHinfGains, x1: np.ndarray, x2: np.ndarray) -> np.ndarray:
     """The virtual control v of eq. (11) (see :class:`FtHinfLaw`): x1 (n,) rad, x2 (n,) rad/s -> (n,) rad/s²."""
-    return np.array(FtHinfLaw(gains)(np.asarray(x1, dtype=float).tolist(), np.asarray(x2, dtype=float).tolist()))
+    return np.array(
+        FtHinfLaw(gains)(np.asarray(x1, dtype=float).tolist(), np.asarray(x2, dtype=float).tolist())
+    )
 
 
 class Controller(ABC):
@@ -146,8 +160,16 @@ class Controller(ABC):
         self._clear_diagnostics(dq)
         self._reset(q, dq)
 
-    def step(self, t: float, q: ArrayLike, q_ref: ArrayLike, dq_ref: ArrayLike, ddq_ref: ArrayLike,
-             dq: Optional[ArrayLike] = None, applied_torque: Optional[ArrayLike] = None) -> np.ndarray:
+    def step(
+        self,
+        t: float,
+        q: ArrayLike,
+        q_ref: ArrayLike,
+        dq_ref: ArrayLike,
+        ddq_ref: ArrayLike,
+        dq: Optional[ArrayLike] = None,
+        applied_torque: Optional[ArrayLike] = None,
+    ) -> np.ndarray:
         """One sample of the law at time ``t`` (s); returns the torque (n,) N·m, limited if configured.
 
         ``applied_torque`` (n,) N·m is the torque that acted on the arm over the period ending at
@@ -162,15 +184,28 @@ class Controller(ABC):
             NumericalError: the law produced a non-finite torque from finite inputs.
         """
         vector = self._vector
-        q, q_ref, dq_ref, ddq_ref = vector('q', q), vector('q_ref', q_ref), vector('dq_ref', dq_ref), \
-            vector('ddq_ref', ddq_ref)
+        q, q_ref, dq_ref, ddq_ref = (
+            vector('q', q),
+            vector('q_ref', q_ref),
+            vector('dq_ref', dq_ref),
+            vector('ddq_ref', ddq_ref),
+        )
         dq = vector('dq', dq) if dq is not None and self.needs_velocity else None
-        applied_torque = None if applied_torque is None else vector('applied_torque', applied_torque)
+        applied_torque = (
+            None if applied_torque is None else vector('applied_torque', applied_torque)
+        )
         return np.array(self._advance(t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque))
 
-    def step_floats(self, t: float, q: Sequence[float], q_ref: Sequence[float], dq_ref: Sequence[float],
-                    ddq_ref: Sequence[float], dq: Optional[Sequence[float]] = None,
-                    applied_torque: Optional[Sequence[float]] = None) -> List[float]:
+    def step_floats(
+        self,
+        t: float,
+        q: Sequence[float],
+        q_ref: Sequence[float],
+        dq_ref: Sequence[float],
+        ddq_ref: Sequence[float],
+        dq: Optional[Sequence[float]] = None,
+        applied_torque: Optional[Sequence[float]] = None,
+    ) -> List[float]:
         """:meth:`step` on sequences of n Python floats, returning a list of n floats (N·m).
 
         For callers that already hold plain floats, such as simulators and bag replays: it skips
@@ -181,12 +216,26 @@ class Controller(ABC):
         n = self.n_joints
         # the law keeps the velocity for the next period's TDE: copy it, since callers may reuse buffers
         dq = list(dq) if dq is not None and self.needs_velocity else None
-        if not (len(q) == len(q_ref) == len(dq_ref) == len(ddq_ref) == n
-                and (dq is None or len(dq) == n) and (applied_torque is None or len(applied_torque) == n)):
-            lengths = {name: len(value) for name, value in (
-                ('q', q), ('q_ref', q_ref), ('dq_ref', dq_ref), ('ddq_ref', ddq_ref), ('dq', dq),
-                ('applied_torque', applied_torque)) if value is not None}
-            raise InputError(f'{self.name}: every vector must have {n} values, got lengths {lengths}')
+        if not (
+            len(q) == len(q_ref) == len(dq_ref) == len(ddq_ref) == n
+            and (dq is None or len(dq) == n)
+            and (applied_torque is None or len(applied_torque) == n)
+        ):
+            lengths = {
+                name: len(value)
+                for name, value in (
+                    ('q', q),
+                    ('q_ref', q_ref),
+                    ('dq_ref', dq_ref),
+                    ('ddq_ref', ddq_ref),
+                    ('dq', dq),
+                    ('applied_torque', applied_torque),
+                )
+                if value is not None
+            }
+            raise InputError(
+                f'{self.name}: every vector must have {n} values, got lengths {lengths}'
+            )
         return self._advance(t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque)
 
     def _advance(self, t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque) -> List[float]:
@@ -198,14 +247,20 @@ class Controller(ABC):
         dt = t - self._t_previous
         if not dt > 0.0 and (self._has_history or dt != 0.0):
             raise SampleTimeError(
-                f'{self.name}: step time {t!r} does not advance past the previous time {self._t_previous!r}')
+                f'{self.name}: step time {t!r} does not advance past the previous time {self._t_previous!r}'
+            )
         if dq is None and self.needs_velocity:
-            raise InputError(f'{self.name} is a state-feedback law: step() needs the measured velocity dq')
+            raise InputError(
+                f'{self.name} is a state-feedback law: step() needs the measured velocity dq'
+            )
         torque, pending = self._compute(dt, q, q_ref, dq_ref, ddq_ref, dq, applied_torque)
         if not all(map(math.isfinite, torque)):
             self._raise_non_finite(t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque, torque)
-        limited = [min(max(x, -limit), limit) for x, limit in zip(torque, self._limits)] if self._limited \
+        limited = (
+            [min(max(x, -limit), limit) for x, limit in zip(torque, self._limits)]
+            if self._limited
             else torque
+        )
         self._commit(pending, limited)
         self._last_unlimited = torque
         self._t_previous = float(t)
@@ -217,7 +272,9 @@ class Controller(ABC):
             return value.tolist()  # the common case, checked without a conversion
         array = np.asarray(value, dtype=float)
         if array.shape != self._shape:
-            raise InputError(f'{self.name}: {name} must have shape ({self.n_joints},), got {array.shape}')
+            raise InputError(
+                f'{self.name}: {name} must have shape ({self.n_joints},), got {array.shape}'
+            )
         return array.tolist()
 
     def _raise_non_finite(self, t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque, torque) -> None:
@@ -227,18 +284,25 @@ class Controller(ABC):
                 inputs[name] = value
         bad = [name for name, value in inputs.items() if not all(map(math.isfinite, value))]
         if bad:
-            raise InputError(f'{self.name}: non-finite input {", ".join(bad)}; state left unchanged')
-        raise NumericalError(f'{self.name}: torque {list(torque)} is not finite; state left unchanged')
+            raise InputError(
+                f'{self.name}: non-finite input {", ".join(bad)}; state left unchanged'
+            )
+        raise NumericalError(
+            f'{self.name}: torque {list(torque)} is not finite; state left unchanged'
+        )
 
     @abstractmethod
     def _reset(self, q: List[float], dq: Optional[List[float]]) -> None:
         """Reset the law's own state."""
 
     @abstractmethod
-    def _compute(self, dt: float, q, q_ref, dq_ref, ddq_ref, dq, applied) -> Tuple[List[float], Any]:
+    def _compute(
+        self, dt: float, q, q_ref, dq_ref, ddq_ref, dq, applied
+    ) -> Tuple[List[float], Any]:
         """Return (unlimited torque, n floats; pending state) without mutating anything.
 
-        ``applied`` is the measured torque of the last period, or ``None``."""
+        ``applied`` is the measured torque of the last period, or ``None``.
+        """
 
     @abstractmethod
     def _commit(self, pending: Any, applied_torque: List[float]) -> None:
@@ -276,7 +340,10 @@ class _TdeController(Controller):
             w_hat = self.tde.propose_from_velocity(dq, self._previous_velocity, dt, applied)
         else:
             w_hat = self.tde.estimate_list
-        return self._inertia_bar.apply(self._command(q, q_ref, dq, dq_ref, ddq_ref, w_hat)), (w_hat, dq)
+        return self._inertia_bar.apply(self._command(q, q_ref, dq, dq_ref, ddq_ref, w_hat)), (
+            w_hat,
+            dq,
+        )
 
     def _commit(self, pending: Any, applied_torque: List[float]) -> None:
         w_hat, velocity = pending
@@ -316,8 +383,12 @@ class TdcController(_TdeController):
         self._gains = list(zip(gains.kp.tolist(), gains.kd.tolist()))
 
     def _command(self, q, q_ref, dq, dq_ref, ddq_ref, w_hat):
-        return [dd - kp * (p - pr) - kd * (v - vr) - w
-                for p, pr, v, vr, dd, w, (kp, kd) in zip(q, q_ref, dq, dq_ref, ddq_ref, w_hat, self._gains)]
+        return [
+            dd - kp * (p - pr) - kd * (v - vr) - w
+            for p, pr, v, vr, dd, w, (kp, kd) in zip(
+                q, q_ref, dq, dq_ref, ddq_ref, w_hat, self._gains
+            )
+        ]
 
 
 class FtTdeObController(Controller):
@@ -334,8 +405,14 @@ class FtTdeObController(Controller):
     name = 'ft_tde_ob'
     needs_velocity = False
 
-    def __init__(self, gains: FtHinfGains, observer: ObserverGains, tde: TdeParams,
-                 effort_limits: EffortLimits, design_period: float = 1e-3) -> None:
+    def __init__(
+        self,
+        gains: FtHinfGains,
+        observer: ObserverGains,
+        tde: TdeParams,
+        effort_limits: EffortLimits,
+        design_period: float = 1e-3,
+    ) -> None:
         super().__init__(gains.n_joints, effort_limits)
         if not design_period > 0.0:
             raise ParameterError(f'design_period must be > 0, got {design_period!r}')
@@ -343,7 +420,8 @@ class FtTdeObController(Controller):
         if radius >= 1.0:
             raise ParameterError(
                 f'observer/TDE loop is unstable at a period of {design_period} s (spectral radius {radius:.4f}); '
-                f'increase tde_filter_time_constant (needs h1*(T_w + period) > epsilon; see core/observer.py)')
+                f'increase tde_filter_time_constant (needs h1*(T_w + period) > epsilon; see core/observer.py)'
+            )
         self.gains = gains
         self._law = FtHinfLaw(gains)
         self.observer_gains = observer
@@ -361,8 +439,11 @@ class FtTdeObController(Controller):
     def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq, applied):
         observer = self.observer
         if dt > 0.0:
-            observer_input = self._observer_input if applied is None else [
-                a + w for a, w in zip(self.tde.normalize(applied), self.tde.estimate_list)]
+            observer_input = (
+                self._observer_input
+                if applied is None
+                else [a + w for a, w in zip(self.tde.normalize(applied), self.tde.estimate_list)]
+            )
             position, velocity = observer.propose(q, observer_input, dt)
         else:
             position, velocity = observer.position_list, observer.velocity_list
@@ -392,7 +473,9 @@ class FidcController(Controller):
     name = 'fidc'
     needs_velocity = True
 
-    def __init__(self, gains: FidcGains, model: RigidBodyModel, effort_limits: EffortLimits) -> None:
+    def __init__(
+        self, gains: FidcGains, model: RigidBodyModel, effort_limits: EffortLimits
+    ) -> None:
         if model.n_joints != gains.n_joints:
             raise ParameterError(f'model has {model.n_joints} joints, gains have {gains.n_joints}')
         super().__init__(gains.n_joints, effort_limits)
@@ -406,14 +489,20 @@ class FidcController(Controller):
 
     def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq, applied):
         beta1, beta2, copysign = self.gains.beta1, self.gains.beta2, math.copysign
-        acceleration = [dd - kp * copysign(abs(e) ** beta1, e) - kd * copysign(abs(de) ** beta2, de)
-                        for e, de, dd, (kp, kd) in zip(_difference(q, q_ref), _difference(dq, dq_ref), ddq_ref,
-                                                       self._gains)]
+        acceleration = [
+            dd - kp * copysign(abs(e) ** beta1, e) - kd * copysign(abs(de) ** beta2, de)
+            for e, de, dd, (kp, kd) in zip(
+                _difference(q, q_ref), _difference(dq, dq_ref), ddq_ref, self._gains
+            )
+        ]
         if self._inverse_dynamics is not None:
             return list(self._inverse_dynamics(q, dq, acceleration)), dq
         model, position, velocity = self.model, np.array(q), np.array(dq)
-        torque = (model.mass_matrix(position) @ np.array(acceleration) + model.coriolis_vector(position, velocity)
-                  + model.gravity_vector(position))
+        torque = (
+            model.mass_matrix(position) @ np.array(acceleration)
+            + model.coriolis_vector(position, velocity)
+            + model.gravity_vector(position)
+        )
         return torque.tolist(), dq
 
     def _commit(self, pending: Any, applied_torque: List[float]) -> None:
@@ -455,17 +544,22 @@ def make_controller(name: str, n_joints: int, **params: Any) -> Controller:
     unknown = sorted(set(params) - set(LAW_PARAMETERS[name]) - {'effort_limits'})
     if unknown:
         raise ParameterError(
-            f'{name} does not take {unknown}; it takes {sorted(LAW_PARAMETERS[name] + ("effort_limits",))}')
+            f'{name} does not take {unknown}; it takes {sorted(LAW_PARAMETERS[name] + ("effort_limits",))}'
+        )
     limits = EffortLimits(n_joints, params.pop('effort_limits', None))
     if name == 'fidc':
         model = params.pop('model', None)
         if not isinstance(model, RigidBodyModel):
             raise ParameterError(
                 'fidc is model-based: pass model= a RigidBodyModel (mass_matrix, coriolis_vector, gravity_vector), '
-                'e.g. ftde_sim.plants.TwoLinkModel(ftde_sim.plants.TABLE1_NOMINAL) for the paper\'s arm')
+                "e.g. ftde_sim.plants.TwoLinkModel(ftde_sim.plants.TABLE1_NOMINAL) for the paper's arm"
+            )
         return FidcController(FidcGains(n_joints, **params), model, limits)
-    tde = TdeParams(n_joints, params.pop('inertia_bar', None),
-                    params.pop('tde_filter_time_constant', DEFAULT_TDE_FILTER_TIME_CONSTANT[name]))
+    tde = TdeParams(
+        n_joints,
+        params.pop('inertia_bar', None),
+        params.pop('tde_filter_time_constant', DEFAULT_TDE_FILTER_TIME_CONSTANT[name]),
+    )
     if name == 'tdc':
         return TdcController(PdGains(n_joints, **params), tde, limits)
     observer_params = {key: params.pop(key) for key in ('h1', 'h2', 'epsilon') if key in params}

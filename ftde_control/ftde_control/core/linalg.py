@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """A constant matrix applied to short vectors of floats.
 
 The control laws run at 1 kHz on n ≲ 10 joints, where numpy's per-call overhead
@@ -14,7 +16,6 @@ from typing import List, Sequence
 
 import numpy as np
 
-
 _NUMPY_FROM_SIZE = 3
 
 
@@ -29,7 +30,9 @@ class ConstantMatrix:
         self.array = np.array(matrix, dtype=float)
         self.array.setflags(write=False)
         diagonal = np.diag(self.array)
-        self._diagonal = diagonal.tolist() if np.array_equal(self.array, np.diag(diagonal)) else None
+        self._diagonal = (
+            diagonal.tolist() if np.array_equal(self.array, np.diag(diagonal)) else None
+        )
         self._rows = self.array.tolist() if len(self.array) < _NUMPY_FROM_SIZE else None
 
     def apply(self, vector: Sequence[float]) -> List[float]:

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The interface of a rigid-body arm model, which the model-based baseline needs.
 
 The TDE laws are model-free. FIDC (eq. 24) needs a nominal model, and the (A5)

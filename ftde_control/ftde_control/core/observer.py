@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 r"""High-gain velocity observer of eq. (21), discretized so that it is stable at any period.
 
 Coordinates
@@ -60,7 +62,6 @@ import numpy as np
 
 from .params import ObserverGains
 
-
 _GAIN_CACHE_SIZE = 64
 
 
@@ -71,7 +72,7 @@ def observer_correction_gains(gains: ObserverGains, dt: float) -> Tuple[float, f
         (k1, k2): k1 dimensionless, k2 in 1/s.
     """
     a = gains.h1 / gains.epsilon
-    b = gains.h2 / gains.epsilon ** 2
+    b = gains.h2 / gains.epsilon**2
     half_a_dt = 0.5 * a * dt
     discriminant = 0.25 * a * a - b  # (λ + a/2)², real or negative
     if discriminant > 0.0:
@@ -112,7 +113,9 @@ class HighGainObserver:
         the high-gain observer from peaking (Khalil & Praly 2014). ``dq`` defaults to rest.
         """
         self.position_list: List[float] = [float(x) for x in q]
-        self.velocity_list: List[float] = [0.0] * self.n_joints if dq is None else [float(x) for x in dq]
+        self.velocity_list: List[float] = (
+            [0.0] * self.n_joints if dq is None else [float(x) for x in dq]
+        )
 
     @property
     def position(self) -> np.ndarray:
@@ -124,7 +127,9 @@ class HighGainObserver:
         """Committed velocity estimate, shape (n,), rad/s."""
         return np.array(self.velocity_list)
 
-    def propose(self, q: Sequence[float], u: Sequence[float], dt: float) -> Tuple[List[float], List[float]]:
+    def propose(
+        self, q: Sequence[float], u: Sequence[float], dt: float
+    ) -> Tuple[List[float], List[float]]:
         """Advance by ``dt`` (s) with acceleration input ``u`` (n) rad/s² held over the period,
         then correct with the new measurement ``q`` (n) rad.
 
@@ -141,7 +146,9 @@ class HighGainObserver:
         k1, k2 = gains
         half_dt = 0.5 * dt
         positions, velocities = [], []
-        for position, velocity, measured, acceleration in zip(self.position_list, self.velocity_list, q, u):
+        for position, velocity, measured, acceleration in zip(
+            self.position_list, self.velocity_list, q, u
+        ):
             velocity_prior = velocity + dt * acceleration
             position_prior = position + half_dt * (velocity + velocity_prior)
             innovation = measured - position_prior

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Typed, validated parameter sets of the control laws.
 
 Every dataclass validates itself at construction and raises
@@ -44,7 +46,9 @@ def _positive_scalar(name: str, value: float) -> float:
     return value
 
 
-def joint_vector(name: str, value: JointVector, n_joints: int, *, positive: bool = True) -> np.ndarray:
+def joint_vector(
+    name: str, value: JointVector, n_joints: int, *, positive: bool = True
+) -> np.ndarray:
     """Broadcast a scalar or check a sequence into a read-only vector of shape (n_joints,).
 
     Raises:
@@ -53,11 +57,15 @@ def joint_vector(name: str, value: JointVector, n_joints: int, *, positive: bool
     try:
         array = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ParameterError(f'{name} must be a number or a sequence of numbers, got {value!r}') from exc
+        raise ParameterError(
+            f'{name} must be a number or a sequence of numbers, got {value!r}'
+        ) from exc
     if array.ndim == 0:
         array = np.full(n_joints, float(array))
     if array.shape != (n_joints,):
-        raise ParameterError(f'{name} must have {n_joints} entries (one per joint), got shape {array.shape}')
+        raise ParameterError(
+            f'{name} must have {n_joints} entries (one per joint), got shape {array.shape}'
+        )
     if not np.all(np.isfinite(array)):
         raise ParameterError(f'{name} must be finite, got {array.tolist()}')
     if positive and not np.all(array > 0.0):
@@ -80,7 +88,9 @@ def inertia_matrix(name: str, value: ArrayLike, n_joints: int) -> np.ndarray:
         array = float(array) * np.eye(n_joints)
     elif array.ndim == 1:
         if array.shape != (n_joints,):
-            raise ParameterError(f'{name} as a diagonal must have {n_joints} entries, got {array.shape[0]}')
+            raise ParameterError(
+                f'{name} as a diagonal must have {n_joints} entries, got {array.shape[0]}'
+            )
         array = np.diag(array)
     if array.shape != (n_joints, n_joints):
         raise ParameterError(f'{name} must be {n_joints}x{n_joints}, got shape {array.shape}')
@@ -89,7 +99,9 @@ def inertia_matrix(name: str, value: ArrayLike, n_joints: int) -> np.ndarray:
     if not np.allclose(array, array.T, rtol=1e-12, atol=1e-12):
         raise ParameterError(f'{name} must be symmetric, got {array.tolist()}')
     if np.linalg.eigvalsh(array).min() <= 0.0:
-        raise ParameterError(f'{name} must be positive definite, got eigenvalues {np.linalg.eigvalsh(array).tolist()}')
+        raise ParameterError(
+            f'{name} must be positive definite, got eigenvalues {np.linalg.eigvalsh(array).tolist()}'
+        )
     array.setflags(write=False)
     return array
 
@@ -131,15 +143,16 @@ class FtHinfGains:
             object.__setattr__(self, name, joint_vector(name, getattr(self, name), n))
         for name in ('gamma', 'lambda1', 'lambda2', 'zeta', 'delta'):
             object.__setattr__(self, name, _positive_scalar(name, getattr(self, name)))
-        if self.l0.min() < self.lambda1 ** 2 / 2.0:
+        if self.l0.min() < self.lambda1**2 / 2.0:
             raise ParameterError(
                 f'min(l0) = {self.l0.min()} violates the theorem condition l0 >= lambda1**2/2 = '
-                f'{self.lambda1 ** 2 / 2.0}')
+                f'{self.lambda1**2 / 2.0}'
+            )
 
     @property
     def eta_gain(self) -> float:
         """The scalar ``1/(2γ²) + λ2²/2`` multiplying η1 in eq. (11)."""
-        return 1.0 / (2.0 * self.gamma ** 2) + self.lambda2 ** 2 / 2.0
+        return 1.0 / (2.0 * self.gamma**2) + self.lambda2**2 / 2.0
 
 
 @dataclass(frozen=True)
@@ -161,21 +174,24 @@ class ObserverGains:
             try:
                 object.__setattr__(self, name, float(getattr(self, name)))
             except (TypeError, ValueError) as exc:
-                raise ParameterError(f'{name} must be a number, got {getattr(self, name)!r}') from exc
+                raise ParameterError(
+                    f'{name} must be a number, got {getattr(self, name)!r}'
+                ) from exc
             if not math.isfinite(getattr(self, name)):
                 raise ParameterError(f'{name} must be finite, got {getattr(self, name)!r}')
         poles = np.linalg.eigvals(np.array([[-self.h1, 1.0], [-self.h2, 0.0]]))
         if not np.all(poles.real < 0.0):
             raise ParameterError(
                 f'observer matrix [[-h1, 1], [-h2, 0]] must be Hurwitz (needs h1 > 0 and h2 > 0); '
-                f'h1={self.h1}, h2={self.h2} give eigenvalues {poles.tolist()}')
+                f'h1={self.h1}, h2={self.h2} give eigenvalues {poles.tolist()}'
+            )
         if self.epsilon <= 0.0:
             raise ParameterError(f'epsilon must be > 0, got {self.epsilon!r}')
 
     @property
     def continuous_poles(self) -> np.ndarray:
         """Observer error poles in rad/s, roots of ``s² + (h1/ε)s + h2/ε²``; shape (2,), complex."""
-        return np.roots([1.0, self.h1 / self.epsilon, self.h2 / self.epsilon ** 2])
+        return np.roots([1.0, self.h1 / self.epsilon, self.h2 / self.epsilon**2])
 
 
 @dataclass(frozen=True)
@@ -203,16 +219,21 @@ class TdeParams:
         if value is None:
             if n != 2:
                 raise ParameterError(
-                    f'inertia_bar (M̄) has a default only for the paper\'s two-link arm; give one for '
-                    f'{n} joints and check (A5) with ftde_control.core.stability.tde_contraction')
+                    f"inertia_bar (M̄) has a default only for the paper's two-link arm; give one for "
+                    f'{n} joints and check (A5) with ftde_control.core.stability.tde_contraction'
+                )
             value = PAPER_TWO_LINK_INERTIA_BAR
         object.__setattr__(self, 'inertia_bar', inertia_matrix('inertia_bar', value, n))
         try:
             time_constant = float(self.filter_time_constant)
         except (TypeError, ValueError) as exc:
-            raise ParameterError(f'filter_time_constant must be a number, got {self.filter_time_constant!r}') from exc
+            raise ParameterError(
+                f'filter_time_constant must be a number, got {self.filter_time_constant!r}'
+            ) from exc
         if not math.isfinite(time_constant) or time_constant < 0.0:
-            raise ParameterError(f'filter_time_constant must be finite and >= 0, got {self.filter_time_constant!r}')
+            raise ParameterError(
+                f'filter_time_constant must be finite and >= 0, got {self.filter_time_constant!r}'
+            )
         object.__setattr__(self, 'filter_time_constant', time_constant)
 
 
@@ -275,7 +296,11 @@ class EffortLimits:
 
     def __post_init__(self) -> None:
         n = _check_n_joints(self.n_joints)
-        array = np.full(n, np.inf) if self.limits is None else joint_vector('effort_limits', self.limits, n)
+        array = (
+            np.full(n, np.inf)
+            if self.limits is None
+            else joint_vector('effort_limits', self.limits, n)
+        )
         object.__setattr__(self, '_array', array)
 
     @property

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Reference trajectories ``q_d(t)`` with their first two derivatives."""
 
 from __future__ import annotations
@@ -34,7 +36,9 @@ class SineReference:
 
     def __post_init__(self) -> None:
         for name in ('amplitude', 'offset', 'phase'):
-            object.__setattr__(self, name, joint_vector(name, getattr(self, name), self.n_joints, positive=False))
+            object.__setattr__(
+                self, name, joint_vector(name, getattr(self, name), self.n_joints, positive=False)
+            )
         frequency = joint_vector('frequency_hz', self.frequency_hz, self.n_joints, positive=False)
         if np.any(frequency < 0.0):
             raise ParameterError(f'frequency_hz must be >= 0, got {frequency.tolist()}')
@@ -46,8 +50,11 @@ class SineReference:
         omega = self._omega
         angle = omega * t + self.phase
         s = np.sin(angle)
-        return (self.offset + self.amplitude * s, self.amplitude * omega * np.cos(angle),
-                -self.amplitude * omega * omega * s)
+        return (
+            self.offset + self.amplitude * s,
+            self.amplitude * omega * np.cos(angle),
+            -self.amplitude * omega * omega * s,
+        )
 
 
 def paper_reference(n_joints: int = 2) -> SineReference:
@@ -63,7 +70,9 @@ class HoldReference:
     position: ArrayLike = 0.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, 'position', joint_vector('position', self.position, self.n_joints, positive=False))
+        object.__setattr__(
+            self, 'position', joint_vector('position', self.position, self.n_joints, positive=False)
+        )
 
     def sample(self, t) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q_d, 0, 0); broadcasts like :meth:`SineReference.sample`."""
@@ -92,25 +101,41 @@ class MultiSineReference:
     def __post_init__(self) -> None:
         amplitudes = np.asarray(self.amplitudes, dtype=float).ravel()
         frequencies = np.asarray(self.frequencies_hz, dtype=float).ravel()
-        phases = np.zeros_like(amplitudes) if self.phases is None else np.asarray(self.phases, dtype=float).ravel()
+        phases = (
+            np.zeros_like(amplitudes)
+            if self.phases is None
+            else np.asarray(self.phases, dtype=float).ravel()
+        )
         if not (amplitudes.size == frequencies.size == phases.size) or amplitudes.size == 0:
-            raise ParameterError('amplitudes, frequencies_hz and phases must have the same, non-zero length')
-        if np.any(frequencies < 0.0) or not np.all(np.isfinite(np.concatenate([amplitudes, frequencies, phases]))):
+            raise ParameterError(
+                'amplitudes, frequencies_hz and phases must have the same, non-zero length'
+            )
+        if np.any(frequencies < 0.0) or not np.all(
+            np.isfinite(np.concatenate([amplitudes, frequencies, phases]))
+        ):
             raise ParameterError('multi-sine components must be finite with frequencies >= 0')
-        object.__setattr__(self, 'offset', joint_vector('offset', self.offset, self.n_joints, positive=False))
+        object.__setattr__(
+            self, 'offset', joint_vector('offset', self.offset, self.n_joints, positive=False)
+        )
         object.__setattr__(self, '_components', (amplitudes, 2.0 * np.pi * frequencies, phases))
 
     def sample(self, t) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q_d, q̇_d, q̈_d); broadcasts like :meth:`SineReference.sample`."""
         amplitudes, omegas, phases = self._components
-        t = np.asarray(t, dtype=float)[..., np.newaxis]  # components on a new last axis, summed away
+        t = np.asarray(t, dtype=float)[
+            ..., np.newaxis
+        ]  # components on a new last axis, summed away
         angle = omegas * t + phases
         s, c = np.sin(angle), np.cos(angle)
         q = (amplitudes * s).sum(axis=-1)
         dq = (amplitudes * omegas * c).sum(axis=-1)
-        ddq = -(amplitudes * omegas ** 2 * s).sum(axis=-1)
+        ddq = -(amplitudes * omegas**2 * s).sum(axis=-1)
         shape = np.broadcast(q, self.offset).shape
-        return self.offset + q, np.broadcast_to(dq, shape).copy(), np.broadcast_to(ddq, shape).copy()
+        return (
+            self.offset + q,
+            np.broadcast_to(dq, shape).copy(),
+            np.broadcast_to(ddq, shape).copy(),
+        )
 
 
 class TrajectoryReference:
@@ -132,13 +157,27 @@ class TrajectoryReference:
             (or a position unknown).
     """
 
-    def __init__(self, times: ArrayLike, positions: ArrayLike, velocities: Optional[ArrayLike] = None,
-                 accelerations: Optional[ArrayLike] = None) -> None:
+    def __init__(
+        self,
+        times: ArrayLike,
+        positions: ArrayLike,
+        velocities: Optional[ArrayLike] = None,
+        accelerations: Optional[ArrayLike] = None,
+    ) -> None:
         times = np.asarray(times, dtype=float)
         positions = np.asarray(positions, dtype=float)
-        if times.ndim != 1 or positions.ndim != 2 or positions.shape[0] != times.size or times.size < 1:
+        if (
+            times.ndim != 1
+            or positions.ndim != 2
+            or positions.shape[0] != times.size
+            or times.size < 1
+        ):
             raise ParameterError('trajectory needs times (m,) and positions (m, n) with m >= 1')
-        if np.any(np.diff(times) <= 0.0) or not np.all(np.isfinite(positions)) or not np.all(np.isfinite(times)):
+        if (
+            np.any(np.diff(times) <= 0.0)
+            or not np.all(np.isfinite(positions))
+            or not np.all(np.isfinite(times))
+        ):
             raise ParameterError('trajectory times must increase strictly and all values be finite')
         unknown = np.full_like(positions, np.nan)
         velocities = unknown if velocities is None else np.asarray(velocities, dtype=float)
@@ -147,13 +186,22 @@ class TrajectoryReference:
             raise ParameterError('velocities and accelerations must have the shape of positions')
         estimated = np.zeros_like(positions)
         if times.size > 2:
-            estimated[1:-1] = (positions[2:] - positions[:-2]) / (times[2:] - times[:-2])[:, np.newaxis]
+            estimated[1:-1] = (positions[2:] - positions[:-2]) / (times[2:] - times[:-2])[
+                :, np.newaxis
+            ]
         velocities = np.where(np.isnan(velocities), estimated, velocities)
         accelerations = np.where(np.isnan(accelerations), 0.0, accelerations)
         if not (np.all(np.isfinite(velocities)) and np.all(np.isfinite(accelerations))):
-            raise ParameterError('trajectory velocities and accelerations must be finite (or NaN for unknown)')
+            raise ParameterError(
+                'trajectory velocities and accelerations must be finite (or NaN for unknown)'
+            )
         self.n_joints = positions.shape[1]
-        self.times, self.positions, self.velocities, self.accelerations = times, positions, velocities, accelerations
+        self.times, self.positions, self.velocities, self.accelerations = (
+            times,
+            positions,
+            velocities,
+            accelerations,
+        )
 
     def sample(self, t: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q_d, q̇_d, q̈_d) at a scalar time ``t`` (s)."""

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The signed power ``Sig^xi`` and its singularity-free derivative (eq. 20)."""
 
 from __future__ import annotations
@@ -19,7 +21,9 @@ def sig(x: np.ndarray, xi: float) -> np.ndarray:
     return np.sign(x) * np.abs(x) ** xi
 
 
-def sig_derivative(x: np.ndarray, dx: np.ndarray, xi: float, zeta: float, delta: float) -> np.ndarray:
+def sig_derivative(
+    x: np.ndarray, dx: np.ndarray, xi: float, zeta: float, delta: float
+) -> np.ndarray:
     """Time derivative of ``Sig^xi(x)`` made singularity-free as in eq. (20).
 
     The exact derivative ``xi |x|^(xi-1) dx`` is unbounded as ``x -> 0`` for

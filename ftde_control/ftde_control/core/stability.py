@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Numerical checks of the stability conditions the laws rely on.
 
 * (A5): the TDE error stays bounded only if ``‖I − M(q)⁻¹M̄‖ < 1`` over the
@@ -21,7 +23,9 @@ from .observer import observer_correction_gains
 from .params import ObserverGains
 
 
-def configuration_grid(lower: ArrayLike, upper: ArrayLike, points_per_joint: int = 37) -> np.ndarray:
+def configuration_grid(
+    lower: ArrayLike, upper: ArrayLike, points_per_joint: int = 37
+) -> np.ndarray:
     """All combinations of ``points_per_joint`` evenly spaced values per joint.
 
     Args:
@@ -39,8 +43,11 @@ def configuration_grid(lower: ArrayLike, upper: ArrayLike, points_per_joint: int
     return np.array(list(itertools.product(*axes)))
 
 
-def tde_contraction(mass_matrix: Callable[[np.ndarray], np.ndarray], inertia_bar: ArrayLike,
-                    configurations: Sequence[ArrayLike]) -> float:
+def tde_contraction(
+    mass_matrix: Callable[[np.ndarray], np.ndarray],
+    inertia_bar: ArrayLike,
+    configurations: Sequence[ArrayLike],
+) -> float:
     """``max_q ‖I − M(q)⁻¹ M̄‖₂`` over the given configurations: condition (A5) holds if < 1.
 
     Args:
@@ -61,7 +68,9 @@ def tde_contraction(mass_matrix: Callable[[np.ndarray], np.ndarray], inertia_bar
     return worst
 
 
-def observer_tde_error_matrix(gains: ObserverGains, filter_time_constant: float, dt: float) -> np.ndarray:
+def observer_tde_error_matrix(
+    gains: ObserverGains, filter_time_constant: float, dt: float
+) -> np.ndarray:
     """One-period map of the per-joint error ``(q − q̂, q̇ − q̂̇, w − ŵ)`` of observer + TDE.
 
     For a locally constant uncertainty ``w``, the observer of
@@ -81,6 +90,12 @@ def observer_tde_error_matrix(gains: ObserverGains, filter_time_constant: float,
     return (np.eye(3) - correction) @ transition
 
 
-def observer_tde_spectral_radius(gains: ObserverGains, filter_time_constant: float, dt: float) -> float:
+def observer_tde_spectral_radius(
+    gains: ObserverGains, filter_time_constant: float, dt: float
+) -> float:
     """Spectral radius of :func:`observer_tde_error_matrix`; < 1 means the loop is stable."""
-    return float(np.max(np.abs(np.linalg.eigvals(observer_tde_error_matrix(gains, filter_time_constant, dt)))))
+    return float(
+        np.max(
+            np.abs(np.linalg.eigvals(observer_tde_error_matrix(gains, filter_time_constant, dt)))
+        )
+    )

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Time-delay estimation of the lumped uncertainty, derived from eqs. (2)–(4).
 
 From (2), ``M̄ q̈ + H = τ``, and (4), ``w = −M̄⁻¹H``, the uncertainty is
@@ -51,8 +53,12 @@ class TimeDelayEstimator:
         """The committed ŵ, shape (n,), rad/s²."""
         return np.array(self.estimate_list)
 
-    def propose(self, mean_acceleration: Sequence[float], dt: float,
-                applied_torque: Optional[Sequence[float]] = None) -> List[float]:
+    def propose(
+        self,
+        mean_acceleration: Sequence[float],
+        dt: float,
+        applied_torque: Optional[Sequence[float]] = None,
+    ) -> List[float]:
         """The next estimate from the mean acceleration (n) rad/s² over the last ``dt`` s.
 
         ``applied_torque`` (n, N·m) is the torque that acted over that period if it was
@@ -62,24 +68,38 @@ class TimeDelayEstimator:
         Returns:
             ŵ, n floats, rad/s².
         """
-        normalized = self._normalized_torque if applied_torque is None else self.normalize(applied_torque)
+        normalized = (
+            self._normalized_torque if applied_torque is None else self.normalize(applied_torque)
+        )
         if self._time_constant == 0.0:
             return [a - b for a, b in zip(mean_acceleration, normalized)]
         beta = -math.expm1(-dt / self._time_constant)
-        return [w + beta * (a - b - w) for w, a, b in zip(self.estimate_list, mean_acceleration, normalized)]
+        return [
+            w + beta * (a - b - w)
+            for w, a, b in zip(self.estimate_list, mean_acceleration, normalized)
+        ]
 
-    def propose_from_velocity(self, velocity: Sequence[float], previous_velocity: Sequence[float], dt: float,
-                              applied_torque: Optional[Sequence[float]] = None) -> List[float]:
+    def propose_from_velocity(
+        self,
+        velocity: Sequence[float],
+        previous_velocity: Sequence[float],
+        dt: float,
+        applied_torque: Optional[Sequence[float]] = None,
+    ) -> List[float]:
         """:meth:`propose` with the mean acceleration ``(q̇_k − q̇_{k−1}) / dt`` of two velocities (n, rad/s).
 
         The same arithmetic in one pass, since this is what the laws call every step.
         """
-        normalized = self._normalized_torque if applied_torque is None else self.normalize(applied_torque)
+        normalized = (
+            self._normalized_torque if applied_torque is None else self.normalize(applied_torque)
+        )
         if self._time_constant == 0.0:
             return [(v - v0) / dt - b for v, v0, b in zip(velocity, previous_velocity, normalized)]
         beta = -math.expm1(-dt / self._time_constant)
-        return [w + beta * ((v - v0) / dt - b - w)
-                for w, v, v0, b in zip(self.estimate_list, velocity, previous_velocity, normalized)]
+        return [
+            w + beta * ((v - v0) / dt - b - w)
+            for w, v, v0, b in zip(self.estimate_list, velocity, previous_velocity, normalized)
+        ]
 
     def normalize(self, torque: Sequence[float]) -> List[float]:
         """``M̄⁻¹τ`` for a torque (n) N·m, in rad/s²."""

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """``controller``: FT-TDE(-OB), FIDC or TDC at a fixed rate, from ROS topics.
 
 Thin glue over :mod:`ftde_control.core`: parameters (see :mod:`ftde_control.config`) build
@@ -37,15 +39,28 @@ from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
 
 from ftde_msgs_py import topics
-from ftde_msgs_py.conversions import (ConversionError, JointStateReader, labelled_array_msg, time_to_seconds,
-                                      torque_msg)
+from ftde_msgs_py.conversions import (
+    ConversionError,
+    JointStateReader,
+    labelled_array_msg,
+    time_to_seconds,
+    torque_msg,
+)
 from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
 
 from ..config import DEFAULTS, ControllerConfig, build_config
 from ..core.errors import FtdeError
 from ..core.references import TrajectoryReference
 
-STATE_FIELDS = ('q_ref', 'dq_ref', 'ddq_ref', 'error', 'velocity_estimate', 'uncertainty_estimate', 'torque')
+STATE_FIELDS = (
+    'q_ref',
+    'dq_ref',
+    'ddq_ref',
+    'error',
+    'velocity_estimate',
+    'uncertainty_estimate',
+    'torque',
+)
 
 
 class ControllerNode(Node):
@@ -56,20 +71,30 @@ class ControllerNode(Node):
         super().__init__('controller', **node_options)
         for name, (default, description) in DEFAULTS.items():
             # dynamic typing: YAML's 500 and 500.0 are both fine; build_config converts and validates
-            self.declare_parameter(name, default, ParameterDescriptor(description=description, dynamic_typing=True))
+            self.declare_parameter(
+                name, default, ParameterDescriptor(description=description, dynamic_typing=True)
+            )
         self.config = build_config(self._parameter_values())
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._pending_config: Optional[ControllerConfig] = None
         self._start(self.config)
-        self._command_pub = self.create_publisher(Float64MultiArray, topics.EFFORT_COMMANDS, COMMAND_QOS)
-        self._state_pub = self.create_publisher(Float64MultiArray, topics.CONTROLLER_STATE, STATE_QOS)
+        self._command_pub = self.create_publisher(
+            Float64MultiArray, topics.EFFORT_COMMANDS, COMMAND_QOS
+        )
+        self._state_pub = self.create_publisher(
+            Float64MultiArray, topics.CONTROLLER_STATE, STATE_QOS
+        )
         self._diagnostics_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, 10)
         self.create_subscription(JointState, topics.JOINT_STATES, self._on_joint_state, STATE_QOS)
         self.create_subscription(JointTrajectory, topics.REFERENCE, self._on_reference, 10)
         self._timer = self.create_timer(1.0 / self.config.rate_hz, self._on_tick)
         # health ticks in wall time, also when a simulation (and so sim time) has stopped
-        self.create_timer(1.0, self._publish_diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self.get_logger().info(f'{self.config.law} on joints {list(self.config.joints)} at {self.config.rate_hz:g} Hz')
+        self.create_timer(
+            1.0, self._publish_diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME)
+        )
+        self.get_logger().info(
+            f'{self.config.law} on joints {list(self.config.joints)} at {self.config.rate_hz:g} Hz'
+        )
 
     # -- configuration -------------------------------------------------------------------------
     def _parameter_values(self, overrides=()) -> dict:
@@ -83,7 +108,9 @@ class ControllerNode(Node):
         except (FtdeError, ValueError, TypeError) as error:
             return SetParametersResult(successful=False, reason=str(error))
         if config.joints != self.config.joints or config.rate_hz != self.config.rate_hz:
-            return SetParametersResult(successful=False, reason='joints and rate_hz cannot change at runtime')
+            return SetParametersResult(
+                successful=False, reason='joints and rate_hz cannot change at runtime'
+            )
         self._pending_config = config
         return SetParametersResult(successful=True)
 
@@ -101,7 +128,9 @@ class ControllerNode(Node):
         self._last_feedback_time = None
         self.commands_sent = 0
         self._status = (DiagnosticStatus.WARN, 'waiting for joint states')
-        self._state_labels = ['t'] + [f'{field}:{joint}' for field in STATE_FIELDS for joint in config.joints]
+        self._state_labels = ['t'] + [
+            f'{field}:{joint}' for field in STATE_FIELDS for joint in config.joints
+        ]
 
     # -- inputs --------------------------------------------------------------------------------
     def _on_joint_state(self, msg: JointState) -> None:
@@ -112,7 +141,9 @@ class ControllerNode(Node):
 
     def _on_reference(self, msg: JointTrajectory) -> None:
         if self.config.reference_type != 'topic':
-            self.get_logger().warn('reference.type is not "topic": ~/reference ignored', throttle_duration_sec=5.0)
+            self.get_logger().warn(
+                'reference.type is not "topic": ~/reference ignored', throttle_duration_sec=5.0
+            )
             return
         try:
             index = [list(msg.joint_names).index(j) for j in self.config.joints]
@@ -123,10 +154,14 @@ class ControllerNode(Node):
             return
         width = len(msg.joint_names)
         for number, point in enumerate(msg.points):
-            lengths = {len(point.positions)} | {len(v) for v in (point.velocities, point.accelerations) if len(v)}
+            lengths = {len(point.positions)} | {
+                len(v) for v in (point.velocities, point.accelerations) if len(v)
+            }
             if lengths != {width}:
-                self.get_logger().error(f'trajectory refused: point {number} has positions/velocities/accelerations '
-                                        f'of lengths {sorted(lengths)}, not one per joint name ({width})')
+                self.get_logger().error(
+                    f'trajectory refused: point {number} has positions/velocities/accelerations '
+                    f'of lengths {sorted(lengths)}, not one per joint name ({width})'
+                )
                 return
         if self._start_time is None:
             self.get_logger().warn('trajectory ignored: no joint states yet')
@@ -136,10 +171,19 @@ class ControllerNode(Node):
         now = self._latest_time - self._start_time
         unknown = np.full(len(index), np.nan)  # TrajectoryReference fills these in
         pick = lambda values: np.asarray(values, dtype=float)[index] if len(values) else unknown  # noqa: E731
-        times = [now] + [now + p.time_from_start.sec + p.time_from_start.nanosec * 1e-9 for p in msg.points]
+        times = [now] + [
+            now + p.time_from_start.sec + p.time_from_start.nanosec * 1e-9 for p in msg.points
+        ]
         try:
-            current = self.reference.sample(now) if self.reference is not None else (
-                self.reader.positions(self._latest), np.zeros(len(index)), np.zeros(len(index)))
+            current = (
+                self.reference.sample(now)
+                if self.reference is not None
+                else (
+                    self.reader.positions(self._latest),
+                    np.zeros(len(index)),
+                    np.zeros(len(index)),
+                )
+            )
         except ConversionError as error:
             self.get_logger().error(f'trajectory ignored: {error}')
             return
@@ -147,10 +191,16 @@ class ControllerNode(Node):
         velocities = [current[1]] + [pick(p.velocities) for p in msg.points]
         accelerations = [current[2]] + [pick(p.accelerations) for p in msg.points]
         if times[1] <= now:  # the first point is "now": it replaces the current state
-            times, positions, velocities, accelerations = times[1:], positions[1:], velocities[1:], accelerations[1:]
+            times, positions, velocities, accelerations = (
+                times[1:],
+                positions[1:],
+                velocities[1:],
+                accelerations[1:],
+            )
         try:
-            self.reference = TrajectoryReference(times, np.array(positions), np.array(velocities),
-                                                 np.array(accelerations))
+            self.reference = TrajectoryReference(
+                times, np.array(positions), np.array(velocities), np.array(accelerations)
+            )
         except FtdeError as error:
             self.get_logger().error(f'trajectory refused: {error}')
 
@@ -160,8 +210,11 @@ class ControllerNode(Node):
             config, self._pending_config = self._pending_config, None
             self._start(config)
             self.get_logger().info('parameters changed: law restarted')
-        stale = (self._last_feedback_time is None or
-                 (self.get_clock().now() - self._last_feedback_time).nanoseconds * 1e-9 > self.config.feedback_timeout)
+        stale = (
+            self._last_feedback_time is None
+            or (self.get_clock().now() - self._last_feedback_time).nanoseconds * 1e-9
+            > self.config.feedback_timeout
+        )
         if stale and self._last_used_time is not None:
             if self._status[0] != DiagnosticStatus.ERROR:
                 self.get_logger().error('joint states stale: commanding stopped')
@@ -174,7 +227,9 @@ class ControllerNode(Node):
 
     def _sample(self) -> None:
         msg = self._latest
-        if msg is None or (self._last_used_time is not None and self._latest_time <= self._last_used_time):
+        if msg is None or (
+            self._last_used_time is not None and self._latest_time <= self._last_used_time
+        ):
             return
         self._due = False
         t = self._latest_time
@@ -186,7 +241,9 @@ class ControllerNode(Node):
             if self._last_used_time is None:
                 self._start_time = t
                 self.controller.reset(t, q)
-            if self.reference is None:  # reference.type 'topic' before any trajectory: hold where we are
+            if (
+                self.reference is None
+            ):  # reference.type 'topic' before any trajectory: hold where we are
                 self.reference = TrajectoryReference([0.0], q[np.newaxis, :])
             q_ref, dq_ref, ddq_ref = self.reference.sample(t - self._start_time)
             applied = self.reader.efforts(msg) if self.config.use_measured_effort else None
@@ -196,22 +253,38 @@ class ControllerNode(Node):
             self.get_logger().error(f'no command: {error}', throttle_duration_sec=1.0)
             self._last_used_time = t
             return
-        if not np.all(np.isfinite(torque)) or (self._limits is not None and np.any(np.abs(torque) > self._limits)):
+        if not np.all(np.isfinite(torque)) or (
+            self._limits is not None and np.any(np.abs(torque) > self._limits)
+        ):
             self._status = (DiagnosticStatus.ERROR, f'torque refused: {torque.tolist()}')
             return
         self._last_used_time = t
         self._command_pub.publish(torque_msg(torque))
         self.commands_sent += 1
         self._status = (DiagnosticStatus.OK, 'tracking')
-        state = np.concatenate([[t], q_ref, dq_ref, ddq_ref, q - q_ref, self.controller.velocity_estimate,
-                                self.controller.uncertainty_estimate, torque])
+        state = np.concatenate(
+            [
+                [t],
+                q_ref,
+                dq_ref,
+                ddq_ref,
+                q - q_ref,
+                self.controller.velocity_estimate,
+                self.controller.uncertainty_estimate,
+                torque,
+            ]
+        )
         self._state_pub.publish(labelled_array_msg(self._state_labels, state))
 
     def _publish_diagnostics(self) -> None:
         level, message = self._status
-        status = DiagnosticStatus(level=level, name=f'{self.get_name()}: {self.config.law}', message=message,
-                                  hardware_id=','.join(self.config.joints),
-                                  values=[KeyValue(key='commands_sent', value=str(self.commands_sent))])
+        status = DiagnosticStatus(
+            level=level,
+            name=f'{self.get_name()}: {self.config.law}',
+            message=message,
+            hardware_id=','.join(self.config.joints),
+            values=[KeyValue(key='commands_sent', value=str(self.commands_sent))],
+        )
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.get_clock().now().to_msg()
         self._diagnostics_pub.publish(array)

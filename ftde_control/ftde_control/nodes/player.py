@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """``player``: replays a rosbag2 MCAP bag onto its topics, with /clock from the recorded times.
 
 Publishes each message's recorded CDR bytes unchanged, at its recorded log time scaled by
@@ -41,8 +43,12 @@ class PlayerNode(Node):
         self.declare_parameter('start_offset', 0.0, describe('seconds into the bag to start at'))
         self.declare_parameter('loop', False, describe('start again at the end'))
         self.declare_parameter('topics', [''], describe('topics to play; [""]: all'))
-        self.declare_parameter('publish_clock', True, describe('publish /clock from the recorded times'))
-        self.declare_parameter('wait_for_subscribers', 0, describe('wait until every topic has this many'))
+        self.declare_parameter(
+            'publish_clock', True, describe('publish /clock from the recorded times')
+        )
+        self.declare_parameter(
+            'wait_for_subscribers', 0, describe('wait until every topic has this many')
+        )
         self.bag = Path(self.get_parameter('bag').value)
         self.rate = float(self.get_parameter('rate').value)
         self.start_offset = float(self.get_parameter('start_offset').value)
@@ -61,13 +67,22 @@ class PlayerNode(Node):
         if not types:
             raise BagError(f'{self.bag} has none of the topics {self.selected or "(any)"}')
         for topic, type_name in types.items():
-            self._topic_publishers[topic] = self.create_publisher(message_class(type_name), topic, RECORDER_QOS)
-        self._clock = self.create_publisher(Clock, default_topics.CLOCK, CLOCK_QOS) if self.publish_clock else None
+            self._topic_publishers[topic] = self.create_publisher(
+                message_class(type_name), topic, RECORDER_QOS
+            )
+        self._clock = (
+            self.create_publisher(Clock, default_topics.CLOCK, CLOCK_QOS)
+            if self.publish_clock
+            else None
+        )
         self.played = 0
         self.get_logger().info(f'playing {sorted(types)} from {self.bag} at {self.rate:g}x')
 
     def ready(self) -> bool:
-        return all(p.get_subscription_count() >= self.wait_for_subscribers for p in self._topic_publishers.values())
+        return all(
+            p.get_subscription_count() >= self.wait_for_subscribers
+            for p in self._topic_publishers.values()
+        )
 
     def play_once(self, should_stop) -> None:
         """Publish the bag once, paced by the recorded log times."""

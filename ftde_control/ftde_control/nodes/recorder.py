@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """``recorder``: writes chosen topics, as received (CDR bytes), to a rosbag2 MCAP bag.
 
 Subscribes raw to each topic in ``topics`` once its type is known from the graph, and
@@ -30,15 +32,22 @@ from ftde_msgs_py.qos import RECORDER_QOS
 
 from . import init_with_stop_signals
 
-DEFAULT_TOPICS = [default_topics.JOINT_STATES, default_topics.EFFORT_COMMANDS, '/controller/state',
-                  '/arm_sim/ground_truth', default_topics.CLOCK]
+DEFAULT_TOPICS = [
+    default_topics.JOINT_STATES,
+    default_topics.EFFORT_COMMANDS,
+    '/controller/state',
+    '/arm_sim/ground_truth',
+    default_topics.CLOCK,
+]
 #: types of ftde's own topics, subscribed at start-up so that nothing is lost to discovery
-KNOWN_TYPES = {default_topics.JOINT_STATES: 'sensor_msgs/msg/JointState',
-               default_topics.EFFORT_COMMANDS: 'std_msgs/msg/Float64MultiArray',
-               '/controller/state': 'std_msgs/msg/Float64MultiArray',
-               '/arm_sim/ground_truth': 'std_msgs/msg/Float64MultiArray',
-               default_topics.CLOCK: 'rosgraph_msgs/msg/Clock',
-               default_topics.DIAGNOSTICS: 'diagnostic_msgs/msg/DiagnosticArray'}
+KNOWN_TYPES = {
+    default_topics.JOINT_STATES: 'sensor_msgs/msg/JointState',
+    default_topics.EFFORT_COMMANDS: 'std_msgs/msg/Float64MultiArray',
+    '/controller/state': 'std_msgs/msg/Float64MultiArray',
+    '/arm_sim/ground_truth': 'std_msgs/msg/Float64MultiArray',
+    default_topics.CLOCK: 'rosgraph_msgs/msg/Clock',
+    default_topics.DIAGNOSTICS: 'diagnostic_msgs/msg/DiagnosticArray',
+}
 
 
 def message_class(type_name: str):
@@ -53,21 +62,40 @@ class RecorderNode(Node):
     def __init__(self, **node_options) -> None:
         """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
         super().__init__('recorder', **node_options)
-        self.declare_parameter('output', '', ParameterDescriptor(description='bag folder; empty: bags/ftde_<time>'))
-        self.declare_parameter('topics', DEFAULT_TOPICS, ParameterDescriptor(description='topics to record'))
-        self.declare_parameter('compression', 'zstd', ParameterDescriptor(description='zstd | lz4 | none'))
-        self.declare_parameter('chunk_size', 1 << 20, ParameterDescriptor(
-            description='uncompressed bytes per chunk; a crash loses at most the chunk being filled'))
-        self.declare_parameter('max_bag_size', 0, ParameterDescriptor(description='bytes per .mcap file; 0: no split'))
-        self.declare_parameter('max_bag_duration', 0.0, ParameterDescriptor(
-            description='seconds per .mcap file; 0: no split'))
+        self.declare_parameter(
+            'output', '', ParameterDescriptor(description='bag folder; empty: bags/ftde_<time>')
+        )
+        self.declare_parameter(
+            'topics', DEFAULT_TOPICS, ParameterDescriptor(description='topics to record')
+        )
+        self.declare_parameter(
+            'compression', 'zstd', ParameterDescriptor(description='zstd | lz4 | none')
+        )
+        self.declare_parameter(
+            'chunk_size',
+            1 << 20,
+            ParameterDescriptor(
+                description='uncompressed bytes per chunk; a crash loses at most the chunk being filled'
+            ),
+        )
+        self.declare_parameter(
+            'max_bag_size', 0, ParameterDescriptor(description='bytes per .mcap file; 0: no split')
+        )
+        self.declare_parameter(
+            'max_bag_duration',
+            0.0,
+            ParameterDescriptor(description='seconds per .mcap file; 0: no split'),
+        )
         output = self.get_parameter('output').value
         self.wanted = list(self.get_parameter('topics').value)
         self.path = Path(output) if output else default_bag_path()
-        self.writer = BagWriter(self.path, compression=self.get_parameter('compression').value,
-                                chunk_size=self.get_parameter('chunk_size').value,
-                                max_file_bytes=self.get_parameter('max_bag_size').value,
-                                max_file_duration_s=float(self.get_parameter('max_bag_duration').value))
+        self.writer = BagWriter(
+            self.path,
+            compression=self.get_parameter('compression').value,
+            chunk_size=self.get_parameter('chunk_size').value,
+            max_file_bytes=self.get_parameter('max_bag_size').value,
+            max_file_duration_s=float(self.get_parameter('max_bag_duration').value),
+        )
         self.error: Optional[BagError] = None
         self._recorded = {}
         self._announced = set()
@@ -97,7 +125,8 @@ class RecorderNode(Node):
             return
         self.writer.add_topic(name, type_name, qos_profiles_yaml(depth=RECORDER_QOS.depth))
         self._recorded[name] = self.create_subscription(
-            cls, name, lambda data, topic=name: self._write(topic, data), RECORDER_QOS, raw=True)
+            cls, name, lambda data, topic=name: self._write(topic, data), RECORDER_QOS, raw=True
+        )
 
     def _write(self, topic: str, data: bytes) -> None:
         if self.error is not None:

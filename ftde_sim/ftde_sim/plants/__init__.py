@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """Pure-Python arm simulations behind one small :class:`Plant` interface (no ROS here).
 
 ``PybulletArm`` and ``shipped_urdf`` are imported on first use, so that importing the
@@ -5,16 +7,38 @@ analytic plant does not load PyBullet (which prints its build banner on import).
 """
 
 from .base import Plant, PlantError
-from .two_link import (NO_DISTURBANCE, TABLE1_ACTUAL, TABLE1_NOMINAL, ModelError, PaperDisturbance, TwoLinkModel,
-                       TwoLinkParameters, TwoLinkPlant, paper_two_link_plant)
+from .two_link import (
+    NO_DISTURBANCE,
+    TABLE1_ACTUAL,
+    TABLE1_NOMINAL,
+    ModelError,
+    PaperDisturbance,
+    TwoLinkModel,
+    TwoLinkParameters,
+    TwoLinkPlant,
+    paper_two_link_plant,
+)
 
-__all__ = ['Plant', 'PlantError', 'PybulletArm', 'shipped_urdf', 'ModelError', 'NO_DISTURBANCE', 'TABLE1_ACTUAL',
-           'TABLE1_NOMINAL', 'PaperDisturbance', 'TwoLinkModel', 'TwoLinkParameters', 'TwoLinkPlant',
-           'paper_two_link_plant']
+__all__ = [
+    'Plant',
+    'PlantError',
+    'PybulletArm',
+    'shipped_urdf',
+    'ModelError',
+    'NO_DISTURBANCE',
+    'TABLE1_ACTUAL',
+    'TABLE1_NOMINAL',
+    'PaperDisturbance',
+    'TwoLinkModel',
+    'TwoLinkParameters',
+    'TwoLinkPlant',
+    'paper_two_link_plant',
+]
 
 
 def __getattr__(name):
     if name in ('PybulletArm', 'shipped_urdf'):
         from . import pybullet_arm
+
         return getattr(pybullet_arm, name)
     raise AttributeError(f'module {__name__!r} has no attribute {name!r}')

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The interface every simulated arm offers to nodes and analyses."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """A URDF arm simulated by PyBullet (DIRECT mode), behind the :class:`Plant` interface.
 
 Torque control is real: the default velocity motors are disabled (zero force), link and
@@ -40,9 +42,14 @@ class PybulletArm:
         joint_names: the joints to actuate, in array order (default: all movable joints).
     """
 
-    def __init__(self, urdf: Optional[Path] = None, gravity: float = 0.0,
-                 disturbance: PaperDisturbance = NO_DISTURBANCE, max_step: float = 1e-3,
-                 joint_names: Optional[Sequence[str]] = None) -> None:
+    def __init__(
+        self,
+        urdf: Optional[Path] = None,
+        gravity: float = 0.0,
+        disturbance: PaperDisturbance = NO_DISTURBANCE,
+        max_step: float = 1e-3,
+        joint_names: Optional[Sequence[str]] = None,
+    ) -> None:
         if not max_step > 0.0:
             raise PlantError(f'max_step must be > 0, got {max_step!r}')
         urdf = shipped_urdf() if urdf is None else Path(urdf)
@@ -50,8 +57,12 @@ class PybulletArm:
             raise PlantError(f'URDF not found: {urdf}')
         self._client = pybullet.connect(pybullet.DIRECT)
         try:
-            self._robot = pybullet.loadURDF(str(urdf), useFixedBase=True, physicsClientId=self._client,
-                                            flags=pybullet.URDF_USE_INERTIA_FROM_FILE)
+            self._robot = pybullet.loadURDF(
+                str(urdf),
+                useFixedBase=True,
+                physicsClientId=self._client,
+                flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
+            )
         except pybullet.error as error:
             pybullet.disconnect(self._client)
             raise PlantError(f'PyBullet cannot load {urdf}: {error}') from error
@@ -64,7 +75,9 @@ class PybulletArm:
         missing = [n for n in names if n not in movable]
         if missing or not names:
             self.close()
-            raise PlantError(f'URDF {urdf} has no revolute joint(s) {missing or names}; it has {list(movable)}')
+            raise PlantError(
+                f'URDF {urdf} has no revolute joint(s) {missing or names}; it has {list(movable)}'
+            )
         self.joint_names = tuple(names)
         self.n_joints = len(names)
         self._indices = [movable[n] for n in names]
@@ -74,11 +87,22 @@ class PybulletArm:
         pybullet.setGravity(0.0, -self.gravity, 0.0, physicsClientId=self._client)
         pybullet.setTimeStep(self.max_step, physicsClientId=self._client)
         for link in range(-1, pybullet.getNumJoints(self._robot, physicsClientId=self._client)):
-            pybullet.changeDynamics(self._robot, link, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
-                                    physicsClientId=self._client)
+            pybullet.changeDynamics(
+                self._robot,
+                link,
+                linearDamping=0.0,
+                angularDamping=0.0,
+                jointDamping=0.0,
+                physicsClientId=self._client,
+            )
         # disable the default velocity motors, or they would hold the joints
-        pybullet.setJointMotorControlArray(self._robot, self._indices, pybullet.VELOCITY_CONTROL,
-                                           forces=[0.0] * self.n_joints, physicsClientId=self._client)
+        pybullet.setJointMotorControlArray(
+            self._robot,
+            self._indices,
+            pybullet.VELOCITY_CONTROL,
+            forces=[0.0] * self.n_joints,
+            physicsClientId=self._client,
+        )
         self._step_size = self.max_step
         self.time = 0.0
 
@@ -102,11 +126,16 @@ class PybulletArm:
     def reset(self, q: np.ndarray, dq: np.ndarray = None, t: float = 0.0) -> None:
         q = np.asarray(q, dtype=float)
         dq = np.zeros(self.n_joints) if dq is None else np.asarray(dq, dtype=float)
-        if q.shape != (self.n_joints,) or dq.shape != (self.n_joints,) or not np.all(np.isfinite([q, dq])):
+        if (
+            q.shape != (self.n_joints,)
+            or dq.shape != (self.n_joints,)
+            or not np.all(np.isfinite([q, dq]))
+        ):
             raise PlantError(f'reset needs finite q and dq of shape ({self.n_joints},)')
         for index, position, velocity in zip(self._indices, q, dq):
-            pybullet.resetJointState(self._robot, index, float(position), float(velocity),
-                                     physicsClientId=self._client)
+            pybullet.resetJointState(
+                self._robot, index, float(position), float(velocity), physicsClientId=self._client
+            )
         self.time = float(t)
 
     def disturbance(self) -> np.ndarray:
@@ -128,8 +157,13 @@ class PybulletArm:
         disturbed = self.disturbance_model is not NO_DISTURBANCE
         for _ in range(substeps):
             forces = torque + self.disturbance() if disturbed else torque
-            pybullet.setJointMotorControlArray(self._robot, self._indices, pybullet.TORQUE_CONTROL,
-                                               forces=forces.tolist(), physicsClientId=self._client)
+            pybullet.setJointMotorControlArray(
+                self._robot,
+                self._indices,
+                pybullet.TORQUE_CONTROL,
+                forces=forces.tolist(),
+                physicsClientId=self._client,
+            )
             pybullet.stepSimulation(physicsClientId=self._client)
         if not np.all(np.isfinite(self.position)):
             raise PlantError('the PyBullet simulation diverged')
@@ -138,13 +172,19 @@ class PybulletArm:
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """M(q) (n, n), kg·m², from PyBullet's own model of the URDF."""
-        return np.array(pybullet.calculateMassMatrix(self._robot, np.asarray(q, dtype=float).tolist(),
-                                                     physicsClientId=self._client))
+        return np.array(
+            pybullet.calculateMassMatrix(
+                self._robot, np.asarray(q, dtype=float).tolist(), physicsClientId=self._client
+            )
+        )
 
     def acceleration(self, torque: np.ndarray) -> np.ndarray:
         """True q̈ (n,) rad/s² at the current state under ``torque`` plus the disturbance."""
         q, dq = self.position.tolist(), self.velocity.tolist()
-        bias = pybullet.calculateInverseDynamics(self._robot, q, dq, [0.0] * self.n_joints,
-                                                 physicsClientId=self._client)
-        return np.linalg.solve(self.mass_matrix(q),
-                               np.asarray(torque, dtype=float) + self.disturbance() - np.array(bias))
+        bias = pybullet.calculateInverseDynamics(
+            self._robot, q, dq, [0.0] * self.n_joints, physicsClientId=self._client
+        )
+        return np.linalg.solve(
+            self.mass_matrix(q),
+            np.asarray(torque, dtype=float) + self.disturbance() - np.array(bias),
+        )

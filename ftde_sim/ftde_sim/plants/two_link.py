@@ -1,3 +1,5 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
 """The two-link arm of eq. (23): its model (Table 1 values) and an RK4 plant under a held torque.
 
 :class:`TwoLinkModel` satisfies ``ftde_control.core.RigidBodyModel``, so it also serves as
@@ -67,7 +69,11 @@ TABLE1_NOMINAL = TwoLinkParameters(r1=1.2, r2=0.9, J1=4.5, J2=5.1, m1=0.6, m2=1.
 ModelConstants = Tuple[float, float, float, float, float, float]
 
 # Explicit signatures compile (or load from the cache) at import, so no step pays for it later.
-_PAIR, _TRIPLE, _QUAD = types.UniTuple(float64, 2), types.UniTuple(float64, 3), types.UniTuple(float64, 4)
+_PAIR, _TRIPLE, _QUAD = (
+    types.UniTuple(float64, 2),
+    types.UniTuple(float64, 3),
+    types.UniTuple(float64, 4),
+)
 _CONSTANTS = types.UniTuple(float64, 6)
 _KERNEL = {'cache': True, 'nogil': True, 'error_model': 'numpy'}
 
@@ -123,7 +129,10 @@ def _inverse_dynamics(constants, q1, q2, dq1, dq2, ddq1, ddq2):
     return m11 * ddq1 + m12 * ddq2 + h1, m12 * ddq1 + m22 * ddq2 + h2
 
 
-@njit(types.Tuple((_QUAD, _PAIR))(_CONSTANTS, _TRIPLE, _QUAD, float64, float64, float64, int64), **_KERNEL)
+@njit(
+    types.Tuple((_QUAD, _PAIR))(_CONSTANTS, _TRIPLE, _QUAD, float64, float64, float64, int64),
+    **_KERNEL,
+)
 def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):
     """``substeps`` classic RK4 steps of length h (s) under the held torque τ plus τ_d.
 
@@ -136,19 +145,47 @@ def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):
     sixth = h / 6.0
     start1, start2 = 0.0, 0.0
     for i in range(substeps):
-        a11, a12 = _forward_dynamics(constants, q1, q2, v1, v2,
-                                     tau1 + a * v1 * v1 + b * q1 + c, tau2 + a * v2 * v2 + b * q2 + c)
+        a11, a12 = _forward_dynamics(
+            constants,
+            q1,
+            q2,
+            v1,
+            v2,
+            tau1 + a * v1 * v1 + b * q1 + c,
+            tau2 + a * v2 * v2 + b * q2 + c,
+        )
         if i == 0:
             start1, start2 = a11, a12
         p1, p2, w1, w2 = q1 + half * v1, q2 + half * v2, v1 + half * a11, v2 + half * a12
-        a21, a22 = _forward_dynamics(constants, p1, p2, w1, w2,
-                                     tau1 + a * w1 * w1 + b * p1 + c, tau2 + a * w2 * w2 + b * p2 + c)
+        a21, a22 = _forward_dynamics(
+            constants,
+            p1,
+            p2,
+            w1,
+            w2,
+            tau1 + a * w1 * w1 + b * p1 + c,
+            tau2 + a * w2 * w2 + b * p2 + c,
+        )
         p1, p2, u1, u2 = q1 + half * w1, q2 + half * w2, v1 + half * a21, v2 + half * a22
-        a31, a32 = _forward_dynamics(constants, p1, p2, u1, u2,
-                                     tau1 + a * u1 * u1 + b * p1 + c, tau2 + a * u2 * u2 + b * p2 + c)
+        a31, a32 = _forward_dynamics(
+            constants,
+            p1,
+            p2,
+            u1,
+            u2,
+            tau1 + a * u1 * u1 + b * p1 + c,
+            tau2 + a * u2 * u2 + b * p2 + c,
+        )
         p1, p2, s1, s2 = q1 + h * u1, q2 + h * u2, v1 + h * a31, v2 + h * a32
-        a41, a42 = _forward_dynamics(constants, p1, p2, s1, s2,
-                                     tau1 + a * s1 * s1 + b * p1 + c, tau2 + a * s2 * s2 + b * p2 + c)
+        a41, a42 = _forward_dynamics(
+            constants,
+            p1,
+            p2,
+            s1,
+            s2,
+            tau1 + a * s1 * s1 + b * p1 + c,
+            tau2 + a * s2 * s2 + b * p2 + c,
+        )
         q1 += sixth * (v1 + 2.0 * w1 + 2.0 * u1 + s1)
         q2 += sixth * (v2 + 2.0 * w2 + 2.0 * u2 + s2)
         v1 += sixth * (a11 + 2.0 * a21 + 2.0 * a31 + a41)
@@ -171,12 +208,13 @@ class TwoLinkModel:
         self.parameters = parameters
         p = parameters
         self.constants: ModelConstants = (
-            (p.m1 + p.m2) * p.r1 ** 2 + p.m2 * p.r2 ** 2 + p.J1,  # m11 without its cos q2 term
-            p.m2 * p.r2 ** 2,  # m12 without its cos q2 term
-            p.m2 * p.r2 ** 2 + p.J2,  # m22
+            (p.m1 + p.m2) * p.r1**2 + p.m2 * p.r2**2 + p.J1,  # m11 without its cos q2 term
+            p.m2 * p.r2**2,  # m12 without its cos q2 term
+            p.m2 * p.r2**2 + p.J2,  # m22
             p.m2 * p.r1 * p.r2,  # the coupling m2 r1 r2
             (p.m1 + p.m2) * p.gravity * p.r1,
-            p.m2 * p.gravity * p.r2)
+            p.m2 * p.gravity * p.r2,
+        )
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         m11, m12, m22 = _inertia(self.constants, float(q[1]))
@@ -188,18 +226,28 @@ class TwoLinkModel:
     def gravity_vector(self, q: np.ndarray) -> np.ndarray:
         return np.array(_gravity(self.constants, float(q[0]), float(q[1])))
 
-    def forward_dynamics_scalar(self, q1: float, q2: float, dq1: float, dq2: float,
-                                f1: float, f2: float) -> tuple:
+    def forward_dynamics_scalar(
+        self, q1: float, q2: float, dq1: float, dq2: float, f1: float, f2: float
+    ) -> tuple:
         """q̈ for generalized force ``f`` (τ + τ_d), in plain floats (rad, rad/s, N·m -> rad/s²).
 
         Solves ``M q̈ = f − C q̇ − G`` by the explicit 2×2 inverse; returns (q̈1, q̈2).
         """
         return _forward_dynamics(self.constants, q1, q2, dq1, dq2, f1, f2)
 
-    def inverse_dynamics(self, q: Sequence[float], dq: Sequence[float], ddq: Sequence[float]) -> Tuple[float, float]:
+    def inverse_dynamics(
+        self, q: Sequence[float], dq: Sequence[float], ddq: Sequence[float]
+    ) -> Tuple[float, float]:
         """``τ = M(q) q̈ + C(q, q̇) q̇ + G(q)`` (N·m) for sequences of 2 floats: FIDC's hot path."""
-        return _inverse_dynamics(self.constants, float(q[0]), float(q[1]), float(dq[0]), float(dq[1]),
-                                 float(ddq[0]), float(ddq[1]))
+        return _inverse_dynamics(
+            self.constants,
+            float(q[0]),
+            float(q[1]),
+            float(dq[0]),
+            float(dq[1]),
+            float(ddq[0]),
+            float(ddq[1]),
+        )
 
 
 @dataclass(frozen=True)
@@ -238,9 +286,13 @@ class TwoLinkPlant:
 
     n_joints = 2
 
-    def __init__(self, parameters: TwoLinkParameters = TABLE1_ACTUAL,
-                 disturbance: PaperDisturbance = PaperDisturbance(), max_step: float = 1e-3,
-                 joint_names: Sequence[str] = ('joint1', 'joint2')) -> None:
+    def __init__(
+        self,
+        parameters: TwoLinkParameters = TABLE1_ACTUAL,
+        disturbance: PaperDisturbance = PaperDisturbance(),
+        max_step: float = 1e-3,
+        joint_names: Sequence[str] = ('joint1', 'joint2'),
+    ) -> None:
         if not max_step > 0.0:
             raise PlantError(f'max_step must be > 0, got {max_step!r}')
         if len(joint_names) != 2:
@@ -248,8 +300,11 @@ class TwoLinkPlant:
         self.model = TwoLinkModel(parameters)
         self.parameters = parameters
         self.disturbance_model = disturbance
-        self._disturbance_constants = (float(disturbance.velocity_squared), float(disturbance.position),
-                                       float(disturbance.constant))
+        self._disturbance_constants = (
+            float(disturbance.velocity_squared),
+            float(disturbance.position),
+            float(disturbance.constant),
+        )
         self.max_step = float(max_step)
         self.joint_names = tuple(joint_names)
         self.time = 0.0
@@ -266,7 +321,11 @@ class TwoLinkPlant:
     def reset(self, q: np.ndarray, dq: np.ndarray = (0.0, 0.0), t: float = 0.0) -> None:
         q = np.asarray(q, dtype=float)
         dq = np.asarray(dq, dtype=float)
-        if q.shape != (2,) or dq.shape != (2,) or not (np.isfinite(q).all() and np.isfinite(dq).all()):
+        if (
+            q.shape != (2,)
+            or dq.shape != (2,)
+            or not (np.isfinite(q).all() and np.isfinite(dq).all())
+        ):
             raise PlantError(f'reset needs finite q and dq of shape (2,), got {q!r}, {dq!r}')
         self._state = (float(q[0]), float(q[1]), float(dq[0]), float(dq[1]))
         self.time = float(t)
@@ -274,7 +333,9 @@ class TwoLinkPlant:
     def step(self, torque: np.ndarray, dt: float) -> np.ndarray:
         return np.array(self.step_floats(torque, dt)[2])
 
-    def step_floats(self, torque: Sequence[float], dt: float) -> Tuple[List[float], List[float], List[float]]:
+    def step_floats(
+        self, torque: Sequence[float], dt: float
+    ) -> Tuple[List[float], List[float], List[float]]:
         """:meth:`step` on 2 floats (N·m): returns (q rad, q̇ rad/s after the step; q̈ rad/s² at its start)."""
         if not dt > 0.0 or not math.isfinite(dt):
             raise PlantError(f'dt must be finite and > 0, got {dt!r}')
@@ -282,12 +343,23 @@ class TwoLinkPlant:
         if not (math.isfinite(tau1) and math.isfinite(tau2)):
             raise PlantError(f'torque must be finite, got {torque!r}')
         substeps = 1 if dt <= self.max_step else math.ceil(dt / self.max_step - 1e-9)
-        state, start_acceleration = _rk4_held_torque(self.model.constants, self._disturbance_constants,
-                                                     self._state, tau1, tau2, dt / substeps, substeps)
+        state, start_acceleration = _rk4_held_torque(
+            self.model.constants,
+            self._disturbance_constants,
+            self._state,
+            tau1,
+            tau2,
+            dt / substeps,
+            substeps,
+        )
         q1, q2, v1, v2 = state
-        if not (math.isfinite(q1) and math.isfinite(q2) and math.isfinite(v1) and math.isfinite(v2)):
-            raise PlantError(f'the simulation diverged within this step (torque {torque!r}); state left at t = '
-                             f'{self.time:.6f} s')
+        if not (
+            math.isfinite(q1) and math.isfinite(q2) and math.isfinite(v1) and math.isfinite(v2)
+        ):
+            raise PlantError(
+                f'the simulation diverged within this step (torque {torque!r}); state left at t = '
+                f'{self.time:.6f} s'
+            )
         self._state = state
         self.time += dt
         return [q1, q2], [v1, v2], list(start_acceleration)
@@ -295,8 +367,11 @@ class TwoLinkPlant:
     def acceleration(self, torque: np.ndarray) -> np.ndarray:
         q1, q2, dq1, dq2 = self._state
         d = self.disturbance_model
-        return np.array(self.model.forward_dynamics_scalar(q1, q2, dq1, dq2, float(torque[0]) + d(q1, dq1),
-                                                           float(torque[1]) + d(q2, dq2)))
+        return np.array(
+            self.model.forward_dynamics_scalar(
+                q1, q2, dq1, dq2, float(torque[0]) + d(q1, dq1), float(torque[1]) + d(q2, dq2)
+            )
+        )
 
     def disturbance(self) -> np.ndarray:
         q1, q2, dq1, dq2 = self._state
@@ -305,8 +380,11 @@ class TwoLinkPlant:
 
 def paper_two_link_plant(gravity: float = 0.0, max_step: float = 1e-3) -> TwoLinkPlant:
     """The plant of Section 4: Table 1 actual values, the paper's τ_d, at rest at q = (0.2, 0.2) rad."""
-    parameters = TABLE1_ACTUAL if gravity == 0.0 else TwoLinkParameters(
-        **{**TABLE1_ACTUAL.__dict__, 'gravity': gravity})
+    parameters = (
+        TABLE1_ACTUAL
+        if gravity == 0.0
+        else TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': gravity})
+    )
     plant = TwoLinkPlant(parameters, PaperDisturbance(), max_step)
     plant.reset(np.array([0.2, 0.2]), np.zeros(2))
     return plant

@@ -1,4 +1,6 @@
 <?xml version="1.0"?>
+<!-- SPDX-FileCopyrightText: 2026 ftde developers -->
+<!-- SPDX-License-Identifier: Apache-2.0 -->
 <!-- The Table 1 two-link arm of Zhang & Zhang 2020 (actual values), moving in the x-y plane.
      Point masses m1 = 0.5 kg, m2 = 1.5 kg at the link ends (r1 = 1.0 m, r2 = 0.8 m); the rotor-like
      inertias J1 = J2 = 5 kg m^2 become each link's inertia about its own mass centre (izz).
