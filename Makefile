@@ -7,7 +7,7 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.ftde-installed
-PACKAGES := ftde_msgs_py ftde_sim ftde_control
+PACKAGES := ftde_msgs_py ftde_control ftde_sim
 SETUP_FILES := $(foreach p,$(PACKAGES),$(p)/setup.py $(p)/setup.cfg $(p)/package.xml)
 OUT ?= out
 

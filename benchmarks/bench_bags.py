@@ -27,7 +27,7 @@ from rclpy.context import Context
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
-from ftde_control.demo import find_executable
+from ftde_control.processes import find_executable
 from ftde_msgs_py.bag import read_messages
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS

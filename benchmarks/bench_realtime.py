@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ftde_control.analysis.bags import load_run
-from ftde_control.demo import run_demo
+from ftde_sim.demo import run_demo
 
 
 def main() -> None:

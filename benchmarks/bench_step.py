@@ -16,10 +16,10 @@ import time
 
 import numpy as np
 
-from ftde_control.analysis.reproduce import run_paper_scenario
 from ftde_control.cli import freeze_loaded_objects
 from ftde_control.core import make_controller
-from ftde_sim.plants import TABLE1_NOMINAL, TwoLinkModel
+from ftde_control.models import TABLE1_NOMINAL, TwoLinkModel
+from ftde_sim.reproduce import run_paper_scenario
 
 LAWS = ('ft_tde', 'ft_tde_ob', 'fidc', 'tdc')
 GOAL_STEP_US = 20.0

@@ -1,5 +1,7 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
+"""ftde_control: the laws, the nodes and the CLI (ament_python; ROS dependencies in package.xml)."""
+
 from glob import glob
 
 from setuptools import find_packages, setup
@@ -13,16 +15,20 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        # the repository's config/ (one level up) and the launch files
-        ('share/' + package_name + '/config', glob('../config/*.yaml')),
-        ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
+        # the repository's config/ (one level up): the controller's and recorder's files
+        (
+            'share/' + package_name + '/config',
+            sorted(glob('../config/controller*.yaml') + glob('../config/recorder.yaml')),
+        ),
     ],
-    install_requires=['setuptools'],
+    # the non-ROS Python distributions this package imports (test/test_dependencies.py checks)
+    install_requires=['setuptools', 'numpy', 'PyYAML', 'matplotlib'],
+    extras_require={'test': ['pytest', 'scipy', 'rosbags', 'mcap']},
     zip_safe=True,
     maintainer='ftde developers',
     maintainer_email='ftde@example.com',
     description='Robust finite-time H-infinity tracking control with time-delay estimation and a '
-    'high-gain observer (Zhang & Zhang 2020), its baselines, analysis and CLI.',
+    'high-gain observer (Zhang & Zhang 2020), its baselines, the nodes, analysis and CLI.',
     license='Apache-2.0',
     entry_points={
         'console_scripts': [

@@ -10,16 +10,18 @@
   <maintainer email="ftde@example.com">ftde developers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- what the package imports; test/test_dependencies.py holds this list to the code -->
   <exec_depend>rclpy</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <!-- the mcap Python package (PyPI: mcap); no rosdep key in the default sources yet -->
   <exec_depend>python3-mcap</exec_depend>
+  <!-- python3-mcap, python3-rosbags: the PyPI packages mcap and rosbags (no rosdep key yet) -->
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-rosbags</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -1,5 +1,7 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
+"""ftde_msgs_py: the interface contract (ament_python; ROS dependencies are in package.xml)."""
+
 from setuptools import find_packages, setup
 
 package_name = 'ftde_msgs_py'
@@ -12,7 +14,9 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
     ],
-    install_requires=['setuptools'],
+    # the non-ROS Python distributions this package imports (test/test_dependencies.py checks)
+    install_requires=['setuptools', 'numpy', 'PyYAML', 'mcap'],
+    extras_require={'test': ['pytest', 'rosbags']},
     zip_safe=True,
     maintainer='ftde developers',
     maintainer_email='ftde@example.com',

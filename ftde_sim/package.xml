@@ -10,18 +10,25 @@
   <maintainer email="ftde@example.com">ftde developers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- what the package imports; test/test_dependencies.py holds this list to the code -->
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>ftde_msgs_py</exec_depend>
+  <exec_depend>ftde_control</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-pybullet</exec_depend>
   <exec_depend>python3-numba</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+  <!-- launch, launch_ros: for launch/demo.launch.py only -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-scipy</test_depend>
+  <test_depend>python3-rosbags</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

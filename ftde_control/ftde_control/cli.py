@@ -1,12 +1,18 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""The ``ftde`` command line: ``ftde reproduce --out DIR`` and ``ftde demo``."""
+"""The ``ftde`` command line: bag tools here, simulator commands from the simulator package.
+
+``analyze``, ``rerun`` and ``bag recover`` need only this package. Packages add subcommands
+through the ``ftde.commands`` entry-point group (each entry a ``register(subparsers)``
+callable): ``ftde_sim`` adds ``reproduce`` and ``demo``. Without it those two still parse and
+say which package to install.
+"""
 
 from __future__ import annotations
 
 import argparse
-import gc
 import sys
+from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Optional, Sequence
 
@@ -15,88 +21,12 @@ from ftde_msgs_py.conversions import ConversionError
 from .core.errors import FtdeError
 
 
-def freeze_loaded_objects() -> None:
-    """Exempt every object alive now (mostly imported modules) from cyclic garbage collection.
-
-    With numpy, numba and matplotlib loaded a process holds ~10^5 objects, and each full
-    collection re-traverses all of them (≈50 ms, as long as a whole simulated run of 5 s).
-    Right after the imports they are modules, classes and functions that live as long as the
-    process anyway, so freezing them loses nothing collectable.
-    """
-    gc.freeze()
-
-
-def _reproduce(args: argparse.Namespace) -> int:
-    from .analysis.reproduce import load_law_parameters, metrics_table, reproduce
-
-    if args.duration < 5.0:
-        print(
-            f"ftde reproduce: --duration must be at least 5 s (the paper's run), got {args.duration}",
-            file=sys.stderr,
-        )
-        return 2
-    if not args.no_figures:
-        from .analysis import plots  # noqa: F401  (loaded before freezing, see freeze_loaded_objects)
-    freeze_loaded_objects()
-    law_parameters = load_law_parameters(Path(args.params)) if args.params else None
-    metrics, speed = reproduce(
-        Path(args.out),
-        args.duration,
-        args.rate,
-        figures=not args.no_figures,
-        law_parameters=law_parameters,
-    )
-    print(f'Paper Section 4, two-link arm, {args.duration:g} s at {args.rate:g} Hz')
-    print(metrics_table(metrics))
-    print(
-        'simulation speed: '
-        + ', '.join(f'{law} {1.0 / s:.0f}x real time' for law, s in speed.items())
-    )
-    print(
-        f'wrote {Path(args.out) / "metrics.json"}'
-        + ('' if args.no_figures else ' and fig1..fig8.png, overview.png')
-    )
-    return 0
-
-
-def _demo(args: argparse.Namespace) -> int:
-    from .analysis.reproduce import metrics_table
-    from .demo import DemoError, run_demo
-
-    try:
-        summary = run_demo(Path(args.out), args.backend, args.controller, args.duration, args.mode)
-    except DemoError as error:
-        print(f'ftde demo: {error}', file=sys.stderr)
-        return 1
-    print(
-        f'{args.backend} arm, {args.controller}, {args.mode}, {args.duration:g} s simulated in '
-        f'{summary["wall_s"]:.1f} s over DDS (domain {summary["ros_domain_id"]}), {summary["samples"]} samples'
-    )
-    print(metrics_table({args.controller: summary['metrics']}))
-    print(f'wrote {args.out}/bag, metrics.json, overview.png, params.yaml and the node logs')
-    if not summary['recording_complete']:
-        print(
-            'ftde demo: the bag misses samples (in lockstep it must hold every step from t = 0)',
-            file=sys.stderr,
-        )
-        return 1
-    failed = {name: code for name, code in summary['exit_codes'].items() if code != 0}
-    if failed:
-        print(f'ftde demo: nodes exited with errors: {failed}', file=sys.stderr)
-        return 1
-    if summary['metrics']['response_time_s'] is None:
-        print('ftde demo: tracking did not converge (|e| > 0.01 rad at the end)', file=sys.stderr)
-        return 1
-    return 0
-
-
 def _analyze(args: argparse.Namespace) -> int:
     import json
 
     from .analysis.bags import load_run
-    from .analysis.metrics import compute_metrics
+    from .analysis.metrics import compute_metrics, metrics_table
     from .analysis.plots import error_figure, overview_figure, plt, torque_figure
-    from .analysis.reproduce import metrics_table
     from .config import build_config, controller_parameters, inertia_bar_parameter
     from .core.params import PAPER_TWO_LINK_INERTIA_BAR
 
@@ -188,37 +118,43 @@ def _bag_recover(args: argparse.Namespace) -> int:
     return 0
 
 
+#: subcommands that a simulator package provides, and the package that provides them
+SIMULATOR_COMMANDS = {
+    'reproduce': "the paper's two-link comparison (needs ftde_sim)",
+    'demo': 'simulated arm, controller and recorder over ROS 2 (needs ftde_sim)',
+}
+ENTRY_POINT_GROUP = 'ftde.commands'
+
+
+def _needs_simulator(args: argparse.Namespace) -> int:
+    print(
+        f'ftde {args.command}: this command needs the simulator package ftde_sim, which is not '
+        'installed; build it with `colcon build --packages-select ftde_sim` (a full ROS 2 '
+        'install) or `pip install ./ftde_sim` next to ftde_control',
+        file=sys.stderr,
+    )
+    return 2
+
+
+def _add_simulator_commands(commands: argparse._SubParsersAction) -> None:
+    """Subcommands registered by other packages; placeholders for missing simulator ones."""
+    registered = set()
+    for entry in sorted(entry_points(group=ENTRY_POINT_GROUP), key=lambda e: e.name):
+        entry.load()(commands)
+        registered.add(entry.name)
+    for name, text in SIMULATOR_COMMANDS.items():
+        if name not in registered:
+            placeholder = commands.add_parser(name, help=text, add_help=False)
+            placeholder.add_argument('ignored', nargs=argparse.REMAINDER)
+            placeholder.set_defaults(handler=_needs_simulator)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog='ftde', description='Robust finite-time TDE control (Zhang & Zhang 2020).'
     )
     commands = parser.add_subparsers(dest='command', required=True)
-    reproduce = commands.add_parser(
-        'reproduce', help="the paper's two-link comparison: figures and metrics.json"
-    )
-    reproduce.add_argument('--out', required=True, help='output folder (created if missing)')
-    reproduce.add_argument(
-        '--duration', type=float, default=5.0, help='simulated seconds (>= 5, default 5)'
-    )
-    reproduce.add_argument(
-        '--rate', type=float, default=1000.0, help='controller rate in Hz (default 1000)'
-    )
-    reproduce.add_argument('--no-figures', action='store_true', help='write metrics.json only')
-    reproduce.add_argument(
-        '--params', help='YAML of per-law parameter overrides (see config/paper_section4.yaml)'
-    )
-    reproduce.set_defaults(handler=_reproduce)
-    demo = commands.add_parser(
-        'demo', help='simulated arm, controller and recorder as ROS 2 processes, then metrics'
-    )
-    demo.add_argument('--out', default='out/demo', help='output folder (default out/demo)')
-    demo.add_argument('--backend', choices=('pybullet', 'analytic'), default='pybullet')
-    demo.add_argument(
-        '--controller', choices=('ft_tde_ob', 'ft_tde', 'fidc', 'tdc'), default='ft_tde_ob'
-    )
-    demo.add_argument('--duration', type=float, default=5.0, help='simulated seconds (default 5)')
-    demo.add_argument('--mode', choices=('lockstep', 'realtime'), default='lockstep')
-    demo.set_defaults(handler=_demo)
+    _add_simulator_commands(commands)
     analyze = commands.add_parser('analyze', help='metrics and figures of a recorded run')
     analyze.add_argument('bag', help='bag folder or .mcap file')
     analyze.add_argument('--out', default='out/analyze', help='output folder (default out/analyze)')

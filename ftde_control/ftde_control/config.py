@@ -179,7 +179,7 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
             raise ParameterError(
                 'the fidc node law has a nominal model only for the two-link arm (2 joints)'
             )
-        from ftde_sim.plants import TABLE1_NOMINAL, TwoLinkModel
+        from .models.two_link import TABLE1_NOMINAL, TwoLinkModel
 
         kwargs['model'] = TwoLinkModel(TABLE1_NOMINAL)
         kwargs['kp'], kwargs['kd'] = (

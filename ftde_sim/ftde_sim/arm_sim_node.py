@@ -35,6 +35,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
+from ftde_control.models.two_link import TABLE1_ACTUAL, TwoLinkParameters
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import (
     ConversionError,
@@ -47,7 +48,6 @@ from ftde_msgs_py.conversions import (
 from ftde_msgs_py.qos import CLOCK_QOS, COMMAND_QOS, STATE_QOS
 
 from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, PybulletArm, TwoLinkPlant
-from .plants.two_link import TABLE1_ACTUAL, TwoLinkParameters
 
 BACKENDS = ('pybullet', 'analytic')
 MODES = ('lockstep', 'realtime')

@@ -158,3 +158,27 @@ def compute_metrics(
         'peak_torque_nm': np.abs(record.torque).max(axis=0).tolist(),
         'dissipation_ratio': dissipation_ratio(record, gains),
     }
+
+
+def metrics_table(metrics: Dict[str, Dict[str, object]]) -> str:
+    """A fixed-width text table of the metrics, one row per law."""
+
+    def fmt(value, spec='.3g'):
+        if value is None:
+            return 'n/a'
+        if isinstance(value, list):
+            return ' / '.join(format(v, spec) for v in value)
+        return format(value, spec)
+
+    header = (
+        f'{"law":<10} {"response (s)":>12} {"steady max |e| (rad)":>22} {"RMS e, t>=1s (rad)":>22} '
+        f'{"peak |tau| (N m)":>18} {"L2 ratio":>9}'
+    )
+    rows = [header, '-' * len(header)]
+    for law, m in metrics.items():
+        rows.append(
+            f'{law:<10} {fmt(m["response_time_s"], ".3f"):>12} {fmt(m["steady_max_abs_error_rad"]):>22} '
+            f'{fmt(m["rms_error_rad"]):>22} {fmt(m["peak_torque_nm"], ".4g"):>18} '
+            f'{fmt(m["dissipation_ratio"], ".3g"):>9}'
+        )
+    return '\n'.join(rows)

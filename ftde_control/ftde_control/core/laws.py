@@ -552,7 +552,7 @@ def make_controller(name: str, n_joints: int, **params: Any) -> Controller:
         if not isinstance(model, RigidBodyModel):
             raise ParameterError(
                 'fidc is model-based: pass model= a RigidBodyModel (mass_matrix, coriolis_vector, gravity_vector), '
-                "e.g. ftde_sim.plants.TwoLinkModel(ftde_sim.plants.TABLE1_NOMINAL) for the paper's arm"
+                "e.g. ftde_control.models.TwoLinkModel(ftde_control.models.TABLE1_NOMINAL) for the paper's arm"
             )
         return FidcController(FidcGains(n_joints, **params), model, limits)
     tde = TdeParams(

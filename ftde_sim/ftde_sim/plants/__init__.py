@@ -9,12 +9,7 @@ analytic plant does not load PyBullet (which prints its build banner on import).
 from .base import Plant, PlantError
 from .two_link import (
     NO_DISTURBANCE,
-    TABLE1_ACTUAL,
-    TABLE1_NOMINAL,
-    ModelError,
     PaperDisturbance,
-    TwoLinkModel,
-    TwoLinkParameters,
     TwoLinkPlant,
     paper_two_link_plant,
 )
@@ -24,13 +19,8 @@ __all__ = [
     'PlantError',
     'PybulletArm',
     'shipped_urdf',
-    'ModelError',
     'NO_DISTURBANCE',
-    'TABLE1_ACTUAL',
-    'TABLE1_NOMINAL',
     'PaperDisturbance',
-    'TwoLinkModel',
-    'TwoLinkParameters',
     'TwoLinkPlant',
     'paper_two_link_plant',
 ]

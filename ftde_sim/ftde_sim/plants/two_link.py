@@ -1,9 +1,11 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""The two-link arm of eq. (23): its model (Table 1 values) and an RK4 plant under a held torque.
+"""The two-link arm of eq. (23) as a simulated plant: RK4 under a held torque, compiled.
 
-:class:`TwoLinkModel` satisfies ``ftde_control.core.RigidBodyModel``, so it also serves as
-FIDC's nominal model (with :data:`TABLE1_NOMINAL`) and for the (A5) check of M̄.
+The arm's parameters and its pure-Python model (:class:`ftde_control.models.TwoLinkModel`,
+FIDC's nominal model) live in the controller package; this plant integrates the same
+equations from the model's :attr:`~ftde_control.models.TwoLinkModel.constants`, and a test
+holds the compiled kernels equal to the model.
 
 The forward dynamics and the RK4 step are compiled with numba: they are the inner loop of
 every offline run (4 evaluations per 1 ms step), where CPython spent ~4 µs a step on a
@@ -23,50 +25,9 @@ from typing import List, Sequence, Tuple
 import numpy as np
 from numba import float64, int64, njit, types
 
+from ftde_control.models.two_link import TABLE1_ACTUAL, TwoLinkModel, TwoLinkParameters
+
 from .base import PlantError
-
-
-class ModelError(PlantError):
-    """Invalid arm parameters."""
-
-
-@dataclass(frozen=True)
-class TwoLinkParameters:
-    """Point-mass two-link arm of eq. (23) (Feng, Yu & Man 2002; the paper's Table 1).
-
-    Attributes:
-        r1, r2: link lengths, m.
-        J1, J2: rotor-like inertias added to the diagonal of M, kg·m².
-        m1, m2: point masses at the link ends, kg.
-        gravity: gravitational acceleration along -y of the plane of motion, m/s²;
-            0 reproduces eq. (23), which has no gravity term (a horizontal arm).
-    """
-
-    r1: float
-    r2: float
-    J1: float
-    J2: float
-    m1: float
-    m2: float
-    gravity: float = 0.0
-
-    def __post_init__(self) -> None:
-        for name in ('r1', 'r2', 'm1', 'm2'):
-            if not getattr(self, name) > 0.0:
-                raise ModelError(f'{name} must be > 0, got {getattr(self, name)!r}')
-        for name in ('J1', 'J2', 'gravity'):
-            if not getattr(self, name) >= 0.0:
-                raise ModelError(f'{name} must be >= 0, got {getattr(self, name)!r}')
-
-
-#: Table 1, "Actual values": the plant.
-TABLE1_ACTUAL = TwoLinkParameters(r1=1.0, r2=0.8, J1=5.0, J2=5.0, m1=0.5, m2=1.5)
-#: Table 1, "Nominal values": what FIDC believes.
-TABLE1_NOMINAL = TwoLinkParameters(r1=1.2, r2=0.9, J1=4.5, J2=5.1, m1=0.6, m2=1.3)
-
-
-#: (m11 at q2 = π/2, m12 at q2 = π/2, m22, m2 r1 r2, (m1+m2) g r1, m2 g r2): what eq. (23) needs
-ModelConstants = Tuple[float, float, float, float, float, float]
 
 # Explicit signatures compile (or load from the cache) at import, so no step pays for it later.
 _PAIR, _TRIPLE, _QUAD = (
@@ -119,14 +80,6 @@ def _forward_dynamics(constants, q1, q2, dq1, dq2, f1, f2):
     r1, r2 = f1 - h1, f2 - h2
     det = m11 * m22 - m12 * m12
     return (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
-
-
-@njit(_PAIR(_CONSTANTS, float64, float64, float64, float64, float64, float64), **_KERNEL)
-def _inverse_dynamics(constants, q1, q2, dq1, dq2, ddq1, ddq2):
-    """``τ = M q̈ + C q̇ + G`` of eq. (23) (plain floats)."""
-    m11, m12, m22 = _inertia(constants, q2)
-    h1, h2 = _bias(constants, q1, q2, dq1, dq2)
-    return m11 * ddq1 + m12 * ddq2 + h1, m12 * ddq1 + m22 * ddq2 + h2
 
 
 @njit(
@@ -191,63 +144,6 @@ def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):
         v1 += sixth * (a11 + 2.0 * a21 + 2.0 * a31 + a41)
         v2 += sixth * (a12 + 2.0 * a22 + 2.0 * a32 + a42)
     return (q1, q2, v1, v2), (start1, start2)
-
-
-class TwoLinkModel:
-    """Eq. (23) for given parameters, plus the gravity term ``G(q)`` of point masses.
-
-    ``m11 = (m1+m2) r1² + m2 r2² + 2 m2 r1 r2 cos q2 + J1``, ``m12 = m2 r2² + m2 r1 r2 cos q2``,
-    ``m22 = m2 r2² + J2``, ``b = m2 r1 r2 sin q2``, ``C = [[-2b q̇2, -b q̇2], [b q̇1, 0]]``, and
-    with gravity g (q1 measured from the horizontal):
-    ``G = [(m1+m2) g r1 cos q1 + m2 g r2 cos(q1+q2), m2 g r2 cos(q1+q2)]``.
-    """
-
-    n_joints = 2
-
-    def __init__(self, parameters: TwoLinkParameters) -> None:
-        self.parameters = parameters
-        p = parameters
-        self.constants: ModelConstants = (
-            (p.m1 + p.m2) * p.r1**2 + p.m2 * p.r2**2 + p.J1,  # m11 without its cos q2 term
-            p.m2 * p.r2**2,  # m12 without its cos q2 term
-            p.m2 * p.r2**2 + p.J2,  # m22
-            p.m2 * p.r1 * p.r2,  # the coupling m2 r1 r2
-            (p.m1 + p.m2) * p.gravity * p.r1,
-            p.m2 * p.gravity * p.r2,
-        )
-
-    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        m11, m12, m22 = _inertia(self.constants, float(q[1]))
-        return np.array([[m11, m12], [m12, m22]])
-
-    def coriolis_vector(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-        return np.array(_coriolis(self.constants, float(q[1]), float(dq[0]), float(dq[1])))
-
-    def gravity_vector(self, q: np.ndarray) -> np.ndarray:
-        return np.array(_gravity(self.constants, float(q[0]), float(q[1])))
-
-    def forward_dynamics_scalar(
-        self, q1: float, q2: float, dq1: float, dq2: float, f1: float, f2: float
-    ) -> tuple:
-        """q̈ for generalized force ``f`` (τ + τ_d), in plain floats (rad, rad/s, N·m -> rad/s²).
-
-        Solves ``M q̈ = f − C q̇ − G`` by the explicit 2×2 inverse; returns (q̈1, q̈2).
-        """
-        return _forward_dynamics(self.constants, q1, q2, dq1, dq2, f1, f2)
-
-    def inverse_dynamics(
-        self, q: Sequence[float], dq: Sequence[float], ddq: Sequence[float]
-    ) -> Tuple[float, float]:
-        """``τ = M(q) q̈ + C(q, q̇) q̇ + G(q)`` (N·m) for sequences of 2 floats: FIDC's hot path."""
-        return _inverse_dynamics(
-            self.constants,
-            float(q[0]),
-            float(q[1]),
-            float(dq[0]),
-            float(dq[1]),
-            float(ddq[0]),
-            float(ddq[1]),
-        )
 
 
 @dataclass(frozen=True)
@@ -368,8 +264,14 @@ class TwoLinkPlant:
         q1, q2, dq1, dq2 = self._state
         d = self.disturbance_model
         return np.array(
-            self.model.forward_dynamics_scalar(
-                q1, q2, dq1, dq2, float(torque[0]) + d(q1, dq1), float(torque[1]) + d(q2, dq2)
+            _forward_dynamics(
+                self.model.constants,
+                q1,
+                q2,
+                dq1,
+                dq2,
+                float(torque[0]) + d(q1, dq1),
+                float(torque[1]) + d(q2, dq2),
             )
         )
 

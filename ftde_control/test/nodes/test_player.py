@@ -11,7 +11,7 @@ from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
-from ftde_control.demo import find_executable
+from ftde_control.processes import find_executable
 from ftde_msgs_py.bag import BagWriter, read_messages
 from ftde_msgs_py.conversions import (
     joint_state_msg,

@@ -13,8 +13,9 @@ from rclpy.serialization import deserialize_message
 from rosbags.highlevel import AnyReader
 from sensor_msgs.msg import JointState
 
-from ftde_control.demo import find_executable, run_demo
+from ftde_control.processes import find_executable
 from ftde_msgs_py.bag import read_messages
+from ftde_sim.demo import run_demo
 
 
 def _joint_states(bag: Path) -> np.ndarray:
@@ -132,9 +133,9 @@ def test_picked_domain_is_free(monkeypatch):
     from rclpy.context import Context
     from rclpy.node import Node
 
-    from ftde_control import demo
+    from ftde_control import processes
 
-    domain = demo.pick_domain_id(listen_s=0.3)
+    domain = processes.pick_domain_id(listen_s=0.3)
     assert 1 <= domain <= 100
     context = Context()
     rclpy.init(context=context, domain_id=domain)
@@ -146,9 +147,9 @@ def test_picked_domain_is_free(monkeypatch):
             def randint(self, a, b):
                 return domain
 
-        monkeypatch.setattr(demo.random, 'SystemRandom', Always)
-        with pytest.raises(demo.DemoError, match='no free'):
-            demo.pick_domain_id(candidates=2, listen_s=1.0)
+        monkeypatch.setattr(processes.random, 'SystemRandom', Always)
+        with pytest.raises(processes.ProcessError, match='no free'):
+            processes.pick_domain_id(candidates=2, listen_s=1.0)
     finally:
         squatter.destroy_node()
         rclpy.try_shutdown(context=context)

@@ -9,9 +9,8 @@ import pytest
 
 from ftde_control.config import DEFAULTS, build_config, controller_parameters
 from ftde_control.core import ParameterError
-from ftde_control.demo import INERTIA_BAR
 
-CONFIG = Path(__file__).resolve().parents[2] / 'config'
+CONFIG = Path(__file__).resolve().parents[3] / 'config'
 
 
 def _controller_params(name):
@@ -34,14 +33,6 @@ def test_shipped_files_are_valid_and_complete(name):
     assert set(params) <= set(DEFAULTS)
     config = build_config(params)
     assert config.reference_type == 'sine'
-
-
-def test_pybullet_file_and_demo_use_the_same_m_bar():
-    params = _controller_params('controller_pybullet.yaml')
-    assert params['inertia_bar'] == INERTIA_BAR['pybullet']
-    np.testing.assert_array_equal(
-        build_config(params).law_kwargs['inertia_bar'], [[12.0, 5.5], [5.5, 5.5]]
-    )
 
 
 def test_paper_file_states_the_defaults():

@@ -1,6 +1,10 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""Fixtures for tests over real DDS: a private ROS domain per test, and helpers to spin."""
+"""Pytest fixtures for tests over real DDS: a private ROS domain per test, and a spin helper.
+
+The three packages' test suites share these; a package's ``test/conftest.py`` imports the
+fixtures it uses (``from ftde_msgs_py.testing import domain_id, ...``).
+"""
 
 import random
 import time

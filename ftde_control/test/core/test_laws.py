@@ -16,7 +16,7 @@ from ftde_control.core import (
     ft_hinf_acceleration,
 )
 from ftde_control.core import make_controller as _make_controller
-from ftde_sim.plants import TABLE1_NOMINAL, TwoLinkModel
+from ftde_control.models import TABLE1_NOMINAL, TwoLinkModel
 
 LAWS = ('ft_tde', 'ft_tde_ob', 'fidc', 'tdc')
 
@@ -367,7 +367,7 @@ def test_fidc_uses_a_models_inverse_dynamics_and_agrees_with_composing_m_c_g():
             self.mass_matrix, self.coriolis_vector = model.mass_matrix, model.coriolis_vector
             self.gravity_vector = model.gravity_vector
 
-    from ftde_sim.plants import TwoLinkParameters
+    from ftde_control.models import TwoLinkParameters
 
     model = TwoLinkModel(TwoLinkParameters(**{**TABLE1_NOMINAL.__dict__, 'gravity': 9.81}))
     fast, composed = (

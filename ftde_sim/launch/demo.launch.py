@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Simulated arm, controller and recorder, for users with a full ROS 2 Jazzy install.
 
-    ros2 launch ftde_control demo.launch.py backend:=pybullet law:=ft_tde_ob
+    ros2 launch ftde_sim demo.launch.py backend:=pybullet law:=ft_tde_ob
 
 (This machine has no `launch`; `ftde demo` starts the same three nodes as processes.)
 """

@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The PyBullet arm: real torque control, its mass matrix against eq. (23), and (A5) for its M̄."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -13,8 +15,9 @@ from ftde_control.core import (
     paper_reference,
     tde_contraction,
 )
-from ftde_control.demo import INERTIA_BAR
-from ftde_sim.plants import TABLE1_ACTUAL, PaperDisturbance, PlantError, PybulletArm, TwoLinkModel
+from ftde_control.models import TABLE1_ACTUAL, TwoLinkModel
+from ftde_sim.demo import INERTIA_BAR
+from ftde_sim.plants import PaperDisturbance, PlantError, PybulletArm
 
 
 @pytest.fixture
@@ -125,3 +128,10 @@ def test_any_urdf_three_joints_with_gravity(tmp_path):
         arm.close()
     assert metrics['response_time_s'] < 0.5
     assert max(metrics['steady_max_abs_error_rad']) < 1e-3
+
+
+def test_pybullet_config_file_and_demo_use_the_same_m_bar():
+    from ftde_control.config import controller_parameters
+
+    config = Path(__file__).resolve().parents[2] / 'config' / 'controller_pybullet.yaml'
+    assert controller_parameters(config)['inertia_bar'] == INERTIA_BAR['pybullet']

@@ -24,7 +24,7 @@ from ftde_msgs_py.bag import BagWriter, read_messages
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 SAMPLE = REPO / 'bags' / 'paper_pybullet_1s'
 BIN = Path(sys.executable).parent
 
@@ -142,7 +142,7 @@ def test_bag_without_controller_state_is_a_clear_error(tmp_path):
 
 def test_sigkilled_recorder_bag_is_recovered(tmp_path):
     """A recorder killed with SIGKILL leaves no summary and no metadata.yaml: recover keeps every complete chunk."""
-    from ftde_control.demo import find_executable
+    from ftde_control.processes import find_executable
 
     domain = 90 + os.getpid() % 10
     bag = tmp_path / 'killed'

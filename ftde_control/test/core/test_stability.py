@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ftde_control.core import PAPER_TWO_LINK_INERTIA_BAR, configuration_grid, tde_contraction
-from ftde_sim.plants import TABLE1_ACTUAL, TwoLinkModel
+from ftde_control.models import TABLE1_ACTUAL, TwoLinkModel
 
 
 def test_default_inertia_bar_satisfies_a5_over_the_whole_circle():

@@ -14,7 +14,7 @@ from rclpy.context import Context
 from rosbags.highlevel import AnyReader
 from sensor_msgs.msg import JointState
 
-from ftde_control.demo import find_executable
+from ftde_control.processes import find_executable
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS
 

@@ -9,9 +9,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from ftde_control.analysis import compute_metrics, simulate
-from ftde_control.analysis.reproduce import run_paper_scenario
 from ftde_control.core import FtHinfGains, SineReference, make_controller, paper_reference
 from ftde_sim.plants import paper_two_link_plant
+from ftde_sim.reproduce import run_paper_scenario
 
 
 @pytest.fixture(scope='module')

@@ -11,14 +11,15 @@ from typing import Dict, Optional, Sequence, Tuple
 
 import yaml
 
-from ftde_sim.plants import TABLE1_NOMINAL, TwoLinkModel, paper_two_link_plant
+from ftde_control.analysis.metrics import RunRecord, compute_metrics
+from ftde_control.analysis.simulate import simulate
+from ftde_control.core.errors import ParameterError
+from ftde_control.core.laws import make_controller
+from ftde_control.core.params import FtHinfGains
+from ftde_control.core.references import paper_reference
+from ftde_control.models import TABLE1_NOMINAL, TwoLinkModel
 
-from ..core.errors import ParameterError
-from ..core.laws import make_controller
-from ..core.params import FtHinfGains
-from ..core.references import paper_reference
-from .metrics import RunRecord, compute_metrics
-from .simulate import simulate
+from .plants import paper_two_link_plant
 
 PAPER_LAWS = ('ft_tde', 'ft_tde_ob', 'fidc')
 
@@ -80,30 +81,6 @@ def run_paper_scenario(
     return records, wall
 
 
-def metrics_table(metrics: Dict[str, Dict[str, object]]) -> str:
-    """A fixed-width text table of the metrics, one row per law."""
-
-    def fmt(value, spec='.3g'):
-        if value is None:
-            return 'n/a'
-        if isinstance(value, list):
-            return ' / '.join(format(v, spec) for v in value)
-        return format(value, spec)
-
-    header = (
-        f'{"law":<10} {"response (s)":>12} {"steady max |e| (rad)":>22} {"RMS e, t>=1s (rad)":>22} '
-        f'{"peak |tau| (N m)":>18} {"L2 ratio":>9}'
-    )
-    rows = [header, '-' * len(header)]
-    for law, m in metrics.items():
-        rows.append(
-            f'{law:<10} {fmt(m["response_time_s"], ".3f"):>12} {fmt(m["steady_max_abs_error_rad"]):>22} '
-            f'{fmt(m["rms_error_rad"]):>22} {fmt(m["peak_torque_nm"], ".4g"):>18} '
-            f'{fmt(m["dissipation_ratio"], ".3g"):>9}'
-        )
-    return '\n'.join(rows)
-
-
 def reproduce(
     out_dir: Path,
     duration: float = 5.0,
@@ -119,7 +96,9 @@ def reproduce(
     Returns:
         (metrics keyed by law, wall-clock seconds per simulated second of each run).
     """
-    from .plots import write_paper_figures  # matplotlib only when figures are wanted
+    from ftde_control.analysis.plots import (
+        write_paper_figures,  # matplotlib only when figures are wanted
+    )
 
     records, wall = run_paper_scenario(PAPER_LAWS, duration, rate_hz, law_parameters)
     gains = FtHinfGains(2)

@@ -13,11 +13,9 @@ from __future__ import annotations
 
 import json
 import os
-import random
 import shutil
 import signal
 import subprocess
-import sys
 import threading
 import time
 from pathlib import Path
@@ -25,6 +23,8 @@ from typing import Dict, List, Optional
 
 import numpy as np
 import yaml
+
+from ftde_control.processes import find_executable, pick_domain_id
 
 #: M̄ per backend. The PyBullet arm's M(q) is not eq. (23)'s (link 2's inertia J2 also enters
 #: m11 and m12), and the paper arm's default M̄ violates (A5) on it (‖I − M⁻¹M̄‖ = 2.2): this full
@@ -34,50 +34,6 @@ INERTIA_BAR = {'analytic': [7.5, 0.0, 0.0, 6.5], 'pybullet': [12.0, 5.5, 5.5, 5.
 
 class DemoError(RuntimeError):
     """The demo could not run (an executable missing, a node failing to start)."""
-
-
-def find_executable(package: str, name: str) -> str:
-    """The executable as ``ros2 run`` finds it (``<prefix>/lib/<package>/<name>``), else next to python."""
-    prefixes = [p for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p] + [
-        sys.prefix
-    ]
-    for prefix in prefixes:
-        candidate = Path(prefix) / 'lib' / package / name
-        if candidate.is_file() and os.access(candidate, os.X_OK):
-            return str(candidate)
-    found = shutil.which(name, path=str(Path(sys.executable).parent)) or shutil.which(name)
-    if found is None:
-        raise DemoError(
-            f'cannot find executable {name} of {package}; run `make venv` or source a colcon install'
-        )
-    return found
-
-
-def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> int:
-    """A ROS_DOMAIN_ID in 1..100 in which no other node is seen within ``listen_s`` seconds."""
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.node import Node
-
-    generator = random.SystemRandom()
-    domain = generator.randint(1, 100)
-    for _ in range(candidates):
-        context = Context()
-        rclpy.init(context=context, domain_id=domain)
-        node = Node('ftde_demo_probe', context=context)
-        try:
-            deadline = time.monotonic() + listen_s
-            others = []
-            while time.monotonic() < deadline and not others:
-                time.sleep(0.05)
-                others = [name for name in node.get_node_names() if name != 'ftde_demo_probe']
-        finally:
-            node.destroy_node()
-            rclpy.try_shutdown(context=context)
-        if not others:
-            return domain
-        domain = generator.randint(1, 100)
-    raise DemoError(f'no free ROS_DOMAIN_ID found in {candidates} tries')
 
 
 def write_params(out: Path, backend: str, law: str, duration: float, mode: str, bag: Path) -> Path:
@@ -162,9 +118,9 @@ def run_demo(
     show_progress: bool = True,
 ) -> dict:
     """Run the three nodes, analyse the bag; returns a summary with metrics and exit codes."""
-    from .analysis.bags import load_run
-    from .analysis.metrics import compute_metrics
-    from .analysis.plots import overview_figure, plt
+    from ftde_control.analysis.bags import load_run
+    from ftde_control.analysis.metrics import compute_metrics
+    from ftde_control.analysis.plots import overview_figure, plt
 
     out.mkdir(parents=True, exist_ok=True)
     bag = out / 'bag'

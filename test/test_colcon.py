@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[1]
 PACKAGES = ('ftde_msgs_py', 'ftde_sim', 'ftde_control')
 EXECUTABLES = {
     'ftde_control': ('controller', 'recorder', 'player', 'ftde'),
@@ -47,7 +47,7 @@ def test_build_installs_executables_config_and_urdf(workspace):
         install / 'ftde_control' / 'share' / 'ftde_control' / 'config' / 'controller.yaml'
     ).is_file()
     assert (
-        install / 'ftde_control' / 'share' / 'ftde_control' / 'launch' / 'demo.launch.py'
+        install / 'ftde_sim' / 'share' / 'ftde_sim' / 'launch' / 'demo.launch.py'
     ).is_file()
     assert (install / 'ftde_sim' / 'share' / 'ftde_sim' / 'urdf' / 'two_link.urdf').is_file()
     for package in PACKAGES:

@@ -8,40 +8,14 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from ftde_control.models import TABLE1_ACTUAL, TwoLinkModel, TwoLinkParameters
 from ftde_sim.plants import (
     NO_DISTURBANCE,
-    TABLE1_ACTUAL,
-    ModelError,
     PaperDisturbance,
     PlantError,
-    TwoLinkModel,
-    TwoLinkParameters,
     TwoLinkPlant,
     paper_two_link_plant,
 )
-
-
-def test_mass_matrix_table1_at_straight_arm():
-    # m11 = 2·1 + 1.5·0.64 + 2·1.5·0.8 + 5 = 10.36, m12 = 0.96 + 1.2 = 2.16, m22 = 0.96 + 5 = 5.96
-    np.testing.assert_allclose(
-        TwoLinkModel(TABLE1_ACTUAL).mass_matrix(np.zeros(2)), [[10.36, 2.16], [2.16, 5.96]]
-    )
-
-
-def test_coriolis_vector_is_eq_23():
-    q, dq = np.array([0.0, 0.5]), np.array([1.5, -2.0])
-    b = 1.5 * 1.0 * 0.8 * math.sin(0.5)
-    c_matrix = np.array([[-2 * b * dq[1], -b * dq[1]], [b * dq[0], 0.0]])
-    np.testing.assert_allclose(TwoLinkModel(TABLE1_ACTUAL).coriolis_vector(q, dq), c_matrix @ dq)
-
-
-def test_gravity_of_point_masses():
-    params = TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': 9.81})
-    g = TwoLinkModel(params).gravity_vector(np.zeros(2))
-    np.testing.assert_allclose(g, [2.0 * 9.81 * 1.0 + 1.5 * 9.81 * 0.8, 1.5 * 9.81 * 0.8])
-    np.testing.assert_allclose(
-        TwoLinkModel(TABLE1_ACTUAL).gravity_vector(np.array([0.3, 0.1])), [0.0, 0.0]
-    )
 
 
 def test_free_motion_conserves_kinetic_energy():
@@ -60,7 +34,7 @@ def test_free_motion_conserves_kinetic_energy():
 
 
 def test_rk4_matches_dop853_under_held_torque():
-    """Piecewise-constant torque for 1 s: RK4 with substeps against scipy at tight tolerance."""
+    """Piecewise-constant torque for 1 s: compiled RK4 against scipy on the pure-Python model."""
     plant = paper_two_link_plant()
     model, disturbance = plant.model, PaperDisturbance()
     rng = np.random.default_rng(3)
@@ -70,7 +44,7 @@ def test_rk4_matches_dop853_under_held_torque():
 
         def rhs(_t, s, tau=tau):
             f = tau + np.array([disturbance(s[0], s[2]), disturbance(s[1], s[3])])
-            return [s[2], s[3], *model.forward_dynamics_scalar(s[0], s[1], s[2], s[3], f[0], f[1])]
+            return [s[2], s[3], *model.forward_dynamics(s[:2], s[2:], f)]
 
         state = solve_ivp(rhs, (0.0, 1e-3), state, method='DOP853', rtol=1e-12, atol=1e-13).y[:, -1]
         plant.step(tau, 1e-3)
@@ -118,11 +92,6 @@ def test_invalid_inputs_are_refused():
     np.testing.assert_array_equal(plant.position, [0.2, 0.2])  # nothing changed
 
 
-def test_model_parameters_validated():
-    with pytest.raises(ModelError, match='m2'):
-        TwoLinkParameters(r1=1.0, r2=0.8, J1=5.0, J2=5.0, m1=0.5, m2=0.0)
-
-
 def test_closed_loop_result_does_not_depend_on_the_integration_step():
     """The plant's accuracy is set by max_step, not by the controller: 1 ms vs 0.1 ms substeps."""
     from ftde_control.analysis import simulate
@@ -168,16 +137,6 @@ def test_step_floats_is_step_on_lists():
         floats.step_floats([math.inf, 0.0], 1e-3)
 
 
-def test_inverse_dynamics_is_m_ddq_plus_c_dq_plus_g():
-    model = TwoLinkModel(TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': 9.81}))
-    q, dq, ddq = np.array([0.4, -1.1]), np.array([1.5, -2.0]), np.array([-3.0, 7.0])
-    expected = model.mass_matrix(q) @ ddq + model.coriolis_vector(q, dq) + model.gravity_vector(q)
-    np.testing.assert_allclose(model.inverse_dynamics(q, dq, ddq), expected, rtol=1e-13)
-    # and it inverts the forward dynamics the plant integrates
-    ddq_back = model.forward_dynamics_scalar(*q, *dq, *model.inverse_dynamics(q, dq, ddq))
-    np.testing.assert_allclose(ddq_back, ddq, rtol=1e-12)
-
-
 _INTERPRETED_RUN = """
 import json, types, numpy as np
 from ftde_sim.plants import paper_two_link_plant, two_link
@@ -214,3 +173,18 @@ def test_the_compiled_arm_is_the_same_python_run_interpreted():
     np.testing.assert_allclose(accelerations, interpreted['a'], rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(plant.position, interpreted['q'], rtol=1e-12)
     np.testing.assert_allclose(plant.velocity, interpreted['dq'], rtol=1e-12)
+
+
+def test_plant_integrates_the_controller_packages_model():
+    """The compiled kernels and ftde_control's pure-Python eq. (23) give the same q̈."""
+    parameters = TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': 9.81})
+    plant = TwoLinkPlant(parameters, NO_DISTURBANCE)
+    model = TwoLinkModel(parameters)
+    rng = np.random.default_rng(5)
+    for q, dq, tau in zip(
+        rng.uniform(-3, 3, (50, 2)), rng.uniform(-5, 5, (50, 2)), rng.uniform(-50, 50, (50, 2))
+    ):
+        plant.reset(q, dq)
+        np.testing.assert_allclose(
+            plant.acceleration(tau), model.forward_dynamics(q, dq, tau), rtol=1e-13, atol=1e-12
+        )

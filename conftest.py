@@ -1,0 +1,14 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""Repository-wide pytest set-up for `make test`, which runs every package's tests in one go.
+
+pytest's importlib mode names a test module after its path from here: ``ftde_control/test/
+core/test_laws.py`` becomes ``ftde_control.test.core.test_laws``, and it registers a stand-in
+for any parent module not yet imported, which would shadow the real ``ftde_control``. Importing
+the three packages first keeps the real ones. (``colcon test`` runs each package's tests from
+inside the package, where this does not arise.)
+"""
+
+import ftde_control  # noqa: F401
+import ftde_msgs_py  # noqa: F401
+import ftde_sim  # noqa: F401

@@ -1,0 +1,63 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""Starting ftde's nodes as processes: executables found as ``ros2 run`` finds them, a free domain.
+
+Used by ``ftde demo`` (in ``ftde_sim``), the benchmarks and the tests over real DDS.
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import shutil
+import sys
+import time
+from pathlib import Path
+
+
+class ProcessError(RuntimeError):
+    """An executable cannot be found, or no free ROS domain is left."""
+
+
+def find_executable(package: str, name: str) -> str:
+    """The executable as ``ros2 run`` finds it (``<prefix>/lib/<package>/<name>``), else next to python."""
+    prefixes = [p for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p] + [
+        sys.prefix
+    ]
+    for prefix in prefixes:
+        candidate = Path(prefix) / 'lib' / package / name
+        if candidate.is_file() and os.access(candidate, os.X_OK):
+            return str(candidate)
+    found = shutil.which(name, path=str(Path(sys.executable).parent)) or shutil.which(name)
+    if found is None:
+        raise ProcessError(
+            f'cannot find executable {name} of {package}; run `make venv` or source a colcon install'
+        )
+    return found
+
+
+def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> int:
+    """A ROS_DOMAIN_ID in 1..100 in which no other node is seen within ``listen_s`` seconds."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+
+    generator = random.SystemRandom()
+    domain = generator.randint(1, 100)
+    for _ in range(candidates):
+        context = Context()
+        rclpy.init(context=context, domain_id=domain)
+        node = Node('ftde_demo_probe', context=context)
+        try:
+            deadline = time.monotonic() + listen_s
+            others = []
+            while time.monotonic() < deadline and not others:
+                time.sleep(0.05)
+                others = [name for name in node.get_node_names() if name != 'ftde_demo_probe']
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown(context=context)
+        if not others:
+            return domain
+        domain = generator.randint(1, 100)
+    raise ProcessError(f'no free ROS_DOMAIN_ID found in {candidates} tries')
