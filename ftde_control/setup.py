@@ -23,7 +23,7 @@ setup(
     ],
     # the non-ROS Python distributions this package imports (test/test_dependencies.py checks)
     install_requires=['setuptools', 'numpy', 'PyYAML', 'matplotlib'],
-    extras_require={'test': ['pytest', 'scipy', 'rosbags', 'mcap']},
+    extras_require={'test': ['pytest', 'rosbags', 'mcap']},
     zip_safe=True,
     maintainer='ftde developers',
     maintainer_email='ftde@example.com',

@@ -20,6 +20,7 @@
   <exec_depend>python3-mcap</exec_depend>
   <!-- python3-mcap, python3-rosbags: the PyPI packages mcap and rosbags (no rosdep key yet) -->
 
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-rosbags</test_depend>
 

@@ -148,7 +148,7 @@ class ArmSimNode(Node):
         self._applied = np.zeros(self.plant.n_joints)
         self._state_pub = self.create_publisher(JointState, topics.JOINT_STATES, STATE_QOS)
         self._clock_pub = self.create_publisher(Clock, topics.CLOCK, CLOCK_QOS)
-        self._truth_pub = self.create_publisher(Float64MultiArray, '~/ground_truth', STATE_QOS)
+        self._truth_pub = self.create_publisher(Float64MultiArray, topics.GROUND_TRUTH, STATE_QOS)
         self._labels = (
             ['t']
             + [f'ddq:{n}' for n in self.joint_names]

@@ -25,6 +25,7 @@ import numpy as np
 import yaml
 
 from ftde_control.processes import find_executable, pick_domain_id
+from ftde_msgs_py import topics
 
 #: M̄ per backend. The PyBullet arm's M(q) is not eq. (23)'s (link 2's inertia J2 also enters
 #: m11 and m12), and the paper arm's default M̄ violates (A5) on it (‖I − M⁻¹M̄‖ = 2.2): this full
@@ -148,7 +149,7 @@ def run_demo(
             out / 'controller.log',
         )
         # the simulation starts only once the recorder sees the controller's topics (nothing lost)
-        for topic in ('/effort_controller/commands', '/controller/state'):
+        for topic in (topics.EFFORT_COMMANDS, topics.CONTROLLER_STATE_RESOLVED):
             _wait_for(processes['recorder'], f'recorder matched {topic}', 20.0)
         processes['arm_sim'] = _Process(
             'arm_sim', [find_executable('ftde_sim', 'arm_sim')] + args, env, out / 'arm_sim.log'

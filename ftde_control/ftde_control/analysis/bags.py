@@ -19,15 +19,16 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
+from ftde_msgs_py import topics
 from ftde_msgs_py.bag import BagError, read_messages
 from ftde_msgs_py.conversions import labels_of, time_to_seconds
 
 from ..core.errors import ParameterError
 from .metrics import RunRecord
 
-STATE_TOPIC = '/controller/state'
-JOINT_STATES_TOPIC = '/joint_states'
-GROUND_TRUTH_TOPIC = '/arm_sim/ground_truth'
+STATE_TOPIC = topics.CONTROLLER_STATE_RESOLVED
+JOINT_STATES_TOPIC = topics.JOINT_STATES
+GROUND_TRUTH_TOPIC = topics.GROUND_TRUTH_RESOLVED
 
 
 def _labelled_rows(messages: List[Float64MultiArray]) -> Dict[str, np.ndarray]:

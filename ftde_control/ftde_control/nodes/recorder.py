@@ -32,22 +32,9 @@ from ftde_msgs_py.qos import RECORDER_QOS
 
 from . import init_with_stop_signals
 
-DEFAULT_TOPICS = [
-    default_topics.JOINT_STATES,
-    default_topics.EFFORT_COMMANDS,
-    '/controller/state',
-    '/arm_sim/ground_truth',
-    default_topics.CLOCK,
-]
+DEFAULT_TOPICS = list(default_topics.RECORDED_BY_DEFAULT)
 #: types of ftde's own topics, subscribed at start-up so that nothing is lost to discovery
-KNOWN_TYPES = {
-    default_topics.JOINT_STATES: 'sensor_msgs/msg/JointState',
-    default_topics.EFFORT_COMMANDS: 'std_msgs/msg/Float64MultiArray',
-    '/controller/state': 'std_msgs/msg/Float64MultiArray',
-    '/arm_sim/ground_truth': 'std_msgs/msg/Float64MultiArray',
-    default_topics.CLOCK: 'rosgraph_msgs/msg/Clock',
-    default_topics.DIAGNOSTICS: 'diagnostic_msgs/msg/DiagnosticArray',
-}
+KNOWN_TYPES = default_topics.MESSAGE_TYPES
 
 
 def message_class(type_name: str):

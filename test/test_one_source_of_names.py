@@ -1,0 +1,57 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""Topic names are written once, in ftde_msgs_py.topics; everything else uses the constants."""
+
+import ast
+from pathlib import Path
+
+from ftde_msgs_py import topics
+
+REPO = Path(__file__).resolve().parents[1]
+SOURCE_ROOTS = ('ftde_msgs_py', 'ftde_control', 'ftde_sim', 'test', 'benchmarks')
+DEFINITION = REPO / 'ftde_msgs_py' / 'ftde_msgs_py' / 'topics.py'
+
+
+def product_topic_names():
+    names = {
+        value for key, value in vars(topics).items() if key.isupper() and isinstance(value, str)
+    }
+    names -= {topics.CONTROLLER_NODE, topics.ARM_SIM_NODE}
+    return names | set(topics.MESSAGE_TYPES)
+
+
+def literal_topic_names(path: Path, names):
+    """(line, text) of every string constant in ``path`` that is one of ``names``."""
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in names:
+            found.append((node.lineno, node.value))
+    return found
+
+
+def python_files():
+    for root in SOURCE_ROOTS:
+        for path in sorted((REPO / root).rglob('*.py')):
+            if path != DEFINITION and not {'build', 'install', 'log'} & set(path.parts):
+                yield path
+
+
+def test_the_names_are_all_known():
+    names = product_topic_names()
+    assert {'/joint_states', '/effort_controller/commands', '/controller/state', '~/state'} <= names
+
+
+def test_no_topic_literal_outside_the_topics_module():
+    names = product_topic_names()
+    offenders = [
+        f'{path.relative_to(REPO)}:{line}: {text!r}'
+        for path in python_files()
+        for line, text in literal_topic_names(path, names)
+    ]
+    assert not offenders, 'use ftde_msgs_py.topics instead of:\n' + '\n'.join(offenders)
+
+
+def test_the_check_finds_a_literal(tmp_path):
+    sample = tmp_path / 'node.py'
+    sample.write_text("pub = node.create_publisher(T, '/joint_states', 10)\n")
+    assert literal_topic_names(sample, product_topic_names()) == [(1, '/joint_states')]

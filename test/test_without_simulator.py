@@ -1,0 +1,229 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""A controller computer: ftde_msgs_py and ftde_control with their declared dependencies only.
+
+The test builds a venv holding exactly the distributions that the two packages declare
+(package.xml and setup.py, closed over their own requirements) — files linked from this venv,
+so no download — and checks that pybullet, numba and ftde_sim are not importable there. In it,
+the controller, recorder and player run over real DDS, and ``ftde analyze`` and ``ftde rerun``
+work on the sample bag; ``ftde demo`` says which package it needs.
+"""
+
+import importlib.metadata as metadata
+import os
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ElementTree
+from pathlib import Path
+
+import pytest
+from packaging.requirements import Requirement
+
+from ftde_msgs_py import topics
+from ftde_msgs_py.bag import read_messages
+from ftde_msgs_py.testing import private_domain_id
+
+REPO = Path(__file__).resolve().parents[1]
+PACKAGES = ('ftde_msgs_py', 'ftde_control')
+SIMULATOR = ('pybullet', 'numba', 'llvmlite', 'ftde-sim', 'ftde_sim')
+#: what an rclpy process needs beyond its imports: the bootstrap that sets LD_LIBRARY_PATH for
+#: the ROS wheels, and one RMW implementation (ros-jazzy-rclpy[fastrtps] in requirements.txt)
+RUNTIME = ('ros-wheels-bootstrapper', 'ros-rmw-fastrtps-cpp')
+
+
+def _canonical(name: str) -> str:
+    return name.lower().replace('_', '-')
+
+
+def declared_distributions(package: str) -> set:
+    """The distributions providing what ``package`` declares for running (not testing)."""
+    root = ElementTree.parse(REPO / package / 'package.xml').getroot()
+    keys = {element.text for element in root.iter('exec_depend')}
+    providers = metadata.packages_distributions()
+    names = set()
+    for key in keys - set(PACKAGES):
+        module = key.removeprefix('python3-')
+        found = providers.get(module) or providers.get(key)
+        assert found, f'{package} declares {key}, which nothing installed here provides'
+        names.update(found)
+    return names
+
+
+def requirement_closure(roots) -> set:
+    """``roots`` and everything they require (no extras), as installed distributions."""
+    seen, todo = set(), [_canonical(r) for r in roots]
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        for text in metadata.distribution(name).requires or []:
+            requirement = Requirement(text)
+            if requirement.marker is None or requirement.marker.evaluate({'extra': ''}):
+                todo.append(_canonical(requirement.name))
+    return seen
+
+
+def link_distribution(name: str, prefix: Path) -> None:
+    """Symlink every file of an installed distribution into the venv at ``prefix``."""
+    for file in metadata.distribution(name).files or []:
+        source = Path(metadata.distribution(name).locate_file(file)).resolve()
+        if not source.is_file():
+            continue
+        relative = source.relative_to(Path(sys.prefix).resolve())
+        target = prefix / relative
+        target.parent.mkdir(parents=True, exist_ok=True)
+        if not target.exists():
+            target.symlink_to(source)
+
+
+@pytest.fixture(scope='module')
+def controller_venv(tmp_path_factory):
+    prefix = tmp_path_factory.mktemp('controller_computer') / 'venv'
+    subprocess.run(
+        [sys.executable, '-m', 'venv', '--without-pip', str(prefix)], check=True, timeout=120
+    )
+    roots = set(RUNTIME)
+    for package in PACKAGES:
+        roots |= declared_distributions(package)
+    distributions = requirement_closure(roots)
+    assert not distributions & set(SIMULATOR), distributions & set(SIMULATOR)
+    for name in sorted(distributions):
+        link_distribution(name, prefix)
+    # the two packages themselves, from source as `pip install -e` puts them
+    site = prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}'
+    (site / 'site-packages' / 'ftde.pth').write_text(
+        ''.join(f'{REPO / package}\n' for package in PACKAGES)
+    )
+    return prefix
+
+
+def _env(domain_id: int) -> dict:
+    env = {
+        key: value
+        for key, value in os.environ.items()
+        if key not in ('LD_LIBRARY_PATH', '_ROS_WHEELS_BOOTSTRAP_COMPLETE', 'PYTHONPATH')
+    }
+    env['ROS_DOMAIN_ID'] = str(domain_id)
+    return env
+
+
+def _python(venv: Path, *args, timeout=120, **kwargs):
+    return subprocess.run(
+        [str(venv / 'bin' / 'python'), *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=_env(private_domain_id()),
+        cwd=venv,  # not the repository, whose folders would be importable as namespace packages
+        **kwargs,
+    )
+
+
+def test_the_simulator_is_not_there(controller_venv):
+    probe = (
+        'import importlib.util as u, json; '
+        'print(json.dumps({m: u.find_spec(m) is not None for m in '
+        '["pybullet", "numba", "ftde_sim", "ftde_control", "rclpy", "numpy"]}))'
+    )
+    result = _python(controller_venv, '-c', probe)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == (
+        '{"pybullet": false, "numba": false, "ftde_sim": false, '
+        '"ftde_control": true, "rclpy": true, "numpy": true}'
+    )
+
+
+def test_analyze_and_rerun_the_sample_bag(controller_venv, tmp_path):
+    bag = REPO / 'bags' / 'paper_pybullet_1s'
+    params = REPO / 'bags' / 'paper_pybullet_1s.params.yaml'
+    analyze = _python(
+        controller_venv, '-m', 'ftde_control.cli', 'analyze', str(bag), '--out', str(tmp_path / 'a')
+    )
+    assert analyze.returncode == 0, analyze.stderr
+    assert (tmp_path / 'a' / 'metrics.json').is_file()
+    rerun = _python(
+        controller_venv,
+        '-m',
+        'ftde_control.cli',
+        'rerun',
+        str(bag),
+        '--params',
+        str(params),
+        '--out',
+        str(tmp_path / 'r'),
+    )
+    assert rerun.returncode == 0, rerun.stderr
+    assert 'max |recomputed - recorded| = 0 / 0 N·m' in rerun.stdout
+
+
+def test_simulator_commands_name_the_package_they_need(controller_venv):
+    for command in ('demo', 'reproduce'):
+        result = _python(controller_venv, '-m', 'ftde_control.cli', command, '--out', 'x')
+        assert result.returncode == 2
+        assert 'needs the simulator package ftde_sim' in result.stderr
+
+
+def _start(venv: Path, module: str, domain_id: int, *ros_args: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [str(venv / 'bin' / 'python'), '-m', module, '--ros-args', *ros_args],
+        env=_env(domain_id),
+        cwd=venv,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def _stop(process: subprocess.Popen) -> tuple:
+    process.send_signal(signal.SIGINT)
+    try:
+        return process.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        return process.communicate()
+
+
+def test_player_feeds_the_controller_and_the_recorder_records_it(controller_venv, tmp_path):
+    """Play the sample bag's joint states into a controller; record its commands."""
+    domain = private_domain_id()
+    recorded = tmp_path / 'commands'
+    recorder = _start(
+        controller_venv,
+        'ftde_control.nodes.recorder',
+        domain,
+        '-p',
+        f'output:={recorded}',
+        '-p',
+        f'topics:=[{topics.EFFORT_COMMANDS}]',
+    )
+    controller = _start(
+        controller_venv,
+        'ftde_control.nodes.controller',
+        domain,
+        '--params-file',
+        str(REPO / 'config' / 'controller_pybullet.yaml'),
+    )
+    time.sleep(3.0)  # discovery, on a busy machine too
+    player = _start(
+        controller_venv,
+        'ftde_control.nodes.player',
+        domain,
+        '-p',
+        f'bag:={REPO / "bags" / "paper_pybullet_1s"}',
+        '-p',
+        f'topics:=[{topics.JOINT_STATES}]',
+    )
+    try:
+        player_out, player_err = player.communicate(timeout=120)
+    finally:
+        controller_out, controller_err = _stop(controller)
+        recorder_out, recorder_err = _stop(recorder)
+    assert player.returncode == 0, player_err
+    assert controller.returncode == 0, controller_err
+    assert recorder.returncode == 0, recorder_err
+    commands = list(read_messages(recorded))
+    # the player paces the bag's 1 s of 1 kHz joint states; the controller answers most of them
+    assert len(commands) > 200, (len(commands), controller_err[-2000:])
