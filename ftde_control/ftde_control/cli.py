@@ -18,14 +18,14 @@ from typing import Optional, Sequence
 
 from ftde_msgs_py.conversions import ConversionError
 
-from .core.errors import FtdeError
+from .core.errors import FtdeError, ParameterError
 
 
 def _analyze(args: argparse.Namespace) -> int:
     import json
 
     from .analysis.bags import load_run
-    from .analysis.metrics import compute_metrics, metrics_table
+    from .analysis.metrics import compute_metrics, ft_hinf_gains, metrics_table
     from .analysis.plots import error_figure, overview_figure, plt, torque_figure
     from .config import build_config, controller_parameters, inertia_bar_parameter
     from .core.params import PAPER_TWO_LINK_INERTIA_BAR
@@ -33,17 +33,23 @@ def _analyze(args: argparse.Namespace) -> int:
     record = load_run(Path(args.bag), law=args.law)
     n = record.q.shape[1]
     inertia_bar = None
+    config = None
     if args.params:
-        inertia_bar = build_config(controller_parameters(Path(args.params))).law_kwargs.get(
-            'inertia_bar'
-        )
+        config = build_config(controller_parameters(Path(args.params)))
+        if len(config.joints) != n:
+            raise ParameterError(f'{args.params} has {len(config.joints)} joints, the bag {n}')
+        inertia_bar = config.law_kwargs.get('inertia_bar')
         if inertia_bar is None and n == 2:
             inertia_bar = PAPER_TWO_LINK_INERTIA_BAR
     elif args.inertia_bar:
         inertia_bar = inertia_bar_parameter(args.inertia_bar, n)
     if inertia_bar is not None:
         record = load_run(Path(args.bag), inertia_bar, law=args.law)
-    metrics = compute_metrics(record)
+    # z and V of the L2 ratio are the law's: γ, λ1, λ2, L0, L1, ξ of the file (else the paper's)
+    gains = ft_hinf_gains(config.law, config.law_kwargs, n) if config is not None else None
+    metrics = compute_metrics(record, gains)
+    if config is not None and gains is None:
+        metrics['dissipation_ratio'] = None  # (19) bounds the FT-H∞ laws only, not fidc or tdc
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / 'metrics.json').write_text(json.dumps(metrics, indent=2) + '\n')
@@ -159,10 +165,15 @@ def build_parser() -> argparse.ArgumentParser:
     analyze.add_argument('bag', help='bag folder or .mcap file')
     analyze.add_argument('--out', default='out/analyze', help='output folder (default out/analyze)')
     analyze.add_argument(
-        '--params', help='controller parameter file: its M-bar defines w for the L2 metric'
+        '--params',
+        help='controller parameter file of the run: its M-bar defines w, and its law and gains '
+        'z and V, for the L2 ratio',
     )
     analyze.add_argument(
-        '--inertia-bar', nargs='+', type=float, help='M-bar (n diagonal or n*n values) instead'
+        '--inertia-bar',
+        nargs='+',
+        type=float,
+        help="M-bar (n diagonal or n*n values) instead, with the paper's FT gains",
     )
     analyze.add_argument('--law', default='recorded', help='label of the run in tables and figures')
     analyze.set_defaults(handler=_analyze)

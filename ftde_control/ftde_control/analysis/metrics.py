@@ -10,8 +10,8 @@ record does not carry it, never invented.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Dict, Optional
+from dataclasses import dataclass, fields
+from typing import Any, Dict, Mapping, Optional
 
 import numpy as np
 
@@ -119,6 +119,28 @@ def dissipation_ratio(record: RunRecord, gains: FtHinfGains) -> Optional[float]:
     return float(np.trapezoid(z_squared, record.t) / denominator)
 
 
+#: the laws that eq. (19)'s L2-gain bound is about: the finite-time H∞ law with TDE
+FT_HINF_LAWS = ('ft_tde', 'ft_tde_ob')
+
+
+def ft_hinf_gains(law: str, law_kwargs: Mapping[str, Any], n_joints: int) -> Optional[FtHinfGains]:
+    """Return the FT-H∞ gains a law was built with, for :func:`dissipation_ratio`.
+
+    Args:
+        law: the law's name.
+        law_kwargs: its keyword arguments (:attr:`ControllerConfig.law_kwargs` of
+            :func:`ftde_control.config.build_config`); gains it does not set are the paper's.
+        n_joints: number of joints n.
+
+    Returns:
+        The gains, or ``None`` for a law without them (FIDC, TDC): (19) says nothing about it.
+    """
+    if law not in FT_HINF_LAWS:
+        return None
+    names = {f.name for f in fields(FtHinfGains)} - {'n_joints'}
+    return FtHinfGains(n_joints, **{k: v for k, v in law_kwargs.items() if k in names})
+
+
 def compute_metrics(
     record: RunRecord,
     gains: Optional[FtHinfGains] = None,
@@ -126,7 +148,7 @@ def compute_metrics(
     steady_from: float = 2.0,
     rms_from: float = 1.0,
 ) -> Dict[str, object]:
-    """The metrics of the paper comparison for one run.
+    """Compute the metrics of the paper comparison for one run.
 
     Args:
         record: the run.
@@ -161,7 +183,7 @@ def compute_metrics(
 
 
 def metrics_table(metrics: Dict[str, Dict[str, object]]) -> str:
-    """A fixed-width text table of the metrics, one row per law."""
+    """Format the metrics as a fixed-width text table, one row per law."""
 
     def fmt(value, spec='.3g'):
         if value is None:

@@ -65,6 +65,37 @@ def test_analyze_the_sample_bag(tmp_path):
     assert (tmp_path / 'overview.png').is_file() and (tmp_path / 'error_joint1.png').is_file()
 
 
+def test_analyze_takes_the_l2_gains_from_the_parameter_file(tmp_path):
+    """γ, λ1, λ2 and the law's gains define z and V of the L2 ratio: the file's, not defaults."""
+    import numpy as np
+
+    from ftde_control.analysis.bags import load_run
+    from ftde_control.analysis.metrics import dissipation_ratio
+    from ftde_control.core import FtHinfGains
+
+    params = tmp_path / 'gains.yaml'
+    tree = yaml.safe_load((REPO / 'config' / 'controller_pybullet.yaml').read_text())
+    tree['controller']['ros__parameters']['ft'] = {
+        'gamma': 2.0,
+        'lambda1': 1.2,
+        'lambda2': 0.5,
+        'l0': [1.5, 1.0],
+        'l1': [10.0, 30.0],
+        'xi': 0.7,
+    }
+    params.write_text(yaml.safe_dump(tree))
+    result = ftde('analyze', SAMPLE, '--out', tmp_path / 'out', '--params', params)
+    assert result.returncode == 0, result.stderr
+    metrics = json.loads((tmp_path / 'out' / 'metrics.json').read_text())
+    record = load_run(SAMPLE, np.array([[12.0, 5.5], [5.5, 5.5]]))
+    gains = FtHinfGains(
+        2, gamma=2.0, lambda1=1.2, lambda2=0.5, l0=[1.5, 1.0], l1=[10.0, 30.0], xi=0.7
+    )
+    expected = dissipation_ratio(record, gains)
+    assert metrics['dissipation_ratio'] == pytest.approx(expected, rel=1e-12)
+    assert expected != pytest.approx(dissipation_ratio(record, FtHinfGains(2)), rel=0.1)
+
+
 def test_analyze_a_real_arm_bag_without_ground_truth(tmp_path):
     """Only joint states, commands and controller state: metrics that need truth are unavailable."""
     bag = tmp_path / 'arm'
