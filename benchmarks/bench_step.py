@@ -16,9 +16,9 @@ import time
 
 import numpy as np
 
-from ftde_control.cli import freeze_loaded_objects
 from ftde_control.core import make_controller
 from ftde_control.models import TABLE1_NOMINAL, TwoLinkModel
+from ftde_sim.cli import freeze_loaded_objects
 from ftde_sim.reproduce import run_paper_scenario
 
 LAWS = ('ft_tde', 'ft_tde_ob', 'fidc', 'tdc')
@@ -83,7 +83,7 @@ def reproduction_speed(repeats: int = 7, duration: float = 5.0):
     """Median wall seconds per simulated second of each law's paper run (plant + law + logging).
 
     Measured as ``ftde reproduce`` runs: after its imports, with the loaded objects frozen
-    out of garbage collection (:func:`ftde_control.cli.freeze_loaded_objects`).
+    out of garbage collection (:func:`ftde_sim.cli.freeze_loaded_objects`).
     """
     freeze_loaded_objects()
     per_law = {law: [] for law in ('ft_tde', 'ft_tde_ob', 'fidc')}
