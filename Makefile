@@ -11,7 +11,7 @@ PACKAGES := ftde_msgs_py ftde_control ftde_sim
 SETUP_FILES := $(foreach p,$(PACKAGES),$(p)/setup.py $(p)/setup.cfg $(p)/package.xml)
 OUT ?= out
 
-.PHONY: venv demo test reproduce bench clean sample-bag
+.PHONY: venv demo test lint reproduce bench clean sample-bag
 
 venv: $(STAMP)
 
@@ -33,6 +33,13 @@ reproduce: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest
+
+# ruff (pyflakes, pycodestyle at 100 columns, isort, pydocstyle; see ruff.toml) and mypy
+# (strict on ftde_control.core and ftde_control.models; see mypy.ini)
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/mypy
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_step.py

@@ -3,6 +3,7 @@
 """The packages as a ROS user gets them: `colcon build`, then an executable found the way `ros2 run` does."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -28,6 +29,8 @@ def workspace(tmp_path_factory):
             ignore=shutil.ignore_patterns('*.egg-info', '__pycache__'),
         )
     shutil.copytree(REPO / 'config', root / 'src' / 'config')  # setup.py installs ../config
+    for name in ('ruff.toml', 'pytest.ini'):  # the repository's settings, found from src/<pkg>
+        shutil.copy(REPO / name, root / 'src' / name)
     colcon = Path(sys.executable).parent / 'colcon'
     result = subprocess.run(
         [str(colcon), 'build'], cwd=root, capture_output=True, text=True, timeout=300
@@ -46,9 +49,7 @@ def test_build_installs_executables_config_and_urdf(workspace):
     assert (
         install / 'ftde_control' / 'share' / 'ftde_control' / 'config' / 'controller.yaml'
     ).is_file()
-    assert (
-        install / 'ftde_sim' / 'share' / 'ftde_sim' / 'launch' / 'demo.launch.py'
-    ).is_file()
+    assert (install / 'ftde_sim' / 'share' / 'ftde_sim' / 'launch' / 'demo.launch.py').is_file()
     assert (install / 'ftde_sim' / 'share' / 'ftde_sim' / 'urdf' / 'two_link.urdf').is_file()
     for package in PACKAGES:
         assert (
@@ -85,3 +86,41 @@ def test_installed_controller_runs_like_ros2_run(workspace):
         _, stderr = process.communicate(timeout=10)
     assert process.returncode == 0, stderr
     assert 'ft_tde_ob on joints' in stderr
+
+
+def test_colcon_test_runs_a_packages_own_tests_and_lint(workspace):
+    """`colcon test` finds the package's test/ folder: its tests and its lint checks run."""
+    colcon = Path(sys.executable).parent / 'colcon'
+    env = {k: v for k, v in os.environ.items() if k != 'ROS_DOMAIN_ID'}
+    env['ROS_DOMAIN_ID'] = '78'
+    result = subprocess.run(
+        [
+            str(colcon),
+            'test',
+            '--packages-select',
+            'ftde_msgs_py',
+            '--event-handlers',
+            'console_direct-',
+        ],
+        cwd=workspace,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env=env,
+    )
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    summary = subprocess.run(
+        [str(colcon), 'test-result', '--all', '--verbose'],
+        cwd=workspace,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    counts = re.search(r'(\d+) tests, (\d+) errors, (\d+) failures, (\d+) skipped', summary.stdout)
+    assert counts, summary.stdout + summary.stderr
+    tests, errors, failures, _ = map(int, counts.groups())
+    assert tests >= 10 and errors == 0 and failures == 0, summary.stdout
+    junit = (workspace / 'build' / 'ftde_msgs_py' / 'pytest.xml').read_text()
+    assert (
+        'test_ruff_finds_no_problem' in junit and 'test_round_trip' in junit or 'test_bags' in junit
+    )

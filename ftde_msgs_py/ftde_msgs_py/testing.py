@@ -1,13 +1,20 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""Pytest fixtures for tests over real DDS: a private ROS domain per test, and a spin helper.
+"""What the three packages' tests share: DDS fixtures, and the lint checks ``colcon test`` runs.
 
-The three packages' test suites share these; a package's ``test/conftest.py`` imports the
-fixtures it uses (``from ftde_msgs_py.testing import domain_id, ...``).
+A package's ``test/conftest.py`` imports the fixtures it uses (``from ftde_msgs_py.testing
+import domain_id, ...``): a private ROS domain per test and a spin helper. Its
+``test/test_lint.py`` calls :func:`ruff_problems` and :func:`missing_licence_headers` on the
+package's folder, as ROS 2 packages run ament_flake8, ament_pep257 and ament_copyright.
 """
 
 import random
+import shutil
+import subprocess
+import sys
 import time
+from pathlib import Path
+from typing import List
 
 import pytest
 import rclpy
@@ -45,3 +52,44 @@ def _spin_until(executor: SingleThreadedExecutor, condition, timeout: float = 10
 def spin_until():
     """``spin_until(executor, condition, timeout)``: spin until ``condition()`` or the timeout."""
     return _spin_until
+
+
+#: the two lines every source file of the project starts with (after a shebang or XML prolog)
+LICENCE_LINES = (
+    'SPDX-FileCopyrightText: 2026 ftde developers',
+    'SPDX-License-Identifier: Apache-2.0',
+)
+LICENSED_SUFFIXES = ('.py', '.yaml', '.xml', '.urdf', '.cfg')
+
+
+def ruff_problems(folder: Path) -> List[str]:
+    """``ruff check`` and ``ruff format --check`` of ``folder`` (the repository's ruff.toml).
+
+    Returns:
+        One line per problem; empty when the folder is clean.
+    """
+    ruff = shutil.which('ruff', path=str(Path(sys.executable).parent)) or shutil.which('ruff')
+    if ruff is None:
+        return ['ruff is not installed (a test dependency: pip install ruff)']
+    problems = []
+    for command in (['check', '--quiet', '--output-format', 'concise'], ['format', '--check']):
+        result = subprocess.run(
+            [ruff, *command, str(folder)], capture_output=True, text=True, timeout=120
+        )
+        if result.returncode != 0:
+            problems += [line for line in (result.stdout + result.stderr).splitlines() if line]
+    return problems
+
+
+def missing_licence_headers(folder: Path) -> List[str]:
+    """Source files under ``folder`` whose first lines lack the SPDX licence lines."""
+    missing = []
+    for path in sorted(folder.rglob('*')):
+        if path.suffix not in LICENSED_SUFFIXES or not path.is_file():
+            continue
+        if {'build', 'install', 'log', '__pycache__'} & set(path.parts) or '.egg-info' in str(path):
+            continue
+        head = '\n'.join(path.read_text(errors='replace').splitlines()[:5])
+        if not all(line in head for line in LICENCE_LINES):
+            missing.append(str(path))
+    return missing
