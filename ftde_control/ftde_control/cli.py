@@ -25,7 +25,12 @@ def _analyze(args: argparse.Namespace) -> int:
     import json
 
     from .analysis.bags import load_run
-    from .analysis.metrics import compute_metrics, ft_hinf_gains, metrics_table
+    from .analysis.metrics import (
+        compute_metrics,
+        ft_hinf_gains,
+        metrics_table,
+        unavailable_reasons,
+    )
     from .analysis.plots import error_figure, overview_figure, plt, torque_figure
     from .config import build_config, controller_parameters, inertia_bar_parameter
     from .core.params import PAPER_TWO_LINK_INERTIA_BAR
@@ -63,9 +68,16 @@ def _analyze(args: argparse.Namespace) -> int:
     plt.close(figure)
     print(f'{args.bag}: {record.t.size} samples, {record.t[-1] - record.t[0]:.3f} s')
     print(metrics_table({args.law: metrics}))
-    missing = [name for name, value in metrics.items() if value is None]
-    if missing:
-        print('unavailable in this bag: ' + ', '.join(missing))
+    reasons = unavailable_reasons(record, metrics)
+    if config is not None and gains is None:
+        reasons['dissipation_ratio'] = f'eq. (19) bounds ft_tde and ft_tde_ob, not {config.law}'
+    elif 'dissipation_ratio' in reasons and inertia_bar is None and record.w_hat is not None:
+        reasons['dissipation_ratio'] += '; give M-bar with --params FILE or --inertia-bar'
+    if reasons:
+        print(
+            'unavailable in this bag: '
+            + '; '.join(f'{name} ({reason})' for name, reason in reasons.items())
+        )
     print(f'wrote {out}/metrics.json and figures')
     return 0
 

@@ -3,9 +3,27 @@
 """Tracking metrics of a run, from simulation or from any recording.
 
 The metrics need only sampled arrays, so they apply equally to a simulated
-:class:`RunRecord` and to one rebuilt from a bag. Quantities that need ground
-truth (the true velocity for η1, the true uncertainty w) are ``None`` when the
-record does not carry it, never invented.
+:class:`RunRecord` and to one rebuilt from a bag. A metric the record cannot support is
+``None`` (``null`` in ``metrics.json``, ``n/a`` in :func:`metrics_table`), never invented:
+
+=============================  ==========================================================
+key                            meaning (times are s after the record's first sample)
+=============================  ==========================================================
+``response_time_s``            first time after which every joint's |e| stays ≤ 0.01 rad
+                               to the end; ``None`` if it is outside the band at the end
+``steady_max_abs_error_rad``   per joint, max |e| for t ≥ 2 s (:data:`STEADY_FROM_S`)
+``rms_error_rad``              per joint, RMS of e for t ≥ 1 s (:data:`RMS_FROM_S`)
+``peak_torque_nm``             per joint, max |τ| over the whole record
+``dissipation_ratio``          ∫‖z‖² / (γ²∫‖w̃‖² + 2V(0)), eqs. (10), (14), (19); ≤ 1: the
+                               L2-gain bound held (:func:`dissipation_ratio`)
+=============================  ==========================================================
+
+The two window metrics are ``None`` when their window holds fewer than
+:data:`MIN_WINDOW_SAMPLES` samples (100: 0.1 s at 1 kHz): a 1 s record has one sample at
+t ≥ 1 s, whose "RMS" would be one error value, and none at t ≥ 2 s. The windows stay fixed
+rather than scaling with the record, so a number in a column always means the same thing.
+The ratio needs ground truth (the true velocity for η1, the true uncertainty w, and the law's
+ŵ); it is ``None`` without it.
 """
 
 from __future__ import annotations
@@ -18,6 +36,13 @@ import numpy as np
 from ..core.errors import ParameterError
 from ..core.params import FtHinfGains
 from ..core.sig import sig
+
+#: start of the steady-state window of ``steady_max_abs_error_rad``, s after the first sample
+STEADY_FROM_S = 2.0
+#: start of the window of ``rms_error_rad``, s after the first sample
+RMS_FROM_S = 1.0
+#: a window metric is ``None`` if its window holds fewer samples than this
+MIN_WINDOW_SAMPLES = 100
 
 
 @dataclass
@@ -141,14 +166,52 @@ def ft_hinf_gains(law: str, law_kwargs: Mapping[str, Any], n_joints: int) -> Opt
     return FtHinfGains(n_joints, **{k: v for k, v in law_kwargs.items() if k in names})
 
 
+def window_mask(record: RunRecord, start: float) -> np.ndarray:
+    """Select the samples at ``start`` s after the record's first sample or later (N,) bool."""
+    return record.t - record.t[0] >= start - 1e-9
+
+
+def unavailable_reasons(
+    record: RunRecord,
+    metrics: Mapping[str, object],
+    min_window_samples: int = MIN_WINDOW_SAMPLES,
+) -> Dict[str, str]:
+    """Explain each ``None`` in ``metrics`` (of :func:`compute_metrics` with default windows).
+
+    Returns:
+        ``{key: reason}`` for the metrics that are ``None``.
+    """
+    reasons = {}
+    for key, start in (('steady_max_abs_error_rad', STEADY_FROM_S), ('rms_error_rad', RMS_FROM_S)):
+        if metrics.get(key) is None:
+            count = int(window_mask(record, start).sum())
+            reasons[key] = (
+                f'its window t >= {start:g} s holds {count} sample{"" if count == 1 else "s"}, '
+                f'fewer than {min_window_samples}'
+            )
+    if metrics.get('response_time_s') is None:
+        reasons['response_time_s'] = '|e| is outside the band at the last sample'
+    if metrics.get('dissipation_ratio') is None:
+        if record.w_hat is None:
+            reasons['dissipation_ratio'] = 'the law has no TDE estimate w-hat'
+        elif record.w_true is None or record.dq is None:
+            reasons['dissipation_ratio'] = (
+                'needs ground truth: the true velocity, and w (with M-bar)'
+            )
+        else:
+            reasons['dissipation_ratio'] = 'eq. (19) bounds the FT-H-infinity laws only'
+    return reasons
+
+
 def compute_metrics(
     record: RunRecord,
     gains: Optional[FtHinfGains] = None,
     tolerance: float = 0.01,
-    steady_from: float = 2.0,
-    rms_from: float = 1.0,
+    steady_from: float = STEADY_FROM_S,
+    rms_from: float = RMS_FROM_S,
+    min_window_samples: int = MIN_WINDOW_SAMPLES,
 ) -> Dict[str, object]:
-    """Compute the metrics of the paper comparison for one run.
+    """Compute the metrics of the paper comparison for one run (table in the module docstring).
 
     Args:
         record: the run.
@@ -157,25 +220,26 @@ def compute_metrics(
         tolerance: band of :func:`response_time`, rad.
         steady_from: start of the steady-state window, s after the first sample.
         rms_from: start of the RMS window, s after the first sample.
+        min_window_samples: fewest samples a window needs for its metric (else ``None``).
 
     Returns:
-        ``response_time_s`` (float or None), ``steady_max_abs_error_rad`` (list per joint),
-        ``rms_error_rad`` (list per joint), ``peak_torque_nm`` (list per joint) and
-        ``dissipation_ratio`` (float or None).
+        ``response_time_s`` (float or None), ``steady_max_abs_error_rad`` (list per joint,
+        or None), ``rms_error_rad`` (list per joint, or None), ``peak_torque_nm`` (list per
+        joint) and ``dissipation_ratio`` (float or None).
     """
     n = record.q.shape[1]
     gains = FtHinfGains(n) if gains is None else gains
     error = record.error
     elapsed = record.t - record.t[0]
-    steady = elapsed >= steady_from - 1e-9
-    rms_window = elapsed >= rms_from - 1e-9
+    steady = error[window_mask(record, steady_from)]
+    rms_window = error[window_mask(record, rms_from)]
     return {
         'response_time_s': response_time(elapsed, error, tolerance),
-        'steady_max_abs_error_rad': np.abs(error[steady]).max(axis=0).tolist()
-        if steady.any()
+        'steady_max_abs_error_rad': np.abs(steady).max(axis=0).tolist()
+        if len(steady) >= min_window_samples
         else None,
-        'rms_error_rad': np.sqrt(np.mean(error[rms_window] ** 2, axis=0)).tolist()
-        if rms_window.any()
+        'rms_error_rad': np.sqrt(np.mean(rms_window**2, axis=0)).tolist()
+        if len(rms_window) >= min_window_samples
         else None,
         'peak_torque_nm': np.abs(record.torque).max(axis=0).tolist(),
         'dissipation_ratio': dissipation_ratio(record, gains),
@@ -193,14 +257,14 @@ def metrics_table(metrics: Dict[str, Dict[str, object]]) -> str:
         return format(value, spec)
 
     header = (
-        f'{"law":<10} {"response (s)":>12} {"steady max |e| (rad)":>22} {"RMS e, t>=1s (rad)":>22} '
-        f'{"peak |tau| (N m)":>18} {"L2 ratio":>9}'
+        f'{"law":<10} {"response (s)":>12} {"steady max |e| (rad)":>22} '
+        f'{f"RMS e, t>={RMS_FROM_S:g}s (rad)":>22} {"peak |tau| (N m)":>18} {"L2 ratio":>9}'
     )
     rows = [header, '-' * len(header)]
     for law, m in metrics.items():
         rows.append(
-            f'{law:<10} {fmt(m["response_time_s"], ".3f"):>12} {fmt(m["steady_max_abs_error_rad"]):>22} '
-            f'{fmt(m["rms_error_rad"]):>22} {fmt(m["peak_torque_nm"], ".4g"):>18} '
-            f'{fmt(m["dissipation_ratio"], ".3g"):>9}'
+            f'{law:<10} {fmt(m["response_time_s"], ".3f"):>12} '
+            f'{fmt(m["steady_max_abs_error_rad"]):>22} {fmt(m["rms_error_rad"]):>22} '
+            f'{fmt(m["peak_torque_nm"], ".4g"):>18} {fmt(m["dissipation_ratio"], ".3g"):>9}'
         )
     return '\n'.join(rows)

@@ -65,6 +65,18 @@ def test_analyze_the_sample_bag(tmp_path):
     assert (tmp_path / 'overview.png').is_file() and (tmp_path / 'error_joint1.png').is_file()
 
 
+def test_analyze_without_parameters_reports_windows_the_1s_bag_cannot_fill(tmp_path):
+    """1 s long: one sample at t >= 1 s is no RMS, and none at t >= 2 s no steady error."""
+    result = ftde('analyze', SAMPLE, '--out', tmp_path)
+    assert result.returncode == 0, result.stderr
+    metrics = json.loads((tmp_path / 'metrics.json').read_text())
+    assert metrics['rms_error_rad'] is None and metrics['steady_max_abs_error_rad'] is None
+    assert metrics['response_time_s'] < 0.3 and len(metrics['peak_torque_nm']) == 2
+    unavailable = next(line for line in result.stdout.splitlines() if 'unavailable' in line)
+    assert 'rms_error_rad' in unavailable and 'steady_max_abs_error_rad' in unavailable
+    assert '1 sample' in unavailable  # says why
+
+
 def test_analyze_takes_the_l2_gains_from_the_parameter_file(tmp_path):
     """γ, λ1, λ2 and the law's gains define z and V of the L2 ratio: the file's, not defaults."""
     import numpy as np
@@ -172,7 +184,7 @@ def test_bag_without_controller_state_is_a_clear_error(tmp_path):
 
 
 def test_sigkilled_recorder_bag_is_recovered(tmp_path):
-    """A recorder killed with SIGKILL leaves no summary and no metadata.yaml: recover keeps every complete chunk."""
+    """A SIGKILLed recorder leaves no summary, no metadata.yaml: recover keeps every whole chunk."""
     from ftde_control.processes import find_executable
 
     domain = 90 + os.getpid() % 10
