@@ -13,14 +13,15 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import Callable, Sequence
+from typing import Callable, Sequence, Union
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ParameterError
+from .linalg import FloatArray
 from .observer import observer_correction_gains
-from .params import ObserverGains
+from .params import ObserverGains, inertia_matrix
 
 
 def configuration_grid(
@@ -44,27 +45,40 @@ def configuration_grid(
 
 
 def tde_contraction(
-    mass_matrix: Callable[[np.ndarray], np.ndarray],
+    mass_matrix: Callable[[FloatArray], ArrayLike],
     inertia_bar: ArrayLike,
-    configurations: Sequence[ArrayLike],
+    configurations: Union[Sequence[ArrayLike], FloatArray],
 ) -> float:
     """``max_q ‖I − M(q)⁻¹ M̄‖₂`` over the given configurations: condition (A5) holds if < 1.
 
     Args:
         mass_matrix: callable q (n,) -> M(q) (n, n), kg·m² (a model's or a simulator's).
-        inertia_bar: M̄, shape (n, n), kg·m².
-        configurations: iterable of joint vectors, each shape (n,), rad.
+        inertia_bar: M̄, kg·m², in any form :class:`~ftde_control.core.params.TdeParams`
+            takes: a scalar (times I), its diagonal (n,), or an (n, n) symmetric positive
+            definite matrix (:func:`~ftde_control.core.params.inertia_matrix`).
+        configurations: joint vectors, shape (m, n), rad, m >= 1 (e.g. :func:`configuration_grid`).
 
     Returns:
         The largest spectral norm found (dimensionless).
+
+    Raises:
+        ParameterError: no configurations, M̄ invalid or not n×n, or M(q) not n×n.
     """
-    inertia_bar = np.asarray(inertia_bar, dtype=float)
-    n = inertia_bar.shape[0]
+    grid = np.asarray(configurations, dtype=float)
+    if grid.ndim != 2 or grid.shape[0] == 0:
+        raise ParameterError(
+            f'configurations must be m >= 1 joint vectors, shape (m, n); got shape {grid.shape}'
+        )
+    n = grid.shape[1]
+    # the same reading of M̄ as TdeParams: a vector is diag(M̄), never a right-hand side
+    inertia = inertia_matrix('inertia_bar', inertia_bar, n)
     identity = np.eye(n)
     worst = 0.0
-    for q in configurations:
-        mass = np.asarray(mass_matrix(np.asarray(q, dtype=float)), dtype=float)
-        worst = max(worst, float(np.linalg.norm(identity - np.linalg.solve(mass, inertia_bar), 2)))
+    for q in grid:
+        mass = np.asarray(mass_matrix(q), dtype=float)
+        if mass.shape != (n, n):
+            raise ParameterError(f'mass_matrix(q) must have shape ({n}, {n}), got {mass.shape}')
+        worst = max(worst, float(np.linalg.norm(identity - np.linalg.solve(mass, inertia), 2)))
     return worst
 
 

@@ -5,6 +5,7 @@
 import numpy as np
 import pytest
 
+from ftde_control.core import ParameterError
 from ftde_control.core.linalg import ConstantMatrix
 
 
@@ -25,3 +26,9 @@ def test_the_matrix_cannot_be_changed_through_its_array():
     constant = ConstantMatrix(np.eye(3))
     with pytest.raises(ValueError):
         constant.array[0, 1] = 1.0
+
+
+@pytest.mark.parametrize('shape', [(2,), (2, 3), ()])
+def test_only_a_square_matrix_is_accepted(shape):
+    with pytest.raises(ParameterError, match='square'):
+        ConstantMatrix(np.ones(shape))

@@ -5,7 +5,12 @@
 import numpy as np
 import pytest
 
-from ftde_control.core import PAPER_TWO_LINK_INERTIA_BAR, configuration_grid, tde_contraction
+from ftde_control.core import (
+    PAPER_TWO_LINK_INERTIA_BAR,
+    ParameterError,
+    configuration_grid,
+    tde_contraction,
+)
 from ftde_control.models import TABLE1_ACTUAL, TwoLinkModel
 
 
@@ -34,3 +39,37 @@ def test_grid_shape_and_corners():
     assert grid.shape == (27, 3)
     np.testing.assert_array_equal(grid[0], [0.0, -1.0, 2.0])
     np.testing.assert_array_equal(grid[-1], [1.0, 1.0, 2.0])
+
+
+@pytest.mark.parametrize(
+    'inertia_bar', [[2.0, 0.8], (2.0, 0.8), np.array([2.0, 0.8])], ids=['list', 'tuple', 'array']
+)
+def test_a_one_dimensional_inertia_bar_is_its_diagonal(inertia_bar):
+    """As everywhere in the library (``params.inertia_matrix``): n values are diag(M̄)."""
+    model = TwoLinkModel(TABLE1_ACTUAL)
+    grid = configuration_grid([-np.pi, -np.pi], [np.pi, np.pi], 19)
+    assert tde_contraction(model.mass_matrix, inertia_bar, grid) == tde_contraction(
+        model.mass_matrix, np.diag([2.0, 0.8]), grid
+    )
+
+
+def test_a_scalar_inertia_bar_is_that_multiple_of_the_identity():
+    grid = configuration_grid([0.0, -1.0], [0.0, 1.0], 5)
+    model = TwoLinkModel(TABLE1_ACTUAL)
+    assert tde_contraction(model.mass_matrix, 6.0, grid) == tde_contraction(
+        model.mass_matrix, 6.0 * np.eye(2), grid
+    )
+
+
+@pytest.mark.parametrize(
+    'inertia_bar, words',
+    [
+        ([2.0, 0.8, 1.0], 'diagonal must have 2 entries'),
+        ([[1.0, 0.5], [0.0, 1.0]], 'symmetric'),
+        ([[1.0, 2.0], [2.0, 1.0]], 'positive definite'),
+        ([1.0, np.nan], 'finite'),
+    ],
+)
+def test_an_invalid_inertia_bar_is_refused_by_name(inertia_bar, words):
+    with pytest.raises(ParameterError, match=f'inertia_bar.*{words}'):
+        tde_contraction(lambda q: np.eye(2), inertia_bar, [np.zeros(2)])
