@@ -534,7 +534,8 @@ def make_controller(name: str, n_joints: int, **params: Any) -> Controller:
             (:class:`TdeParams`); observer ``h1, h2, epsilon`` (:class:`ObserverGains`) and
             ``design_period`` (s) for ``ft_tde_ob``; ``kp, kd, beta1, beta2`` and the required
             nominal ``model`` (a :class:`RigidBodyModel`) for ``fidc``;
-            ``kp, kd`` for ``tdc``; ``effort_limits`` (N·m, scalar or (n,)) for all.
+            ``kp, kd`` for ``tdc``; ``effort_limits`` for all (N·m: one value or n, ``None`` or
+            ``inf`` unlimited; :class:`EffortLimits`).
 
     Raises:
         ParameterError: unknown law or parameter name, or an invalid value.

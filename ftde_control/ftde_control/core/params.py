@@ -15,12 +15,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Optional, Union
+from typing import Optional, Sequence, Union
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ParameterError
+from .linalg import FloatArray
 
 JointVector = Union[float, ArrayLike]
 
@@ -75,7 +76,9 @@ def joint_vector(
 
 
 def inertia_matrix(name: str, value: ArrayLike, n_joints: int) -> np.ndarray:
-    """A constant inertia matrix from a scalar (times I), a diagonal, or an (n, n) matrix.
+    """Read a constant inertia matrix (n, n) from a scalar (times I), its diagonal (n,), or itself.
+
+    This is the one reading of M̄ in the library: a vector is always the diagonal.
 
     Raises:
         ParameterError: wrong shape, not finite, not symmetric, or not positive definite.
@@ -98,9 +101,10 @@ def inertia_matrix(name: str, value: ArrayLike, n_joints: int) -> np.ndarray:
         raise ParameterError(f'{name} must be finite')
     if not np.allclose(array, array.T, rtol=1e-12, atol=1e-12):
         raise ParameterError(f'{name} must be symmetric, got {array.tolist()}')
-    if np.linalg.eigvalsh(array).min() <= 0.0:
+    eigenvalues = np.linalg.eigvalsh(array)
+    if eigenvalues.min() <= 0.0:
         raise ParameterError(
-            f'{name} must be positive definite, got eigenvalues {np.linalg.eigvalsh(array).tolist()}'
+            f'{name} must be positive definite, got eigenvalues {eigenvalues.tolist()}'
         )
     array.setflags(write=False)
     return array
@@ -219,8 +223,9 @@ class TdeParams:
         if value is None:
             if n != 2:
                 raise ParameterError(
-                    f"inertia_bar (M̄) has a default only for the paper's two-link arm; give one for "
-                    f'{n} joints and check (A5) with ftde_control.core.stability.tde_contraction'
+                    "inertia_bar (M̄) has a default only for the paper's two-link arm; give one "
+                    f'for {n} joints and check (A5) with '
+                    'ftde_control.core.stability.tde_contraction'
                 )
             value = PAPER_TWO_LINK_INERTIA_BAR
         object.__setattr__(self, 'inertia_bar', inertia_matrix('inertia_bar', value, n))
@@ -286,24 +291,67 @@ class PdGains:
         object.__setattr__(self, 'kd', joint_vector('kd', self.kd, n))
 
 
+#: torque limits as :class:`EffortLimits` takes them: ``None`` (no limits), one value for every
+#: joint, or one per joint, where ``None`` or ``inf`` leaves that joint unlimited
+EffortLimitsLike = Union[None, float, Sequence[Optional[float]], ArrayLike]
+
+
+def _effort_limit_vector(value: EffortLimitsLike, n_joints: int) -> FloatArray:
+    """Limits (n,) N·m, ``inf`` where unlimited; ``None`` (anywhere) and ``inf`` mean unlimited."""
+    if value is None:
+        value = math.inf
+    elif isinstance(value, (list, tuple)) or (
+        isinstance(value, np.ndarray) and value.dtype == object
+    ):
+        value = [math.inf if entry is None else entry for entry in value]
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(
+            f'effort_limits must be a number or a sequence of numbers (None: unlimited), '
+            f'got {value!r}'
+        ) from exc
+    if array.ndim == 0:
+        array = np.full(n_joints, float(array))
+    if array.shape != (n_joints,):
+        raise ParameterError(
+            f'effort_limits must have {n_joints} entries (one per joint), got shape {array.shape}'
+        )
+    if np.any(np.isnan(array)):
+        raise ParameterError(
+            f'effort_limits must not be NaN (None or inf: unlimited), got {array.tolist()}'
+        )
+    if not np.all(array > 0.0):
+        raise ParameterError(
+            f'effort_limits must be > 0 on every joint (None or inf: unlimited), '
+            f'got {array.tolist()}'
+        )
+    array.setflags(write=False)
+    return array
+
+
 @dataclass(frozen=True)
 class EffortLimits:
-    """Symmetric per-joint torque limits, N·m; ``None`` entries mean unlimited overall."""
+    """Symmetric per-joint torque limits ``|τ_i| <= limit_i``, N·m.
+
+    Attributes:
+        n_joints: number of joints n.
+        limits: ``None`` for no limits at all; one value for every joint; or n values, where
+            ``None`` or ``inf`` leaves that joint unlimited. Limits are > 0; NaN is refused.
+
+    Raises:
+        ParameterError: a NaN, a limit <= 0, or not 1 or n values.
+    """
 
     n_joints: int
-    limits: Optional[JointVector] = None
-    _array: np.ndarray = field(init=False, repr=False, compare=False)
+    limits: EffortLimitsLike = None
+    _array: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         n = _check_n_joints(self.n_joints)
-        array = (
-            np.full(n, np.inf)
-            if self.limits is None
-            else joint_vector('effort_limits', self.limits, n)
-        )
-        object.__setattr__(self, '_array', array)
+        object.__setattr__(self, '_array', _effort_limit_vector(self.limits, n))
 
     @property
-    def array(self) -> np.ndarray:
-        """Limits as shape (n,), ``inf`` where unlimited."""
+    def array(self) -> FloatArray:
+        """Limits as shape (n,), N·m, ``inf`` where unlimited (read-only)."""
         return self._array

@@ -110,6 +110,50 @@ def test_effort_limits_positive():
     assert np.all(np.isinf(EffortLimits(2).array))
 
 
+@pytest.mark.parametrize(
+    'limits, expected',
+    [
+        (None, [np.inf, np.inf, np.inf]),
+        (5.0, [5.0, 5.0, 5.0]),
+        (np.inf, [np.inf, np.inf, np.inf]),
+        ([10.0, None, 2.0], [10.0, np.inf, 2.0]),
+        ((None, None, 2.0), [np.inf, np.inf, 2.0]),
+        ([10.0, np.inf, 2.0], [10.0, np.inf, 2.0]),
+        (np.array([10.0, np.inf, 2.0]), [10.0, np.inf, 2.0]),
+        (np.array([10.0, None, 2.0], dtype=object), [10.0, np.inf, 2.0]),
+    ],
+)
+def test_effort_limits_none_or_inf_is_unlimited_on_that_joint(limits, expected):
+    array = EffortLimits(3, limits).array
+    np.testing.assert_array_equal(array, expected)
+    assert array.dtype == np.float64 and not array.flags.writeable
+
+
+@pytest.mark.parametrize(
+    'limits, words',
+    [
+        ([10.0, np.nan, 2.0], 'NaN'),
+        (np.nan, 'NaN'),
+        ([10.0, -np.inf, 2.0], '> 0'),
+        ([10.0, -1.0, 2.0], '> 0'),
+        ([10.0, 2.0], '3 entries'),
+        ([10.0, 'a', 2.0], 'number'),
+    ],
+)
+def test_effort_limits_refuse_nan_and_non_positive_values(limits, words):
+    with pytest.raises(ParameterError, match=f'effort_limits.*{words}'):
+        EffortLimits(3, limits)
+
+
+def test_a_joint_without_limit_is_not_clamped():
+    controller = make_controller('tdc', 2, effort_limits=[1.0, None], inertia_bar=1.0)
+    controller.reset(0.0, np.zeros(2))
+    z = np.zeros(2)
+    tau = controller.step(0.0, np.array([1.0, 1.0]), z, z, z, z)
+    np.testing.assert_array_equal(tau, [-1.0, controller.unlimited_torque[1]])
+    assert controller.unlimited_torque[1] == -100.0  # kp e on the unlimited joint
+
+
 def test_n_joints_must_be_positive_integer():
     for bad in (0, -1, 2.5, True):
         with pytest.raises(ParameterError, match='n_joints'):
