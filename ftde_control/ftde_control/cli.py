@@ -16,6 +16,7 @@ from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Optional, Sequence
 
+from ftde_msgs_py.bag import BagError
 from ftde_msgs_py.conversions import ConversionError
 
 from .core.errors import FtdeError, ParameterError
@@ -168,6 +169,7 @@ def _add_simulator_commands(commands: argparse._SubParsersAction) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """Build the ``ftde`` argument parser, with the subcommands other packages register."""
     parser = argparse.ArgumentParser(
         prog='ftde', description='Robust finite-time TDE control (Zhang & Zhang 2020).'
     )
@@ -216,7 +218,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except (FtdeError, ConversionError) as error:
         print(f'ftde {args.command}: {error}', file=sys.stderr)
         return 2
-    except OSError as error:
+    except (BagError, OSError) as error:  # a bag that cannot be read or written, any I/O failure
         print(f'ftde {args.command}: {error}', file=sys.stderr)
         return 1
 

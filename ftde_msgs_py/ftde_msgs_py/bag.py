@@ -10,6 +10,11 @@ the serialized ``metadata.yaml``. Messages are the CDR bytes as they came off th
 Durability: chunks go to the file unbuffered and are fsync'ed when written, so after a
 SIGKILL or a power cut every completed chunk is on disk; :func:`recover` rewrites such a
 bag (no summary, no ``metadata.yaml``) into a clean one.
+
+Errors: every failure of this module is a :class:`BagError` (like ``mcap``'s ``McapError``:
+one root, typed subclasses): :class:`BagArgumentError` (also a ``ValueError``) for a bad
+argument, :class:`BagIOError` (also an ``OSError``) when the operating system refused or
+failed, :class:`BagFormatError` for content that is not a usable rosbag2 MCAP bag.
 """
 
 from __future__ import annotations
@@ -38,12 +43,28 @@ COMPRESSIONS = {
 }
 
 
-class BagError(OSError):
-    """A bag cannot be written or read."""
+#: the 8 bytes every MCAP file starts (and ends) with
+MCAP_MAGIC = b'\x89MCAP0\r\n'
+
+
+class BagError(Exception):
+    """A bag cannot be written or read: the root of this module's errors."""
+
+
+class BagArgumentError(BagError, ValueError):
+    """A bad argument: an invalid option, or a message for a topic never declared."""
+
+
+class BagIOError(BagError, OSError):
+    """The operating system refused or failed: no such bag, the folder exists, a full disk."""
+
+
+class BagFormatError(BagError):
+    """The content is not a usable rosbag2 MCAP bag: not MCAP, damaged, or missing a topic."""
 
 
 def qos_profiles_yaml(reliability: str = 'reliable', depth: int = 10) -> str:
-    """The ``offered_qos_profiles`` text rosbag2 stores for a publisher (one profile)."""
+    """Return the ``offered_qos_profiles`` text rosbag2 stores for a publisher (one profile)."""
     infinite = {'sec': 9223372036, 'nsec': 854775807}
     profile = {
         'history': 'keep_last',
@@ -110,8 +131,9 @@ class BagWriter:
         max_file_duration_s: start a new file when a file spans this many seconds (0: never).
 
     Raises:
-        BagError: the folder exists or cannot be created, an invalid option, or (from
-            :meth:`write`/:meth:`close`) the disk is full or the file became unwritable.
+        BagArgumentError: an invalid option.
+        BagIOError: the folder exists or cannot be created, or (from :meth:`write`/:meth:`close`)
+            the disk is full or the file became unwritable.
     """
 
     def __init__(
@@ -124,13 +146,13 @@ class BagWriter:
     ) -> None:
         self.path = Path(path)
         if compression not in COMPRESSIONS:
-            raise BagError(
+            raise BagArgumentError(
                 f'compression must be one of {sorted(COMPRESSIONS)}, got {compression!r}'
             )
         if chunk_size < 1024 or max_file_bytes < 0 or max_file_duration_s < 0:
-            raise BagError('chunk_size must be >= 1024 and the split limits >= 0')
+            raise BagArgumentError('chunk_size must be >= 1024 and the split limits >= 0')
         if self.path.exists():
-            raise BagError(f'bag folder {self.path} already exists')
+            raise BagIOError(f'bag folder {self.path} already exists')
         self.compression = compression
         self.chunk_size = int(chunk_size)
         self.max_file_bytes = int(max_file_bytes)
@@ -138,11 +160,11 @@ class BagWriter:
         self._topics: Dict[str, _Topic] = {}
         self._files: List[_File] = []
         self._closed = False
-        self._failed: Optional[BagError] = None
+        self._failed: Optional[BagIOError] = None
         try:
             self.path.mkdir(parents=True)
         except OSError as error:
-            raise BagError(f'cannot create bag {self.path}: {error.strerror or error}') from error
+            raise BagIOError(f'cannot create bag {self.path}: {error.strerror or error}') from error
         self._open_file()
 
     def _guard(self, action: str, function, *args):
@@ -151,7 +173,7 @@ class BagWriter:
         try:
             return function(*args)
         except OSError as error:
-            self._failed = BagError(f'{action} {self.path}: {error.strerror or error}')
+            self._failed = BagIOError(f'{action} {self.path}: {error.strerror or error}')
             raise self._failed from error
 
     def _open_file(self) -> None:
@@ -197,7 +219,18 @@ class BagWriter:
         self._guard('writing', self._register, topic)
 
     def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
-        """Append one CDR-serialized message received at ``log_time_ns``."""
+        """Append one CDR-serialized message received at ``log_time_ns``.
+
+        Raises:
+            BagArgumentError: ``topic`` was not declared with :meth:`add_topic`.
+            BagIOError: writing failed (the bag keeps what is on disk; see :meth:`close`).
+        """
+        entry = self._topics.get(topic)
+        if entry is None:
+            raise BagArgumentError(
+                f'topic {topic!r} was not declared: call add_topic() first '
+                f'(declared: {sorted(self._topics)})'
+            )
         current = self._files[-1]
         if current.count and (
             (self.max_file_bytes and self._stream.bytes_written >= self.max_file_bytes)
@@ -209,7 +242,6 @@ class BagWriter:
             self._finish_file()
             self._open_file()
             current = self._files[-1]
-        entry = self._topics[topic]
         self._guard(
             'writing',
             self._writer.add_message,
@@ -227,7 +259,7 @@ class BagWriter:
         current.end_ns = log_time_ns if current.end_ns is None else max(current.end_ns, log_time_ns)
 
     def metadata(self) -> dict:
-        """The ``rosbag2_bagfile_information`` mapping for what has been written so far."""
+        """Return the ``rosbag2_bagfile_information`` mapping of what has been written so far."""
         return bag_metadata(list(self._topics.values()), self._files)
 
     def close(self) -> None:
@@ -250,7 +282,7 @@ class BagWriter:
                 yaml.safe_dump(self.metadata(), sort_keys=False)
             )
         except OSError as error:
-            raise BagError(
+            raise BagIOError(
                 f'writing {self.path / "metadata.yaml"}: {error.strerror or error}'
             ) from error
         if self._failed is not None:
@@ -264,7 +296,12 @@ class BagWriter:
 
 
 def bag_metadata(topics, files) -> dict:
-    """``rosbag2_bagfile_information`` for topics (name, type, qos, count) and files (name, count, times)."""
+    """Build ``rosbag2_bagfile_information`` for topics and files.
+
+    Args:
+        topics: objects with ``name``, ``type``, ``qos`` and ``count``.
+        files: objects with ``name``, ``count``, ``start_ns`` and ``end_ns``.
+    """
     starts = [f.start_ns for f in files if f.start_ns is not None]
     ends = [f.end_ns for f in files if f.end_ns is not None]
     start = min(starts) if starts else 0
@@ -308,12 +345,17 @@ def bag_metadata(topics, files) -> dict:
 
 
 def bag_files(path: Path) -> List[Path]:
-    """The MCAP files of a bag: in ``metadata.yaml`` order, else sorted by index; or the file itself."""
+    """List the MCAP files of a bag: in ``metadata.yaml`` order, else by index; or the file itself.
+
+    Raises:
+        BagIOError: nothing at ``path``.
+        BagFormatError: a folder without ``.mcap`` files.
+    """
     path = Path(path)
     if path.is_file():
         return [path]
     if not path.is_dir():
-        raise BagError(f'no bag at {path}')
+        raise BagIOError(f'no bag at {path}')
     metadata = path / 'metadata.yaml'
     if metadata.is_file():
         try:
@@ -325,29 +367,54 @@ def bag_files(path: Path) -> List[Path]:
             pass  # fall back to the files present
     files = sorted(path.glob('*.mcap'), key=lambda p: (len(p.stem), p.stem))
     if not files:
-        raise BagError(f'no .mcap file in {path}')
+        raise BagFormatError(f'no .mcap file in {path}')
     return files
+
+
+def _open_mcap(file: Path):
+    """Open ``file`` for reading after checking that it starts as an MCAP file does."""
+    try:
+        stream = open(file, 'rb')
+    except OSError as error:
+        raise BagIOError(f'cannot read {file}: {error.strerror or error}') from error
+    try:
+        magic = stream.read(len(MCAP_MAGIC))
+        stream.seek(0)
+    except OSError as error:
+        stream.close()
+        raise BagIOError(f'cannot read {file}: {error.strerror or error}') from error
+    if magic != MCAP_MAGIC:
+        stream.close()
+        raise BagFormatError(f'{file} is not an MCAP file (it does not start with the MCAP magic)')
+    return stream
 
 
 def read_messages(
     path: Path, topics: Optional[List[str]] = None
 ) -> Iterator[Tuple[str, str, int, bytes]]:
-    """Yield ``(topic, type name, log time ns, CDR bytes)``, in log-time order within each file."""
+    """Yield ``(topic, type name, log time ns, CDR bytes)``, in log-time order within each file.
+
+    Raises:
+        BagIOError: no bag at ``path``, or a file cannot be read.
+        BagFormatError: a file is not MCAP, or is truncated or damaged.
+    """
     for file in bag_files(path):
-        with open(file, 'rb') as stream:
+        with _open_mcap(file) as stream:
             try:
                 reader = make_reader(stream)
                 for schema, channel, message in reader.iter_messages(
                     topics=topics, log_time_order=True
                 ):
                     yield channel.topic, schema.name, message.log_time, message.data
+            except OSError as error:
+                raise BagIOError(f'cannot read {file}: {error.strerror or error}') from error
             except (
                 McapError,
                 ValueError,
                 EOFError,
                 struct.error,
             ) as error:  # a truncated or damaged file
-                raise BagError(
+                raise BagFormatError(
                     f'{file} is not a complete MCAP file ({type(error).__name__}: {error}); '
                     f'try `ftde bag recover`'
                 ) from error
@@ -360,16 +427,23 @@ def recover(path: Path, out: Optional[Path] = None) -> Tuple[Path, int]:
 
     Returns:
         (path of the clean bag, number of messages recovered).
+
+    Raises:
+        BagFormatError: a file of the bag is not MCAP at all (nothing is written then).
+        BagIOError: no bag at ``path``, ``out`` exists, or writing it failed.
     """
     path = Path(path)
     out = Path(out) if out is not None else path.with_name(path.name + '_recovered')
+    files = bag_files(path)
+    for file in files:  # refuse what is not a bag before creating anything
+        _open_mcap(file).close()
     writer = BagWriter(out)
     count = 0
     try:
-        for file in bag_files(path):
+        for file in files:
             schemas: Dict[int, Schema] = {}
             channels: Dict[int, Channel] = {}
-            with open(file, 'rb') as stream:
+            with _open_mcap(file) as stream:
                 try:
                     for record in StreamReader(stream, skip_magic=False, emit_chunks=False).records:
                         if isinstance(record, Schema):
@@ -393,7 +467,7 @@ def recover(path: Path, out: Optional[Path] = None) -> Tuple[Path, int]:
 
 
 def local_time_stamp() -> str:
-    """A time stamp for bag names, evaluated when called: ``YYYY_MM_DD-HH_MM_SS``."""
+    """Return a time stamp for bag names, evaluated when called: ``YYYY_MM_DD-HH_MM_SS``."""
     return datetime.datetime.now().strftime('%Y_%m_%d-%H_%M_%S')
 
 

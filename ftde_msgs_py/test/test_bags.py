@@ -9,7 +9,15 @@ from rclpy.serialization import serialize_message
 from rosbags.highlevel import AnyReader
 from rosgraph_msgs.msg import Clock
 
-from ftde_msgs_py.bag import BagError, BagWriter, read_messages
+from ftde_msgs_py.bag import (
+    BagArgumentError,
+    BagError,
+    BagFormatError,
+    BagIOError,
+    BagWriter,
+    read_messages,
+    recover,
+)
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time, torque_msg
 
 
@@ -100,9 +108,45 @@ def test_existing_folder_and_unwritable_path_are_clear_errors(tmp_path, bag):
 
 
 def test_bad_compression_refused(tmp_path):
-    with pytest.raises(BagError, match='compression'):
+    with pytest.raises(BagArgumentError, match='compression'):
         BagWriter(tmp_path / 'x', compression='gzip')
     assert not (tmp_path / 'x').exists()
+
+
+def test_one_root_with_arguments_apart_from_io_failures(tmp_path):
+    assert issubclass(BagArgumentError, BagError) and issubclass(BagArgumentError, ValueError)
+    assert issubclass(BagIOError, BagError) and issubclass(BagIOError, OSError)
+    assert issubclass(BagFormatError, BagError)
+    for bad in (BagArgumentError, BagFormatError):  # not mistaken for an I/O failure
+        assert not issubclass(bad, OSError)
+    assert not issubclass(BagIOError, ValueError)
+    with pytest.raises(BagArgumentError, match='chunk_size'):
+        BagWriter(tmp_path / 'y', chunk_size=10)
+    blocker = tmp_path / 'a_file'
+    blocker.write_text('not a folder')
+    with pytest.raises(BagIOError, match='cannot create'):
+        BagWriter(blocker / 'bag')
+    with pytest.raises(BagIOError, match='no bag at'):
+        list(read_messages(tmp_path / 'missing'))
+
+
+def test_writing_an_undeclared_topic_is_an_argument_error(tmp_path):
+    with BagWriter(tmp_path / 'z') as writer:
+        writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
+        with pytest.raises(BagArgumentError, match="'/jointstates'.*add_topic"):
+            writer.write('/jointstates', b'', 0)
+        writer.write('/joint_states', serialize_message(joint_state_msg(['j1'], [0.0])), 0)
+    assert len(list(read_messages(tmp_path / 'z'))) == 1  # the bag is still fine
+
+
+def test_a_file_that_is_not_mcap_is_a_format_error_naming_it(tmp_path):
+    text = tmp_path / 'notes.txt'
+    text.write_text('this is not a bag\n')
+    with pytest.raises(BagFormatError, match=f'{text}.* not an MCAP file'):
+        list(read_messages(text))
+    with pytest.raises(BagFormatError, match=f'{text}.* not an MCAP file'):
+        recover(text)
+    assert not (tmp_path / 'notes.txt_recovered').exists()  # nothing written for it
 
 
 def _write_run(path, count, **options):
@@ -140,15 +184,13 @@ def test_every_compression_reads_back(tmp_path, compression):
 
 
 def test_truncated_bag_is_recovered_up_to_the_last_complete_chunk(tmp_path):
-    from ftde_msgs_py.bag import recover
-
     path = tmp_path / 'crash'
     _write_run(path, 2000, chunk_size=4096)
     data_file = path / 'crash_0.mcap'
     data = data_file.read_bytes()
     data_file.write_bytes(data[: len(data) // 2])  # what a SIGKILL or power cut leaves
     (path / 'metadata.yaml').unlink()
-    with pytest.raises(BagError, match='recover'):
+    with pytest.raises(BagFormatError, match='recover'):
         list(read_messages(path))
     clean, count = recover(path)
     assert 500 < count < 2000
@@ -187,7 +229,7 @@ def test_full_disk_is_a_clear_error_and_keeps_what_was_written(tmp_path, monkeyp
     monkeypatch.setattr(bag_module, '_DurableFile', lambda path: _FullDisk(real(path), 30_000))
     writer = BagWriter(tmp_path / 'full', chunk_size=4096)
     writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
-    with pytest.raises(BagError, match='No space left'):
+    with pytest.raises(BagIOError, match='No space left'):
         for k in range(10_000):
             writer.write(
                 '/joint_states',
@@ -198,7 +240,5 @@ def test_full_disk_is_a_clear_error_and_keeps_what_was_written(tmp_path, monkeyp
         writer.close()  # the failure is reported again, not swallowed
     assert (tmp_path / 'full' / 'metadata.yaml').is_file()
     monkeypatch.undo()  # the disk has room again
-    from ftde_msgs_py.bag import recover
-
     _, count = recover(tmp_path / 'full')
     assert count > 100  # the chunks that made it to disk

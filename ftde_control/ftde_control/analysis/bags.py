@@ -20,7 +20,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_msgs_py import topics
-from ftde_msgs_py.bag import BagError, read_messages
+from ftde_msgs_py.bag import BagFormatError, read_messages
 from ftde_msgs_py.conversions import labels_of, time_to_seconds
 
 from ..core.errors import ParameterError
@@ -54,7 +54,8 @@ def load_run(
         law: name for the record.
 
     Raises:
-        BagError: the bag has no controller state.
+        BagFormatError: the bag has no controller state (or is not a complete MCAP bag).
+        BagIOError: no bag at ``bag``, or it cannot be read.
     """
     states, joint_states, truths = [], [], []
     for topic, _type, _log_time, data in read_messages(
@@ -67,7 +68,7 @@ def load_run(
         else:
             truths.append(deserialize_message(data, Float64MultiArray))
     if not states:
-        raise BagError(f'{bag} has no messages on {state_topic}: nothing to analyse')
+        raise BagFormatError(f'{bag} has no messages on {state_topic}: nothing to analyse')
     rows = _labelled_rows(states)
     t, unique = np.unique(rows['t'], return_index=True)
     truth = _labelled_rows(truths) if truths and inertia_bar is not None else None

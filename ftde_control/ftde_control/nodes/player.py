@@ -24,7 +24,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
 from ftde_msgs_py import topics as default_topics
-from ftde_msgs_py.bag import BagError, read_messages
+from ftde_msgs_py.bag import BagError, BagFormatError, read_messages
 from ftde_msgs_py.qos import CLOCK_QOS, RECORDER_QOS
 
 from . import init_with_stop_signals
@@ -35,7 +35,7 @@ class PlayerNode(Node):
     """Replays a bag; see the module docstring."""
 
     def __init__(self, **node_options) -> None:
-        """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
+        """Build the player; ``node_options`` go to :class:`rclpy.node.Node` (``context``, …)."""
         super().__init__('player', **node_options)
         describe = lambda text: ParameterDescriptor(description=text)  # noqa: E731
         self.declare_parameter('bag', '', describe('bag folder or .mcap file'))
@@ -65,7 +65,7 @@ class PlayerNode(Node):
         if self.publish_clock:
             types.pop(default_topics.CLOCK, None)
         if not types:
-            raise BagError(f'{self.bag} has none of the topics {self.selected or "(any)"}')
+            raise BagFormatError(f'{self.bag} has none of the topics {self.selected or "(any)"}')
         for topic, type_name in types.items():
             self._topic_publishers[topic] = self.create_publisher(
                 message_class(type_name), topic, RECORDER_QOS
@@ -79,6 +79,7 @@ class PlayerNode(Node):
         self.get_logger().info(f'playing {sorted(types)} from {self.bag} at {self.rate:g}x')
 
     def ready(self) -> bool:
+        """Tell whether every topic has ``wait_for_subscribers`` subscribers."""
         return all(
             p.get_subscription_count() >= self.wait_for_subscribers
             for p in self._topic_publishers.values()
@@ -108,6 +109,7 @@ class PlayerNode(Node):
 
 
 def main(args=None) -> int:
+    """Run the player node until the bag has played (or SIGINT/SIGTERM); returns the exit code."""
     stopped = init_with_stop_signals(args)
     node = None
     code = 0

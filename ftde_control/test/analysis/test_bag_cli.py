@@ -183,6 +183,15 @@ def test_bag_without_controller_state_is_a_clear_error(tmp_path):
     )
 
 
+def test_recover_refuses_a_file_that_is_not_a_bag(tmp_path):
+    text = tmp_path / 'notes.txt'
+    text.write_text('not a bag\n')
+    result = ftde('bag', 'recover', text)
+    assert result.returncode == 1 and 'Traceback' not in result.stderr
+    assert str(text) in result.stderr and 'not an MCAP file' in result.stderr
+    assert not (tmp_path / 'notes.txt_recovered').exists()
+
+
 def test_sigkilled_recorder_bag_is_recovered(tmp_path):
     """A SIGKILLed recorder leaves no summary, no metadata.yaml: recover keeps every whole chunk."""
     from ftde_control.processes import find_executable
