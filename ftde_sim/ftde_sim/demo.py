@@ -29,7 +29,7 @@ from ftde_msgs_py import topics
 
 #: M̄ per backend. The PyBullet arm's M(q) is not eq. (23)'s (link 2's inertia J2 also enters
 #: m11 and m12), and the paper arm's default M̄ violates (A5) on it (‖I − M⁻¹M̄‖ = 2.2): this full
-#: M̄ gives 0.27 over the workspace (test/sim/test_pybullet_arm.py checks both numbers).
+#: M̄ gives 0.27 over the workspace (ftde_sim/test/test_pybullet_arm.py checks both numbers).
 INERTIA_BAR = {'analytic': [7.5, 0.0, 0.0, 6.5], 'pybullet': [12.0, 5.5, 5.5, 5.5]}
 
 

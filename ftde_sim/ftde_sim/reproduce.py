@@ -96,15 +96,13 @@ def reproduce(
     Returns:
         (metrics keyed by law, wall-clock seconds per simulated second of each run).
     """
-    from ftde_control.analysis.plots import (
-        write_paper_figures,  # matplotlib only when figures are wanted
-    )
-
     records, wall = run_paper_scenario(PAPER_LAWS, duration, rate_hz, law_parameters)
     gains = FtHinfGains(2)
     metrics = {law: compute_metrics(record, gains) for law, record in records.items()}
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / 'metrics.json').write_text(json.dumps(metrics, indent=2) + '\n')
     if figures:
+        from ftde_control.analysis.plots import write_paper_figures  # matplotlib only if wanted
+
         write_paper_figures(records, out_dir)
     return metrics, {law: seconds / duration for law, seconds in wall.items()}

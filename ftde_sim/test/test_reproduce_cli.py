@@ -125,3 +125,29 @@ def test_bad_parameter_file_is_a_clear_error(tmp_path, text, words):
     assert result.returncode == 2
     assert words in result.stderr and 'Traceback' not in result.stderr
     assert not (tmp_path / 'out' / 'metrics.json').exists()
+
+
+def _modules_loaded_by(code):
+    """Return the top-level modules a fresh interpreter has loaded after running ``code``."""
+    probe = code + '\nimport sys; print(" ".join(sorted({m.split(".")[0] for m in sys.modules})))'
+    result = subprocess.run(
+        [sys.executable, '-c', probe], capture_output=True, text=True, timeout=120, check=True
+    )
+    return set(result.stdout.split())
+
+
+def test_without_figures_matplotlib_is_not_imported(tmp_path):
+    loaded = _modules_loaded_by(
+        'from pathlib import Path\n'
+        'from ftde_sim.reproduce import reproduce\n'
+        f'reproduce(Path({str(tmp_path)!r}), figures=False)'
+    )
+    assert 'ftde_sim' in loaded and 'matplotlib' not in loaded
+    assert 'rclpy' not in loaded  # the reproduction needs no ROS
+
+
+def test_the_analytic_plants_do_not_load_pybullet():
+    loaded = _modules_loaded_by(
+        'from ftde_sim.plants import TwoLinkPlant, paper_two_link_plant\npaper_two_link_plant()'
+    )
+    assert 'ftde_sim' in loaded and 'pybullet' not in loaded

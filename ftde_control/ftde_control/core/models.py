@@ -3,8 +3,9 @@
 """The interface of a rigid-body arm model, which the model-based baseline needs.
 
 The TDE laws are model-free. FIDC (eq. 24) needs a nominal model, and the (A5)
-check needs a mass matrix: both take any object with this interface. Concrete
-arms (the two-link arm of eq. (23) with Table 1 values) live in ``ftde_sim.plants``.
+check needs a mass matrix: both take any object with this interface. The two-link arm of
+eq. (23) with Table 1 values is :class:`ftde_control.models.TwoLinkModel`; the simulated
+arms (plants) live in ``ftde_sim.plants``.
 """
 
 from __future__ import annotations

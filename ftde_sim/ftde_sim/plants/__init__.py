@@ -1,9 +1,11 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""Pure-Python arm simulations behind one small :class:`Plant` interface (no ROS here).
+"""Arm simulations behind one small :class:`Plant` interface (no ROS here).
 
-``PybulletArm`` and ``shipped_urdf`` are imported on first use, so that importing the
-analytic plant does not load PyBullet (which prints its build banner on import).
+The eq. (23) two-link arm (:class:`TwoLinkPlant`, numba-compiled) and any URDF arm in
+PyBullet (:class:`PybulletArm`). ``PybulletArm`` and ``shipped_urdf`` are imported on first
+use, so that importing the analytic plant does not load PyBullet (which prints its build
+banner on import; test_reproduce_cli.py checks it is not loaded).
 """
 
 from .base import Plant, PlantError
