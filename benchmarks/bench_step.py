@@ -74,7 +74,7 @@ def step_time_us(
         start = time.perf_counter()
         for _ in range(batch):
             t += 1e-3
-            step(t, q, q_ref, dq_ref, ddq_ref, dq)
+            step(t, q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=dq)
         samples.append((time.perf_counter() - start) / batch * 1e6)
     return statistics.median(samples)
 

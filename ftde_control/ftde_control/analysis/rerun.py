@@ -62,6 +62,14 @@ def rerun(bag: Path, params_file: Optional[Path]) -> Dict[str, object]:
             controller.reset(t, q)
         applied = reader.efforts(msg) if (config.use_measured_effort and msg is not None) else None
         torques.append(
-            controller.step(t, q, record.q_ref[k], record.dq_ref[k], record.ddq_ref[k], dq, applied)
+            controller.step(
+                t,
+                q,
+                q_ref=record.q_ref[k],
+                dq_ref=record.dq_ref[k],
+                ddq_ref=record.ddq_ref[k],
+                dq=dq,
+                applied_torque=applied,
+            )
         )
     return {'record': record, 'recomputed': np.array(torques), 'law': config.law}

@@ -84,7 +84,14 @@ def simulate(
     step, plant_step = controller.step_floats, _float_stepper(plant)
     position, velocity = plant.position.tolist(), plant.velocity.tolist()
     for k, t in enumerate(times.tolist()):
-        tau = step(t, position, q_ref_rows[k], dq_ref_rows[k], ddq_ref_rows[k], velocity)
+        tau = step(
+            t,
+            position,
+            q_ref=q_ref_rows[k],
+            dq_ref=dq_ref_rows[k],
+            ddq_ref=ddq_ref_rows[k],
+            dq=velocity,
+        )
         q.extend(position)
         dq.extend(velocity)
         torque.extend(tau)

@@ -4,8 +4,19 @@
 
 All laws share one calling convention::
 
-    controller.reset(t, q)                                   # once, before the first step
-    tau = controller.step(t, q, q_ref, dq_ref, ddq_ref, dq)  # every sample
+    controller.reset(t, q)                                         # once, before the first step
+    tau = controller.step(t, q, q_ref=q_d, dq_ref=dq_d, ddq_ref=ddq_d, dq=dq)  # every sample
+
+The time and the measured position are positional; every other vector is keyword-only, so
+a call names what it passes and two vectors of the same shape cannot trade places unnoticed.
+The internal hooks follow the same rule and keep one order: the position, then by keyword the
+reference ``q_ref, dq_ref, ddq_ref``, the velocity the law uses ``dq`` (measured or observed),
+and last the torque-side input (``applied_torque``, or the TDE estimate ``w_hat``)::
+
+    step(t, q, *, q_ref, dq_ref, ddq_ref, dq=None, applied_torque=None)  # and step_floats
+    _advance(t, q, *, q_ref, dq_ref, ddq_ref, dq, applied_torque)
+    _compute(dt, q, *, q_ref, dq_ref, ddq_ref, dq, applied_torque)
+    OuterLoop.command(q, *, q_ref, dq_ref, ddq_ref, dq, w_hat)  # FtHinfLaw, PdLaw
 
 Times are in s, positions in rad, velocities in rad/s, accelerations in rad/s², torques
 in N·m; vectors have shape (n,). The period used by a step is the measured ``t`` minus
@@ -20,13 +31,13 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Protocol, Sequence, Tuple
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import InputError, NumericalError, ParameterError, SampleTimeError, StateError
-from .linalg import ConstantMatrix
+from .linalg import ConstantMatrix, FloatArray, Floats
 from .models import RigidBodyModel
 from .observer import HighGainObserver
 from .params import EffortLimits, FidcGains, FtHinfGains, ObserverGains, PdGains, TdeParams
@@ -47,36 +58,41 @@ class FtHinfLaw:
 
     def __init__(self, gains: FtHinfGains) -> None:
         self.gains = gains
-        self._per_joint = list(zip(gains.l0.tolist(), gains.l1.tolist(), gains.l2.tolist()))
+        self._per_joint: List[Tuple[float, float, float]] = list(
+            zip(gains.l0.tolist(), gains.l1.tolist(), gains.l2.tolist())
+        )
         self._constants = (gains.xi, gains.xi - 1.0, gains.zeta, gains.delta, gains.eta_gain)
 
-    def __call__(self, x1: Sequence[float], x2: Sequence[float]) -> List[float]:
-        """V for x1 = q − q_d (n floats, rad) and x2 ≈ q̇ − q̇_d (rad/s); returns n floats, rad/s²."""
+    def __call__(self, x1: Sequence[float], x2: Sequence[float]) -> Floats:
+        """V for x1 = q − q_d (n floats, rad) and x2 ≈ q̇ − q̇_d (rad/s); n floats, rad/s²."""
         zeros = [0.0] * len(x1)
-        return self.command(x1, zeros, x2, zeros, zeros, zeros)
+        return self.command(x1, q_ref=zeros, dq_ref=zeros, ddq_ref=zeros, dq=x2, w_hat=zeros)
 
     def command(
         self,
         q: Sequence[float],
+        *,
         q_ref: Sequence[float],
-        velocity: Sequence[float],
         dq_ref: Sequence[float],
         ddq_ref: Sequence[float],
+        dq: Sequence[float],
         w_hat: Sequence[float],
-    ) -> List[float]:
-        """The bracket of eqs. (12) and (22), ``q̈_d + v(q − q_d, q̇ − q̇_d) − ŵ``, n floats in rad/s².
+    ) -> Floats:
+        """Evaluate the bracket ``q̈_d + v(q − q_d, q̇ − q̇_d) − ŵ`` of eqs. (12) and (22), rad/s².
 
-        ``velocity`` is the measured q̇ (eq. 12) or the observer's estimate (eq. 22), rad/s;
-        ``w_hat`` is the TDE estimate, rad/s². One pass over the joints: this is the law's hot path.
+        Every argument is n floats; so is the result.
+
+        ``dq`` is the measured q̇ (eq. 12) or the observer's estimate (eq. 22), rad/s;
+        ``w_hat`` is the TDE estimate, rad/s². One pass over the joints: the law's hot path.
         """
         xi, xi_minus_one, zeta, delta, eta_gain = self._constants
         copysign = math.copysign
         bracket = []
-        for position, reference, speed, reference_speed, reference_acceleration, w, (
+        for position, reference, reference_speed, reference_acceleration, speed, w, (
             l0,
             l1,
             l2,
-        ) in zip(q, q_ref, velocity, dq_ref, ddq_ref, w_hat, self._per_joint):
+        ) in zip(q, q_ref, dq_ref, ddq_ref, dq, w_hat, self._per_joint):
             e1 = position - reference  # x1
             e2 = speed - reference_speed  # x2
             magnitude = abs(e1)
@@ -88,11 +104,57 @@ class FtHinfLaw:
         return bracket
 
 
-def ft_hinf_acceleration(gains: FtHinfGains, x1: np.ndarray, x2: np.ndarray) -> np.ndarray:
-    """The virtual control v of eq. (11) (see :class:`FtHinfLaw`): x1 (n,) rad, x2 (n,) rad/s -> (n,) rad/s²."""
+def ft_hinf_acceleration(gains: FtHinfGains, x1: ArrayLike, x2: ArrayLike) -> FloatArray:
+    """Evaluate the virtual control v of eq. (11) (see :class:`FtHinfLaw`).
+
+    x1 (n,) rad and x2 (n,) rad/s give v (n,) in rad/s².
+    """
     return np.array(
         FtHinfLaw(gains)(np.asarray(x1, dtype=float).tolist(), np.asarray(x2, dtype=float).tolist())
     )
+
+
+class OuterLoop(Protocol):
+    """The outer loop v of a TDE law, as the bracket ``q̈_d + v − ŵ`` it enters (rad/s²)."""
+
+    def command(
+        self,
+        q: Sequence[float],
+        *,
+        q_ref: Sequence[float],
+        dq_ref: Sequence[float],
+        ddq_ref: Sequence[float],
+        dq: Sequence[float],
+        w_hat: Sequence[float],
+    ) -> Floats:
+        """Evaluate ``q̈_d + v − ŵ`` on n floats per argument; n floats, rad/s²."""
+        ...
+
+
+class PdLaw:
+    """The PD outer loop of classic TDC, ``v = −kp (q − q_d) − kd (q̇ − q̇_d)``, per joint."""
+
+    def __init__(self, gains: PdGains) -> None:
+        self.gains = gains
+        self._gains: List[Tuple[float, float]] = list(zip(gains.kp.tolist(), gains.kd.tolist()))
+
+    def command(
+        self,
+        q: Sequence[float],
+        *,
+        q_ref: Sequence[float],
+        dq_ref: Sequence[float],
+        ddq_ref: Sequence[float],
+        dq: Sequence[float],
+        w_hat: Sequence[float],
+    ) -> Floats:
+        """Evaluate ``q̈_d + v − ŵ`` on n floats per argument; n floats, rad/s²."""
+        return [
+            dd - kp * (p - pr) - kd * (v - vr) - w
+            for p, pr, vr, dd, v, w, (kp, kd) in zip(
+                q, q_ref, dq_ref, ddq_ref, dq, w_hat, self._gains
+            )
+        ]
 
 
 class Controller(ABC):
@@ -111,71 +173,79 @@ class Controller(ABC):
     def __init__(self, n_joints: int, effort_limits: EffortLimits) -> None:
         self.n_joints = n_joints
         self.effort_limits = effort_limits
-        self._limits = effort_limits.array.tolist()
+        self._limits: Floats = effort_limits.array.tolist()
         self._limited = bool(np.isfinite(effort_limits.array).any())
         self._shape = (n_joints,)
         self._t_previous: Optional[float] = None
         self._has_history = False
         self._clear_diagnostics(None)
 
-    def _clear_diagnostics(self, dq: Optional[List[float]]) -> None:
+    def _clear_diagnostics(self, dq: Optional[Floats]) -> None:
         zeros = [0.0] * self.n_joints
         self._last_uncertainty, self._last_unlimited = zeros, zeros
         self._last_velocity = zeros if dq is None else dq
 
     @property
-    def uncertainty_estimate(self) -> np.ndarray:
+    def uncertainty_estimate(self) -> FloatArray:
         """ŵ of the last step, shape (n,), rad/s² (zeros for laws without TDE)."""
         return np.array(self._last_uncertainty)
 
     @property
-    def velocity_estimate(self) -> np.ndarray:
+    def velocity_estimate(self) -> FloatArray:
         """The velocity the law used in the last step, shape (n,), rad/s."""
         return np.array(self._last_velocity)
 
     @property
-    def uncertainty_estimate_list(self) -> List[float]:
-        """:attr:`uncertainty_estimate` as n floats, for callers of :meth:`step_floats` (do not mutate)."""
+    def uncertainty_estimate_list(self) -> Floats:
+        """:attr:`uncertainty_estimate` as n floats, for :meth:`step_floats` (do not mutate)."""
         return self._last_uncertainty
 
     @property
-    def velocity_estimate_list(self) -> List[float]:
-        """:attr:`velocity_estimate` as n floats, for callers of :meth:`step_floats` (do not mutate)."""
+    def velocity_estimate_list(self) -> Floats:
+        """:attr:`velocity_estimate` as n floats, for :meth:`step_floats` (do not mutate)."""
         return self._last_velocity
 
     @property
-    def unlimited_torque(self) -> np.ndarray:
+    def unlimited_torque(self) -> FloatArray:
         """The torque of the last step before limiting, shape (n,), N·m."""
         return np.array(self._last_unlimited)
 
     def reset(self, t: float, q: ArrayLike, dq: Optional[ArrayLike] = None) -> None:
-        """Start a run at time ``t`` (s) from position ``q`` (n,) rad (and velocity ``dq``, rad/s, if known)."""
+        """Start a run at time ``t`` (s) from ``q`` (n,) rad (and ``dq`` (n,) rad/s, if known)."""
         t = float(t)
         if not math.isfinite(t):
             raise InputError(f'reset time must be finite, got {t!r}')
-        q = self._vector('q', q)
-        dq = None if dq is None else self._vector('dq', dq)
+        position = self._vector('q', q)
+        velocity = None if dq is None else self._vector('dq', dq)
         self._t_previous = t
         self._has_history = False
-        self._clear_diagnostics(dq)
-        self._reset(q, dq)
+        self._clear_diagnostics(velocity)
+        self._reset(position, velocity)
 
     def step(
         self,
         t: float,
         q: ArrayLike,
+        *,
         q_ref: ArrayLike,
         dq_ref: ArrayLike,
         ddq_ref: ArrayLike,
         dq: Optional[ArrayLike] = None,
         applied_torque: Optional[ArrayLike] = None,
-    ) -> np.ndarray:
-        """One sample of the law at time ``t`` (s); returns the torque (n,) N·m, limited if configured.
+    ) -> FloatArray:
+        """One sample of the law at time ``t`` (s); returns the torque (n,) N·m, limited if set.
 
-        ``applied_torque`` (n,) N·m is the torque that acted on the arm over the period ending at
-        ``t``, when it is measured (e.g. ``JointState.effort`` of a driver that reports the applied
-        effort). TDE (and the observer) then use it instead of assuming that the last returned
-        torque acted, which matters when commands reach the arm late or not at all.
+        Args:
+            t: sample time, s.
+            q: measured position (n,), rad.
+            q_ref, dq_ref, ddq_ref: reference q_d, q̇_d, q̈_d (n,), rad, rad/s, rad/s².
+            dq: measured velocity (n,), rad/s; required by the state-feedback laws
+                (:attr:`needs_velocity`), ignored by ``ft_tde_ob``.
+            applied_torque: the torque (n,) N·m that acted on the arm over the period ending
+                at ``t``, when it is measured (e.g. ``JointState.effort`` of a driver that
+                reports the applied effort). TDE (and the observer) then use it instead of
+                assuming that the last returned torque acted, which matters when commands
+                reach the arm late or not at all.
 
         Raises:
             StateError: before :meth:`reset`.
@@ -184,41 +254,44 @@ class Controller(ABC):
             NumericalError: the law produced a non-finite torque from finite inputs.
         """
         vector = self._vector
-        q, q_ref, dq_ref, ddq_ref = (
-            vector('q', q),
-            vector('q_ref', q_ref),
-            vector('dq_ref', dq_ref),
-            vector('ddq_ref', ddq_ref),
+        return np.array(
+            self._advance(
+                t,
+                vector('q', q),
+                q_ref=vector('q_ref', q_ref),
+                dq_ref=vector('dq_ref', dq_ref),
+                ddq_ref=vector('ddq_ref', ddq_ref),
+                dq=vector('dq', dq) if dq is not None and self.needs_velocity else None,
+                applied_torque=(
+                    None if applied_torque is None else vector('applied_torque', applied_torque)
+                ),
+            )
         )
-        dq = vector('dq', dq) if dq is not None and self.needs_velocity else None
-        applied_torque = (
-            None if applied_torque is None else vector('applied_torque', applied_torque)
-        )
-        return np.array(self._advance(t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque))
 
     def step_floats(
         self,
         t: float,
         q: Sequence[float],
+        *,
         q_ref: Sequence[float],
         dq_ref: Sequence[float],
         ddq_ref: Sequence[float],
         dq: Optional[Sequence[float]] = None,
         applied_torque: Optional[Sequence[float]] = None,
-    ) -> List[float]:
+    ) -> Floats:
         """:meth:`step` on sequences of n Python floats, returning a list of n floats (N·m).
 
         For callers that already hold plain floats, such as simulators and bag replays: it skips
         the numpy conversions, which at n = 2 cost about as much as the law itself. Lengths are
         checked; the values are checked, as in :meth:`step`, whenever the torque is not finite.
-        Same errors, limits and transactional state as :meth:`step`.
+        Same keywords, errors, limits and transactional state as :meth:`step`.
         """
         n = self.n_joints
-        # the law keeps the velocity for the next period's TDE: copy it, since callers may reuse buffers
-        dq = list(dq) if dq is not None and self.needs_velocity else None
+        # the law keeps the velocity for the next period's TDE: copy it (callers may reuse buffers)
+        velocity = list(dq) if dq is not None and self.needs_velocity else None
         if not (
             len(q) == len(q_ref) == len(dq_ref) == len(ddq_ref) == n
-            and (dq is None or len(dq) == n)
+            and (velocity is None or len(velocity) == n)
             and (applied_torque is None or len(applied_torque) == n)
         ):
             lengths = {
@@ -228,7 +301,7 @@ class Controller(ABC):
                     ('q_ref', q_ref),
                     ('dq_ref', dq_ref),
                     ('ddq_ref', ddq_ref),
-                    ('dq', dq),
+                    ('dq', velocity),
                     ('applied_torque', applied_torque),
                 )
                 if value is not None
@@ -236,10 +309,28 @@ class Controller(ABC):
             raise InputError(
                 f'{self.name}: every vector must have {n} values, got lengths {lengths}'
             )
-        return self._advance(t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque)
+        return self._advance(
+            t,
+            q,
+            q_ref=q_ref,
+            dq_ref=dq_ref,
+            ddq_ref=ddq_ref,
+            dq=velocity,
+            applied_torque=applied_torque,
+        )
 
-    def _advance(self, t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque) -> List[float]:
-        """The step proper, on lists of n floats of checked length."""
+    def _advance(
+        self,
+        t: float,
+        q: Sequence[float],
+        *,
+        q_ref: Sequence[float],
+        dq_ref: Sequence[float],
+        ddq_ref: Sequence[float],
+        dq: Optional[Floats],
+        applied_torque: Optional[Sequence[float]],
+    ) -> Floats:
+        """Run the step proper, on sequences of n floats of checked length (``dq`` may be kept)."""
         if self._t_previous is None:
             raise StateError(f'{self.name}: call reset(t, q) before step()')
         if not math.isfinite(t):
@@ -247,15 +338,33 @@ class Controller(ABC):
         dt = t - self._t_previous
         if not dt > 0.0 and (self._has_history or dt != 0.0):
             raise SampleTimeError(
-                f'{self.name}: step time {t!r} does not advance past the previous time {self._t_previous!r}'
+                f'{self.name}: step time {t!r} does not advance past the previous time '
+                f'{self._t_previous!r}'
             )
         if dq is None and self.needs_velocity:
             raise InputError(
                 f'{self.name} is a state-feedback law: step() needs the measured velocity dq'
             )
-        torque, pending = self._compute(dt, q, q_ref, dq_ref, ddq_ref, dq, applied_torque)
+        torque, pending = self._compute(
+            dt,
+            q,
+            q_ref=q_ref,
+            dq_ref=dq_ref,
+            ddq_ref=ddq_ref,
+            dq=dq,
+            applied_torque=applied_torque,
+        )
         if not all(map(math.isfinite, torque)):
-            self._raise_non_finite(t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque, torque)
+            self._raise_non_finite(
+                t,
+                q,
+                q_ref=q_ref,
+                dq_ref=dq_ref,
+                ddq_ref=ddq_ref,
+                dq=dq,
+                applied_torque=applied_torque,
+                torque=torque,
+            )
         limited = (
             [min(max(x, -limit), limit) for x, limit in zip(torque, self._limits)]
             if self._limited
@@ -267,18 +376,39 @@ class Controller(ABC):
         self._has_history = True
         return limited
 
-    def _vector(self, name: str, value: ArrayLike) -> List[float]:
+    def _vector(self, name: str, value: ArrayLike) -> Floats:
+        """Check an (n,) vector and return it as n floats."""
         if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == self._shape:
-            return value.tolist()  # the common case, checked without a conversion
+            floats: Floats = value.tolist()  # the common case, checked without a conversion
+            return floats
         array = np.asarray(value, dtype=float)
         if array.shape != self._shape:
             raise InputError(
                 f'{self.name}: {name} must have shape ({self.n_joints},), got {array.shape}'
             )
-        return array.tolist()
+        floats = array.tolist()
+        return floats
 
-    def _raise_non_finite(self, t, q, q_ref, dq_ref, ddq_ref, dq, applied_torque, torque) -> None:
-        inputs = {'t': [t], 'q': q, 'q_ref': q_ref, 'dq_ref': dq_ref, 'ddq_ref': ddq_ref}
+    def _raise_non_finite(
+        self,
+        t: float,
+        q: Sequence[float],
+        *,
+        q_ref: Sequence[float],
+        dq_ref: Sequence[float],
+        ddq_ref: Sequence[float],
+        dq: Optional[Sequence[float]],
+        applied_torque: Optional[Sequence[float]],
+        torque: Sequence[float],
+    ) -> None:
+        """Raise InputError naming the non-finite inputs, or NumericalError if all were finite."""
+        inputs: Dict[str, Sequence[float]] = {
+            't': [t],
+            'q': q,
+            'q_ref': q_ref,
+            'dq_ref': dq_ref,
+            'ddq_ref': ddq_ref,
+        }
         for name, value in (('dq', dq), ('applied_torque', applied_torque)):
             if value is not None:
                 inputs[name] = value
@@ -292,62 +422,81 @@ class Controller(ABC):
         )
 
     @abstractmethod
-    def _reset(self, q: List[float], dq: Optional[List[float]]) -> None:
+    def _reset(self, q: Floats, dq: Optional[Floats]) -> None:
         """Reset the law's own state."""
 
     @abstractmethod
     def _compute(
-        self, dt: float, q, q_ref, dq_ref, ddq_ref, dq, applied
-    ) -> Tuple[List[float], Any]:
+        self,
+        dt: float,
+        q: Sequence[float],
+        *,
+        q_ref: Sequence[float],
+        dq_ref: Sequence[float],
+        ddq_ref: Sequence[float],
+        dq: Optional[Floats],
+        applied_torque: Optional[Sequence[float]],
+    ) -> Tuple[Floats, Any]:
         """Return (unlimited torque, n floats; pending state) without mutating anything.
 
-        ``applied`` is the measured torque of the last period, or ``None``.
+        ``dt`` is the measured period (s, 0 at a first step at the reset time); ``dq`` is
+        ``None`` only for a law that does not need it; ``applied_torque`` is the measured
+        torque of the last period, or ``None``.
         """
 
     @abstractmethod
-    def _commit(self, pending: Any, applied_torque: List[float]) -> None:
-        """Adopt the pending state; ``applied_torque`` is what is sent to the arm."""
+    def _commit(self, pending: Any, torque: Floats) -> None:
+        """Adopt the pending state; ``torque`` (n floats, N·m, limited) is sent to the arm."""
 
 
-def _difference(a: List[float], b: List[float]) -> List[float]:
+def _difference(a: Sequence[float], b: Sequence[float]) -> Floats:
     return [x - y for x, y in zip(a, b)]
 
 
 class _TdeController(Controller):
     """Shared parts of the laws that estimate the uncertainty by TDE from measured velocity.
 
-    Subclasses give the bracket ``q̈_d + v − ŵ`` with their outer loop v (:meth:`_command`);
-    the torque is ``τ = M̄ [q̈_d + v − ŵ]``.
+    Subclasses give their outer loop v (an :class:`OuterLoop`), which makes the bracket
+    ``q̈_d + v − ŵ``; the torque is ``τ = M̄ [q̈_d + v − ŵ]``.
     """
 
-    def __init__(self, n_joints: int, tde: TdeParams, effort_limits: EffortLimits) -> None:
+    def __init__(
+        self, n_joints: int, law: OuterLoop, tde: TdeParams, effort_limits: EffortLimits
+    ) -> None:
         super().__init__(n_joints, effort_limits)
+        # the bound method itself, not a method that calls it: one call less every step
+        self._command = law.command
         self.tde = TimeDelayEstimator(tde)
         self.inertia_bar = tde.inertia_bar
         self._inertia_bar = ConstantMatrix(tde.inertia_bar)
         self._previous_velocity = [0.0] * n_joints
 
-    def _reset(self, q: List[float], dq: Optional[List[float]]) -> None:
+    def _reset(self, q: Floats, dq: Optional[Floats]) -> None:
         self.tde.reset()
         self._previous_velocity = [0.0] * self.n_joints if dq is None else dq
 
-    @abstractmethod
-    def _command(self, q, q_ref, dq, dq_ref, ddq_ref, w_hat) -> List[float]:
-        """``q̈_d + v − ŵ`` (n floats, rad/s²), with the outer loop v of the law."""
-
-    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq, applied):
+    def _compute(
+        self,
+        dt: float,
+        q: Sequence[float],
+        *,
+        q_ref: Sequence[float],
+        dq_ref: Sequence[float],
+        ddq_ref: Sequence[float],
+        dq: Optional[Floats],
+        applied_torque: Optional[Sequence[float]],
+    ) -> Tuple[Floats, Tuple[Floats, Floats]]:
+        assert dq is not None  # needs_velocity: _advance refused a step without it
         if dt > 0.0 and self._has_history:
-            w_hat = self.tde.propose_from_velocity(dq, self._previous_velocity, dt, applied)
+            w_hat = self.tde.propose_from_velocity(dq, self._previous_velocity, dt, applied_torque)
         else:
             w_hat = self.tde.estimate_list
-        return self._inertia_bar.apply(self._command(q, q_ref, dq, dq_ref, ddq_ref, w_hat)), (
-            w_hat,
-            dq,
-        )
+        bracket = self._command(q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=dq, w_hat=w_hat)
+        return self._inertia_bar.apply(bracket), (w_hat, dq)
 
-    def _commit(self, pending: Any, applied_torque: List[float]) -> None:
+    def _commit(self, pending: Tuple[Floats, Floats], torque: Floats) -> None:
         w_hat, velocity = pending
-        self.tde.accept(w_hat, applied_torque)
+        self.tde.accept(w_hat, torque)
         self._previous_velocity = velocity
         self._last_uncertainty = w_hat
         self._last_velocity = velocity
@@ -363,12 +512,9 @@ class FtTdeController(_TdeController):
     needs_velocity = True
 
     def __init__(self, gains: FtHinfGains, tde: TdeParams, effort_limits: EffortLimits) -> None:
-        super().__init__(gains.n_joints, tde, effort_limits)
-        self.gains = gains
         self._law = FtHinfLaw(gains)
-
-    def _command(self, q, q_ref, dq, dq_ref, ddq_ref, w_hat):
-        return self._law.command(q, q_ref, dq, dq_ref, ddq_ref, w_hat)
+        super().__init__(gains.n_joints, self._law, tde, effort_limits)
+        self.gains = gains
 
 
 class TdcController(_TdeController):
@@ -378,17 +524,9 @@ class TdcController(_TdeController):
     needs_velocity = True
 
     def __init__(self, gains: PdGains, tde: TdeParams, effort_limits: EffortLimits) -> None:
-        super().__init__(gains.n_joints, tde, effort_limits)
+        self._law = PdLaw(gains)
+        super().__init__(gains.n_joints, self._law, tde, effort_limits)
         self.gains = gains
-        self._gains = list(zip(gains.kp.tolist(), gains.kd.tolist()))
-
-    def _command(self, q, q_ref, dq, dq_ref, ddq_ref, w_hat):
-        return [
-            dd - kp * (p - pr) - kd * (v - vr) - w
-            for p, pr, v, vr, dd, w, (kp, kd) in zip(
-                q, q_ref, dq, dq_ref, ddq_ref, w_hat, self._gains
-            )
-        ]
 
 
 class FtTdeObController(Controller):
@@ -419,8 +557,9 @@ class FtTdeObController(Controller):
         radius = observer_tde_spectral_radius(observer, tde.filter_time_constant, design_period)
         if radius >= 1.0:
             raise ParameterError(
-                f'observer/TDE loop is unstable at a period of {design_period} s (spectral radius {radius:.4f}); '
-                f'increase tde_filter_time_constant (needs h1*(T_w + period) > epsilon; see core/observer.py)'
+                f'observer/TDE loop is unstable at a period of {design_period} s (spectral '
+                f'radius {radius:.4f}); increase tde_filter_time_constant (needs '
+                'h1*(T_w + period) > epsilon; see core/observer.py)'
             )
         self.gains = gains
         self._law = FtHinfLaw(gains)
@@ -431,36 +570,53 @@ class FtTdeObController(Controller):
         self._inertia_bar = ConstantMatrix(tde.inertia_bar)
         self._observer_input = [0.0] * gains.n_joints
 
-    def _reset(self, q: List[float], dq: Optional[List[float]]) -> None:
+    def _reset(self, q: Floats, dq: Optional[Floats]) -> None:
         self.observer.reset(q, dq)
         self.tde.reset()
         self._observer_input = [0.0] * self.n_joints
 
-    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq, applied):
-        observer = self.observer
+    def _compute(
+        self,
+        dt: float,
+        q: Sequence[float],
+        *,
+        q_ref: Sequence[float],
+        dq_ref: Sequence[float],
+        ddq_ref: Sequence[float],
+        dq: Optional[Floats],
+        applied_torque: Optional[Sequence[float]],
+    ) -> Tuple[Floats, Tuple[Floats, Floats, Floats]]:
+        observer, tde = self.observer, self.tde
         if dt > 0.0:
+            # input u = M̄⁻¹τ + ŵ of the observer (21), in joint coordinates
             observer_input = (
                 self._observer_input
-                if applied is None
-                else [a + w for a, w in zip(self.tde.normalize(applied), self.tde.estimate_list)]
+                if applied_torque is None
+                else [a + w for a, w in zip(tde.normalize(applied_torque), tde.estimate_list)]
             )
             position, velocity = observer.propose(q, observer_input, dt)
         else:
             position, velocity = observer.position_list, observer.velocity_list
         if dt > 0.0 and self._has_history:
-            w_hat = self.tde.propose_from_velocity(velocity, observer.velocity_list, dt, applied)
+            w_hat = tde.propose_from_velocity(velocity, observer.velocity_list, dt, applied_torque)
         else:
-            w_hat = self.tde.estimate_list
-        command = self._law.command(q, q_ref, velocity, dq_ref, ddq_ref, w_hat)
-        return self._inertia_bar.apply(command), (position, velocity, w_hat)
+            w_hat = tde.estimate_list
+        bracket = self._law.command(  # (22): the law on the observed velocity
+            q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=velocity, w_hat=w_hat
+        )
+        return self._inertia_bar.apply(bracket), (position, velocity, w_hat)
 
-    def _commit(self, pending: Any, applied_torque: List[float]) -> None:
+    def _commit(self, pending: Tuple[Floats, Floats, Floats], torque: Floats) -> None:
         position, velocity, w_hat = pending
         self.observer.accept(position, velocity)
-        normalized_torque = self.tde.accept(w_hat, applied_torque)
+        normalized_torque = self.tde.accept(w_hat, torque)
         self._observer_input = [a + w for a, w in zip(normalized_torque, w_hat)]
         self._last_uncertainty = w_hat
         self._last_velocity = velocity
+
+
+#: ``inverse_dynamics(q, dq, ddq) -> τ`` of a model, on sequences of n floats
+InverseDynamics = Callable[[Sequence[float], Sequence[float], Sequence[float]], Sequence[float]]
 
 
 class FidcController(Controller):
@@ -481,13 +637,24 @@ class FidcController(Controller):
         super().__init__(gains.n_joints, effort_limits)
         self.gains = gains
         self.model = model
-        self._gains = list(zip(gains.kp.tolist(), gains.kd.tolist()))
-        self._inverse_dynamics = getattr(model, 'inverse_dynamics', None)
+        self._gains: List[Tuple[float, float]] = list(zip(gains.kp.tolist(), gains.kd.tolist()))
+        self._inverse_dynamics: Optional[InverseDynamics] = getattr(model, 'inverse_dynamics', None)
 
-    def _reset(self, q: List[float], dq: Optional[List[float]]) -> None:
+    def _reset(self, q: Floats, dq: Optional[Floats]) -> None:
         pass
 
-    def _compute(self, dt, q, q_ref, dq_ref, ddq_ref, dq, applied):
+    def _compute(
+        self,
+        dt: float,
+        q: Sequence[float],
+        *,
+        q_ref: Sequence[float],
+        dq_ref: Sequence[float],
+        ddq_ref: Sequence[float],
+        dq: Optional[Floats],
+        applied_torque: Optional[Sequence[float]],
+    ) -> Tuple[Floats, Floats]:
+        assert dq is not None  # needs_velocity: _advance refused a step without it
         beta1, beta2, copysign = self.gains.beta1, self.gains.beta2, math.copysign
         acceleration = [
             dd - kp * copysign(abs(e) ** beta1, e) - kd * copysign(abs(de) ** beta2, de)
@@ -503,9 +670,10 @@ class FidcController(Controller):
             + model.coriolis_vector(position, velocity)
             + model.gravity_vector(position)
         )
-        return torque.tolist(), dq
+        floats: Floats = torque.tolist()
+        return floats, dq
 
-    def _commit(self, pending: Any, applied_torque: List[float]) -> None:
+    def _commit(self, pending: Floats, torque: Floats) -> None:
         self._last_velocity = pending
 
 
@@ -544,16 +712,16 @@ def make_controller(name: str, n_joints: int, **params: Any) -> Controller:
         raise ParameterError(f'unknown law {name!r}; choose one of {sorted(LAW_PARAMETERS)}')
     unknown = sorted(set(params) - set(LAW_PARAMETERS[name]) - {'effort_limits'})
     if unknown:
-        raise ParameterError(
-            f'{name} does not take {unknown}; it takes {sorted(LAW_PARAMETERS[name] + ("effort_limits",))}'
-        )
+        accepted = sorted(LAW_PARAMETERS[name] + ('effort_limits',))
+        raise ParameterError(f'{name} does not take {unknown}; it takes {accepted}')
     limits = EffortLimits(n_joints, params.pop('effort_limits', None))
     if name == 'fidc':
         model = params.pop('model', None)
         if not isinstance(model, RigidBodyModel):
             raise ParameterError(
-                'fidc is model-based: pass model= a RigidBodyModel (mass_matrix, coriolis_vector, gravity_vector), '
-                "e.g. ftde_control.models.TwoLinkModel(ftde_control.models.TABLE1_NOMINAL) for the paper's arm"
+                'fidc is model-based: pass model= a RigidBodyModel (mass_matrix, coriolis_vector, '
+                'gravity_vector), e.g. ftde_control.models.TwoLinkModel('
+                "ftde_control.models.TABLE1_NOMINAL) for the paper's arm"
             )
         return FidcController(FidcGains(n_joints, **params), model, limits)
     tde = TdeParams(

@@ -247,7 +247,9 @@ class ControllerNode(Node):
                 self.reference = TrajectoryReference([0.0], q[np.newaxis, :])
             q_ref, dq_ref, ddq_ref = self.reference.sample(t - self._start_time)
             applied = self.reader.efforts(msg) if self.config.use_measured_effort else None
-            torque = self.controller.step(t, q, q_ref, dq_ref, ddq_ref, dq, applied)
+            torque = self.controller.step(
+                t, q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=dq, applied_torque=applied
+            )
         except (ConversionError, FtdeError) as error:
             self._status = (DiagnosticStatus.ERROR, str(error))
             self.get_logger().error(f'no command: {error}', throttle_duration_sec=1.0)

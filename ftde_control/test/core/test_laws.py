@@ -54,7 +54,7 @@ def test_ft_tde_first_step_is_m_bar_times_law():
     q = np.array([0.2, 0.2])
     controller.reset(0.0, q)
     q_ref, dq_ref, ddq_ref = np.zeros(2), np.array([2 * math.pi] * 2), np.array([0.5, -0.5])
-    tau = controller.step(0.0, q, q_ref, dq_ref, ddq_ref, dq=np.zeros(2))
+    tau = controller.step(0.0, q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=np.zeros(2))
     v = np.array([_hand_v(0.2, -2 * math.pi)] * 2)
     np.testing.assert_allclose(tau, PAPER_TWO_LINK_INERTIA_BAR @ (ddq_ref + v), rtol=1e-12)  # ŵ = 0
 
@@ -63,10 +63,10 @@ def test_ft_tde_second_step_uses_tde_with_measured_period():
     controller = make_controller('ft_tde', 2)
     controller.reset(0.0, np.zeros(2))
     z = np.zeros(2)
-    tau0 = controller.step(0.0, z, z, z, z, dq=z)
+    tau0 = controller.step(0.0, z, q_ref=z, dq_ref=z, ddq_ref=z, dq=z)
     dq1 = np.array([0.01, -0.02])
     dt = 0.0013  # irregular period: the law must use it
-    controller.step(dt, z, z, z, z, dq=dq1)
+    controller.step(dt, z, q_ref=z, dq_ref=z, ddq_ref=z, dq=dq1)
     expected_w = dq1 / dt - np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, tau0)
     np.testing.assert_allclose(controller.uncertainty_estimate, expected_w, rtol=1e-12)
 
@@ -77,9 +77,9 @@ def test_tdc_is_pd_plus_tde():
     tau = controller.step(
         0.0,
         np.array([0.1, 0.0]),
-        np.zeros(2),
-        np.zeros(2),
-        np.array([1.0, 1.0]),
+        q_ref=np.zeros(2),
+        dq_ref=np.zeros(2),
+        ddq_ref=np.array([1.0, 1.0]),
         dq=np.array([0.0, 0.2]),
     )
     np.testing.assert_allclose(
@@ -92,7 +92,7 @@ def test_fidc_is_eq_24_on_the_nominal_model():
     q, dq = np.array([0.3, -0.4]), np.array([0.5, 1.0])
     q_ref, dq_ref, ddq_ref = np.array([0.2, -0.2]), np.array([0.1, 0.2]), np.array([1.0, 2.0])
     controller.reset(0.0, q)
-    tau = controller.step(0.0, q, q_ref, dq_ref, ddq_ref, dq=dq)
+    tau = controller.step(0.0, q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=dq)
     model = TwoLinkModel(TABLE1_NOMINAL)
     e, de = q - q_ref, dq - dq_ref
     sig = lambda x, b: np.sign(x) * np.abs(x) ** b  # noqa: E731
@@ -110,16 +110,17 @@ def test_ob_output_ignores_velocity_entirely():
     for k in range(50):
         t = k * 1e-3
         q = np.array([0.2 + 0.01 * k, 0.2 - 0.005 * k])
-        args = (t, q, np.sin([t, t]), np.cos([t, t]), -np.sin([t, t]))
-        np.testing.assert_array_equal(a.step(*args, dq=rng.normal(size=2) * 1e3), b.step(*args))
+        reference = dict(q_ref=np.sin([t, t]), dq_ref=np.cos([t, t]), ddq_ref=-np.sin([t, t]))
+        np.testing.assert_array_equal(
+            a.step(t, q, **reference, dq=rng.normal(size=2) * 1e3), b.step(t, q, **reference)
+        )
 
 
 @pytest.mark.parametrize('law', LAWS)
 def test_step_before_reset_is_a_state_error(law):
     with pytest.raises(StateError, match='reset'):
-        make_controller(law, 2).step(
-            0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)
-        )
+        z = np.zeros(2)
+        make_controller(law, 2).step(0.0, z, q_ref=z, dq_ref=z, ddq_ref=z, dq=z)
 
 
 @pytest.mark.parametrize('law', LAWS)
@@ -127,11 +128,12 @@ def test_time_must_advance(law):
     controller = make_controller(law, 2)
     controller.reset(1.0, np.zeros(2))
     z = np.zeros(2)
-    controller.step(1.0, z, z, z, z, z)  # first step at the reset time is allowed
+    zeros = dict(q_ref=z, dq_ref=z, ddq_ref=z, dq=z)
+    controller.step(1.0, z, **zeros)  # first step at the reset time is allowed
     with pytest.raises(SampleTimeError):
-        controller.step(1.0, z, z, z, z, z)
+        controller.step(1.0, z, **zeros)
     with pytest.raises(SampleTimeError):
-        controller.step(0.5, z, z, z, z, z)
+        controller.step(0.5, z, **zeros)
 
 
 @pytest.mark.parametrize('law', ('ft_tde', 'fidc', 'tdc'))
@@ -139,7 +141,8 @@ def test_state_feedback_laws_need_velocity(law):
     controller = make_controller(law, 2)
     controller.reset(0.0, np.zeros(2))
     with pytest.raises(InputError, match='dq'):
-        controller.step(0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+        z = np.zeros(2)
+        controller.step(0.0, z, q_ref=z, dq_ref=z, ddq_ref=z)
 
 
 @pytest.mark.parametrize('law', LAWS)
@@ -147,7 +150,8 @@ def test_wrong_shape_is_an_input_error(law):
     controller = make_controller(law, 2)
     controller.reset(0.0, np.zeros(2))
     with pytest.raises(InputError, match='shape'):
-        controller.step(0.0, np.zeros(3), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+        z = np.zeros(2)
+        controller.step(0.0, np.zeros(3), q_ref=z, dq_ref=z, ddq_ref=z, dq=z)
 
 
 @pytest.mark.parametrize('law', LAWS)
@@ -176,8 +180,9 @@ def test_non_finite_input_raises_and_loses_nothing(law, bad_input):
 def test_effort_limits_bound_the_torque(law):
     controller = make_controller(law, 2, effort_limits=[5.0, 7.0])
     controller.reset(0.0, np.array([0.2, 0.2]))
+    z = np.zeros(2)
     tau = controller.step(
-        0.0, np.array([0.2, 0.2]), np.zeros(2), np.full(2, 6.0), np.zeros(2), np.zeros(2)
+        0.0, np.array([0.2, 0.2]), q_ref=z, dq_ref=np.full(2, 6.0), ddq_ref=z, dq=z
     )
     assert np.all(np.abs(tau) <= [5.0, 7.0])
     assert np.any(np.abs(controller.unlimited_torque) > [5.0, 7.0])  # the limit really acted
@@ -188,8 +193,8 @@ def test_tde_sees_the_limited_torque():
     controller = make_controller('ft_tde', 2, effort_limits=1.0)
     z = np.zeros(2)
     controller.reset(0.0, z)
-    tau0 = controller.step(0.0, np.array([0.2, 0.2]), z, z, z, dq=z)
-    controller.step(1e-3, np.array([0.2, 0.2]), z, z, z, dq=z)
+    tau0 = controller.step(0.0, np.array([0.2, 0.2]), q_ref=z, dq_ref=z, ddq_ref=z, dq=z)
+    controller.step(1e-3, np.array([0.2, 0.2]), q_ref=z, dq_ref=z, ddq_ref=z, dq=z)
     np.testing.assert_allclose(
         controller.uncertainty_estimate, -np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, tau0)
     )
@@ -201,9 +206,8 @@ def test_non_finite_time_is_an_input_error(law):
     controller = make_controller(law, 2)
     controller.reset(0.0, np.zeros(2))
     with pytest.raises(InputError, match='time'):
-        controller.step(
-            float('nan'), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)
-        )
+        z = np.zeros(2)
+        controller.step(float('nan'), z, q_ref=z, dq_ref=z, ddq_ref=z, dq=z)
 
 
 def test_observer_follows_a_first_step_taken_after_the_reset_time():
@@ -211,7 +215,7 @@ def test_observer_follows_a_first_step_taken_after_the_reset_time():
     controller = make_controller('ft_tde_ob', 2)
     controller.reset(0.0, np.zeros(2))
     z = np.zeros(2)
-    controller.step(0.01, np.array([0.001, -0.001]), z, z, z)
+    controller.step(0.01, np.array([0.001, -0.001]), q_ref=z, dq_ref=z, ddq_ref=z)
     np.testing.assert_array_equal(controller.uncertainty_estimate, [0.0, 0.0])  # no TDE history yet
     assert controller.velocity_estimate[0] > 0.0 > controller.velocity_estimate[1]
 
@@ -246,9 +250,8 @@ def test_full_inertia_bar_is_applied_as_a_matrix():
     inertia_bar = np.array([[3.0, 0.5], [0.5, 2.0]])
     controller = make_controller('tdc', 2, kp=1.0, kd=1.0, inertia_bar=inertia_bar)
     controller.reset(0.0, np.zeros(2))
-    tau = controller.step(
-        0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.array([1.0, -2.0]), dq=np.zeros(2)
-    )
+    z = np.zeros(2)
+    tau = controller.step(0.0, z, q_ref=z, dq_ref=z, ddq_ref=np.array([1.0, -2.0]), dq=z)
     np.testing.assert_allclose(tau, inertia_bar @ np.array([1.0, -2.0]))
 
 
@@ -260,16 +263,14 @@ def test_applied_torque_equal_to_the_command_changes_nothing(law):
     previous = None
     for k in range(20):
         t = k * 1e-3
-        args = (
-            t,
-            np.array([0.2 + 0.001 * k, 0.2]),
-            np.zeros(2),
-            np.ones(2),
-            np.zeros(2),
-            np.full(2, 0.01 * k),
+        q = np.array([0.2 + 0.001 * k, 0.2])
+        args = dict(
+            q_ref=np.zeros(2), dq_ref=np.ones(2), ddq_ref=np.zeros(2), dq=np.full(2, 0.01 * k)
         )
-        tau_a = a.step(*args)
-        tau_b = b.step(*args, applied_torque=previous if previous is not None else np.zeros(2))
+        tau_a = a.step(t, q, **args)
+        tau_b = b.step(
+            t, q, **args, applied_torque=previous if previous is not None else np.zeros(2)
+        )
         np.testing.assert_array_equal(tau_a, tau_b)
         previous = tau_b
 
@@ -278,10 +279,10 @@ def test_applied_torque_is_what_tde_subtracts():
     controller = make_controller('ft_tde', 2)
     z = np.zeros(2)
     controller.reset(0.0, z)
-    controller.step(0.0, z, z, z, z, dq=z)
+    controller.step(0.0, z, q_ref=z, dq_ref=z, ddq_ref=z, dq=z)
     applied = np.array([3.0, -4.0])  # not what the law returned: e.g. a late command
     dq1 = np.array([0.01, 0.02])
-    controller.step(1e-3, z, z, z, z, dq=dq1, applied_torque=applied)
+    controller.step(1e-3, z, q_ref=z, dq_ref=z, ddq_ref=z, dq=dq1, applied_torque=applied)
     np.testing.assert_allclose(
         controller.uncertainty_estimate,
         dq1 / 1e-3 - np.linalg.solve(PAPER_TWO_LINK_INERTIA_BAR, applied),
@@ -289,14 +290,16 @@ def test_applied_torque_is_what_tde_subtracts():
 
 
 def _paper_like_inputs(k, n=2):
-    """Inputs of sample k of a sine-tracking run, as lists of floats."""
+    """Sample k of a sine-tracking run: t, q and the keyword vectors, as lists of floats."""
     t = k * 1e-3
     q = [0.2 + 0.01 * math.sin(3.0 * t + j) for j in range(n)]
-    dq = [0.03 * math.cos(3.0 * t + j) for j in range(n)]
-    q_ref = [math.sin(2 * math.pi * t)] * n
-    dq_ref = [2 * math.pi * math.cos(2 * math.pi * t)] * n
-    ddq_ref = [-((2 * math.pi) ** 2) * math.sin(2 * math.pi * t)] * n
-    return t, q, q_ref, dq_ref, ddq_ref, dq
+    vectors = dict(
+        q_ref=[math.sin(2 * math.pi * t)] * n,
+        dq_ref=[2 * math.pi * math.cos(2 * math.pi * t)] * n,
+        ddq_ref=[-((2 * math.pi) ** 2) * math.sin(2 * math.pi * t)] * n,
+        dq=[0.03 * math.cos(3.0 * t + j) for j in range(n)],
+    )
+    return t, q, vectors
 
 
 @pytest.mark.parametrize('law', LAWS)
@@ -308,53 +311,55 @@ def test_step_floats_is_step_on_lists(law):
     for c in (arrays, floats):
         c.reset(0.0, np.array([0.2, 0.2]))
     for k in range(50):
-        t, q, q_ref, dq_ref, ddq_ref, dq = _paper_like_inputs(k)
+        t, q, vectors = _paper_like_inputs(k)
         expected = arrays.step(
-            t, np.array(q), np.array(q_ref), np.array(dq_ref), np.array(ddq_ref), np.array(dq)
+            t, np.array(q), **{name: np.array(value) for name, value in vectors.items()}
         )
-        got = floats.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq)
+        got = floats.step_floats(t, q, **vectors)
         assert type(got) is list
         np.testing.assert_array_equal(got, expected)
         assert floats.uncertainty_estimate_list == arrays.uncertainty_estimate.tolist()
         assert floats.velocity_estimate_list == arrays.velocity_estimate.tolist()
 
 
-_LONG_Q_REF = (lambda q_ref, dq: (q_ref + [0.0], dq), "every vector must have 2 values.*'q_ref': 3")
-_NAN_DQ = (lambda q_ref, dq: (q_ref, [math.nan, 0.0]), 'non-finite input dq')
+_LONG_Q_REF = ('q_ref', lambda q_ref: q_ref + [0.0], "every vector must have 2 values.*'q_ref': 3")
+_NAN_DQ = ('dq', lambda dq: [math.nan, 0.0], 'non-finite input dq')
 
 
 @pytest.mark.parametrize('law', LAWS)
 def test_step_floats_keeps_nothing_of_the_callers_buffers(law):
     fresh, reused = make_controller(law, 2), make_controller(law, 2)
-    buffers = [[0.0, 0.0] for _ in range(5)]
+    buffers = {name: [0.0, 0.0] for name in ('q', 'q_ref', 'dq_ref', 'ddq_ref', 'dq')}
     for c in (fresh, reused):
         c.reset(0.0, np.array([0.2, 0.2]))
     for k in range(10):
-        t, *vectors = _paper_like_inputs(k)
-        for buffer, vector in zip(buffers, vectors):
-            buffer[:] = vector  # a caller that refills the same lists every sample
-        assert reused.step_floats(t, *buffers) == fresh.step_floats(t, *(list(v) for v in vectors))
-        for buffer in buffers:
+        t, q, vectors = _paper_like_inputs(k)
+        for name, vector in dict(vectors, q=q).items():
+            buffers[name][:] = vector  # a caller that refills the same lists every sample
+        refilled = {name: buffer for name, buffer in buffers.items() if name != 'q'}
+        assert reused.step_floats(t, buffers['q'], **refilled) == fresh.step_floats(
+            t, list(q), **{name: list(value) for name, value in vectors.items()}
+        )
+        for buffer in buffers.values():
             buffer[:] = [math.nan, math.nan]
 
 
 # ft_tde_ob ignores dq, so a non-finite dq is no error for it (test_ob_output_ignores_velocity_entirely)
 @pytest.mark.parametrize(
-    'law, corrupt, message',
+    'law, name, corrupt, message',
     [(law, *_LONG_Q_REF) for law in LAWS] + [(law, *_NAN_DQ) for law in LAWS if law != 'ft_tde_ob'],
 )
-def test_step_floats_refuses_bad_input_and_loses_nothing(law, corrupt, message):
+def test_step_floats_refuses_bad_input_and_loses_nothing(law, name, corrupt, message):
     twin, victim = make_controller(law, 2), make_controller(law, 2)
     for c in (twin, victim):
         c.reset(0.0, np.array([0.2, 0.2]))
-        c.step_floats(*_paper_like_inputs(0))
-    t, q, q_ref, dq_ref, ddq_ref, dq = _paper_like_inputs(1)
-    bad_q_ref, bad_dq = corrupt(q_ref, dq)
+        t, q, vectors = _paper_like_inputs(0)
+        c.step_floats(t, q, **vectors)
+    t, q, vectors = _paper_like_inputs(1)
+    bad = dict(vectors, **{name: corrupt(vectors[name])})
     with pytest.raises(InputError, match=message):
-        victim.step_floats(t, q, bad_q_ref, dq_ref, ddq_ref, bad_dq)
-    assert victim.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq) == twin.step_floats(
-        t, q, q_ref, dq_ref, ddq_ref, dq
-    )
+        victim.step_floats(t, q, **bad)
+    assert victim.step_floats(t, q, **vectors) == twin.step_floats(t, q, **vectors)
 
 
 def test_fidc_uses_a_models_inverse_dynamics_and_agrees_with_composing_m_c_g():
@@ -377,10 +382,10 @@ def test_fidc_uses_a_models_inverse_dynamics_and_agrees_with_composing_m_c_g():
     for c in (fast, composed):
         c.reset(0.0, np.array([0.2, 0.2]))
     for k in range(20):
-        t, q, q_ref, dq_ref, ddq_ref, dq = _paper_like_inputs(k)
+        t, q, vectors = _paper_like_inputs(k)
         np.testing.assert_allclose(
-            fast.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq),
-            composed.step_floats(t, q, q_ref, dq_ref, ddq_ref, dq),
+            fast.step_floats(t, q, **vectors),
+            composed.step_floats(t, q, **vectors),
             rtol=1e-13,
             atol=1e-12,
         )

@@ -149,7 +149,7 @@ def test_a_joint_without_limit_is_not_clamped():
     controller = make_controller('tdc', 2, effort_limits=[1.0, None], inertia_bar=1.0)
     controller.reset(0.0, np.zeros(2))
     z = np.zeros(2)
-    tau = controller.step(0.0, np.array([1.0, 1.0]), z, z, z, z)
+    tau = controller.step(0.0, np.array([1.0, 1.0]), q_ref=z, dq_ref=z, ddq_ref=z, dq=z)
     np.testing.assert_array_equal(tau, [-1.0, controller.unlimited_torque[1]])
     assert controller.unlimited_torque[1] == -100.0  # kp e on the unlimited joint
 
