@@ -21,6 +21,7 @@ setup(
             sorted(glob('../config/controller*.yaml') + glob('../config/recorder.yaml')),
         ),
     ],
+    package_data={'ftde_control': ['parameters/*.yaml']},  # the nodes' parameter schemas
     # the non-ROS Python distributions this package imports (test/test_dependencies.py checks)
     install_requires=['setuptools', 'numpy', 'PyYAML', 'matplotlib'],
     extras_require={'test': ['pytest', 'rosbags', 'mcap']},

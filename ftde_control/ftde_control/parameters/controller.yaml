@@ -1,0 +1,232 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+# The controller node's parameters (ftde_control.nodes.controller); the format is described in
+# ftde_control/parameters/schema.py. ftde_control.config builds the law from them; the library
+# (ftde_control.core) checks what a schema cannot, such as min(ft.l0) >= ft.lambda1^2/2.
+controller:
+  law:
+    type: string
+    default_value: ft_tde_ob
+    description: >-
+      the control law: ft_tde_ob, output feedback (positions only); ft_tde, state feedback;
+      fidc, finite-time inverse dynamics on the two-link model; tdc, classic TDE with PD
+    validation:
+      one_of: [[ft_tde, ft_tde_ob, fidc, tdc]]
+  joints:
+    type: string_array
+    default_value: [joint1, joint2]
+    read_only: true
+    description: joint names, in command order, matched by name in JointState
+    validation:
+      not_empty: []
+      unique: []
+      element_not_empty: []
+  rate_hz:
+    type: double
+    default_value: 1000.0
+    read_only: true
+    description: control rate, Hz
+    validation:
+      gt: [0.0]
+      lt_eq: [20000.0]
+  effort_limits:
+    type: double_array
+    description: torque limit per joint, N m; not set, unlimited
+    validation:
+      per_joint: [joints]
+      gt: [0.0]
+  feedback_timeout:
+    type: double
+    default_value: 0.1
+    description: s without new joint states before the controller stops commanding
+    validation:
+      gt: [0.0]
+  use_measured_effort:
+    type: bool
+    default_value: false
+    description: >-
+      TDE uses JointState.effort as the torque that acted (if the driver reports the applied
+      effort in N m), instead of the last command
+  inertia_bar:
+    type: double_array
+    description: >-
+      M-bar of TDE, kg m^2: n values, a diagonal, or n*n, row-major; not set, the paper's
+      two-link M-bar (other joint counts must give one); fidc does not read it
+    validation:
+      per_joint_matrix: [joints]
+  ft:
+    xi:
+      type: double
+      default_value: 0.8
+      description: exponent xi of Sig^xi
+      validation:
+        gt: [0.0]
+        lt: [1.0]
+    l0:
+      type: double_array
+      default_value: [1.0]
+      description: L0 diagonal; min(l0) >= lambda1^2/2
+      validation:
+        per_joint: [joints]
+        gt: [0.0]
+    l1:
+      type: double_array
+      default_value: [20.0]
+      description: L1 diagonal
+      validation:
+        per_joint: [joints]
+        gt: [0.0]
+    l2:
+      type: double_array
+      default_value: [50.0]
+      description: L2 diagonal
+      validation:
+        per_joint: [joints]
+        gt: [0.0]
+    gamma:
+      type: double
+      default_value: 1.0
+      description: L2-gain bound gamma
+      validation:
+        gt: [0.0]
+    lambda1:
+      type: double
+      default_value: 1.0
+      description: weight lambda1 of the performance output z
+      validation:
+        gt: [0.0]
+    lambda2:
+      type: double
+      default_value: 1.0
+      description: weight lambda2 of the performance output z
+      validation:
+        gt: [0.0]
+    zeta:
+      type: double
+      default_value: 0.001
+      description: band zeta of the singularity-free derivative, eq. (20), rad
+      validation:
+        gt: [0.0]
+    delta:
+      type: double
+      default_value: 0.001
+      description: value Delta used inside that band, eq. (20), rad
+      validation:
+        gt: [0.0]
+  observer:
+    h1:
+      type: double
+      default_value: 1.0
+      description: coefficient h1 of ft_tde_ob's high-gain observer
+      validation:
+        gt: [0.0]
+    h2:
+      type: double
+      default_value: 1.0
+      description: coefficient h2 of ft_tde_ob's high-gain observer
+      validation:
+        gt: [0.0]
+    epsilon:
+      type: double
+      default_value: 0.001
+      description: time constant epsilon of ft_tde_ob's high-gain observer, s
+      validation:
+        gt: [0.0]
+  tde:
+    filter_time_constant:
+      type: double
+      description: >-
+        time constant T_w of the TDE low-pass, s; not set, the law's default (4 ms for
+        ft_tde_ob, which needs one to be stable; else 0, no filter)
+      validation:
+        gt_eq: [0.0]
+  fidc:
+    kp:
+      type: double_array
+      default_value: [100.0]
+      description: FIDC gain k_p per joint
+      validation:
+        per_joint: [joints]
+        gt: [0.0]
+    kd:
+      type: double_array
+      default_value: [50.0]
+      description: FIDC gain k_d per joint
+      validation:
+        per_joint: [joints]
+        gt: [0.0]
+    beta1:
+      type: double
+      default_value: 0.7
+      description: FIDC exponent beta1 of the position term
+      validation:
+        gt: [0.0]
+        lt: [1.0]
+    beta2:
+      type: double
+      description: FIDC exponent beta2 of the velocity term; not set, 2 beta1/(beta1 + 1)
+      validation:
+        gt: [0.0]
+        lt: [1.0]
+  tdc:
+    kp:
+      type: double_array
+      default_value: [100.0]
+      description: TDC gain k_p per joint
+      validation:
+        per_joint: [joints]
+        gt: [0.0]
+    kd:
+      type: double_array
+      default_value: [20.0]
+      description: TDC gain k_d per joint
+      validation:
+        per_joint: [joints]
+        gt: [0.0]
+  reference:
+    type:
+      type: string
+      default_value: sine
+      description: >-
+        the reference: sine, hold (at reference.offset), multisine, or topic, the
+        trajectory_msgs/JointTrajectory messages on ~/reference
+      validation:
+        one_of: [[sine, hold, multisine, topic]]
+    amplitude:
+      type: double_array
+      default_value: [1.0]
+      description: sine amplitude, rad
+      validation:
+        per_joint: [joints]
+    frequency_hz:
+      type: double_array
+      default_value: [1.0]
+      description: sine frequency, Hz
+      validation:
+        per_joint: [joints]
+        gt_eq: [0.0]
+    offset:
+      type: double_array
+      default_value: [0.0]
+      description: sine and multisine offset, or the hold position, rad
+      validation:
+        per_joint: [joints]
+    phase:
+      type: double_array
+      default_value: [0.0]
+      description: sine phase, rad
+      validation:
+        per_joint: [joints]
+    components_amplitude:
+      type: double_array
+      default_value: [0.5, 0.3, 0.2]
+      description: multisine component amplitudes, rad, as many as the frequencies
+      validation:
+        not_empty: []
+    components_frequency_hz:
+      type: double_array
+      default_value: [0.2, 0.5, 1.1]
+      description: multisine component frequencies, Hz
+      validation:
+        not_empty: []
+        gt_eq: [0.0]
