@@ -3,30 +3,67 @@
 # The controller node on the paper's arm (the analytic eq. (23) plant): the paper's Section 4
 # parameters, which are also the node's defaults. Use with
 #   ros2 run ftde_control controller --ros-args --params-file config/controller.yaml
-# and remap /joint_states and /effort_controller/commands for a real arm.
+# and remap /joint_states and /effort_controller/commands for a real arm. Not set here, so the
+# library's defaults: effort_limits (unlimited) and tde.filter_time_constant (4 ms for
+# ft_tde_ob, needed for stability). M-bar = diag(7.5, 6.5) has the (A5) margin 0.361 on this arm.
+# The comments come from the schema (docs/parameters.md); after editing a value, regenerate with
+#   python -m ftde_control.parameters config controller --values F --out F
 controller:
   ros__parameters:
-    law: ft_tde_ob              # ft_tde_ob (positions only) | ft_tde | fidc | tdc
+    # the control law: ft_tde_ob, output feedback (positions only); ft_tde, state feedback; fidc,
+    # finite-time inverse dynamics on the two-link model; tdc, classic TDE with PD (string, one of
+    # ft_tde | ft_tde_ob | fidc | tdc)
+    law: ft_tde_ob
+    # joint names, in command order, matched by name in JointState (string_array, read-only, not
+    # empty, unique, no empty element)
     joints: [joint1, joint2]
+    # control rate, Hz (double, read-only, > 0.0, <= 20000.0)
     rate_hz: 1000.0
-    effort_limits: [0.0]        # N m per joint; 0: unlimited
-    feedback_timeout: 0.1       # s
-    inertia_bar: [7.5, 6.5]     # M-bar diagonal, kg m^2; (A5) margin 0.361 on this arm
+    # s without new joint states before the controller stops commanding (double, > 0.0)
+    feedback_timeout: 0.1
+    # TDE uses JointState.effort as the torque that acted (if the driver reports the applied effort
+    # in N m), instead of the last command (bool)
+    use_measured_effort: false
+    # M-bar of TDE, kg m^2: n values, a diagonal, or n*n, row-major; not set, the paper's two-link
+    # M-bar (other joint counts must give one); fidc does not read it (double_array, len(joints) or
+    # len(joints)^2 values)
+    inertia_bar: [7.5, 6.5]
     ft:
+      # exponent xi of Sig^xi (double, > 0.0, < 1.0)
       xi: 0.8
+      # L0 diagonal; min(l0) >= lambda1^2/2 (double_array, 1 or len(joints) values, each > 0.0)
       l0: [1.0, 1.0]
+      # L1 diagonal (double_array, 1 or len(joints) values, each > 0.0)
       l1: [20.0, 20.0]
+      # L2 diagonal (double_array, 1 or len(joints) values, each > 0.0)
       l2: [50.0, 50.0]
+      # L2-gain bound gamma (double, > 0.0)
       gamma: 1.0
+      # weight lambda1 of the performance output z (double, > 0.0)
       lambda1: 1.0
+      # weight lambda2 of the performance output z (double, > 0.0)
       lambda2: 1.0
+      # band zeta of the singularity-free derivative, eq. (20), rad (double, > 0.0)
+      zeta: 0.001
+      # value Delta used inside that band, eq. (20), rad (double, > 0.0)
+      delta: 0.001
     observer:
+      # coefficient h1 of ft_tde_ob's high-gain observer (double, > 0.0)
       h1: 1.0
+      # coefficient h2 of ft_tde_ob's high-gain observer (double, > 0.0)
       h2: 1.0
+      # time constant epsilon of ft_tde_ob's high-gain observer, s (double, > 0.0)
       epsilon: 0.001
-    tde:
-      filter_time_constant: -1.0  # -1: law default (4 ms for ft_tde_ob, needed for stability)
     reference:
-      type: sine                # sine | hold | multisine | topic
+      # the reference: sine, hold (at reference.offset), multisine, or topic, the
+      # trajectory_msgs/JointTrajectory messages on ~/reference (string, one of sine | hold |
+      # multisine | topic)
+      type: sine
+      # sine amplitude, rad (double_array, 1 or len(joints) values)
       amplitude: [1.0, 1.0]
+      # sine frequency, Hz (double_array, 1 or len(joints) values, each >= 0.0)
       frequency_hz: [1.0, 1.0]
+      # sine and multisine offset, or the hold position, rad (double_array, 1 or len(joints) values)
+      offset: [0.0, 0.0]
+      # sine phase, rad (double_array, 1 or len(joints) values)
+      phase: [0.0, 0.0]

@@ -1,9 +1,11 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""The controller node's parameters as plain data: defaults, validation, and the law they build.
+"""The controller node's parameters as plain data: the schema's values and the law they build.
 
 Pure Python (no rclpy), so the mapping from ROS parameters to the library is tested
-without ROS. Parameter names are flat with dotted groups, as ROS 2 YAML nests them::
+without ROS. The parameters, their types, defaults and validation are the schema
+``ftde_control/parameters/controller.yaml`` (tables in docs/parameters.md). Names are flat
+with dotted groups, as ROS 2 YAML nests them::
 
     controller:
       ros__parameters:
@@ -12,8 +14,9 @@ without ROS. Parameter names are flat with dotted groups, as ROS 2 YAML nests th
         ft: {l1: [20.0, 20.0]}
         reference: {type: sine, amplitude: [1.0, 1.0]}
 
-Per-joint values are arrays of length n (a single value is broadcast). Unset optional
-numbers use a sentinel (``-1.0`` or ``[]``) that means "the library default".
+Per-joint values are arrays of length n (a single value is broadcast). An optional
+parameter that is not set (``None``) means the library default (``inertia_bar``,
+``tde.filter_time_constant``, ``fidc.beta2``) or none (``effort_limits``: unlimited).
 """
 
 from __future__ import annotations
@@ -23,62 +26,49 @@ from pathlib import Path
 from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
-import yaml
 
 from .core.errors import ParameterError
-from .core.laws import LAW_PARAMETERS, Controller, make_controller
+from .core.laws import Controller, make_controller
 from .core.references import HoldReference, MultiSineReference, SineReference
+from .parameters import Schema, node_schema, read_parameter_file
 
-#: every parameter the controller node declares, with its default and description
-DEFAULTS: Dict[str, Tuple[Any, str]] = {
-    'law': ('ft_tde_ob', 'ft_tde | ft_tde_ob | fidc | tdc'),
-    'joints': (['joint1', 'joint2'], 'joint names, in command order'),
-    'rate_hz': (1000.0, 'control rate, Hz'),
-    'effort_limits': ([0.0], 'N m per joint (one value: all joints); 0: unlimited'),
-    'feedback_timeout': (0.1, 's without new joint states before the controller stops commanding'),
-    'use_measured_effort': (
-        False,
-        'TDE uses JointState.effort as the torque that acted (if the driver reports '
-        'the applied effort in N m), instead of the last command',
-    ),
-    'inertia_bar': (
-        [0.0],
-        'M-bar: n values (diagonal) or n*n (row-major); [0.0]: the two-link default',
-    ),
-    'ft.xi': (0.8, 'exponent xi of Sig, 0 < xi < 1'),
-    'ft.l0': ([1.0], 'L0 diagonal'),
-    'ft.l1': ([20.0], 'L1 diagonal'),
-    'ft.l2': ([50.0], 'L2 diagonal'),
-    'ft.gamma': (1.0, 'L2-gain bound gamma'),
-    'ft.lambda1': (1.0, 'weight lambda1 of z'),
-    'ft.lambda2': (1.0, 'weight lambda2 of z'),
-    'ft.zeta': (1e-3, 'band zeta of eq. (20), rad'),
-    'ft.delta': (1e-3, 'Delta of eq. (20), rad'),
-    'observer.h1': (1.0, 'high-gain observer h1'),
-    'observer.h2': (1.0, 'high-gain observer h2'),
-    'observer.epsilon': (1e-3, 'high-gain observer epsilon, s'),
-    'tde.filter_time_constant': (
-        -1.0,
-        'TDE low-pass T_w, s; -1: the law default (4 ms for ft_tde_ob, else 0)',
-    ),
-    'fidc.kp': ([100.0], 'FIDC k_p'),
-    'fidc.kd': ([50.0], 'FIDC k_d'),
-    'fidc.beta1': (0.7, 'FIDC beta1'),
-    'fidc.beta2': (-1.0, 'FIDC beta2; -1: 2 beta1/(beta1+1)'),
-    'tdc.kp': ([100.0], 'TDC k_p'),
-    'tdc.kd': ([20.0], 'TDC k_d'),
-    'reference.type': (
-        'sine',
-        'sine | hold | multisine | topic (trajectory_msgs/JointTrajectory on ~/reference)',
-    ),
-    'reference.amplitude': ([1.0], 'sine amplitude, rad'),
-    'reference.frequency_hz': ([1.0], 'sine frequency, Hz'),
-    'reference.offset': ([0.0], 'sine/multisine offset or hold position, rad'),
-    'reference.phase': ([0.0], 'sine phase, rad'),
-    'reference.components_amplitude': ([0.5, 0.3, 0.2], 'multisine amplitudes, rad'),
-    'reference.components_frequency_hz': ([0.2, 0.5, 1.1], 'multisine frequencies, Hz'),
-}
+
+def controller_schema() -> Schema:
+    """Return the controller node's parameter schema."""
+    return node_schema('controller')
+
+
 REFERENCE_TYPES = ('sine', 'hold', 'multisine', 'topic')
+#: the parameter groups each law reads (besides the common parameters)
+LAW_GROUPS: Dict[str, Tuple[str, ...]] = {
+    'ft_tde': ('inertia_bar', 'tde', 'ft'),
+    'ft_tde_ob': ('inertia_bar', 'tde', 'ft', 'observer'),
+    'fidc': ('fidc',),
+    'tdc': ('inertia_bar', 'tde', 'tdc'),
+}
+#: the reference parameters each reference type reads
+REFERENCE_PARAMETERS: Dict[str, Tuple[str, ...]] = {
+    'sine': ('amplitude', 'frequency_hz', 'offset', 'phase'),
+    'hold': ('offset',),
+    'multisine': ('components_amplitude', 'components_frequency_hz', 'offset'),
+    'topic': (),
+}
+_COMMON = ('law', 'joints', 'rate_hz', 'effort_limits', 'feedback_timeout', 'use_measured_effort')
+
+
+def used_parameters(law: str, reference_type: str) -> Tuple[str, ...]:
+    """Return the names (schema order) that :func:`build_config` reads for a law and reference.
+
+    The other parameters (another law's gains, another reference's) are validated but unused.
+    """
+    groups = LAW_GROUPS[law]
+    used = set(_COMMON) | {'reference.type'}
+    used |= {f'reference.{name}' for name in REFERENCE_PARAMETERS[reference_type]}
+    return tuple(
+        name
+        for name in controller_schema().parameters
+        if name in used or name.split('.')[0] in groups
+    )
 
 
 @dataclass(frozen=True)
@@ -95,24 +85,21 @@ class ControllerConfig:
     reference: Any  # a reference object, or None for 'topic'
 
     def make_controller(self) -> Controller:
-        """A fresh law with these parameters."""
+        """Build a fresh law with these parameters."""
         return make_controller(self.law, len(self.joints), **self.law_kwargs)
 
 
-def _per_joint(name: str, values, n: int) -> np.ndarray:
+def _per_joint(values, n: int) -> np.ndarray:
+    """Broadcast a per-joint value (its size, 1 or n, is the schema's to check) to shape (n,)."""
     array = np.asarray(values, dtype=float).ravel()
-    if array.size == 1:
-        return np.full(n, array[0])
-    if array.size != n:
-        raise ParameterError(f'{name} must have 1 or {n} values (one per joint), got {array.size}')
-    return array
+    return np.full(n, array[0]) if array.size == 1 else array
 
 
 def inertia_bar_parameter(values, n: int) -> Optional[np.ndarray]:
-    """M̄ from the ``inertia_bar`` parameter: n values (diagonal) or n·n (row-major); ``[0.0]``: ``None``."""
-    m_bar = np.asarray(values, dtype=float).ravel()
-    if m_bar.size == 1 and m_bar[0] == 0.0:
+    """M̄ from ``inertia_bar``: n values (diagonal) or n·n (row-major); ``None``: not set."""
+    if values is None:
         return None
+    m_bar = np.asarray(values, dtype=float).ravel()
     if m_bar.size == n:
         return np.diag(m_bar)
     if m_bar.size == n * n:
@@ -125,55 +112,39 @@ def inertia_bar_parameter(values, n: int) -> Optional[np.ndarray]:
 def build_config(values: Mapping[str, Any]) -> ControllerConfig:
     """Validate parameter values (defaults filled in) and build the configuration.
 
+    Args:
+        values: flat dotted names (``ft.l1``) to values; a name left out takes the schema's
+            default (or is not set, for an optional one).
+
     Raises:
-        ParameterError: any invalid value, with the parameter named. The law itself is built
-            once here, so every error of the library's validation surfaces at configuration time.
+        ParameterError: any invalid value, with the parameter named. The schema checks
+            types and bounds; the law itself is built once here, so every error of the
+            library's validation (such as its theorem conditions) surfaces at configuration time.
     """
-    unknown = sorted(set(values) - set(DEFAULTS))
-    if unknown:
-        raise ParameterError(f'unknown parameter(s) {unknown}')
-    v = {name: values.get(name, default) for name, (default, _) in DEFAULTS.items()}
-    law = v['law']
-    if law not in LAW_PARAMETERS:
-        raise ParameterError(f'law must be one of {sorted(LAW_PARAMETERS)}, got {law!r}')
+    v = controller_schema().validate(values)
+    law, reference_type = v['law'], v['reference.type']
     joints = tuple(v['joints'])
-    if (
-        not joints
-        or len(set(joints)) != len(joints)
-        or not all(isinstance(j, str) and j for j in joints)
-    ):
-        raise ParameterError(f'joints must be unique non-empty names, got {list(joints)}')
     n = len(joints)
-    rate_hz, timeout = float(v['rate_hz']), float(v['feedback_timeout'])
-    if not 0.0 < rate_hz <= 20000.0:
-        raise ParameterError(f'rate_hz must be in (0, 20000], got {rate_hz}')
-    if not timeout > 0.0:
-        raise ParameterError(f'feedback_timeout must be > 0, got {timeout}')
+    rate_hz, timeout = v['rate_hz'], v['feedback_timeout']
     kwargs: Dict[str, Any] = {}
-    limits = _per_joint('effort_limits', v['effort_limits'], n)
-    if np.any(limits < 0.0):
-        raise ParameterError(f'effort_limits must be >= 0 (0: unlimited), got {limits.tolist()}')
-    if np.any(limits > 0.0):
-        if not np.all(limits > 0.0):
-            raise ParameterError('effort_limits: give a limit for every joint, or 0 for none')
-        kwargs['effort_limits'] = limits
-    if law != 'fidc':
+    if v['effort_limits'] is not None:
+        kwargs['effort_limits'] = _per_joint(v['effort_limits'], n)
+    groups = LAW_GROUPS[law]
+    if 'tde' in groups:
         m_bar = inertia_bar_parameter(v['inertia_bar'], n)
         if m_bar is not None:
             kwargs['inertia_bar'] = m_bar
-        if float(v['tde.filter_time_constant']) >= 0.0:
-            kwargs['tde_filter_time_constant'] = float(v['tde.filter_time_constant'])
-    if law in ('ft_tde', 'ft_tde_ob'):
+        if v['tde.filter_time_constant'] is not None:
+            kwargs['tde_filter_time_constant'] = v['tde.filter_time_constant']
+    if 'ft' in groups:
         for key in ('xi', 'gamma', 'lambda1', 'lambda2', 'zeta', 'delta'):
-            kwargs[key] = float(v[f'ft.{key}'])
+            kwargs[key] = v[f'ft.{key}']
         for key in ('l0', 'l1', 'l2'):
-            kwargs[key] = _per_joint(f'ft.{key}', v[f'ft.{key}'], n)
-    if law == 'ft_tde_ob':
+            kwargs[key] = _per_joint(v[f'ft.{key}'], n)
+    if 'observer' in groups:
         for key in ('h1', 'h2', 'epsilon'):
-            kwargs[key] = float(v[f'observer.{key}'])
-        kwargs['design_period'] = (
-            1.0 / rate_hz
-        )  # the observer/TDE loop is checked at the rate it runs
+            kwargs[key] = v[f'observer.{key}']
+        kwargs['design_period'] = 1.0 / rate_hz  # the observer/TDE loop, at the rate it runs
     if law == 'fidc':
         if n != 2:
             raise ParameterError(
@@ -182,31 +153,20 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
         from .models.two_link import TABLE1_NOMINAL, TwoLinkModel
 
         kwargs['model'] = TwoLinkModel(TABLE1_NOMINAL)
-        kwargs['kp'], kwargs['kd'] = (
-            _per_joint('fidc.kp', v['fidc.kp'], n),
-            _per_joint('fidc.kd', v['fidc.kd'], n),
-        )
-        kwargs['beta1'] = float(v['fidc.beta1'])
-        if float(v['fidc.beta2']) >= 0.0:
-            kwargs['beta2'] = float(v['fidc.beta2'])
+        kwargs['kp'], kwargs['kd'] = _per_joint(v['fidc.kp'], n), _per_joint(v['fidc.kd'], n)
+        kwargs['beta1'] = v['fidc.beta1']
+        if v['fidc.beta2'] is not None:
+            kwargs['beta2'] = v['fidc.beta2']
     if law == 'tdc':
-        kwargs['kp'], kwargs['kd'] = (
-            _per_joint('tdc.kp', v['tdc.kp'], n),
-            _per_joint('tdc.kd', v['tdc.kd'], n),
-        )
-    reference_type = v['reference.type']
-    if reference_type not in REFERENCE_TYPES:
-        raise ParameterError(
-            f'reference.type must be one of {REFERENCE_TYPES}, got {reference_type!r}'
-        )
-    offset = _per_joint('reference.offset', v['reference.offset'], n)
+        kwargs['kp'], kwargs['kd'] = _per_joint(v['tdc.kp'], n), _per_joint(v['tdc.kd'], n)
+    offset = _per_joint(v['reference.offset'], n)
     if reference_type == 'sine':
         reference = SineReference(
             n,
-            _per_joint('reference.amplitude', v['reference.amplitude'], n),
-            _per_joint('reference.frequency_hz', v['reference.frequency_hz'], n),
+            _per_joint(v['reference.amplitude'], n),
+            _per_joint(v['reference.frequency_hz'], n),
             offset,
-            _per_joint('reference.phase', v['reference.phase'], n),
+            _per_joint(v['reference.phase'], n),
         )
     elif reference_type == 'hold':
         reference = HoldReference(n, offset)
@@ -219,10 +179,6 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
         )
     else:
         reference = None
-    if not isinstance(v['use_measured_effort'], bool):
-        raise ParameterError(
-            f'use_measured_effort must be true or false, got {v["use_measured_effort"]!r}'
-        )
     config = ControllerConfig(
         law, joints, rate_hz, timeout, kwargs, v['use_measured_effort'], reference_type, reference
     )
@@ -231,23 +187,6 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
 
 
 def controller_parameters(path: Path) -> Dict[str, object]:
-    """The flat controller parameters of a ROS parameter file (``controller: ros__parameters:``)."""
-    try:
-        content = yaml.safe_load(Path(path).read_text())
-    except yaml.YAMLError as error:
-        raise ParameterError(f'{path}: not valid YAML: {error}') from error
-    try:
-        tree = content['controller']['ros__parameters']
-    except (TypeError, KeyError) as error:
-        raise ParameterError(f'{path}: expected controller: ros__parameters: ...') from error
-
-    def flatten(node, prefix=''):
-        flat = {}
-        for key, value in node.items():
-            if isinstance(value, dict):
-                flat.update(flatten(value, f'{prefix}{key}.'))
-            else:
-                flat[f'{prefix}{key}'] = value
-        return flat
-
-    return {k: v for k, v in flatten(tree).items() if k != 'use_sim_time'}
+    """Read the flat controller parameters of a ROS parameter file (``controller:`` section)."""
+    values = read_parameter_file(path, 'controller')
+    return {k: v for k, v in values.items() if k != 'use_sim_time'}

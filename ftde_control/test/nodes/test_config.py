@@ -7,7 +7,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ftde_control.config import DEFAULTS, build_config, controller_parameters
+from ftde_control.config import (
+    build_config,
+    controller_parameters,
+    controller_schema,
+    used_parameters,
+)
 from ftde_control.core import ParameterError
 
 CONFIG = Path(__file__).resolve().parents[3] / 'config'
@@ -27,12 +32,35 @@ def test_defaults_are_the_paper_arm():
     assert config.make_controller().name == 'ft_tde_ob'
 
 
+def missing_parameters(params):
+    """Parameters that the file's law and reference read, have a default, and it leaves out."""
+    schema = controller_schema()
+    values = schema.validate(params)
+    return [
+        name
+        for name in used_parameters(values['law'], values['reference.type'])
+        if name not in params and schema[name].default is not None
+    ]
+
+
 @pytest.mark.parametrize('name', ['controller.yaml', 'controller_pybullet.yaml'])
 def test_shipped_files_are_valid_and_complete(name):
+    # every value is the schema's, and the file states every value its law and reference read
+    # (only optional ones, whose "not set" is meant, may be left out): no silent defaults
     params = _controller_params(name)
-    assert set(params) <= set(DEFAULTS)
+    assert set(params) <= set(controller_schema().parameters)
+    assert missing_parameters(params) == []
     config = build_config(params)
     assert config.reference_type == 'sine'
+
+
+def test_the_completeness_check_can_fail():
+    params = _controller_params('controller.yaml')
+    del params['ft.zeta'], params['reference.phase']
+    assert missing_parameters(params) == ['ft.zeta', 'reference.phase']
+    # another law reads other parameters
+    assert 'fidc.kp' in missing_parameters({**params, 'law': 'fidc'})
+    assert 'ft.xi' not in missing_parameters({**params, 'law': 'fidc'})
 
 
 def test_paper_file_states_the_defaults():
@@ -56,7 +84,12 @@ def test_paper_file_states_the_defaults():
         ({'ft.l1': [1.0, 2.0, 3.0]}, 'ft.l1'),
         ({'reference.type': 'spiral'}, 'reference.type'),
         ({'tde.filter_time_constant': 0.0}, 'unstable'),
+        ({'tde.filter_time_constant': -1.0}, 'tde.filter_time_constant'),  # no sentinel
+        ({'effort_limits': [0.0]}, 'effort_limits'),  # no sentinel: leave it out for unlimited
+        ({'ft.xi': 'fast'}, "'ft.xi' expects a double"),
+        ({'joints': 'joint1'}, "'joints' expects a string_array"),
         ({'no_such': 1}, 'unknown parameter'),
+        ({'ft.lambda1': 2.0}, 'lambda1'),  # the library's theorem condition, min(l0) >= 2
         ({'law': 'fidc', 'joints': ['a', 'b', 'c']}, 'two-link'),
     ],
 )
@@ -87,3 +120,24 @@ def test_reference_generators():
         0.1 * 2 * np.pi * np.cos(np.pi / 4) + 0.2 * 4 * np.pi * np.cos(np.pi / 2)
     )
     assert build_config({'reference.type': 'topic'}).reference is None
+
+
+def test_optional_parameters_not_set_take_the_library_defaults():
+    config = build_config({})
+    for key in ('effort_limits', 'inertia_bar', 'tde_filter_time_constant'):
+        assert key not in config.law_kwargs
+    assert 'beta2' not in build_config({'law': 'fidc'}).law_kwargs
+    given = build_config({'tde.filter_time_constant': 0.01, 'effort_limits': [50.0]})
+    assert given.law_kwargs['tde_filter_time_constant'] == 0.01
+    np.testing.assert_array_equal(given.law_kwargs['effort_limits'], [50.0, 50.0])
+
+
+def test_every_law_and_reference_the_schema_allows_is_built():
+    schema = controller_schema()
+    laws = schema['law'].validation[0].args[0]
+    references = schema['reference.type'].validation[0].args[0]
+    for law in laws:
+        for reference in references:
+            config = build_config({'law': law, 'reference.type': reference})
+            assert config.law == law and config.reference_type == reference
+            assert set(used_parameters(law, reference)) <= set(schema.parameters)
