@@ -41,6 +41,7 @@ from .linalg import ConstantMatrix, FloatArray, Floats
 from .models import RigidBodyModel
 from .observer import HighGainObserver
 from .params import EffortLimits, FidcGains, FtHinfGains, ObserverGains, PdGains, TdeParams
+from .sig import sig, sig_derivative
 from .stability import observer_tde_spectral_radius
 from .tde import TimeDelayEstimator
 
@@ -54,6 +55,8 @@ class FtHinfLaw:
 
     The gains are diagonal, so the law is decoupled per joint; it is written on Python
     floats because for n ≲ 10 numpy's per-call overhead would cost ~6× more than the math.
+    This is the fast path of :func:`ft_hinf_acceleration`, the vectorized definition built from
+    :func:`~.sig.sig` and :func:`~.sig.sig_derivative`; test_laws.py holds the two equal.
     """
 
     def __init__(self, gains: FtHinfGains) -> None:
@@ -105,13 +108,30 @@ class FtHinfLaw:
 
 
 def ft_hinf_acceleration(gains: FtHinfGains, x1: ArrayLike, x2: ArrayLike) -> FloatArray:
-    """Evaluate the virtual control v of eq. (11) (see :class:`FtHinfLaw`).
+    """Evaluate the virtual control v of eq. (11), vectorized: the definition of the law.
 
-    x1 (n,) rad and x2 (n,) rad/s give v (n,) in rad/s².
+    Composed from the building blocks :func:`~.sig.sig` and :func:`~.sig.sig_derivative`
+    (eq. 20). The controllers evaluate the same v joint by joint on floats
+    (:class:`FtHinfLaw`), and test_laws.py holds the two equal.
+
+    Args:
+        gains: the FT-H∞ gains (n joints).
+        x1: ``q − q_d``, shape (..., n), rad (a leading axis may hold samples).
+        x2: ``q̇ − q̇_d``, the shape of x1, rad/s.
+
+    Returns:
+        v, the shape of x1, rad/s².
     """
-    return np.array(
-        FtHinfLaw(gains)(np.asarray(x1, dtype=float).tolist(), np.asarray(x2, dtype=float).tolist())
-    )
+    x1 = np.asarray(x1, dtype=float)
+    x2 = np.asarray(x2, dtype=float)
+    xi = gains.xi
+    rho1 = -gains.l0 * x1 - gains.l1 * sig(x1, xi)  # virtual control ρ1 of (8)
+    eta1 = x2 - rho1  # (8)
+    # ρ̇1 with ẋ1 = x2 and the singularity-free derivative of Sig (20)
+    rho1_dot = -gains.l0 * x2 - gains.l1 * sig_derivative(x1, x2, xi, gains.zeta, gains.delta)
+    rho2 = -gains.l2 * sig(eta1, xi)  # (9)
+    v: FloatArray = rho2 - x1 - gains.eta_gain * eta1 + rho1_dot  # (11)
+    return v
 
 
 class OuterLoop(Protocol):
@@ -623,7 +643,7 @@ class FidcController(Controller):
     """FIDC, the finite-time inverse-dynamics baseline of eq. (24) (Su & Zheng 2011).
 
     ``τ = M0(q) [q̈_d − kp Sig^β1(e) − kd Sig^β2(ė)] + C0(q, q̇) q̇ + G0(q)`` on a nominal model;
-    state feedback (needs ``dq``).
+    state feedback (needs ``dq``). Sig is inlined on floats (:func:`~.sig.sig` defines it).
     """
 
     name = 'fidc'

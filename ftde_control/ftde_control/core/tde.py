@@ -19,11 +19,11 @@ observer-based law stable (see :mod:`ftde_control.core.observer`).
 from __future__ import annotations
 
 import math
-from typing import List, Optional, Sequence
+from typing import Optional, Sequence
 
 import numpy as np
 
-from .linalg import ConstantMatrix
+from .linalg import ConstantMatrix, FloatArray, Floats
 from .params import TdeParams
 
 
@@ -45,25 +45,28 @@ class TimeDelayEstimator:
 
     def reset(self) -> None:
         """Forget the history: ŵ = 0 and no torque applied yet."""
-        self.estimate_list: List[float] = [0.0] * self.params.n_joints
-        self._normalized_torque: List[float] = [0.0] * self.params.n_joints
+        self.estimate_list: Floats = [0.0] * self.params.n_joints
+        self._normalized_torque: Floats = [0.0] * self.params.n_joints
 
     @property
-    def estimate(self) -> np.ndarray:
+    def estimate(self) -> FloatArray:
         """The committed ŵ, shape (n,), rad/s²."""
         return np.array(self.estimate_list)
 
-    def propose(
+    def propose_from_velocity(
         self,
-        mean_acceleration: Sequence[float],
+        velocity: Sequence[float],
+        previous_velocity: Sequence[float],
         dt: float,
         applied_torque: Optional[Sequence[float]] = None,
-    ) -> List[float]:
-        """The next estimate from the mean acceleration (n) rad/s² over the last ``dt`` s.
+    ) -> Floats:
+        """Propose ŵ from the velocities (n, rad/s) at both ends of the last ``dt`` s.
 
-        ``applied_torque`` (n, N·m) is the torque that acted over that period if it was
-        measured; by default, the one committed by the last :meth:`accept`.
-        Pure: nothing changes until :meth:`accept`, so a step that fails loses nothing.
+        Eq. (5, corrected) with the mean acceleration ``ā = (q̇_k − q̇_{k−1}) / dt``:
+        ``ŵ_k = ā − M̄⁻¹τ_{k−1}``, low-passed if T_w > 0. ``applied_torque`` (n, N·m) is the
+        torque that acted over that period if it was measured; by default, the one committed
+        by the last :meth:`accept`. Pure: nothing changes until :meth:`accept`, so a step
+        that fails loses nothing.
 
         Returns:
             ŵ, n floats, rad/s².
@@ -72,40 +75,18 @@ class TimeDelayEstimator:
             self._normalized_torque if applied_torque is None else self.normalize(applied_torque)
         )
         if self._time_constant == 0.0:
-            return [a - b for a, b in zip(mean_acceleration, normalized)]
-        beta = -math.expm1(-dt / self._time_constant)
-        return [
-            w + beta * (a - b - w)
-            for w, a, b in zip(self.estimate_list, mean_acceleration, normalized)
-        ]
-
-    def propose_from_velocity(
-        self,
-        velocity: Sequence[float],
-        previous_velocity: Sequence[float],
-        dt: float,
-        applied_torque: Optional[Sequence[float]] = None,
-    ) -> List[float]:
-        """:meth:`propose` with the mean acceleration ``(q̇_k − q̇_{k−1}) / dt`` of two velocities (n, rad/s).
-
-        The same arithmetic in one pass, since this is what the laws call every step.
-        """
-        normalized = (
-            self._normalized_torque if applied_torque is None else self.normalize(applied_torque)
-        )
-        if self._time_constant == 0.0:
             return [(v - v0) / dt - b for v, v0, b in zip(velocity, previous_velocity, normalized)]
-        beta = -math.expm1(-dt / self._time_constant)
+        beta = -math.expm1(-dt / self._time_constant)  # exact discretization of the low-pass
         return [
             w + beta * ((v - v0) / dt - b - w)
             for w, v, v0, b in zip(self.estimate_list, velocity, previous_velocity, normalized)
         ]
 
-    def normalize(self, torque: Sequence[float]) -> List[float]:
+    def normalize(self, torque: Sequence[float]) -> Floats:
         """``M̄⁻¹τ`` for a torque (n) N·m, in rad/s²."""
         return self._inertia_bar_inv.apply(torque)
 
-    def accept(self, estimate: Sequence[float], torque: Sequence[float]) -> List[float]:
+    def accept(self, estimate: Sequence[float], torque: Sequence[float]) -> Floats:
         """Commit ``estimate`` (n) and the torque (n) N·m applied from now; returns M̄⁻¹τ."""
         self.estimate_list = list(estimate)
         self._normalized_torque = self._inertia_bar_inv.apply(torque)

@@ -10,10 +10,13 @@ import pytest
 from ftde_control.core import (
     PAPER_TWO_LINK_INERTIA_BAR,
     FtHinfGains,
+    FtHinfLaw,
     InputError,
     SampleTimeError,
     StateError,
     ft_hinf_acceleration,
+    sig,
+    sig_derivative,
 )
 from ftde_control.core import make_controller as _make_controller
 from ftde_control.models import TABLE1_NOMINAL, TwoLinkModel
@@ -94,8 +97,7 @@ def test_fidc_is_eq_24_on_the_nominal_model():
     controller.reset(0.0, q)
     tau = controller.step(0.0, q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=dq)
     model = TwoLinkModel(TABLE1_NOMINAL)
-    e, de = q - q_ref, dq - dq_ref
-    sig = lambda x, b: np.sign(x) * np.abs(x) ** b  # noqa: E731
+    e, de = q - q_ref, dq - dq_ref  # FIDC inlines Sig^β: the building block is the definition
     acceleration = ddq_ref - 100.0 * sig(e, 0.7) - 50.0 * sig(de, 2 * 0.7 / 1.7)
     np.testing.assert_allclose(
         tau, model.mass_matrix(q) @ acceleration + model.coriolis_vector(q, dq)
@@ -220,30 +222,66 @@ def test_observer_follows_a_first_step_taken_after_the_reset_time():
     assert controller.velocity_estimate[0] > 0.0 > controller.velocity_estimate[1]
 
 
-def test_per_joint_law_agrees_with_the_vectorized_building_blocks():
-    """FtHinfLaw evaluates eq. (11) on floats; the numpy sig/sig_derivative must give the same v."""
-    from ftde_control.core import sig, sig_derivative
+_FOUR_JOINT_GAINS = dict(
+    l0=[1.0, 2.0, 1.5, 1.0],
+    l1=[20.0, 5.0, 10.0, 30.0],
+    l2=[50.0, 40.0, 10.0, 5.0],
+    zeta=1e-3,
+    delta=2e-3,
+)
 
-    gains = FtHinfGains(
-        4,
-        l0=[1.0, 2.0, 1.5, 1.0],
-        l1=[20.0, 5.0, 10.0, 30.0],
-        l2=[50.0, 40.0, 10.0, 5.0],
-        zeta=1e-3,
-        delta=2e-3,
-    )
+
+def test_the_per_joint_fast_path_is_the_definition_composed_of_sig_and_sig_derivative():
+    """FtHinfLaw inlines Sig and eq. (20) on floats; ft_hinf_acceleration is built from them."""
+    gains = FtHinfGains(4, **_FOUR_JOINT_GAINS)
+    law = FtHinfLaw(gains)
     rng = np.random.default_rng(7)
-    for scale in (1e-5, 1e-3, 1.0):
-        x1, x2 = rng.normal(scale=scale, size=4), rng.normal(size=4)
-        rho1 = -gains.l0 * x1 - gains.l1 * sig(x1, gains.xi)
-        eta1 = x2 - rho1
-        rho1_dot = -gains.l0 * x2 - gains.l1 * sig_derivative(
-            x1, x2, gains.xi, gains.zeta, gains.delta
-        )
-        expected = -gains.l2 * sig(eta1, gains.xi) - x1 - gains.eta_gain * eta1 + rho1_dot
+    samples = [(rng.normal(scale=scale, size=4), rng.normal(size=4)) for scale in (1e-5, 1e-3, 1)]
+    # on and either side of the band edge |x1| = ζ of eq. (20), and at x1 = 0
+    samples.append((np.array([1e-3, -1e-3, np.nextafter(1e-3, 0.0), 0.0]), np.ones(4)))
+    for x1, x2 in samples:
         np.testing.assert_allclose(
-            ft_hinf_acceleration(gains, x1, x2), expected, rtol=1e-12, atol=1e-12
+            law(x1.tolist(), x2.tolist()),
+            ft_hinf_acceleration(gains, x1, x2),
+            rtol=1e-12,
+            atol=1e-12,
         )
+
+
+def test_ft_hinf_acceleration_is_the_composition_of_the_building_blocks():
+    gains = FtHinfGains(4, **_FOUR_JOINT_GAINS)
+    x1, x2 = np.array([0.3, -2e-4, 1e-3, 0.0]), np.array([-1.0, 0.5, 2.0, 0.1])
+    rho1 = -gains.l0 * x1 - gains.l1 * sig(x1, gains.xi)
+    eta1 = x2 - rho1
+    rho1_dot = -gains.l0 * x2 - gains.l1 * sig_derivative(x1, x2, gains.xi, 1e-3, 2e-3)
+    expected = -gains.l2 * sig(eta1, gains.xi) - x1 - gains.eta_gain * eta1 + rho1_dot
+    np.testing.assert_array_equal(ft_hinf_acceleration(gains, x1, x2), expected)
+
+
+def test_ft_hinf_acceleration_evaluates_a_whole_record_at_once():
+    """Samples on a leading axis, e.g. a run's (N, n) errors: each row is the law's v."""
+    gains = FtHinfGains(2)
+    rng = np.random.default_rng(3)
+    x1, x2 = rng.normal(scale=0.01, size=(50, 2)), rng.normal(size=(50, 2))
+    v = ft_hinf_acceleration(gains, x1, x2)
+    assert v.shape == (50, 2)
+    law = FtHinfLaw(gains)
+    np.testing.assert_allclose(
+        v, [law(a.tolist(), b.tolist()) for a, b in zip(x1, x2)], rtol=1e-12, atol=1e-12
+    )
+
+
+@pytest.mark.parametrize('law', ['ft_tde', 'ft_tde_ob'])
+def test_the_first_torque_is_m_bar_times_the_defined_law(law):
+    """τ = M̄ (q̈_d + v − ŵ) with ŵ = 0 and v = ft_hinf_acceleration (eqs. 12 and 22)."""
+    inertia_bar = np.array([[3.0, 0.5], [0.5, 2.0]])
+    controller = make_controller(law, 2, inertia_bar=inertia_bar)
+    q, dq = np.array([0.2, -0.1]), np.array([0.3, 0.4])
+    reference = dict(q_ref=np.array([0.1, 0.0]), dq_ref=np.array([1.0, -1.0]), ddq_ref=np.ones(2))
+    controller.reset(0.0, q, dq)  # the observer starts at the measured state
+    tau = controller.step(0.0, q, **reference, dq=dq)
+    v = ft_hinf_acceleration(FtHinfGains(2), q - reference['q_ref'], dq - reference['dq_ref'])
+    np.testing.assert_allclose(tau, inertia_bar @ (reference['ddq_ref'] + v), rtol=1e-12)
 
 
 def test_full_inertia_bar_is_applied_as_a_matrix():

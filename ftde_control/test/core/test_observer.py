@@ -117,7 +117,7 @@ def test_error_matrix_predicts_simulated_loop():
         position, velocity = observer.propose(
             np.array([q]), np.array([u_known]) + estimator.estimate, dt
         )
-        w_hat = estimator.propose((velocity - previous_velocity) / dt, dt)
+        w_hat = estimator.propose_from_velocity(velocity, previous_velocity, dt)
         observer.accept(position, velocity)
         estimator.accept(w_hat, np.array([u_known]))
         error = matrix @ error
