@@ -2,8 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 """``controller``: FT-TDE(-OB), FIDC or TDC at a fixed rate, from ROS topics.
 
-Thin glue over :mod:`ftde_control.core`: parameters (see :mod:`ftde_control.config`) build
-the law; a timer at ``rate_hz`` computes one torque per new joint-state sample.
+Thin glue over :mod:`ftde_control.core`: parameters (see :mod:`ftde_control.config`; the
+schema, declared by :mod:`.parameters`, gives their types and validation; ``joints`` and
+``rate_hz`` are read-only, a change of the others restarts the law) build the law; a timer at
+``rate_hz`` computes one torque per new joint-state sample.
 
 Sampling: a timer tick marks a sample as due; it is taken with the newest JointState
 (its header stamp is the sample time, as joint_state_broadcaster and drivers set it)
@@ -29,7 +31,6 @@ from typing import Optional
 import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
@@ -48,9 +49,10 @@ from ftde_msgs_py.conversions import (
 )
 from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
 
-from ..config import DEFAULTS, ControllerConfig, build_config
+from ..config import ControllerConfig, build_config, controller_schema
 from ..core.errors import FtdeError
 from ..core.references import TrajectoryReference
+from .parameters import DeclaredParameters
 
 STATE_FIELDS = (
     'q_ref',
@@ -69,15 +71,12 @@ class ControllerNode(Node):
     def __init__(self, **node_options) -> None:
         """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
         super().__init__('controller', **node_options)
-        for name, (default, description) in DEFAULTS.items():
-            # dynamic typing: YAML's 500 and 500.0 are both fine; build_config converts and validates
-            self.declare_parameter(
-                name, default, ParameterDescriptor(description=description, dynamic_typing=True)
-            )
-        self.config = build_config(self._parameter_values())
-        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._proposed_config: Optional[ControllerConfig] = None
         self._pending_config: Optional[ControllerConfig] = None
-        self._start(self.config)
+        self.parameters = DeclaredParameters(
+            self, controller_schema(), check=self._check_config, on_change=self._config_changed
+        )
+        self._start(self._proposed_config)
         self._command_pub = self.create_publisher(
             Float64MultiArray, topics.EFFORT_COMMANDS, COMMAND_QOS
         )
@@ -97,22 +96,12 @@ class ControllerNode(Node):
         )
 
     # -- configuration -------------------------------------------------------------------------
-    def _parameter_values(self, overrides=()) -> dict:
-        values = {name: self.get_parameter(name).value for name in DEFAULTS}
-        values.update({p.name: p.value for p in overrides})
-        return values
+    def _check_config(self, values: dict) -> None:
+        # the law is built from the values at start-up and for every change (refused if it fails)
+        self._proposed_config = build_config(values)
 
-    def _on_set_parameters(self, parameters) -> SetParametersResult:
-        try:
-            config = build_config(self._parameter_values(parameters))
-        except (FtdeError, ValueError, TypeError) as error:
-            return SetParametersResult(successful=False, reason=str(error))
-        if config.joints != self.config.joints or config.rate_hz != self.config.rate_hz:
-            return SetParametersResult(
-                successful=False, reason='joints and rate_hz cannot change at runtime'
-            )
-        self._pending_config = config
-        return SetParametersResult(successful=True)
+    def _config_changed(self, _values: dict) -> None:
+        self._pending_config = self._proposed_config  # the next tick restarts the law with it
 
     def _start(self, config: ControllerConfig) -> None:
         self.config = config

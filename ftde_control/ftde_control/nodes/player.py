@@ -4,7 +4,7 @@
 
 Publishes each message's recorded CDR bytes unchanged, at its recorded log time scaled by
 ``rate``, starting ``start_offset`` seconds into the bag, optionally looping; ``topics``
-selects (empty: all), and ``--ros-args -r old:=new`` remaps as for any node. With
+selects (not set: all), and ``--ros-args -r old:=new`` remaps as for any node. With
 ``publish_clock`` (default) it publishes ``/clock`` at each replayed time and leaves out a
 recorded ``/clock``, so subscribers with ``use_sim_time`` follow the bag. Works on any
 rosbag2 MCAP bag (or single ``.mcap`` file) whose message types are installed.
@@ -18,7 +18,6 @@ from pathlib import Path
 
 import rclpy
 import rclpy.time
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -27,7 +26,9 @@ from ftde_msgs_py import topics as default_topics
 from ftde_msgs_py.bag import BagError, BagFormatError, read_messages
 from ftde_msgs_py.qos import CLOCK_QOS, RECORDER_QOS
 
+from ..parameters import node_schema
 from . import init_with_stop_signals
+from .parameters import DeclaredParameters
 from .recorder import message_class
 
 
@@ -37,27 +38,15 @@ class PlayerNode(Node):
     def __init__(self, **node_options) -> None:
         """Build the player; ``node_options`` go to :class:`rclpy.node.Node` (``context``, …)."""
         super().__init__('player', **node_options)
-        describe = lambda text: ParameterDescriptor(description=text)  # noqa: E731
-        self.declare_parameter('bag', '', describe('bag folder or .mcap file'))
-        self.declare_parameter('rate', 1.0, describe('playback speed factor (> 0)'))
-        self.declare_parameter('start_offset', 0.0, describe('seconds into the bag to start at'))
-        self.declare_parameter('loop', False, describe('start again at the end'))
-        self.declare_parameter('topics', [''], describe('topics to play; [""]: all'))
-        self.declare_parameter(
-            'publish_clock', True, describe('publish /clock from the recorded times')
-        )
-        self.declare_parameter(
-            'wait_for_subscribers', 0, describe('wait until every topic has this many')
-        )
-        self.bag = Path(self.get_parameter('bag').value)
-        self.rate = float(self.get_parameter('rate').value)
-        self.start_offset = float(self.get_parameter('start_offset').value)
-        self.loop = bool(self.get_parameter('loop').value)
-        self.selected = [t for t in self.get_parameter('topics').value if t]
-        self.publish_clock = bool(self.get_parameter('publish_clock').value)
-        self.wait_for_subscribers = int(self.get_parameter('wait_for_subscribers').value)
-        if not str(self.bag) or not self.rate > 0.0 or self.start_offset < 0.0:
-            raise ValueError('player needs bag:=PATH, rate > 0 and start_offset >= 0')
+        # validated by the schema (bag is required: no bag, no default); read-only, read once
+        p = DeclaredParameters(self, node_schema('player')).values
+        self.bag = Path(p['bag'])
+        self.rate = p['rate']
+        self.start_offset = p['start_offset']
+        self.loop = p['loop']
+        self.selected = list(p['topics'] or [])  # not set: every topic
+        self.publish_clock = p['publish_clock']
+        self.wait_for_subscribers = p['wait_for_subscribers']
         self._topic_publishers = {}
         types = {}
         for topic, type_name, _time, _data in read_messages(self.bag, self.selected or None):

@@ -3,7 +3,7 @@
 """``recorder``: writes chosen topics, as received (CDR bytes), to a rosbag2 MCAP bag.
 
 Subscribes raw to each topic in ``topics`` once its type is known from the graph, and
-writes ``<output>/`` (default ``bags/ftde_<local time>``) with ``metadata.yaml``. The bag is
+writes ``<output>/`` (not set: ``bags/ftde_<local time>``) with ``metadata.yaml``. The bag is
 closed cleanly on SIGINT/SIGTERM. Log times are the node clock's (sim time under
 ``use_sim_time``, as ``ros2 bag record --use-sim-time``).
 
@@ -20,7 +20,6 @@ from pathlib import Path
 from typing import Optional
 
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
@@ -30,7 +29,10 @@ from ftde_msgs_py import topics as default_topics
 from ftde_msgs_py.bag import BagError, BagWriter, default_bag_path, qos_profiles_yaml
 from ftde_msgs_py.qos import RECORDER_QOS
 
+from ..core.errors import ParameterError
+from ..parameters import node_schema
 from . import init_with_stop_signals
+from .parameters import DeclaredParameters
 
 DEFAULT_TOPICS = list(default_topics.RECORDED_BY_DEFAULT)
 #: types of ftde's own topics, subscribed at start-up so that nothing is lost to discovery
@@ -49,39 +51,15 @@ class RecorderNode(Node):
     def __init__(self, **node_options) -> None:
         """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
         super().__init__('recorder', **node_options)
-        self.declare_parameter(
-            'output', '', ParameterDescriptor(description='bag folder; empty: bags/ftde_<time>')
-        )
-        self.declare_parameter(
-            'topics', DEFAULT_TOPICS, ParameterDescriptor(description='topics to record')
-        )
-        self.declare_parameter(
-            'compression', 'zstd', ParameterDescriptor(description='zstd | lz4 | none')
-        )
-        self.declare_parameter(
-            'chunk_size',
-            1 << 20,
-            ParameterDescriptor(
-                description='uncompressed bytes per chunk; a crash loses at most the chunk being filled'
-            ),
-        )
-        self.declare_parameter(
-            'max_bag_size', 0, ParameterDescriptor(description='bytes per .mcap file; 0: no split')
-        )
-        self.declare_parameter(
-            'max_bag_duration',
-            0.0,
-            ParameterDescriptor(description='seconds per .mcap file; 0: no split'),
-        )
-        output = self.get_parameter('output').value
-        self.wanted = list(self.get_parameter('topics').value)
-        self.path = Path(output) if output else default_bag_path()
+        p = DeclaredParameters(self, node_schema('recorder')).values  # read-only: read once
+        self.wanted = list(p['topics'])
+        self.path = Path(p['output']) if p['output'] is not None else default_bag_path()
         self.writer = BagWriter(
             self.path,
-            compression=self.get_parameter('compression').value,
-            chunk_size=self.get_parameter('chunk_size').value,
-            max_file_bytes=self.get_parameter('max_bag_size').value,
-            max_file_duration_s=float(self.get_parameter('max_bag_duration').value),
+            compression=p['compression'],
+            chunk_size=p['chunk_size'],
+            max_file_bytes=p['max_bag_size'] or 0,  # not set: no split
+            max_file_duration_s=p['max_bag_duration'] or 0.0,
         )
         self.error: Optional[BagError] = None
         self._recorded = {}
@@ -147,6 +125,9 @@ def main(args=None) -> int:
     except BagError as error:
         print(f'recorder: {error}', file=sys.stderr)
         code = 1
+    except ParameterError as error:
+        print(f'recorder: {error}', file=sys.stderr)
+        code = 2
     finally:
         if node is not None:
             try:

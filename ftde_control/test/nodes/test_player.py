@@ -189,6 +189,25 @@ def test_missing_bag_is_a_clear_error(tmp_path):
     assert result.returncode == 2 and 'no bag at' in result.stderr
 
 
+def test_no_bag_is_an_error_naming_the_parameter_not_a_replay_of_the_current_folder(
+    tmp_path, domain_id
+):
+    # the current folder is a bag: without the bag parameter the player used to play it
+    # (str(Path('')) is '.'); bag is now a required parameter
+    here = _own_bag(tmp_path / 'here', steps=10)
+    result = subprocess.run(
+        [find_executable('ftde_control', 'player')],
+        cwd=here,
+        env={**os.environ, 'ROS_DOMAIN_ID': str(domain_id)},
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert "parameter 'bag' (string) is required and not set" in result.stderr
+    assert 'player done' not in result.stdout and 'Traceback' not in result.stderr
+
+
 def test_loop_plays_again_until_stopped(tmp_path, domain_id):
     source = _own_bag(tmp_path / 'source', steps=100)  # 0.1 s of messages
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain_id)}

@@ -79,3 +79,22 @@ def test_unwritable_output_is_a_clear_error(tmp_path):
     )
     assert result.returncode == 1
     assert 'cannot create bag' in result.stderr and 'Traceback' not in result.stderr
+
+
+def test_a_parameter_of_the_wrong_type_is_a_clear_error(tmp_path):
+    result = subprocess.run(
+        [
+            find_executable('ftde_control', 'recorder'),
+            '--ros-args',
+            '-p',
+            f'output:={tmp_path / "bag"}',
+            '-p',
+            'chunk_size:=big',
+        ],
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
+    assert result.returncode == 2
+    assert "parameter 'chunk_size' expects an int, got a string: 'big'" in result.stderr
+    assert 'Traceback' not in result.stderr and not (tmp_path / 'bag').exists()
