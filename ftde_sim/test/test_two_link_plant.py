@@ -188,3 +188,33 @@ def test_plant_integrates_the_controller_packages_model():
         np.testing.assert_allclose(
             plant.acceleration(tau), model.forward_dynamics(q, dq, tau), rtol=1e-13, atol=1e-12
         )
+
+
+def test_the_kernel_and_paper_disturbance_share_one_definition_of_tau_d():
+    """τ_d = a q̇² + b q + c is add_disturbance, in the RK4 kernel and in PaperDisturbance."""
+    from ftde_sim.plants.two_link import _forward_dynamics, add_disturbance
+
+    disturbance = PaperDisturbance(0.7, -0.3, 0.05)
+    coefficients = disturbance.coefficients
+    assert coefficients == (0.7, -0.3, 0.05)
+    plant = TwoLinkPlant(TABLE1_ACTUAL, disturbance)
+    rng = np.random.default_rng(8)
+    for q, dq, tau in zip(
+        rng.uniform(-3, 3, (20, 2)), rng.uniform(-5, 5, (20, 2)), rng.uniform(-50, 50, (20, 2))
+    ):
+        (q1, q2), (dq1, dq2), (tau1, tau2) = q.tolist(), dq.tolist(), tau.tolist()
+        assert disturbance(q1, dq1) == add_disturbance(coefficients, 0.0, q1, dq1)
+        assert disturbance(q1, dq1) == 0.7 * dq1 * dq1 - 0.3 * q1 + 0.05
+        plant.reset(q, dq)
+        start_acceleration = plant.step_floats([tau1, tau2], 1e-3)[2]
+        assert start_acceleration == list(
+            _forward_dynamics(
+                plant.model.constants,
+                q1,
+                q2,
+                dq1,
+                dq2,
+                add_disturbance(coefficients, tau1, q1, dq1),
+                add_disturbance(coefficients, tau2, q2, dq2),
+            )
+        )

@@ -82,6 +82,24 @@ def _forward_dynamics(constants, q1, q2, dq1, dq2, f1, f2):
     return (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
 
 
+@njit(float64(_TRIPLE, float64, float64, float64), **_KERNEL)
+def add_disturbance(coefficients, torque, q, dq):
+    """``τ + τ_d`` on one joint, with the disturbance of Section 4 ``τ_d = a q̇² + b q + c`` (N·m).
+
+    ``coefficients`` is (a, b, c) in N·m·s², N·m/rad, N·m; τ in N·m, q in rad, q̇ in rad/s.
+    The one definition of τ_d: the RK4 kernel calls it at every stage, :class:`PaperDisturbance`
+    with τ = 0. The sum runs left to right from τ, as the kernel always summed it, so that
+    simulated runs stay bit-identical.
+    """
+    a, b, c = coefficients
+    return torque + a * dq * dq + b * q + c
+
+
+# The same function interpreted, for scalar calls from Python: numba's dispatch costs ~0.8 µs a
+# call, the interpreted function ~0.3 µs. Without the JIT (NUMBA_DISABLE_JIT) it is the function.
+_add_disturbance_interpreted = getattr(add_disturbance, 'py_func', add_disturbance)
+
+
 @njit(
     types.Tuple((_QUAD, _PAIR))(_CONSTANTS, _TRIPLE, _QUAD, float64, float64, float64, int64),
     **_KERNEL,
@@ -89,10 +107,10 @@ def _forward_dynamics(constants, q1, q2, dq1, dq2, f1, f2):
 def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):
     """``substeps`` classic RK4 steps of length h (s) under the held torque τ plus τ_d.
 
-    ``disturbance`` is (a, b, c) of ``τ_d = a q̇² + b q + c`` per joint; ``state`` is
+    ``disturbance`` is (a, b, c) of ``τ_d = a q̇² + b q + c`` per joint
+    (:func:`add_disturbance`, evaluated at each stage's state); ``state`` is
     (q1, q2, q̇1, q̇2). Returns the new state and the acceleration at the start (rad/s²).
     """
-    a, b, c = disturbance
     q1, q2, v1, v2 = state
     half = 0.5 * h
     sixth = h / 6.0
@@ -104,8 +122,8 @@ def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):
             q2,
             v1,
             v2,
-            tau1 + a * v1 * v1 + b * q1 + c,
-            tau2 + a * v2 * v2 + b * q2 + c,
+            add_disturbance(disturbance, tau1, q1, v1),
+            add_disturbance(disturbance, tau2, q2, v2),
         )
         if i == 0:
             start1, start2 = a11, a12
@@ -116,8 +134,8 @@ def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):
             p2,
             w1,
             w2,
-            tau1 + a * w1 * w1 + b * p1 + c,
-            tau2 + a * w2 * w2 + b * p2 + c,
+            add_disturbance(disturbance, tau1, p1, w1),
+            add_disturbance(disturbance, tau2, p2, w2),
         )
         p1, p2, u1, u2 = q1 + half * w1, q2 + half * w2, v1 + half * a21, v2 + half * a22
         a31, a32 = _forward_dynamics(
@@ -126,8 +144,8 @@ def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):
             p2,
             u1,
             u2,
-            tau1 + a * u1 * u1 + b * p1 + c,
-            tau2 + a * u2 * u2 + b * p2 + c,
+            add_disturbance(disturbance, tau1, p1, u1),
+            add_disturbance(disturbance, tau2, p2, u2),
         )
         p1, p2, s1, s2 = q1 + h * u1, q2 + h * u2, v1 + h * a31, v2 + h * a32
         a41, a42 = _forward_dynamics(
@@ -136,8 +154,8 @@ def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):
             p2,
             s1,
             s2,
-            tau1 + a * s1 * s1 + b * p1 + c,
-            tau2 + a * s2 * s2 + b * p2 + c,
+            add_disturbance(disturbance, tau1, p1, s1),
+            add_disturbance(disturbance, tau2, p2, s2),
         )
         q1 += sixth * (v1 + 2.0 * w1 + 2.0 * u1 + s1)
         q2 += sixth * (v2 + 2.0 * w2 + 2.0 * u2 + s2)
@@ -157,8 +175,15 @@ class PaperDisturbance:
     position: float = 0.2
     constant: float = 0.1
 
+    @property
+    def coefficients(self) -> Tuple[float, float, float]:
+        """(a, b, c) as floats, as :func:`add_disturbance` and the RK4 kernel take them."""
+        return float(self.velocity_squared), float(self.position), float(self.constant)
+
     def __call__(self, q: float, dq: float) -> float:
-        return self.velocity_squared * dq * dq + self.position * q + self.constant
+        """τ_d (N·m) of one joint at q (rad), q̇ (rad/s), by :func:`add_disturbance`."""
+        coefficients = (self.velocity_squared, self.position, self.constant)
+        return float(_add_disturbance_interpreted(coefficients, 0.0, q, dq))
 
 
 NO_DISTURBANCE = PaperDisturbance(0.0, 0.0, 0.0)
@@ -196,11 +221,7 @@ class TwoLinkPlant:
         self.model = TwoLinkModel(parameters)
         self.parameters = parameters
         self.disturbance_model = disturbance
-        self._disturbance_constants = (
-            float(disturbance.velocity_squared),
-            float(disturbance.position),
-            float(disturbance.constant),
-        )
+        self._disturbance_constants = disturbance.coefficients
         self.max_step = float(max_step)
         self.joint_names = tuple(joint_names)
         self.time = 0.0
