@@ -32,11 +32,11 @@ def _analyze(args: argparse.Namespace) -> int:
         metrics_table,
         unavailable_reasons,
     )
-    from .analysis.plots import error_figure, overview_figure, plt, torque_figure
+    from .analysis.plots import label, write_run_figures
     from .config import build_config, controller_parameters, inertia_bar_parameter
     from .core.params import PAPER_TWO_LINK_INERTIA_BAR
 
-    record = load_run(Path(args.bag), law=args.law)
+    record = load_run(Path(args.bag))
     n = record.q.shape[1]
     inertia_bar = None
     config = None
@@ -49,8 +49,9 @@ def _analyze(args: argparse.Namespace) -> int:
             inertia_bar = PAPER_TWO_LINK_INERTIA_BAR
     elif args.inertia_bar:
         inertia_bar = inertia_bar_parameter(args.inertia_bar, n)
-    if inertia_bar is not None:
-        record = load_run(Path(args.bag), inertia_bar, law=args.law)
+    law = args.law or (config.law if config is not None else 'recorded')
+    record = load_run(Path(args.bag), inertia_bar, law=law) if inertia_bar is not None else record
+    record.law = law
     # z and V of the L2 ratio are the law's: γ, λ1, λ2, L0, L1, ξ of the file (else the paper's)
     gains = ft_hinf_gains(config.law, config.law_kwargs, n) if config is not None else None
     metrics = compute_metrics(record, gains)
@@ -59,16 +60,11 @@ def _analyze(args: argparse.Namespace) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / 'metrics.json').write_text(json.dumps(metrics, indent=2) + '\n')
-    for make, stem in ((error_figure, 'error'), (torque_figure, 'torque')):
-        for joint in range(record.q.shape[1]):
-            figure = make([record], joint, f'{stem} of joint {joint + 1} ({args.bag})')
-            figure.savefig(out / f'{stem}_joint{joint + 1}.png', dpi=110)
-            plt.close(figure)
-    figure = overview_figure([record])
-    figure.savefig(out / 'overview.png', dpi=110)
-    plt.close(figure)
+    title = f'{args.bag}: ' + ('recorded run' if law == 'recorded' else label(law))
+    title += f', parameters {args.params}' if args.params else ''
+    figures = write_run_figures(record, out, title)
     print(f'{args.bag}: {record.t.size} samples, {record.t[-1] - record.t[0]:.3f} s')
-    print(metrics_table({args.law: metrics}))
+    print(metrics_table({law: metrics}))
     reasons = unavailable_reasons(record, metrics)
     if config is not None and gains is None:
         reasons['dissipation_ratio'] = f'eq. (19) bounds ft_tde and ft_tde_ob, not {config.law}'
@@ -79,7 +75,7 @@ def _analyze(args: argparse.Namespace) -> int:
             'unavailable in this bag: '
             + '; '.join(f'{name} ({reason})' for name, reason in reasons.items())
         )
-    print(f'wrote {out}/metrics.json and figures')
+    print(f'wrote {out}/metrics.json, ' + ', '.join(path.name for path in figures))
     return 0
 
 
@@ -88,28 +84,16 @@ def _rerun(args: argparse.Namespace) -> int:
 
     import numpy as np
 
-    from .analysis.plots import plt
+    from .analysis.plots import label, plt, rerun_figure
     from .analysis.rerun import rerun
 
     result = rerun(Path(args.bag), Path(args.params) if args.params else None)
     record, recomputed = result['record'], result['recomputed']
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    n = record.q.shape[1]
-    figure, axes = plt.subplots(n, 1, figsize=(8, 3 * n), constrained_layout=True, squeeze=False)
-    elapsed = record.t - record.t[0]
-    for joint in range(n):
-        axes[joint, 0].plot(elapsed, record.torque[:, joint], label='recorded', linewidth=0.8)
-        axes[joint, 0].plot(
-            elapsed,
-            recomputed[:, joint],
-            label=f'recomputed ({result["law"]})',
-            linewidth=0.8,
-            linestyle='--',
-        )
-        axes[joint, 0].set(xlabel='t (s)', ylabel=f'τ{joint + 1} (N·m)', title=f'joint {joint + 1}')
-        axes[joint, 0].legend(fontsize=8)
-        axes[joint, 0].grid(True, alpha=0.3)
+    parameters = args.params or 'the default parameters'
+    title = f'{args.bag}: recorded torque, and {label(result["law"])} with {parameters}'
+    figure = rerun_figure(record, recomputed, result['law'], title)
     figure.savefig(out / 'rerun.png', dpi=110)
     plt.close(figure)
     difference = np.abs(recomputed - record.torque)
@@ -189,7 +173,11 @@ def build_parser() -> argparse.ArgumentParser:
         type=float,
         help="M-bar (n diagonal or n*n values) instead, with the paper's FT gains",
     )
-    analyze.add_argument('--law', default='recorded', help='label of the run in tables and figures')
+    analyze.add_argument(
+        '--law',
+        help="label of the run in tables and figures (default: the --params file's law, else "
+        "'recorded')",
+    )
     analyze.set_defaults(handler=_analyze)
     rerun = commands.add_parser(
         'rerun', help='recompute the torques of a bag with other controller parameters'

@@ -205,7 +205,8 @@ def run_demo(
         'metrics': metrics,
     }
     (out / 'metrics.json').write_text(json.dumps(summary, indent=2) + '\n')
-    figure = overview_figure([record])
+    title = f'ftde demo: {backend} arm, {law}, {mode}, {duration:g} s, from the bag {bag}'
+    figure = overview_figure([record], title)
     figure.savefig(out / 'overview.png', dpi=110)
     plt.close(figure)
     return summary

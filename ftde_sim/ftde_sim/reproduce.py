@@ -24,6 +24,14 @@ from .plants import paper_two_link_plant
 PAPER_LAWS = ('ft_tde', 'ft_tde_ob', 'fidc')
 
 
+def scenario_title(duration: float = 5.0, rate_hz: float = 1000.0) -> str:
+    """Name the paper's scenario in figure titles."""
+    return (
+        "Paper Section 4: Table 1 two-link arm, q_d = sin 2πt from q(0) = 0.2 rad, "
+        f'{rate_hz:g} Hz, {duration:g} s'
+    )
+
+
 def load_law_parameters(path: Path) -> Dict[str, dict]:
     """Per-law parameter overrides from a YAML file like ``config/paper_section4.yaml``.
 
@@ -104,5 +112,5 @@ def reproduce(
     if figures:
         from ftde_control.analysis.plots import write_paper_figures  # matplotlib only if wanted
 
-        write_paper_figures(records, out_dir)
+        write_paper_figures(records, out_dir, scenario_title(duration, rate_hz))
     return metrics, {law: seconds / duration for law, seconds in wall.items()}

@@ -84,6 +84,7 @@ def load_run(
     q_ref, error = field('q_ref'), field('error')
     record = dict(
         law=law,
+        joints=joints,
         t=t,
         q=q_ref + error,
         q_ref=q_ref,

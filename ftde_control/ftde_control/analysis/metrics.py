@@ -29,7 +29,7 @@ The ratio needs ground truth (the true velocity for η1, the true uncertainty w,
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, Dict, Mapping, Optional
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -58,6 +58,7 @@ class RunRecord:
         velocity_estimate: the velocity the law used, rad/s (``None`` if not recorded).
         w_hat: the law's TDE estimate ŵ, rad/s² (``None`` for laws without TDE).
         w_true: the true uncertainty w = q̈ − M̄⁻¹τ, rad/s² (``None`` without ground truth).
+        joints: the joint names, in column order (``None``: unnamed; see :attr:`joint_names`).
     """
 
     law: str
@@ -71,6 +72,7 @@ class RunRecord:
     velocity_estimate: Optional[np.ndarray] = None
     w_hat: Optional[np.ndarray] = None
     w_true: Optional[np.ndarray] = None
+    joints: Optional[Sequence[str]] = None
 
     def __post_init__(self) -> None:
         self.t = np.asarray(self.t, dtype=float)
@@ -96,6 +98,19 @@ class RunRecord:
                     f'{name} must have shape ({self.t.size}, n), got {value.shape}'
                 )
             setattr(self, name, value)
+        if self.joints is not None:
+            self.joints = tuple(str(name) for name in self.joints)
+            if len(self.joints) != self.q.shape[1]:
+                raise ParameterError(
+                    f'joints must name the {self.q.shape[1]} columns, got {list(self.joints)}'
+                )
+
+    @property
+    def joint_names(self) -> Tuple[str, ...]:
+        """The joint names, or ``joint1``, ``joint2``, … (the paper arm's) if unnamed."""
+        if self.joints is not None:
+            return tuple(self.joints)
+        return tuple(f'joint{i + 1}' for i in range(self.q.shape[1]))
 
     @property
     def error(self) -> np.ndarray:

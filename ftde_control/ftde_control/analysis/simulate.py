@@ -16,7 +16,7 @@ from .metrics import RunRecord
 def _float_stepper(
     plant,
 ) -> Callable[[List[float], float], Tuple[List[float], List[float], List[float]]]:
-    """``plant.step_floats`` if the plant has that fast path, else the same built on the array interface."""
+    """Return ``plant.step_floats`` if the plant has that fast path, else one on its arrays."""
     fast = getattr(plant, 'step_floats', None)
     if fast is not None:
         return fast
@@ -57,7 +57,8 @@ def simulate(
             no ``w`` is recorded (FIDC has none).
 
     Returns:
-        :class:`RunRecord` with N = round(duration·rate_hz) + 1 samples.
+        :class:`RunRecord` with N = round(duration·rate_hz) + 1 samples, its joints named
+        after the plant's ``joint_names`` (if it has them).
     """
     if not duration > 0.0 or not rate_hz > 0.0:
         raise ParameterError(f'duration and rate_hz must be > 0, got {duration!r}, {rate_hz!r}')
@@ -118,4 +119,5 @@ def simulate(
         velocity_estimate=rows(dq_hat),
         w_hat=rows(w_hat) if has_w else None,
         w_true=w_true,
+        joints=getattr(plant, 'joint_names', None),
     )
