@@ -23,7 +23,7 @@ setup(
             sorted(glob('../config/arm_sim.yaml') + glob('../config/paper_section4.yaml')),
         ),
     ],
-    package_data={'ftde_sim': ['urdf/*.urdf']},
+    package_data={'ftde_sim': ['urdf/*.urdf', 'parameters/*.yaml']},
     # the non-ROS Python distributions this package imports (test/test_dependencies.py checks)
     install_requires=['setuptools', 'numpy', 'PyYAML', 'pybullet', 'numba'],
     extras_require={'test': ['pytest', 'scipy', 'matplotlib']},

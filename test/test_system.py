@@ -95,7 +95,8 @@ def test_controller_refuses_bad_parameters_at_startup():
         timeout=30,
     )
     assert result.returncode == 2
-    assert 'xi must satisfy 0 < xi < 1' in result.stderr and 'Traceback' not in result.stderr
+    assert "parameter 'ft.xi' (double) = 1.5: must be < 1.0" in result.stderr
+    assert 'Traceback' not in result.stderr
 
 
 def test_arm_sim_refuses_unknown_backend():

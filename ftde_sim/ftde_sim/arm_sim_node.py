@@ -27,7 +27,6 @@ from typing import Optional
 
 import numpy as np
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -36,6 +35,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.models.two_link import TABLE1_ACTUAL, TwoLinkParameters
+from ftde_control.nodes.parameters import DeclaredParameters
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import (
     ConversionError,
@@ -47,6 +47,7 @@ from ftde_msgs_py.conversions import (
 )
 from ftde_msgs_py.qos import CLOCK_QOS, COMMAND_QOS, STATE_QOS
 
+from .parameters import arm_sim_schema
 from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, PybulletArm, TwoLinkPlant
 
 BACKENDS = ('pybullet', 'analytic')
@@ -59,87 +60,26 @@ class ArmSimNode(Node):
     def __init__(self, **node_options) -> None:
         """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
         super().__init__('arm_sim', **node_options)
-        describe = lambda text: ParameterDescriptor(description=text)  # noqa: E731
-        self.declare_parameter('backend', 'pybullet', describe('pybullet | analytic'))
-        self.declare_parameter('mode', 'lockstep', describe('lockstep | realtime'))
-        self.declare_parameter(
-            'urdf', '', describe('URDF path for the pybullet backend; empty: the Table 1 arm')
-        )
-        self.declare_parameter(
-            'joints', ['joint1', 'joint2'], describe('joint names, in command order')
-        )
-        self.declare_parameter('rate_hz', 1000.0, describe('simulation period = 1/rate_hz, s'))
-        self.declare_parameter('initial_positions', [0.2, 0.2], describe('q(0), rad'))
-        self.declare_parameter(
-            'gravity', 0.0, describe('m/s^2 in the plane of motion; 0: horizontal arm')
-        )
-        self.declare_parameter(
-            'disturbance', True, describe("apply the paper's tau_d = 0.5 dq^2 + 0.2 q + 0.1")
-        )
-        self.declare_parameter(
-            'command_timeout', 0.05, describe('s without a command before zero torque')
-        )
-        self.declare_parameter(
-            'duration', 0.0, describe('simulated seconds before the node exits; 0: forever')
-        )
-        self.declare_parameter(
-            'effort_limit', 1e4, describe('commands beyond this magnitude (N m) are refused')
-        )
-        self.declare_parameter(
-            'wait_for_subscribers',
-            0,
-            describe('publish nothing until /joint_states has this many subscribers'),
-        )
-        self.declare_parameter(
-            'start_delay',
-            0.0,
-            describe(
-                's to wait once subscribed, so that the subscribers have matched this node too'
-            ),
-        )
-        p = {
-            name: self.get_parameter(name).value
-            for name in (
-                'backend',
-                'mode',
-                'urdf',
-                'joints',
-                'rate_hz',
-                'initial_positions',
-                'gravity',
-                'disturbance',
-                'command_timeout',
-                'duration',
-                'effort_limit',
-                'wait_for_subscribers',
-                'start_delay',
-            )
-        }
-        if p['backend'] not in BACKENDS or p['mode'] not in MODES or not p['rate_hz'] > 0.0:
-            raise ValueError(
-                f'backend must be one of {BACKENDS}, mode one of {MODES}, rate_hz > 0; got {p}'
-            )
+        p = DeclaredParameters(self, arm_sim_schema()).values  # all read-only: read once
         self.joint_names = list(p['joints'])
         disturbance = PaperDisturbance() if p['disturbance'] else NO_DISTURBANCE
         if p['backend'] == 'analytic':
-            parameters = TwoLinkParameters(
-                **{**TABLE1_ACTUAL.__dict__, 'gravity': float(p['gravity'])}
-            )
+            parameters = TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': p['gravity']})
             self.plant = TwoLinkPlant(parameters, disturbance, joint_names=self.joint_names)
         else:
-            self.plant = PybulletArm(
-                p['urdf'] or None, float(p['gravity']), disturbance, joint_names=self.joint_names
+            self.plant = PybulletArm(  # urdf not set: the shipped Table 1 arm
+                p['urdf'], p['gravity'], disturbance, joint_names=self.joint_names
             )
         self.plant.reset(
             np.asarray(p['initial_positions'], dtype=float), np.zeros(self.plant.n_joints)
         )
-        self.period = 1.0 / float(p['rate_hz'])
+        self.period = 1.0 / p['rate_hz']
         self.mode = p['mode']
-        self.command_timeout = float(p['command_timeout'])
-        self.duration = float(p['duration'])
-        self.effort_limit = float(p['effort_limit'])
-        self.wait_for_subscribers = int(p['wait_for_subscribers'])
-        self.start_delay = float(p['start_delay'])
+        self.command_timeout = p['command_timeout']
+        self.duration = p['duration'] or 0.0  # not set: run until stopped
+        self.effort_limit = p['effort_limit']
+        self.wait_for_subscribers = p['wait_for_subscribers']
+        self.start_delay = p['start_delay']
         self._subscribed_since: Optional[float] = None
         self.finished = False
         self.steps = 0
