@@ -3,10 +3,10 @@
 """``ftde demo``: the paper's tracking task as three ROS 2 processes over real DDS.
 
 Starts ``recorder``, ``controller`` and ``arm_sim`` as separate processes on a
-``ROS_DOMAIN_ID`` where no other node is seen, runs the scenario for ``--duration`` simulated seconds, stops every
-process with SIGINT and reaps it, then analyses the bag (the metrics of ``ftde
-reproduce``, from the recording). Exits non-zero if tracking did not converge or any node
-failed.
+``ROS_DOMAIN_ID`` where no other node is seen, runs the scenario for ``--duration`` simulated
+seconds, stops every process with SIGINT and reaps it, then analyses the bag (the metrics of
+``ftde reproduce``, from the recording). Exits non-zero if tracking did not converge or any
+node failed.
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ class DemoError(RuntimeError):
 
 
 def write_params(out: Path, backend: str, law: str, duration: float, mode: str, bag: Path) -> Path:
-    """The parameter file all three nodes read (kept next to the bag as a record of the run)."""
+    """Write the parameter file all three nodes read (kept next to the bag: a record of the run)."""
     params = {
         'arm_sim': {
             'ros__parameters': {
@@ -72,9 +72,9 @@ def write_params(out: Path, backend: str, law: str, duration: float, mode: str, 
 
 
 class _Process:
-    def __init__(
-        self, name: str, argv: List[str], env: Dict[str, str], log: Path, watch: bool = False
-    ) -> None:
+    """A node as a child process: stderr to its log, stdout to the log and to ``lines``."""
+
+    def __init__(self, name: str, argv: List[str], env: Dict[str, str], log: Path) -> None:
         self.name = name
         self.log_path = log
         self._log = open(log, 'w')
