@@ -69,7 +69,7 @@ class ControllerNode(Node):
     """The controller node; see the module docstring."""
 
     def __init__(self, **node_options) -> None:
-        """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
+        """Build the node; ``node_options`` go to :class:`rclpy.node.Node` (``context``, …)."""
         super().__init__('controller', **node_options)
         self._proposed_config: Optional[ControllerConfig] = None
         self._pending_config: Optional[ControllerConfig] = None
@@ -134,11 +134,15 @@ class ControllerNode(Node):
                 'reference.type is not "topic": ~/reference ignored', throttle_duration_sec=5.0
             )
             return
-        try:
-            index = [list(msg.joint_names).index(j) for j in self.config.joints]
-        except ValueError:
-            self.get_logger().error(f'trajectory lacks joints {list(self.config.joints)}')
+        names = list(msg.joint_names)
+        missing = [j for j in self.config.joints if j not in names]
+        if missing:
+            self.get_logger().error(
+                f'trajectory refused: it lacks joints {missing}; it names {names}, '
+                f'the controller drives {list(self.config.joints)}'
+            )
             return
+        index = [names.index(j) for j in self.config.joints]
         if not msg.points:
             return
         width = len(msg.joint_names)
@@ -282,6 +286,7 @@ class ControllerNode(Node):
 
 
 def main(args=None) -> int:
+    """Run the controller node until shutdown; returns the exit code (2: bad parameters)."""
     rclpy.init(args=args)
     node = None
     code = 0

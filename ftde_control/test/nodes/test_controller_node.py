@@ -142,8 +142,9 @@ def test_runtime_parameters_are_validated(ros_context):
 
 
 def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_until):
-    """reference.type 'topic': a JointTrajectory (joints by name) becomes q_d, q̇_d, q̈_d; a new one
-    mid-motion starts from the current reference state; a malformed one is refused.
+    """reference.type 'topic': a JointTrajectory (joints by name) becomes q_d, q̇_d, q̈_d.
+
+    A new one mid-motion starts from the current reference state; a malformed one is refused.
     """
     import rclpy.node
     from builtin_interfaces.msg import Duration
@@ -227,11 +228,62 @@ def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_u
         )
 
 
-def test_diagnostics_report_tracking(ros_context, spin_until):
+def test_a_trajectory_lacking_joints_is_refused_naming_the_missing_ones(ros_context, spin_until):
+    """The error on /rosout names the joints the trajectory lacks, not every configured joint."""
+    import rclpy.node
+    from builtin_interfaces.msg import Duration
+    from rcl_interfaces.msg import Log
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    executor = SingleThreadedExecutor(context=ros_context)
+    controller = ControllerNode(
+        context=ros_context,
+        parameter_overrides=[
+            Parameter('reference.type', value='topic'),
+            Parameter('joints', value=['shoulder', 'elbow']),
+        ],
+    )
+    executor.add_node(controller)
+    listener = rclpy.node.Node('listener', context=ros_context)
+    logs = []
+    rosout_qos = QoSProfile(
+        depth=100,
+        reliability=ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    )
+    listener.create_subscription(
+        Log, '/rosout', lambda m: logs.append(m) if m.name == 'controller' else None, rosout_qos
+    )
+    trajectory_pub = listener.create_publisher(JointTrajectory, '/controller/reference', 10)
+    executor.add_node(listener)
+    refusals = lambda: [m.msg for m in logs if 'trajectory' in m.msg]  # noqa: E731
+    try:
+        assert spin_until(executor, lambda: trajectory_pub.get_subscription_count() >= 1, 5.0)
+        trajectory_pub.publish(
+            JointTrajectory(
+                joint_names=['elbow', 'gripper'],
+                points=[
+                    JointTrajectoryPoint(positions=[0.1, 0.2], time_from_start=Duration(sec=1))
+                ],
+            )
+        )
+        assert spin_until(executor, lambda: refusals(), 5.0), 'no error logged'
+    finally:
+        controller.destroy_node()
+        listener.destroy_node()
+    (message,) = refusals()
+    assert "lacks joints ['shoulder']" in message, message
+    assert "'elbow'" not in message.split('lacks joints')[1].split(';')[0], message
+
+
+def _diagnostics_after_three_states(ros_context, spin_until, quiet_s, **parameters):
+    """Return the first /diagnostics status published ``quiet_s`` after three answered states."""
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
     executor = SingleThreadedExecutor(context=ros_context)
-    controller = ControllerNode(context=ros_context)
+    overrides = [Parameter(name, value=value) for name, value in parameters.items()]
+    controller = ControllerNode(context=ros_context, parameter_overrides=overrides)
     executor.add_node(controller)
     probe = Probe(ros_context, executor, spin_until)
     reports = []
@@ -241,15 +293,29 @@ def test_diagnostics_report_tracking(ros_context, spin_until):
         assert spin_until(executor, lambda: len(reports) >= 1, 3.0)
         assert reports[-1].status[0].level == DiagnosticStatus.WARN  # no joint states yet
         probe.play(_states(count=3))
-        count = len(reports)
+        spin_until(executor, lambda: False, quiet_s)
+        count = len(reports)  # reports from here on were published after the quiet time
         assert spin_until(executor, lambda: len(reports) > count, 3.0)
-        status = reports[-1].status[0]
-        assert status.level in (
-            DiagnosticStatus.OK,
-            DiagnosticStatus.ERROR,
-        )  # ERROR once feedback went stale
-        values = {kv.key: kv.value for kv in status.values}
-        assert values['commands_sent'] == '3'
+        return reports[count].status[0]
     finally:
         controller.destroy_node()
         probe.node.destroy_node()
+
+
+def test_diagnostics_report_tracking_while_feedback_is_fresh(ros_context, spin_until):
+    from diagnostic_msgs.msg import DiagnosticStatus
+
+    # the next report comes within 1 s of the last state, well inside feedback_timeout
+    status = _diagnostics_after_three_states(ros_context, spin_until, 0.0, feedback_timeout=10.0)
+    assert (status.level, status.message) == (DiagnosticStatus.OK, 'tracking')
+    assert {kv.key: kv.value for kv in status.values}['commands_sent'] == '3'
+
+
+def test_diagnostics_report_error_once_feedback_is_stale(ros_context, spin_until):
+    from diagnostic_msgs.msg import DiagnosticStatus
+
+    # 0.5 s without joint states is 5 times feedback_timeout: commanding has stopped
+    status = _diagnostics_after_three_states(ros_context, spin_until, 0.5, feedback_timeout=0.1)
+    assert status.level == DiagnosticStatus.ERROR
+    assert status.message == 'joint states stale; not commanding'
+    assert {kv.key: kv.value for kv in status.values}['commands_sent'] == '3'
