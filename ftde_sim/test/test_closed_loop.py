@@ -47,10 +47,17 @@ def test_output_feedback_tracks_worse_than_state_feedback_but_converges(paper_ru
     assert max(metrics['ft_tde_ob']['steady_max_abs_error_rad']) < 1e-3
 
 
-@pytest.mark.parametrize('law', ['ft_tde', 'ft_tde_ob'])
-def test_l2_gain_bound_holds(paper_runs, law):
+@pytest.mark.parametrize('law, measured', [('ft_tde', 1.301e-3), ('ft_tde_ob', 4.273e-4)])
+def test_l2_gain_bound_holds_with_the_measured_margin(paper_runs, law, measured):
+    # (19) holds if the ratio is <= 1, but at ~1e-3 that alone would pass almost any change.
+    # The run is a deterministic fixed-step simulation, so the ratio is pinned to 2 %: it moves
+    # by +20 % when M-bar's first entry goes from 7.5 to 8.0, by x2.5 when L1 goes from 20 to 18,
+    # and (with w-tilde in the denominator) down when TDE estimates worse. Rounding differences
+    # (another CPU) are far below 2 %; NUMBA_DISABLE_JIT=1 gives the same digits.
     _, metrics = paper_runs
-    assert 0.0 < metrics[law]['dissipation_ratio'] <= 1.0
+    ratio = metrics[law]['dissipation_ratio']
+    assert 0.0 < ratio <= 1.0
+    assert ratio == pytest.approx(measured, rel=0.02)
 
 
 def test_tde_estimate_tracks_true_uncertainty(paper_runs):
