@@ -35,7 +35,8 @@ def _reproduce(args: argparse.Namespace) -> int:
 
     if args.duration < 5.0:
         print(
-            f"ftde reproduce: --duration must be at least 5 s (the paper's run), got {args.duration}",
+            "ftde reproduce: --duration must be at least 5 s (the paper's run), "
+            f'got {args.duration}',
             file=sys.stderr,
         )
         return 2
@@ -76,7 +77,8 @@ def _demo(args: argparse.Namespace) -> int:
         return 1
     print(
         f'{args.backend} arm, {args.controller}, {args.mode}, {args.duration:g} s simulated in '
-        f'{summary["wall_s"]:.1f} s over DDS (domain {summary["ros_domain_id"]}), {summary["samples"]} samples'
+        f'{summary["wall_s"]:.1f} s over DDS (domain {summary["ros_domain_id"]}), '
+        f'{summary["samples"]} samples'
     )
     print(metrics_table({args.controller: summary['metrics']}))
     print(f'wrote {args.out}/bag, metrics.json, overview.png, params.yaml and the node logs')

@@ -27,7 +27,7 @@ PAPER_LAWS = ('ft_tde', 'ft_tde_ob', 'fidc')
 def scenario_title(duration: float = 5.0, rate_hz: float = 1000.0) -> str:
     """Name the paper's scenario in figure titles."""
     return (
-        "Paper Section 4: Table 1 two-link arm, q_d = sin 2πt from q(0) = 0.2 rad, "
+        'Paper Section 4: Table 1 two-link arm, q_d = sin 2πt from q(0) = 0.2 rad, '
         f'{rate_hz:g} Hz, {duration:g} s'
     )
 
