@@ -1,10 +1,10 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""Regenerate the parameter docs and commented parameter files from the schemas.
+r"""Regenerate the parameter docs and commented parameter files from the schemas.
 
-    python -m ftde_control.parameters markdown controller recorder player \\
+    python -m ftde_control.parameters markdown controller recorder player \
         ftde_sim/ftde_sim/parameters/arm_sim.yaml --out docs/parameters.md
-    python -m ftde_control.parameters config controller --values config/controller.yaml \\
+    python -m ftde_control.parameters config controller --values config/controller.yaml \
         --out config/controller.yaml
 
 A NODE is the name of one of ftde_control's nodes or the path of a schema file. ``config``
