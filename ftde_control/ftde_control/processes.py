@@ -50,7 +50,7 @@ def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> int:
         node = Node('ftde_demo_probe', context=context)
         try:
             deadline = time.monotonic() + listen_s
-            others = []
+            others: list[str] = []
             while time.monotonic() < deadline and not others:
                 time.sleep(0.05)
                 others = [name for name in node.get_node_names() if name != 'ftde_demo_probe']

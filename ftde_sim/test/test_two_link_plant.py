@@ -142,7 +142,8 @@ import json, types, numpy as np
 from ftde_sim.plants import paper_two_link_plant, two_link
 assert isinstance(two_link._rk4_held_torque, types.FunctionType)  # really interpreted
 plant = paper_two_link_plant(gravity=9.81)
-accelerations = [plant.step(tau, 1e-3).tolist() for tau in np.random.default_rng(11).uniform(-30, 30, (500, 2))]
+torques = np.random.default_rng(11).uniform(-30, 30, (500, 2))
+accelerations = [plant.step(tau, 1e-3).tolist() for tau in torques]
 print(json.dumps({'q': plant.position.tolist(), 'dq': plant.velocity.tolist(), 'a': accelerations}))
 """
 

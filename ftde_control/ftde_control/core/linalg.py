@@ -16,7 +16,7 @@ import operator
 from typing import List, Optional, Sequence
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from .errors import ParameterError
 
@@ -38,7 +38,7 @@ class ConstantMatrix:
         ParameterError: ``matrix`` is not square (a vector is refused, not read as a diagonal).
     """
 
-    def __init__(self, matrix: FloatArray) -> None:
+    def __init__(self, matrix: ArrayLike) -> None:
         self.array: FloatArray = np.array(matrix, dtype=float)
         if self.array.ndim != 2 or self.array.shape[0] != self.array.shape[1]:
             # a vector is not read as a diagonal here: params.inertia_matrix does that

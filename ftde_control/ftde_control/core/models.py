@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Protocol, runtime_checkable
 
-import numpy as np
+from .linalg import FloatArray
 
 
 @runtime_checkable
@@ -26,11 +26,11 @@ class RigidBodyModel(Protocol):
 
     n_joints: int
 
-    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+    def mass_matrix(self, q: FloatArray) -> FloatArray:
         """M(q), shape (n, n), kg·m², for q of shape (n,) in rad."""
 
-    def coriolis_vector(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    def coriolis_vector(self, q: FloatArray, dq: FloatArray) -> FloatArray:
         """C(q, q̇) q̇, shape (n,), N·m."""
 
-    def gravity_vector(self, q: np.ndarray) -> np.ndarray:
+    def gravity_vector(self, q: FloatArray) -> FloatArray:
         """G(q), shape (n,), N·m."""

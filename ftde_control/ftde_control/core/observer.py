@@ -60,13 +60,14 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from .linalg import FloatArray
 from .params import ObserverGains
 
 _GAIN_CACHE_SIZE = 64
 
 
 def observer_correction_gains(gains: ObserverGains, dt: float) -> Tuple[float, float]:
-    """The pole-mapped correction gains (k1, k2) of the current estimator at period ``dt`` (s).
+    """Pole-map the correction gains (k1, k2) of the current estimator at period ``dt`` (s).
 
     Returns:
         (k1, k2): k1 dimensionless, k2 in 1/s.
@@ -118,20 +119,19 @@ class HighGainObserver:
         )
 
     @property
-    def position(self) -> np.ndarray:
+    def position(self) -> FloatArray:
         """Committed position estimate, shape (n,), rad."""
         return np.array(self.position_list)
 
     @property
-    def velocity(self) -> np.ndarray:
+    def velocity(self) -> FloatArray:
         """Committed velocity estimate, shape (n,), rad/s."""
         return np.array(self.velocity_list)
 
     def propose(
         self, q: Sequence[float], u: Sequence[float], dt: float
     ) -> Tuple[List[float], List[float]]:
-        """Advance by ``dt`` (s) with acceleration input ``u`` (n) rad/s² held over the period,
-        then correct with the new measurement ``q`` (n) rad.
+        """Predict over ``dt`` (s) under ``u`` (n, rad/s², held), then correct with ``q`` (n, rad).
 
         Pure: the estimate changes only on :meth:`accept`, so a failed step loses nothing.
 

@@ -4,17 +4,31 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Optional, Tuple
+from dataclasses import dataclass, field
+from typing import Optional, Sequence, Tuple
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ParameterError
+from .linalg import FloatArray
 from .params import joint_vector
 
+#: (q_d, q̇_d, q̈_d) in rad, rad/s, rad/s²
+Sample = Tuple[FloatArray, FloatArray, FloatArray]
 
-@dataclass(frozen=True)
+
+def _set(instance: object, **values: object) -> None:
+    """Set the fields of a frozen dataclass from its own ``__init__``."""
+    for name, value in values.items():
+        object.__setattr__(instance, name, value)
+
+
+# As in params.py, the references take scalars or sequences and store (n,) arrays: __init__ is
+# written out (init=False) so that fields and arguments each have their own types.
+
+
+@dataclass(frozen=True, init=False)
 class SineReference:
     """``q_d = offset + amplitude · sin(2π frequency · t + phase)`` per joint.
 
@@ -22,33 +36,47 @@ class SineReference:
 
     Attributes:
         n_joints: number of joints n.
-        amplitude: rad, scalar or (n,).
-        frequency_hz: Hz, scalar or (n,), >= 0.
-        offset: rad, scalar or (n,).
-        phase: rad, scalar or (n,).
+        amplitude: rad, shape (n,) (given as one value or n).
+        frequency_hz: Hz, >= 0, shape (n,) (one value or n).
+        offset: rad, shape (n,) (one value or n).
+        phase: rad, shape (n,) (one value or n).
     """
 
     n_joints: int
-    amplitude: ArrayLike = 1.0
-    frequency_hz: ArrayLike = 1.0
-    offset: ArrayLike = 0.0
-    phase: ArrayLike = 0.0
+    amplitude: FloatArray
+    frequency_hz: FloatArray
+    offset: FloatArray
+    phase: FloatArray
+    _omega: FloatArray = field(repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        for name in ('amplitude', 'offset', 'phase'):
-            object.__setattr__(
-                self, name, joint_vector(name, getattr(self, name), self.n_joints, positive=False)
-            )
-        frequency = joint_vector('frequency_hz', self.frequency_hz, self.n_joints, positive=False)
+    def __init__(
+        self,
+        n_joints: int,
+        amplitude: ArrayLike = 1.0,
+        frequency_hz: ArrayLike = 1.0,
+        offset: ArrayLike = 0.0,
+        phase: ArrayLike = 0.0,
+    ) -> None:
+        frequency = joint_vector('frequency_hz', frequency_hz, n_joints, positive=False)
         if np.any(frequency < 0.0):
             raise ParameterError(f'frequency_hz must be >= 0, got {frequency.tolist()}')
-        object.__setattr__(self, 'frequency_hz', frequency)
-        object.__setattr__(self, '_omega', 2.0 * np.pi * frequency)
+        _set(
+            self,
+            n_joints=n_joints,
+            amplitude=joint_vector('amplitude', amplitude, n_joints, positive=False),
+            frequency_hz=frequency,
+            offset=joint_vector('offset', offset, n_joints, positive=False),
+            phase=joint_vector('phase', phase, n_joints, positive=False),
+            _omega=2.0 * np.pi * frequency,
+        )
 
-    def sample(self, t: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(q_d, q̇_d, q̈_d) at time ``t`` (s): shapes (n,), in rad, rad/s, rad/s²."""
+    def sample(self, t: ArrayLike) -> Sample:
+        """(q_d, q̇_d, q̈_d) at time ``t`` (s): shapes (n,), in rad, rad/s, rad/s².
+
+        A column of times, shape (N, 1), gives rows: shapes (N, n).
+        """
         omega = self._omega
-        angle = omega * t + self.phase
+        angle = omega * np.asarray(t, dtype=float) + self.phase
         s = np.sin(angle)
         return (
             self.offset + self.amplitude * s,
@@ -58,29 +86,31 @@ class SineReference:
 
 
 def paper_reference(n_joints: int = 2) -> SineReference:
-    """The reference of the paper's Section 4: ``q_d = sin(2πt)`` on every joint."""
+    """Return the reference of the paper's Section 4: ``q_d = sin(2πt)`` on every joint."""
     return SineReference(n_joints, amplitude=1.0, frequency_hz=1.0)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class HoldReference:
-    """A constant position ``q_d = position`` (rad) with zero velocity and acceleration."""
+    """A constant position ``q_d = position`` (rad, (n,)) with zero velocity and acceleration."""
 
     n_joints: int
-    position: ArrayLike = 0.0
+    position: FloatArray
 
-    def __post_init__(self) -> None:
-        object.__setattr__(
-            self, 'position', joint_vector('position', self.position, self.n_joints, positive=False)
+    def __init__(self, n_joints: int, position: ArrayLike = 0.0) -> None:
+        _set(
+            self,
+            n_joints=n_joints,
+            position=joint_vector('position', position, n_joints, positive=False),
         )
 
-    def sample(self, t) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def sample(self, t: ArrayLike) -> Sample:
         """(q_d, 0, 0); broadcasts like :meth:`SineReference.sample`."""
         shape = np.broadcast(np.asarray(t, dtype=float), self.position).shape
         return np.broadcast_to(self.position, shape).copy(), np.zeros(shape), np.zeros(shape)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class MultiSineReference:
     """``q_d = offset + Σ_k a_k sin(2π f_k t + φ_k)``, the same sum on every joint.
 
@@ -89,43 +119,58 @@ class MultiSineReference:
         amplitudes: rad, one per component.
         frequencies_hz: Hz, one per component.
         phases: rad, one per component (default zeros).
-        offset: rad, scalar or (n,).
+        offset: rad, shape (n,) (given as one value or n).
     """
 
     n_joints: int
-    amplitudes: Tuple[float, ...] = (0.5, 0.3, 0.2)
-    frequencies_hz: Tuple[float, ...] = (0.2, 0.5, 1.1)
-    phases: Optional[Tuple[float, ...]] = None
-    offset: ArrayLike = 0.0
+    amplitudes: Tuple[float, ...]
+    frequencies_hz: Tuple[float, ...]
+    phases: Optional[Tuple[float, ...]]
+    offset: FloatArray
+    _components: Tuple[FloatArray, FloatArray, FloatArray] = field(repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        amplitudes = np.asarray(self.amplitudes, dtype=float).ravel()
-        frequencies = np.asarray(self.frequencies_hz, dtype=float).ravel()
-        phases = (
-            np.zeros_like(amplitudes)
-            if self.phases is None
-            else np.asarray(self.phases, dtype=float).ravel()
+    def __init__(
+        self,
+        n_joints: int,
+        amplitudes: Sequence[float] = (0.5, 0.3, 0.2),
+        frequencies_hz: Sequence[float] = (0.2, 0.5, 1.1),
+        phases: Optional[Sequence[float]] = None,
+        offset: ArrayLike = 0.0,
+    ) -> None:
+        amplitude_array = np.asarray(amplitudes, dtype=float).ravel()
+        frequencies = np.asarray(frequencies_hz, dtype=float).ravel()
+        phase_array = (
+            np.zeros_like(amplitude_array)
+            if phases is None
+            else np.asarray(phases, dtype=float).ravel()
         )
-        if not (amplitudes.size == frequencies.size == phases.size) or amplitudes.size == 0:
+        if (
+            not (amplitude_array.size == frequencies.size == phase_array.size)
+            or amplitude_array.size == 0
+        ):
             raise ParameterError(
                 'amplitudes, frequencies_hz and phases must have the same, non-zero length'
             )
         if np.any(frequencies < 0.0) or not np.all(
-            np.isfinite(np.concatenate([amplitudes, frequencies, phases]))
+            np.isfinite(np.concatenate([amplitude_array, frequencies, phase_array]))
         ):
             raise ParameterError('multi-sine components must be finite with frequencies >= 0')
-        object.__setattr__(
-            self, 'offset', joint_vector('offset', self.offset, self.n_joints, positive=False)
+        _set(
+            self,
+            n_joints=n_joints,
+            amplitudes=tuple(amplitude_array.tolist()),
+            frequencies_hz=tuple(frequencies.tolist()),
+            phases=None if phases is None else tuple(phase_array.tolist()),
+            offset=joint_vector('offset', offset, n_joints, positive=False),
+            _components=(amplitude_array, 2.0 * np.pi * frequencies, phase_array),
         )
-        object.__setattr__(self, '_components', (amplitudes, 2.0 * np.pi * frequencies, phases))
 
-    def sample(self, t) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def sample(self, t: ArrayLike) -> Sample:
         """(q_d, q̇_d, q̈_d); broadcasts like :meth:`SineReference.sample`."""
         amplitudes, omegas, phases = self._components
-        t = np.asarray(t, dtype=float)[
-            ..., np.newaxis
-        ]  # components on a new last axis, summed away
-        angle = omegas * t + phases
+        # components on a new last axis, summed away
+        times = np.asarray(t, dtype=float)[..., np.newaxis]
+        angle = omegas * times + phases
         s, c = np.sin(angle), np.cos(angle)
         q = (amplitudes * s).sum(axis=-1)
         dq = (amplitudes * omegas * c).sum(axis=-1)
@@ -139,7 +184,9 @@ class MultiSineReference:
 
 
 class TrajectoryReference:
-    """A joint trajectory through waypoints, quintic between them (C² where accelerations are given).
+    """A joint trajectory through waypoints, quintic between them.
+
+    The trajectory is C² where the accelerations are given.
 
     Args:
         times: waypoint times, s, strictly increasing, shape (m,).
@@ -203,7 +250,7 @@ class TrajectoryReference:
             accelerations,
         )
 
-    def sample(self, t: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def sample(self, t: float) -> Sample:
         """(q_d, q̇_d, q̈_d) at a scalar time ``t`` (s)."""
         times = self.times
         if t <= times[0] or times.size == 1:

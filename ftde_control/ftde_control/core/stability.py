@@ -26,7 +26,7 @@ from .params import ObserverGains, inertia_matrix
 
 def configuration_grid(
     lower: ArrayLike, upper: ArrayLike, points_per_joint: int = 37
-) -> np.ndarray:
+) -> FloatArray:
     """All combinations of ``points_per_joint`` evenly spaced values per joint.
 
     Args:
@@ -84,7 +84,7 @@ def tde_contraction(
 
 def observer_tde_error_matrix(
     gains: ObserverGains, filter_time_constant: float, dt: float
-) -> np.ndarray:
+) -> FloatArray:
     """One-period map of the per-joint error ``(q − q̂, q̇ − q̂̇, w − ŵ)`` of observer + TDE.
 
     For a locally constant uncertainty ``w``, the observer of
@@ -101,7 +101,8 @@ def observer_tde_error_matrix(
     beta = 1.0 if filter_time_constant == 0.0 else -math.expm1(-dt / filter_time_constant)
     transition = np.array([[1.0, dt, 0.5 * dt * dt], [0.0, 1.0, dt], [0.0, 0.0, 1.0]])
     correction = np.array([[k1], [k2], [beta * k2 / dt]]) @ np.array([[1.0, 0.0, 0.0]])
-    return (np.eye(3) - correction) @ transition
+    matrix: FloatArray = (np.eye(3) - correction) @ transition
+    return matrix
 
 
 def observer_tde_spectral_radius(

@@ -17,6 +17,7 @@ from typing import Sequence, Tuple
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.linalg import FloatArray
 
 
 @dataclass(frozen=True)
@@ -102,18 +103,18 @@ class TwoLinkModel:
             b * dq1 * dq1 + g2 * c12,
         )
 
-    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+    def mass_matrix(self, q: FloatArray) -> FloatArray:
         """M(q), shape (2, 2), kg·m², for q of shape (2,) in rad."""
         m11, m12, m22 = self._inertia(float(q[1]))
         return np.array([[m11, m12], [m12, m22]])
 
-    def coriolis_vector(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    def coriolis_vector(self, q: FloatArray, dq: FloatArray) -> FloatArray:
         """C(q, q̇) q̇, shape (2,), N·m."""
         b = self.constants[3] * math.sin(float(q[1]))
         dq1, dq2 = float(dq[0]), float(dq[1])
         return np.array([-2.0 * b * dq2 * dq1 - b * dq2 * dq2, b * dq1 * dq1])
 
-    def gravity_vector(self, q: np.ndarray) -> np.ndarray:
+    def gravity_vector(self, q: FloatArray) -> FloatArray:
         """G(q), shape (2,), N·m; zero without gravity, as in eq. (23)."""
         c12 = math.cos(float(q[0]) + float(q[1]))
         g1, g2 = self.constants[4], self.constants[5]
@@ -131,7 +132,7 @@ class TwoLinkModel:
     def forward_dynamics(
         self, q: Sequence[float], dq: Sequence[float], force: Sequence[float]
     ) -> Tuple[float, float]:
-        """q̈ (rad/s²) under the generalized force ``force`` (τ + τ_d, N·m): ``M q̈ = f − C q̇ − G``."""
+        """q̈ (rad/s²) under the generalized force ``force`` (τ + τ_d, N·m): M q̈ = f − C q̇ − G."""
         m11, m12, m22 = self._inertia(float(q[1]))
         h1, h2 = self._bias(float(q[0]), float(q[1]), float(dq[0]), float(dq[1]))
         r1, r2 = float(force[0]) - h1, float(force[1]) - h2

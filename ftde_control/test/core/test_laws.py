@@ -25,7 +25,7 @@ LAWS = ('ft_tde', 'ft_tde_ob', 'fidc', 'tdc')
 
 
 def make_controller(law, n, **params):
-    """The library's factory, with FIDC given the paper's nominal model."""
+    """Build a law with the library's factory, giving FIDC the paper's nominal model."""
     if law == 'fidc':
         params.setdefault('model', TwoLinkModel(TABLE1_NOMINAL))
     return _make_controller(law, n, **params)
@@ -213,7 +213,7 @@ def test_non_finite_time_is_an_input_error(law):
 
 
 def test_observer_follows_a_first_step_taken_after_the_reset_time():
-    """The observer propagates over the gap between reset and the first step (zero torque so far)."""
+    """The observer propagates over the gap between reset and the first step (no torque yet)."""
     controller = make_controller('ft_tde_ob', 2)
     controller.reset(0.0, np.zeros(2))
     z = np.zeros(2)
@@ -382,7 +382,8 @@ def test_step_floats_keeps_nothing_of_the_callers_buffers(law):
             buffer[:] = [math.nan, math.nan]
 
 
-# ft_tde_ob ignores dq, so a non-finite dq is no error for it (test_ob_output_ignores_velocity_entirely)
+# ft_tde_ob ignores dq, so a non-finite dq is no error for it
+# (test_ob_output_ignores_velocity_entirely)
 @pytest.mark.parametrize(
     'law, name, corrupt, message',
     [(law, *_LONG_Q_REF) for law in LAWS] + [(law, *_NAN_DQ) for law in LAWS if law != 'ft_tde_ob'],

@@ -17,7 +17,7 @@ from ftde_control.core import (
 
 
 def _track_sine(rate_hz, gains=ObserverGains(), duration=0.5, input_known=True):
-    """Observe q = sin(2πt) from q(0) with a wrong initial velocity; return |velocity error| over time."""
+    """Observe q = sin(2πt) from q(0) with a wrong initial velocity; |velocity error| over time."""
     dt = 1.0 / rate_hz
     omega = 2.0 * math.pi
     observer = HighGainObserver(gains, 1)
@@ -127,7 +127,7 @@ def test_error_matrix_predicts_simulated_loop():
 
 
 def test_cached_gains_are_the_gains_of_each_measured_period():
-    """Periods that differ in the last bits (as t_k − t_{k−1} does) each get their own exact gains."""
+    """Periods that differ in the last bits (as t_k − t_{k−1} do) each get their own exact gains."""
     gains = ObserverGains()
     cached, fresh = HighGainObserver(gains, 1), HighGainObserver(gains, 1)
     times = (np.arange(200) * 1e-3).tolist() + [

@@ -177,3 +177,43 @@ def test_make_controller_refuses_unstable_observer_tde_loop():
 
 def test_parameter_error_is_a_value_error():
     assert issubclass(ParameterError, ValueError)
+
+
+@pytest.mark.parametrize(
+    'make, words',
+    [
+        (lambda: FtHinfGains(2, xi='a'), 'xi must be a number'),
+        (lambda: FidcGains(2, beta1=None), 'beta1 must be a number'),
+        (lambda: TdeParams(2, filter_time_constant='x'), 'filter_time_constant must be a number'),
+        (lambda: ObserverGains(h1='x'), 'h1 must be a number'),
+    ],
+)
+def test_a_value_that_is_not_a_number_is_a_parameter_error(make, words):
+    with pytest.raises(ParameterError, match=words):
+        make()
+
+
+def test_parameter_sets_keep_their_dataclass_fields_and_replace():
+    """Written-out __init__s (typed stored values) keep the dataclass interface."""
+    import dataclasses
+
+    assert [f.name for f in dataclasses.fields(FtHinfGains)] == [
+        'n_joints',
+        'xi',
+        'l0',
+        'l1',
+        'l2',
+        'gamma',
+        'lambda1',
+        'lambda2',
+        'zeta',
+        'delta',
+    ]
+    gains = dataclasses.replace(FtHinfGains(2, l1=[10.0, 30.0]), xi=0.6)
+    assert gains.xi == 0.6
+    np.testing.assert_array_equal(gains.l1, [10.0, 30.0])
+    assert not gains.l1.flags.writeable
+    tde = dataclasses.replace(TdeParams(2), filter_time_constant=1e-3)
+    np.testing.assert_array_equal(tde.inertia_bar, np.diag([7.5, 6.5]))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        gains.xi = 0.5

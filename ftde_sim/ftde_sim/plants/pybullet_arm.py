@@ -123,7 +123,7 @@ class PybulletArm:
     def velocity(self) -> np.ndarray:
         return np.array([s[1] for s in self._states()])
 
-    def reset(self, q: np.ndarray, dq: np.ndarray = None, t: float = 0.0) -> None:
+    def reset(self, q: np.ndarray, dq: Optional[np.ndarray] = None, t: float = 0.0) -> None:
         q = np.asarray(q, dtype=float)
         dq = np.zeros(self.n_joints) if dq is None else np.asarray(dq, dtype=float)
         if (

@@ -20,10 +20,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import List, Sequence, Tuple
+from typing import Any, Dict, List, Sequence, Tuple, Union
 
 import numpy as np
 from numba import float64, int64, njit, types
+from numpy.typing import ArrayLike, NDArray
 
 from ftde_control.models.two_link import TABLE1_ACTUAL, TwoLinkModel, TwoLinkParameters
 
@@ -36,7 +37,7 @@ _PAIR, _TRIPLE, _QUAD = (
     types.UniTuple(float64, 4),
 )
 _CONSTANTS = types.UniTuple(float64, 6)
-_KERNEL = {'cache': True, 'nogil': True, 'error_model': 'numpy'}
+_KERNEL: Dict[str, Any] = {'cache': True, 'nogil': True, 'error_model': 'numpy'}
 
 
 @njit(_TRIPLE(_CONSTANTS, float64), **_KERNEL)
@@ -229,13 +230,16 @@ class TwoLinkPlant:
 
     @property
     def position(self) -> np.ndarray:
+        """Joint positions q (2,), rad."""
         return np.array(self._state[:2])
 
     @property
     def velocity(self) -> np.ndarray:
+        """Joint velocities q̇ (2,), rad/s."""
         return np.array(self._state[2:])
 
-    def reset(self, q: np.ndarray, dq: np.ndarray = (0.0, 0.0), t: float = 0.0) -> None:
+    def reset(self, q: ArrayLike, dq: ArrayLike = (0.0, 0.0), t: float = 0.0) -> None:
+        """Place the arm at q (2,) rad with q̇ (2,) rad/s at time t (s)."""
         q = np.asarray(q, dtype=float)
         dq = np.asarray(dq, dtype=float)
         if (
@@ -248,12 +252,17 @@ class TwoLinkPlant:
         self.time = float(t)
 
     def step(self, torque: np.ndarray, dt: float) -> np.ndarray:
+        """Advance dt (s) under the held torque (2,) N·m; returns q̈ (2,) rad/s² at the start."""
         return np.array(self.step_floats(torque, dt)[2])
 
     def step_floats(
-        self, torque: Sequence[float], dt: float
+        self, torque: Union[Sequence[float], NDArray[np.float64]], dt: float
     ) -> Tuple[List[float], List[float], List[float]]:
-        """:meth:`step` on 2 floats (N·m): returns (q rad, q̇ rad/s after the step; q̈ rad/s² at its start)."""
+        """:meth:`step` on 2 floats (N·m).
+
+        Returns:
+            (q rad, q̇ rad/s after the step; q̈ rad/s² at its start), lists of 2 floats.
+        """
         if not dt > 0.0 or not math.isfinite(dt):
             raise PlantError(f'dt must be finite and > 0, got {dt!r}')
         tau1, tau2 = float(torque[0]), float(torque[1])
@@ -282,6 +291,7 @@ class TwoLinkPlant:
         return [q1, q2], [v1, v2], list(start_acceleration)
 
     def acceleration(self, torque: np.ndarray) -> np.ndarray:
+        """Return the true q̈ (2,) rad/s² now, under ``torque`` (2,) N·m plus τ_d."""
         q1, q2, dq1, dq2 = self._state
         d = self.disturbance_model
         return np.array(
@@ -297,12 +307,13 @@ class TwoLinkPlant:
         )
 
     def disturbance(self) -> np.ndarray:
+        """τ_d (2,) N·m at the current state."""
         q1, q2, dq1, dq2 = self._state
         return np.array([self.disturbance_model(q1, dq1), self.disturbance_model(q2, dq2)])
 
 
 def paper_two_link_plant(gravity: float = 0.0, max_step: float = 1e-3) -> TwoLinkPlant:
-    """The plant of Section 4: Table 1 actual values, the paper's τ_d, at rest at q = (0.2, 0.2) rad."""
+    """Build the plant of Section 4: Table 1 actual values and τ_d, at rest at q = (0.2, 0.2)."""
     parameters = (
         TABLE1_ACTUAL
         if gravity == 0.0
