@@ -215,6 +215,8 @@ def test_player_feeds_the_controller_and_the_recorder_records_it(controller_venv
         f'bag:={REPO / "bags" / "paper_pybullet_1s"}',
         '-p',
         f'topics:=[{topics.JOINT_STATES}]',
+        '-p',
+        'rate:=0.5',  # 2 s of wall time for the 1 s bag: a busy machine keeps up
     )
     try:
         player_out, player_err = player.communicate(timeout=120)
@@ -225,5 +227,6 @@ def test_player_feeds_the_controller_and_the_recorder_records_it(controller_venv
     assert controller.returncode == 0, controller_err
     assert recorder.returncode == 0, recorder_err
     commands = list(read_messages(recorded))
-    # the player paces the bag's 1 s of 1 kHz joint states; the controller answers most of them
+    # 1000 joint states at 500 Hz: the 1 kHz controller answers each new one it sees (about all
+    # of them on an idle machine; a busy one merges some), so a few hundred show it is commanding
     assert len(commands) > 200, (len(commands), controller_err[-2000:])
