@@ -120,8 +120,10 @@ def _torque_with_transient_zoom(axis, records, styles, joint: int) -> None:
         return
     upwards = transient_high >= -transient_low
     low, high = axis.get_ylim()
-    box = [0.42, 0.45, 0.55, 0.45] if upwards else [0.42, 0.1, 0.55, 0.45]
-    bottom, top = low + (high - low) * box[1], low + (high - low) * (box[1] + box[3])
+    box = [0.42, 0.55, 0.55, 0.38] if upwards else [0.42, 0.17, 0.55, 0.38]
+    # the room the curves must leave: the box, and below it the inset's tick labels
+    bottom = low + (high - low) * (box[1] - 0.1)
+    top = low + (high - low) * (box[1] + box[3])
     if (upwards and steady_high > bottom) or (not upwards and steady_low < top):
         return  # the inset would cover the curves
     inset = axis.inset_axes(box)
