@@ -148,8 +148,7 @@ def _add_simulator_commands(commands: argparse._SubParsersAction) -> None:
     for name, text in SIMULATOR_COMMANDS.items():
         if name not in registered:
             placeholder = commands.add_parser(name, help=text, add_help=False)
-            placeholder.add_argument('ignored', nargs=argparse.REMAINDER)
-            placeholder.set_defaults(handler=_needs_simulator)
+            placeholder.set_defaults(handler=_needs_simulator)  # whatever its options (main)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -200,7 +199,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    args = build_parser().parse_args(argv)
+    """Run ``ftde`` with ``argv`` (default: the command line); returns the exit code."""
+    parser = build_parser()
+    args, unknown = parser.parse_known_args(argv)
+    if unknown and args.handler is not _needs_simulator:
+        parser.error(f'unrecognized arguments: {" ".join(unknown)}')
     try:
         return args.handler(args)
     except (FtdeError, ConversionError) as error:
