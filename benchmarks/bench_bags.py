@@ -117,19 +117,22 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as folder:
         print(f'recorder over FastDDS, {SECONDS:g} s per load, JointState with 2 joints')
         print(
-            f'{"topics":>6} {"rate/topic":>10} {"sent msg/s":>11} {"sent":>7} {"recorded":>9} {"dropped":>8}'
+            f'{"topics":>6} {"rate/topic":>10} {"sent msg/s":>11} {"sent":>7} '
+            f'{"recorded":>9} {"dropped":>8}'
         )
         largest = None
         for topics, rate in LOADS:
             sent, recorded, achieved, bag = record_load(Path(folder), topics, rate)
             print(
-                f'{topics:>6} {rate:>10.0f} {achieved:>11.0f} {sent:>7} {recorded:>9} {sent - recorded:>8}'
+                f'{topics:>6} {rate:>10.0f} {achieved:>11.0f} {sent:>7} {recorded:>9} '
+                f'{sent - recorded:>8}'
             )
             largest = bag
         raw, decoded, count = read_speed(largest)
         print()
         print(
-            f'reading {count} messages: {raw:,.0f} msg/s raw, {decoded:,.0f} msg/s decoded (median of 3)'
+            f'reading {count} messages: {raw:,.0f} msg/s raw, {decoded:,.0f} msg/s decoded '
+            '(median of 3)'
         )
 
 

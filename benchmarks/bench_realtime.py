@@ -45,12 +45,14 @@ def main() -> None:
             rms.append(max(metrics['rms_error_rad']))
             response = metrics['response_time_s']
             print(
-                f'{run:>3} {share:>8.1%} {np.median(periods_ms):>9.2f}ms {p99:>6.1f} {periods_ms.max():>6.1f} '
+                f'{run:>3} {share:>8.1%} {np.median(periods_ms):>9.2f}ms {p99:>6.1f} '
+                f'{periods_ms.max():>6.1f} '
                 f'{"never" if response is None else f"{response:.3f} s":>9} '
                 f'{" / ".join(f"{v:.2g}" for v in metrics["rms_error_rad"]):>22}'
             )
     print(
-        f'median: answered {statistics.median(answered):.1%}, period p99 {statistics.median(p99s):.1f} ms, '
+        f'median: answered {statistics.median(answered):.1%}, '
+        f'period p99 {statistics.median(p99s):.1f} ms, '
         f'worst-joint RMS {statistics.median(rms):.2g} rad'
     )
 

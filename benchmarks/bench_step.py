@@ -58,7 +58,7 @@ def _controller(law: str, n: int):
 def step_time_us(
     law: str, n: int, floats: bool = False, batch: int = 2000, repeats: int = 15
 ) -> float:
-    """Median over ``repeats`` batches of the mean wall time of one ``step`` (or ``step_floats``) call, µs."""
+    """Median over ``repeats`` batches of the mean time of one ``step`` (or ``step_floats``), µs."""
     controller = _controller(law, n)
     rng = np.random.default_rng(0)
     q = rng.uniform(-0.5, 0.5, n)
@@ -122,7 +122,8 @@ def main() -> None:
         )
         verdict = 'ok' if large <= GOAL_STEP_US else 'MISSED'
         print(
-            f'{law:<10} {small:>11.2f} {large:>11.2f} {small_floats:>16.2f} {large_floats:>6.2f}   {verdict}'
+            f'{law:<10} {small:>11.2f} {large:>11.2f} {small_floats:>16.2f} {large_floats:>6.2f}'
+            f'   {verdict}'
         )
     print()
     print(
@@ -135,7 +136,8 @@ def main() -> None:
         print(f'{law:<10} {ratio:>14.4f} {speedup:>11.0f}x {1.0 / worst:>11.0f}x   {verdict}')
     print()
     print(
-        f'one-time cost: import ftde_sim.plants (numba loads the compiled arm) {import_seconds("ftde_sim.plants"):.2f} s'
+        'one-time cost: import ftde_sim.plants (numba loads the compiled arm) '
+        f'{import_seconds("ftde_sim.plants"):.2f} s'
         f', import numpy {import_seconds("numpy"):.2f} s (fresh interpreters, medians of 5)'
     )
 

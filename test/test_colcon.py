@@ -1,6 +1,6 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""The packages as a ROS user gets them: `colcon build`, then an executable found the way `ros2 run` does."""
+"""The packages as a ROS user gets them: colcon build, colcon test, and ros2 run's lookup."""
 
 import os
 import re
@@ -58,7 +58,7 @@ def test_build_installs_executables_config_and_urdf(workspace):
 
 
 def test_installed_controller_runs_like_ros2_run(workspace):
-    """Resolve lib/<pkg>/<exe> through the ament index, as `ros2 run ftde_control controller` does."""
+    """Resolve lib/<pkg>/<exe> through the ament index, as `ros2 run` does."""
     install = workspace / 'install'
     prefixes = os.pathsep.join(str(install / p) for p in PACKAGES)
     env = {**os.environ, 'AMENT_PREFIX_PATH': prefixes, 'ROS_DOMAIN_ID': '77'}

@@ -10,6 +10,8 @@ from ftde_msgs_py import topics
 REPO = Path(__file__).resolve().parents[1]
 SOURCE_ROOTS = ('ftde_msgs_py', 'ftde_control', 'ftde_sim', 'test', 'benchmarks')
 DEFINITION = REPO / 'ftde_msgs_py' / 'ftde_msgs_py' / 'topics.py'
+#: this file spells names out on purpose: they are the check's own test data
+EXEMPT = (DEFINITION, Path(__file__).resolve())
 
 
 def product_topic_names():
@@ -32,7 +34,7 @@ def literal_topic_names(path: Path, names):
 def python_files():
     for root in SOURCE_ROOTS:
         for path in sorted((REPO / root).rglob('*.py')):
-            if path != DEFINITION and not {'build', 'install', 'log'} & set(path.parts):
+            if path not in EXEMPT and not {'build', 'install', 'log'} & set(path.parts):
                 yield path
 
 

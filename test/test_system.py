@@ -15,12 +15,18 @@ from sensor_msgs.msg import JointState
 
 from ftde_control.processes import find_executable
 from ftde_msgs_py.bag import read_messages
+from ftde_msgs_py.topics import (
+    CONTROLLER_STATE_RESOLVED,
+    EFFORT_COMMANDS,
+    GROUND_TRUTH_RESOLVED,
+    JOINT_STATES,
+)
 from ftde_sim.demo import run_demo
 
 
 def _joint_states(bag: Path) -> np.ndarray:
     rows = []
-    for _topic, _type, _time, data in read_messages(bag, ['/joint_states']):
+    for _topic, _type, _time, data in read_messages(bag, [JOINT_STATES]):
         msg = deserialize_message(data, JointState)
         rows.append(
             [msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, *msg.position, *msg.velocity]
@@ -60,8 +66,8 @@ def test_demo_bag_reads_in_rosbags_with_counts_of_metadata(pybullet_runs):
         for t in metadata['topics_with_message_count']
     }
     # one command and one controller state per simulation step: exactly 1000 + the first at t = 0
-    assert counts['/effort_controller/commands'] == counts['/controller/state'] == 1001
-    assert counts['/arm_sim/ground_truth'] == 1000
+    assert counts[EFFORT_COMMANDS] == counts[CONTROLLER_STATE_RESOLVED] == 1001
+    assert counts[GROUND_TRUTH_RESOLVED] == 1000
     decoded = {}
     with AnyReader([bag]) as reader:
         for connection, _, raw in reader.messages():

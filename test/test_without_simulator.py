@@ -38,7 +38,7 @@ def _canonical(name: str) -> str:
 
 
 def declared_distributions(package: str) -> set:
-    """The distributions providing what ``package`` declares for running (not testing)."""
+    """Return the distributions that provide what ``package`` declares for running."""
     root = ElementTree.parse(REPO / package / 'package.xml').getroot()
     keys = {element.text for element in root.iter('exec_depend')}
     providers = metadata.packages_distributions()

@@ -20,7 +20,14 @@ class ProcessError(RuntimeError):
 
 
 def find_executable(package: str, name: str) -> str:
-    """The executable as ``ros2 run`` finds it (``<prefix>/lib/<package>/<name>``), else next to python."""
+    """Find an executable as ``ros2 run`` does (``<prefix>/lib/<package>/<name>``).
+
+    The prefixes are ``AMENT_PREFIX_PATH``'s and this Python's; failing those, the folder of
+    this Python and ``PATH`` (where ``make venv`` links the executables).
+
+    Raises:
+        ProcessError: not found anywhere.
+    """
     prefixes = [p for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p] + [
         sys.prefix
     ]
@@ -31,13 +38,18 @@ def find_executable(package: str, name: str) -> str:
     found = shutil.which(name, path=str(Path(sys.executable).parent)) or shutil.which(name)
     if found is None:
         raise ProcessError(
-            f'cannot find executable {name} of {package}; run `make venv` or source a colcon install'
+            f'cannot find executable {name} of {package}; '
+            'run `make venv` or source a colcon install'
         )
     return found
 
 
 def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> int:
-    """A ROS_DOMAIN_ID in 1..100 in which no other node is seen within ``listen_s`` seconds."""
+    """Pick a ROS_DOMAIN_ID in 1..100 where no other node is seen within ``listen_s`` seconds.
+
+    Raises:
+        ProcessError: every one of ``candidates`` random domains had a node in it.
+    """
     import rclpy
     from rclpy.context import Context
     from rclpy.node import Node

@@ -21,7 +21,7 @@ class ConversionError(ValueError):
 
 
 def seconds_to_time(seconds: float) -> Time:
-    """A ``builtin_interfaces/Time`` for a time in seconds (≥ 0)."""
+    """Convert a time in seconds (≥ 0) to a ``builtin_interfaces/Time``."""
     nanoseconds = int(round(seconds * 1e9))
     return Time(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
 
@@ -66,7 +66,7 @@ class JointStateReader:
         return indices
 
     def positions(self, msg: JointState) -> np.ndarray:
-        """Positions (n,) rad of the wanted joints; raises ConversionError if missing or not finite."""
+        """Positions (n,) rad of the wanted joints; ConversionError if missing or not finite."""
         return self._field(msg, 'position')
 
     def velocities(self, msg: JointState) -> Optional[np.ndarray]:
@@ -98,7 +98,7 @@ def joint_state_msg(
     effort: Optional[np.ndarray] = None,
     stamp: Optional[Time] = None,
 ) -> JointState:
-    """A JointState with the given arrays (shape (n,)) in the order of ``names``."""
+    """Make a JointState with the given arrays (shape (n,)) in the order of ``names``."""
     msg = JointState()
     if stamp is not None:
         msg.header.stamp = stamp
@@ -119,7 +119,7 @@ def torque_msg(torque: np.ndarray, joint_label: str = 'joints') -> Float64MultiA
 
 
 def torque_from_msg(msg: Float64MultiArray, n_joints: int) -> np.ndarray:
-    """Torques (n,) N·m from a command; raises ConversionError on a wrong size or non-finite value."""
+    """Torques (n,) N·m of a command; ConversionError on a wrong size or a non-finite value."""
     values = np.asarray(msg.data, dtype=float)
     if values.shape != (n_joints,):
         raise ConversionError(f'torque command has {values.size} values, expected {n_joints}')
@@ -129,7 +129,7 @@ def torque_from_msg(msg: Float64MultiArray, n_joints: int) -> np.ndarray:
 
 
 def labelled_array_msg(labels: Sequence[str], values: np.ndarray) -> Float64MultiArray:
-    """A Float64MultiArray whose one dimension's label lists the entries: ``'a,b,c'``."""
+    """Make a Float64MultiArray whose one dimension's label lists the entries: ``'a,b,c'``."""
     msg = Float64MultiArray()
     values = np.asarray(values, dtype=float).ravel()
     if values.size != len(labels):
@@ -142,7 +142,7 @@ def labelled_array_msg(labels: Sequence[str], values: np.ndarray) -> Float64Mult
 
 
 def labels_of(msg: Float64MultiArray) -> Tuple[str, ...]:
-    """The entry labels of a :func:`labelled_array_msg`."""
+    """Return the entry labels of a :func:`labelled_array_msg`."""
     if not msg.layout.dim:
         return ()
     return tuple(msg.layout.dim[0].label.split(','))

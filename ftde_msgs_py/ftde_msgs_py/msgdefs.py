@@ -83,7 +83,7 @@ def _dependencies(text: str, package: str) -> List[str]:
 
 
 def message_definition(type_name: str) -> str:
-    """The rosbag2 ``ros2msg`` schema text of ``pkg/msg/Type`` with all its dependencies."""
+    """Return the rosbag2 ``ros2msg`` schema text of ``pkg/msg/Type`` and its dependencies."""
     package, _, name = _split(type_name)
     root = msg_file(type_name).read_text()
     parts = [root.rstrip('\n')]

@@ -23,18 +23,19 @@ from rclpy.executors import SingleThreadedExecutor
 
 
 def private_domain_id() -> int:
-    """A random ROS_DOMAIN_ID in 1..100, so parallel runs do not cross-talk."""
+    """Draw a random ROS_DOMAIN_ID in 1..100, so parallel runs do not cross-talk."""
     return random.SystemRandom().randint(1, 100)
 
 
 @pytest.fixture
 def domain_id():
-    """A private ROS_DOMAIN_ID for one test."""
+    """Give one test a private ROS_DOMAIN_ID."""
     return private_domain_id()
 
 
 @pytest.fixture
 def ros_context():
+    """Give one test an initialised rclpy context on a private domain, shut down after it."""
     context = Context()
     rclpy.init(context=context, domain_id=private_domain_id())
     yield context

@@ -19,21 +19,22 @@ from ftde_msgs_py.bag import (
     recover,
 )
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time, torque_msg
+from ftde_msgs_py.topics import CLOCK, EFFORT_COMMANDS, JOINT_STATES
 
 
 @pytest.fixture
 def bag(tmp_path):
     path = tmp_path / 'run'
     with BagWriter(path) as writer:
-        writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
-        writer.add_topic('/effort_controller/commands', 'std_msgs/msg/Float64MultiArray')
-        writer.add_topic('/clock', 'rosgraph_msgs/msg/Clock')
+        writer.add_topic(JOINT_STATES, 'sensor_msgs/msg/JointState')
+        writer.add_topic(EFFORT_COMMANDS, 'std_msgs/msg/Float64MultiArray')
+        writer.add_topic(CLOCK, 'rosgraph_msgs/msg/Clock')
         for k in range(50):
             t = k * 1e-3
             stamp = seconds_to_time(t)
-            writer.write('/clock', serialize_message(Clock(clock=stamp)), k * 1_000_000)
+            writer.write(CLOCK, serialize_message(Clock(clock=stamp)), k * 1_000_000)
             writer.write(
-                '/joint_states',
+                JOINT_STATES,
                 serialize_message(
                     joint_state_msg(['j1', 'j2'], [t, -t], [1.0, -1.0], [0.5, 0.25], stamp)
                 ),
@@ -41,7 +42,7 @@ def bag(tmp_path):
             )
             if k % 2 == 0:
                 writer.write(
-                    '/effort_controller/commands',
+                    EFFORT_COMMANDS,
                     serialize_message(torque_msg([float(k), 0.0])),
                     k * 1_000_000 + 20,
                 )
@@ -54,7 +55,7 @@ def test_rosbags_reads_every_message_with_the_embedded_schemas(bag):
         t['topic_metadata']['name']: t['message_count']
         for t in metadata['topics_with_message_count']
     }
-    assert counts == {'/joint_states': 50, '/effort_controller/commands': 25, '/clock': 50}
+    assert counts == {JOINT_STATES: 50, EFFORT_COMMANDS: 25, CLOCK: 50}
     seen = {}
     with AnyReader([bag]) as reader:
         assert reader.message_count == metadata['message_count'] == 125
@@ -66,9 +67,9 @@ def test_rosbags_reads_every_message_with_the_embedded_schemas(bag):
             message = reader.deserialize(raw, connection.msgtype)
             seen.setdefault(connection.topic, []).append(message)
     assert {topic: len(messages) for topic, messages in seen.items()} == counts
-    last = seen['/joint_states'][-1]
+    last = seen[JOINT_STATES][-1]
     assert list(last.name) == ['j1', 'j2'] and last.position[0] == pytest.approx(0.049)
-    assert seen['/effort_controller/commands'][-1].data[0] == 48.0
+    assert seen[EFFORT_COMMANDS][-1].data[0] == 48.0
 
 
 def test_mcap_container_is_ros2_profile_with_schemas_and_metadata(bag):
@@ -132,10 +133,10 @@ def test_one_root_with_arguments_apart_from_io_failures(tmp_path):
 
 def test_writing_an_undeclared_topic_is_an_argument_error(tmp_path):
     with BagWriter(tmp_path / 'z') as writer:
-        writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
+        writer.add_topic(JOINT_STATES, 'sensor_msgs/msg/JointState')
         with pytest.raises(BagArgumentError, match="'/jointstates'.*add_topic"):
             writer.write('/jointstates', b'', 0)
-        writer.write('/joint_states', serialize_message(joint_state_msg(['j1'], [0.0])), 0)
+        writer.write(JOINT_STATES, serialize_message(joint_state_msg(['j1'], [0.0])), 0)
     assert len(list(read_messages(tmp_path / 'z'))) == 1  # the bag is still fine
 
 
@@ -151,10 +152,10 @@ def test_a_file_that_is_not_mcap_is_a_format_error_naming_it(tmp_path):
 
 def _write_run(path, count, **options):
     with BagWriter(path, **options) as writer:
-        writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
+        writer.add_topic(JOINT_STATES, 'sensor_msgs/msg/JointState')
         for k in range(count):
             writer.write(
-                '/joint_states',
+                JOINT_STATES,
                 serialize_message(
                     joint_state_msg(['j1'], [k * 1e-3], [0.0], [0.0], seconds_to_time(k * 1e-3))
                 ),
@@ -228,11 +229,11 @@ def test_full_disk_is_a_clear_error_and_keeps_what_was_written(tmp_path, monkeyp
     real = bag_module._DurableFile
     monkeypatch.setattr(bag_module, '_DurableFile', lambda path: _FullDisk(real(path), 30_000))
     writer = BagWriter(tmp_path / 'full', chunk_size=4096)
-    writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
+    writer.add_topic(JOINT_STATES, 'sensor_msgs/msg/JointState')
     with pytest.raises(BagIOError, match='No space left'):
         for k in range(10_000):
             writer.write(
-                '/joint_states',
+                JOINT_STATES,
                 serialize_message(joint_state_msg(['j1'], [float(k)], [0.0], [0.0])),
                 k,
             )

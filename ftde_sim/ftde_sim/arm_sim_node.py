@@ -58,7 +58,7 @@ class ArmSimNode(Node):
     """Simulated arm node; see the module docstring for topics and modes."""
 
     def __init__(self, **node_options) -> None:
-        """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
+        """Declare the parameters and build the plant; ``node_options`` go to :class:`Node`."""
         super().__init__('arm_sim', **node_options)
         p = DeclaredParameters(self, arm_sim_schema()).values  # all read-only: read once
         self.joint_names = list(p['joints'])
@@ -123,8 +123,10 @@ class ArmSimNode(Node):
             self._advance(torque)
 
     def _ready(self) -> bool:
-        """Whether to start: /joint_states has ``wait_for_subscribers`` subscribers and, if that
-        is not 0, ground truth and /clock have one each (a recorder), so nothing is lost.
+        """Tell whether to start, so that nothing is lost.
+
+        Start once /joint_states has ``wait_for_subscribers`` subscribers and, if that is not 0,
+        ground truth and /clock have one each (a recorder).
         """
         if self.wait_for_subscribers > 0 and self._subscribed_since is None:
             if not (
@@ -189,6 +191,7 @@ class ArmSimNode(Node):
 
 
 def main(args=None) -> int:
+    """Run the simulated arm until its duration ends or SIGINT/SIGTERM; returns the exit code."""
     rclpy.init(args=args)
     node = None
     code = 0

@@ -37,7 +37,7 @@ def test_mass_matrix_is_eq_23_plus_j2_on_the_first_row(arm):
 
 
 def test_torque_control_is_real_and_undamped(arm):
-    """Zero torque from rest stays at rest; a torque accelerates as M⁻¹τ predicts (no motors, no damping)."""
+    """Zero torque from rest stays at rest; a torque accelerates as M⁻¹τ predicts (no damping)."""
     arm.reset(np.array([0.2, 0.2]))
     for _ in range(100):
         arm.step(np.zeros(2), 1e-3)
@@ -90,14 +90,17 @@ def test_bad_urdf_and_joint_names_are_plant_errors(tmp_path):
 THREE_LINK_URDF = (
     """<?xml version="1.0"?>
 <robot name="three_link">
-  <link name="base"><inertial><mass value="0"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <link name="base"><inertial><mass value="0"/>
+    <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
 """
     + ''.join(
         f"""
   <link name="l{i}"><inertial><origin xyz="0.5 0 0"/><mass value="1.0"/>
     <inertia ixx="0.5" ixy="0" ixz="0" iyy="0.5" iyz="0" izz="1.0"/></inertial></link>
-  <joint name="j{i}" type="revolute"><parent link="{'base' if i == 0 else f'l{i - 1}'}"/><child link="l{i}"/>
-    <origin xyz="{0.0 if i == 0 else 0.5} 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="100" velocity="10"/>
+  <joint name="j{i}" type="revolute">
+    <parent link="{'base' if i == 0 else f'l{i - 1}'}"/><child link="l{i}"/>
+    <origin xyz="{0.0 if i == 0 else 0.5} 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="100" velocity="10"/>
     <dynamics damping="0" friction="0"/></joint>"""
         for i in range(3)
     )
@@ -116,7 +119,7 @@ def test_any_urdf_three_joints_with_gravity(tmp_path):
         assert arm.joint_names == ('j0', 'j1', 'j2')
         arm.reset(np.array([0.3, -0.2, 0.1]))
         grid = configuration_grid([0.0, -1.5, -1.5], [0.0, 1.5, 1.5], 9)
-        # a coupled arm needs a full M̄ (its diagonal alone gives ‖I − M⁻¹M̄‖ = 5): 0.6·M(0) gives 0.80
+        # a coupled arm needs a full M̄ (its diagonal alone gives ‖I − M⁻¹M̄‖ = 5); 0.6·M(0): 0.80
         inertia_bar = 0.6 * arm.mass_matrix(np.zeros(3))
         assert tde_contraction(arm.mass_matrix, inertia_bar, grid) < 1.0  # (A5) for this arm
         reference = SineReference(3, amplitude=[0.4, 0.3, 0.2], frequency_hz=[0.5, 0.7, 0.9])

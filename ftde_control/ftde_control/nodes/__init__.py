@@ -9,8 +9,10 @@ import rclpy
 
 
 def init_with_stop_signals(args=None) -> Callable[[], bool]:
-    """``rclpy.init`` for nodes that must finish their work on SIGINT/SIGTERM (close a bag,
-    flush a replay) instead of being interrupted; returns ``stopped()``, true once signalled.
+    """Initialise rclpy for a node that finishes its work on SIGINT/SIGTERM.
+
+    Such a node (closing a bag, flushing a replay) must not be interrupted mid-write; returns
+    ``stopped()``, true once a signal arrived.
     """
     rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     signalled: List[int] = []

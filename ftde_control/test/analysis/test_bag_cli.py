@@ -23,6 +23,7 @@ from sensor_msgs.msg import JointState
 from ftde_msgs_py.bag import BagWriter, read_messages
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS
+from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, EFFORT_COMMANDS, JOINT_STATES
 
 REPO = Path(__file__).resolve().parents[3]
 SAMPLE = REPO / 'bags' / 'paper_pybullet_1s'
@@ -113,7 +114,7 @@ def test_analyze_a_real_arm_bag_without_ground_truth(tmp_path):
     bag = tmp_path / 'arm'
     with BagWriter(bag) as writer:
         for topic, _type, log_time, data in read_messages(
-            SAMPLE, ['/joint_states', '/effort_controller/commands', '/controller/state']
+            SAMPLE, [JOINT_STATES, EFFORT_COMMANDS, CONTROLLER_STATE_RESOLVED]
         ):
             writer.add_topic(topic, _type)
             writer.write(topic, data, log_time)
@@ -173,12 +174,12 @@ def test_rerun_refuses_bad_parameters(tmp_path):
 def test_bag_without_controller_state_is_a_clear_error(tmp_path):
     bag = tmp_path / 'only_states'
     with BagWriter(bag) as writer:
-        writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
-        writer.write('/joint_states', bytes(64), 0)
+        writer.add_topic(JOINT_STATES, 'sensor_msgs/msg/JointState')
+        writer.write(JOINT_STATES, bytes(64), 0)
     result = ftde('analyze', bag, '--out', tmp_path / 'out')
     assert (
         result.returncode == 1
-        and '/controller/state' in result.stderr
+        and CONTROLLER_STATE_RESOLVED in result.stderr
         and 'Traceback' not in result.stderr
     )
 
@@ -216,7 +217,7 @@ def test_sigkilled_recorder_bag_is_recovered(tmp_path):
     context = Context()
     rclpy.init(context=context, domain_id=domain)
     node = rclpy.node.Node('publisher', context=context)
-    publisher = node.create_publisher(JointState, '/joint_states', RECORDER_QOS)
+    publisher = node.create_publisher(JointState, JOINT_STATES, RECORDER_QOS)
     executor = rclpy.executors.SingleThreadedExecutor(context=context)
     executor.add_node(node)
     try:

@@ -11,6 +11,13 @@ from std_msgs.msg import Float64MultiArray
 from ftde_control.nodes.controller import ControllerNode
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
+from ftde_msgs_py.topics import (
+    CONTROLLER_STATE_RESOLVED,
+    DIAGNOSTICS,
+    EFFORT_COMMANDS,
+    JOINT_STATES,
+    REFERENCE_RESOLVED,
+)
 
 
 class Probe:
@@ -21,11 +28,11 @@ class Probe:
         import rclpy.node
 
         self.node = rclpy.node.Node('probe', context=context)
-        self.publisher = self.node.create_publisher(JointState, '/joint_states', STATE_QOS)
+        self.publisher = self.node.create_publisher(JointState, JOINT_STATES, STATE_QOS)
         self.commands = []
         self.node.create_subscription(
             Float64MultiArray,
-            '/effort_controller/commands',
+            EFFORT_COMMANDS,
             lambda msg: self.commands.append(list(msg.data)),
             COMMAND_QOS,
         )
@@ -37,7 +44,7 @@ class Probe:
             self.executor,
             lambda: (
                 self.publisher.get_subscription_count() >= count
-                and controller.count_publishers('/effort_controller/commands') >= 1
+                and controller.count_publishers(EFFORT_COMMANDS) >= 1
             ),
             10.0,
         )
@@ -163,10 +170,10 @@ def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_u
     probe = Probe(ros_context, executor, spin_until)
     states_seen = []
     probe.node.create_subscription(
-        Float64MultiArray, '/controller/state', lambda m: states_seen.append(m), 10
+        Float64MultiArray, CONTROLLER_STATE_RESOLVED, lambda m: states_seen.append(m), 10
     )
     sender = rclpy.node.Node('planner', context=ros_context)
-    trajectory_pub = sender.create_publisher(JointTrajectory, '/controller/reference', 10)
+    trajectory_pub = sender.create_publisher(JointTrajectory, REFERENCE_RESOLVED, 10)
     executor.add_node(sender)
     probe.wait_for(controller)
     states = _states(count=60)
@@ -255,7 +262,7 @@ def test_a_trajectory_lacking_joints_is_refused_naming_the_missing_ones(ros_cont
     listener.create_subscription(
         Log, '/rosout', lambda m: logs.append(m) if m.name == 'controller' else None, rosout_qos
     )
-    trajectory_pub = listener.create_publisher(JointTrajectory, '/controller/reference', 10)
+    trajectory_pub = listener.create_publisher(JointTrajectory, REFERENCE_RESOLVED, 10)
     executor.add_node(listener)
     refusals = lambda: [m.msg for m in logs if 'trajectory' in m.msg]  # noqa: E731
     try:
@@ -287,7 +294,7 @@ def _diagnostics_after_three_states(ros_context, spin_until, quiet_s, **paramete
     executor.add_node(controller)
     probe = Probe(ros_context, executor, spin_until)
     reports = []
-    probe.node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: reports.append(m), 10)
+    probe.node.create_subscription(DiagnosticArray, DIAGNOSTICS, lambda m: reports.append(m), 10)
     probe.wait_for(controller)
     try:
         assert spin_until(executor, lambda: len(reports) >= 1, 3.0)

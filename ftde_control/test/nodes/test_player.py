@@ -1,6 +1,6 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""The player as a process: record → play → record gives the same messages, also for foreign bags."""
+"""The player as a process: record → play → record keeps every message, also of foreign bags."""
 
 import os
 import subprocess
@@ -19,20 +19,21 @@ from ftde_msgs_py.conversions import (
     seconds_to_time,
     torque_msg,
 )
+from ftde_msgs_py.topics import CLOCK, CONTROLLER_STATE_RESOLVED, EFFORT_COMMANDS, JOINT_STATES
 
-TOPICS = ['/joint_states', '/effort_controller/commands', '/controller/state']
+TOPICS = [JOINT_STATES, EFFORT_COMMANDS, CONTROLLER_STATE_RESOLVED]
 
 
 def _own_bag(path: Path, steps: int = 300) -> Path:
     with BagWriter(path) as writer:
-        writer.add_topic('/joint_states', 'sensor_msgs/msg/JointState')
-        writer.add_topic('/effort_controller/commands', 'std_msgs/msg/Float64MultiArray')
-        writer.add_topic('/controller/state', 'std_msgs/msg/Float64MultiArray')
+        writer.add_topic(JOINT_STATES, 'sensor_msgs/msg/JointState')
+        writer.add_topic(EFFORT_COMMANDS, 'std_msgs/msg/Float64MultiArray')
+        writer.add_topic(CONTROLLER_STATE_RESOLVED, 'std_msgs/msg/Float64MultiArray')
         for k in range(steps):
             t, stamp = k * 1e-3, seconds_to_time(k * 1e-3)
             base = 1_000_000_000 + k * 1_000_000
             writer.write(
-                '/joint_states',
+                JOINT_STATES,
                 serialize_message(
                     joint_state_msg(
                         ['joint1', 'joint2'], [t, -t], [1.0, -1.0], [0.1 * k, 0.0], stamp
@@ -41,12 +42,12 @@ def _own_bag(path: Path, steps: int = 300) -> Path:
                 base,
             )
             writer.write(
-                '/effort_controller/commands',
+                EFFORT_COMMANDS,
                 serialize_message(torque_msg([0.1 * k, 0.0])),
                 base + 10,
             )
             writer.write(
-                '/controller/state',
+                CONTROLLER_STATE_RESOLVED,
                 serialize_message(labelled_array_msg(['t', 'x'], [t, 2 * t])),
                 base + 20,
             )
@@ -54,7 +55,7 @@ def _own_bag(path: Path, steps: int = 300) -> Path:
 
 
 def _foreign_bag(path: Path, steps: int = 300) -> Path:
-    """A rosbag2 MCAP bag written by the rosbags library, not by ftde."""
+    """Write a rosbag2 MCAP bag with the rosbags library, not with ftde."""
     typestore = get_typestore(Stores.ROS2_JAZZY)
     JointState = typestore.types['sensor_msgs/msg/JointState']
     Header = typestore.types['std_msgs/msg/Header']
@@ -63,7 +64,7 @@ def _foreign_bag(path: Path, steps: int = 300) -> Path:
 
     with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
         connection = writer.add_connection(
-            '/joint_states', JointState.__msgtype__, typestore=typestore
+            JOINT_STATES, JointState.__msgtype__, typestore=typestore
         )
         for k in range(steps):
             msg = JointState(
@@ -134,19 +135,19 @@ def _by_topic(bag, topics):
 
 def test_record_play_record_gives_the_same_messages(tmp_path, domain_id):
     source = _own_bag(tmp_path / 'source')
-    copy, output = _record_playback(tmp_path, source, TOPICS + ['/clock'], domain_id)
+    copy, output = _record_playback(tmp_path, source, TOPICS + [CLOCK], domain_id)
     assert 'player done: 900 messages' in output
     original, replayed = _by_topic(source, TOPICS), _by_topic(copy, TOPICS)
     assert {t: len(m) for t, m in replayed.items()} == {t: 300 for t in TOPICS}
     assert replayed == original  # byte for byte, in order
-    clock = list(read_messages(copy, ['/clock']))
+    clock = list(read_messages(copy, [CLOCK]))
     assert len(clock) == 900  # one /clock per replayed time stamp
 
 
 def test_plays_a_bag_written_by_another_library(tmp_path, domain_id):
     source = _foreign_bag(tmp_path / 'foreign')
-    copy, _ = _record_playback(tmp_path, source, ['/joint_states'], domain_id)
-    assert _by_topic(copy, ['/joint_states']) == _by_topic(source, ['/joint_states'])
+    copy, _ = _record_playback(tmp_path, source, [JOINT_STATES], domain_id)
+    assert _by_topic(copy, [JOINT_STATES]) == _by_topic(source, [JOINT_STATES])
 
 
 def test_start_offset_and_topic_selection(tmp_path, domain_id):

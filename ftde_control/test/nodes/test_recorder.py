@@ -1,6 +1,6 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""The recorder as a separate process: records what is published, closes the bag on SIGTERM and SIGINT."""
+"""The recorder as a process: records what is published, closes the bag on SIGTERM and SIGINT."""
 
 import os
 import signal
@@ -17,6 +17,7 @@ from sensor_msgs.msg import JointState
 from ftde_control.processes import find_executable
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS
+from ftde_msgs_py.topics import JOINT_STATES
 
 
 @pytest.mark.parametrize('signum', [signal.SIGTERM, signal.SIGINT])
@@ -33,7 +34,7 @@ def test_records_and_closes_cleanly_on_signal(tmp_path, signum, spin_until, doma
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.node.Node('publisher', context=context)
     publisher = node.create_publisher(
-        JointState, '/joint_states', RECORDER_QOS
+        JointState, JOINT_STATES, RECORDER_QOS
     )  # deep: the test bursts
     executor = rclpy.executors.SingleThreadedExecutor(context=context)
     executor.add_node(node)

@@ -47,7 +47,7 @@ class Plant(Protocol):
         """
 
     def acceleration(self, torque: np.ndarray) -> np.ndarray:
-        """True q̈ (n,) rad/s² at the current state under ``torque`` (n,) N·m, disturbance included."""
+        """Return the true q̈ (n,) rad/s² under ``torque`` (n,) N·m, disturbance included."""
 
     def disturbance(self) -> np.ndarray:
-        """The external disturbance τ_d (n,) N·m acting at the current state."""
+        """Return the external disturbance τ_d (n,) N·m acting at the current state."""

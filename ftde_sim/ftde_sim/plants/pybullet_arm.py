@@ -117,13 +117,16 @@ class PybulletArm:
 
     @property
     def position(self) -> np.ndarray:
+        """Joint positions q (n,), rad."""
         return np.array([s[0] for s in self._states()])
 
     @property
     def velocity(self) -> np.ndarray:
+        """Joint velocities q̇ (n,), rad/s."""
         return np.array([s[1] for s in self._states()])
 
     def reset(self, q: np.ndarray, dq: Optional[np.ndarray] = None, t: float = 0.0) -> None:
+        """Set q (n,) rad and q̇ (n,) rad/s (default at rest) at time t (s)."""
         q = np.asarray(q, dtype=float)
         dq = np.zeros(self.n_joints) if dq is None else np.asarray(dq, dtype=float)
         if (
@@ -139,10 +142,12 @@ class PybulletArm:
         self.time = float(t)
 
     def disturbance(self) -> np.ndarray:
+        """Return τ_d (n,) N·m at the current state."""
         d = self.disturbance_model
         return np.array([d(s[0], s[1]) for s in self._states()])
 
     def step(self, torque: np.ndarray, dt: float) -> np.ndarray:
+        """Apply ``torque`` (n,) N·m held for ``dt`` s; returns the true q̈ at the start (n,)."""
         torque = np.asarray(torque, dtype=float)
         if not dt > 0.0 or not math.isfinite(dt):
             raise PlantError(f'dt must be finite and > 0, got {dt!r}')
@@ -179,7 +184,7 @@ class PybulletArm:
         )
 
     def acceleration(self, torque: np.ndarray) -> np.ndarray:
-        """True q̈ (n,) rad/s² at the current state under ``torque`` plus the disturbance."""
+        """Return the true q̈ (n,) rad/s² under ``torque`` plus the disturbance."""
         q, dq = self.position.tolist(), self.velocity.tolist()
         bias = pybullet.calculateInverseDynamics(
             self._robot, q, dq, [0.0] * self.n_joints, physicsClientId=self._client
