@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Dict, Mapping, Optional, Tuple
+from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -160,6 +160,7 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
     if law == 'tdc':
         kwargs['kp'], kwargs['kd'] = _per_joint(v['tdc.kp'], n), _per_joint(v['tdc.kd'], n)
     offset = _per_joint(v['reference.offset'], n)
+    reference: Union[SineReference, HoldReference, MultiSineReference, None]
     if reference_type == 'sine':
         reference = SineReference(
             n,

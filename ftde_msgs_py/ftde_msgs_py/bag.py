@@ -236,6 +236,7 @@ class BagWriter:
             (self.max_file_bytes and self._stream.bytes_written >= self.max_file_bytes)
             or (
                 self.max_file_duration_ns
+                and current.start_ns is not None
                 and log_time_ns - current.start_ns >= self.max_file_duration_ns
             )
         ):
@@ -405,6 +406,8 @@ def read_messages(
                 for schema, channel, message in reader.iter_messages(
                     topics=topics, log_time_order=True
                 ):
+                    if schema is None:  # schemaless channel: not written by rosbag2
+                        raise BagFormatError(f'{file}: topic {channel.topic!r} has no schema')
                     yield channel.topic, schema.name, message.log_time, message.data
             except OSError as error:
                 raise BagIOError(f'cannot read {file}: {error.strerror or error}') from error

@@ -91,6 +91,7 @@ class _Process:
         self._reader.start()
 
     def _read(self) -> None:
+        assert self.proc.stdout is not None  # stdout=PIPE
         for line in self.proc.stdout:
             self.lines.append(line.rstrip('\n'))
             self._log.write(line)

@@ -12,7 +12,7 @@ to the new torque is not simulated).
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, Optional
+from typing import Optional, TypedDict
 
 import numpy as np
 from rclpy.serialization import deserialize_message
@@ -27,7 +27,15 @@ from .bags import JOINT_STATES_TOPIC, load_run
 from .metrics import RunRecord
 
 
-def rerun(bag: Path, params_file: Optional[Path]) -> Dict[str, object]:
+class RerunResult(TypedDict):
+    """What :func:`rerun` returns."""
+
+    record: RunRecord
+    recomputed: np.ndarray  # (N, n) N·m
+    law: str
+
+
+def rerun(bag: Path, params_file: Optional[Path]) -> RerunResult:
     """Recompute the torques of ``bag`` with the controller parameters in ``params_file``.
 
     Returns:

@@ -106,7 +106,7 @@ def simulate(
 
     has_w = inertia_bar_inv is not None
     torque = rows(torque)
-    w_true = rows(acceleration) - torque @ inertia_bar_inv.T if has_w else None
+    w_true = None if inertia_bar_inv is None else rows(acceleration) - torque @ inertia_bar_inv.T
     return RunRecord(
         law=controller.name,
         t=times,

@@ -35,6 +35,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.time import Time
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
@@ -76,7 +77,9 @@ class ControllerNode(Node):
         self.parameters = DeclaredParameters(
             self, controller_schema(), check=self._check_config, on_change=self._config_changed
         )
-        self._start(self._proposed_config)
+        config: Optional[ControllerConfig] = self._proposed_config  # set by the check
+        assert config is not None
+        self._start(config)
         self._command_pub = self.create_publisher(
             Float64MultiArray, topics.EFFORT_COMMANDS, COMMAND_QOS
         )
@@ -114,7 +117,7 @@ class ControllerNode(Node):
         self._last_used_time: Optional[float] = None
         self._start_time: Optional[float] = None
         self._due = True  # the first sample is due at once: a lockstep simulation waits for it
-        self._last_feedback_time = None
+        self._last_feedback_time: Optional[Time] = None
         self.commands_sent = 0
         self._status = (DiagnosticStatus.WARN, 'waiting for joint states')
         self._state_labels = ['t'] + [
@@ -238,6 +241,7 @@ class ControllerNode(Node):
                 self.reference is None
             ):  # reference.type 'topic' before any trajectory: hold where we are
                 self.reference = TrajectoryReference([0.0], q[np.newaxis, :])
+            assert self._start_time is not None  # set with the first sample
             q_ref, dq_ref, ddq_ref = self.reference.sample(t - self._start_time)
             applied = self.reader.efforts(msg) if self.config.use_measured_effort else None
             torque = self.controller.step(

@@ -15,11 +15,13 @@ from __future__ import annotations
 import sys
 import time
 from pathlib import Path
+from typing import Dict
 
 import rclpy
 import rclpy.time
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
 
 from ftde_msgs_py import topics as default_topics
@@ -47,8 +49,8 @@ class PlayerNode(Node):
         self.selected = list(p['topics'] or [])  # not set: every topic
         self.publish_clock = p['publish_clock']
         self.wait_for_subscribers = p['wait_for_subscribers']
-        self._topic_publishers = {}
-        types = {}
+        self._topic_publishers: Dict[str, Publisher] = {}
+        types: Dict[str, str] = {}
         for topic, type_name, _time, _data in read_messages(self.bag, self.selected or None):
             types.setdefault(topic, type_name)
         if self.publish_clock:
@@ -59,7 +61,7 @@ class PlayerNode(Node):
             self._topic_publishers[topic] = self.create_publisher(
                 message_class(type_name), topic, RECORDER_QOS
             )
-        self._clock = (
+        self._clock_publisher = (  # not _clock: that is Node's own (get_clock())
             self.create_publisher(Clock, default_topics.CLOCK, CLOCK_QOS)
             if self.publish_clock
             else None
@@ -90,8 +92,10 @@ class PlayerNode(Node):
                 time.sleep(delay)
             if should_stop():
                 return
-            if self._clock is not None and log_time != last_clock:
-                self._clock.publish(Clock(clock=rclpy.time.Time(nanoseconds=log_time).to_msg()))
+            if self._clock_publisher is not None and log_time != last_clock:
+                self._clock_publisher.publish(
+                    Clock(clock=rclpy.time.Time(nanoseconds=log_time).to_msg())
+                )
                 last_clock = log_time
             self._topic_publishers[topic].publish(data)
             self.played += 1

@@ -16,14 +16,16 @@ from __future__ import annotations
 
 import importlib
 import sys
+from functools import partial
 from pathlib import Path
-from typing import Optional
+from typing import Dict, Optional, Set
 
 import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.subscription import Subscription
 
 from ftde_msgs_py import topics as default_topics
 from ftde_msgs_py.bag import BagError, BagWriter, default_bag_path, qos_profiles_yaml
@@ -62,8 +64,8 @@ class RecorderNode(Node):
             max_file_duration_s=p['max_bag_duration'] or 0.0,
         )
         self.error: Optional[BagError] = None
-        self._recorded = {}
-        self._announced = set()
+        self._recorded: Dict[str, Optional[Subscription]] = {}  # None: type unknown
+        self._announced: Set[str] = set()
         for name in self.wanted:
             if name in KNOWN_TYPES:
                 self._subscribe(name, KNOWN_TYPES[name])
@@ -90,7 +92,7 @@ class RecorderNode(Node):
             return
         self.writer.add_topic(name, type_name, qos_profiles_yaml(depth=RECORDER_QOS.depth))
         self._recorded[name] = self.create_subscription(
-            cls, name, lambda data, topic=name: self._write(topic, data), RECORDER_QOS, raw=True
+            cls, name, partial(self._write, name), RECORDER_QOS, raw=True
         )
 
     def _write(self, topic: str, data: bytes) -> None:

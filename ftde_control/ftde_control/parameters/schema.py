@@ -196,7 +196,7 @@ class _Rule:
     text: Callable[[Tuple[Any, ...], bool], str]
 
 
-def _each(compare: Callable[[Any, Any], bool]) -> Callable[..., bool]:
+def _each(compare: Callable[..., bool]) -> Callable[..., bool]:
     def test(value, args, _values):
         items = value if isinstance(value, list) else [value]
         return all(compare(item, *args) for item in items)
