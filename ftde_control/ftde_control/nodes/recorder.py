@@ -42,7 +42,7 @@ KNOWN_TYPES = default_topics.MESSAGE_TYPES
 
 
 def message_class(type_name: str):
-    """The Python class of ``pkg/msg/Type``."""
+    """Return the Python class of ``pkg/msg/Type``."""
     package, _, name = type_name.split('/')
     return getattr(importlib.import_module(f'{package}.msg'), name)
 
@@ -51,7 +51,7 @@ class RecorderNode(Node):
     """Records raw messages; see the module docstring."""
 
     def __init__(self, **node_options) -> None:
-        """``node_options`` go to :class:`rclpy.node.Node` (``context``, ``parameter_overrides``, …)."""
+        """Declare the parameters and open the bag; ``node_options`` go to :class:`Node`."""
         super().__init__('recorder', **node_options)
         p = DeclaredParameters(self, node_schema('recorder')).values  # read-only: read once
         self.wanted = list(p['topics'])
@@ -105,10 +105,12 @@ class RecorderNode(Node):
             self.get_logger().error(f'recording stopped: {error}')
 
     def close(self) -> None:
+        """Finish the bag: its last chunk, the summary and metadata.yaml."""
         self.writer.close()
 
 
 def main(args=None) -> int:
+    """Run the recorder until SIGINT/SIGTERM; returns the exit code."""
     stopped = init_with_stop_signals(args)
     node = None
     code = 0
