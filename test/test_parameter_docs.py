@@ -24,3 +24,12 @@ def test_every_parameter_of_every_node_is_in_the_docs():
         assert f'## {schema.node}\n' in text
         for spec in schema:
             assert f'| `{spec.name}` | {spec.type} |' in text
+
+
+def test_readme_controller_table_is_the_rendering_of_its_schema():
+    from ftde_control.parameters.render import render_markdown
+
+    readme = (REPO / 'README.md').read_text()
+    start = readme.index('<!-- generated: controller parameters')
+    block = readme[readme.index('\n', start) + 1 : readme.index('<!-- end of generated table -->')]
+    assert block == render_markdown(node_schema('controller'), '####')
