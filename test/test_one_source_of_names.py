@@ -1,6 +1,6 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""Topic names are written once, in ftde_msgs_py.topics; everything else uses the constants."""
+"""Topic names and QoS profiles are defined once, in ftde_msgs_py; everything else uses them."""
 
 import ast
 from pathlib import Path
@@ -57,3 +57,42 @@ def test_the_check_finds_a_literal(tmp_path):
     sample = tmp_path / 'node.py'
     sample.write_text("pub = node.create_publisher(T, '/joint_states', 10)\n")
     assert literal_topic_names(sample, product_topic_names()) == [(1, '/joint_states')]
+
+
+def qos_arguments_not_from_the_qos_module(path: Path):
+    """(line, text) of create_publisher/create_subscription calls whose QoS is not a named profile.
+
+    The QoS is the third positional argument of ``create_publisher`` and the fourth of
+    ``create_subscription`` (or ``qos_profile=``); it must be a name (imported from
+    ``ftde_msgs_py.qos``), not a depth or a profile built on the spot.
+    """
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)):
+            continue
+        position = {'create_publisher': 2, 'create_subscription': 3}.get(node.func.attr)
+        if position is None:
+            continue
+        given = [k.value for k in node.keywords if k.arg == 'qos_profile']
+        if len(node.args) > position:
+            given.append(node.args[position])
+        for argument in given:
+            if not isinstance(argument, ast.Name):
+                found.append((node.lineno, ast.unparse(argument)))
+    return found
+
+
+def test_nodes_take_their_qos_profiles_from_ftde_msgs_py():
+    offenders = [
+        f'{path.relative_to(REPO)}:{line}: {text}'
+        for root in ('ftde_control', 'ftde_sim')
+        for path in sorted((REPO / root / root).rglob('*.py'))
+        for line, text in qos_arguments_not_from_the_qos_module(path)
+    ]
+    assert not offenders, 'use a profile of ftde_msgs_py.qos instead of:\n' + '\n'.join(offenders)
+
+
+def test_the_qos_check_finds_a_depth(tmp_path):
+    sample = tmp_path / 'node.py'
+    sample.write_text('node.create_subscription(T, JOINT_STATES, callback, 10)\n')
+    assert qos_arguments_not_from_the_qos_module(sample) == [(1, '10')]

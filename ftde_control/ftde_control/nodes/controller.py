@@ -48,7 +48,7 @@ from ftde_msgs_py.conversions import (
     time_to_seconds,
     torque_msg,
 )
-from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
+from ftde_msgs_py.qos import COMMAND_QOS, DIAGNOSTICS_QOS, REFERENCE_QOS, STATE_QOS
 
 from ..config import ControllerConfig, build_config, controller_schema
 from ..core.errors import FtdeError
@@ -86,9 +86,13 @@ class ControllerNode(Node):
         self._state_pub = self.create_publisher(
             Float64MultiArray, topics.CONTROLLER_STATE, STATE_QOS
         )
-        self._diagnostics_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, 10)
+        self._diagnostics_pub = self.create_publisher(
+            DiagnosticArray, topics.DIAGNOSTICS, DIAGNOSTICS_QOS
+        )
         self.create_subscription(JointState, topics.JOINT_STATES, self._on_joint_state, STATE_QOS)
-        self.create_subscription(JointTrajectory, topics.REFERENCE, self._on_reference, 10)
+        self.create_subscription(
+            JointTrajectory, topics.REFERENCE, self._on_reference, REFERENCE_QOS
+        )
         self._timer = self.create_timer(1.0 / self.config.rate_hz, self._on_tick)
         # health ticks in wall time, also when a simulation (and so sim time) has stopped
         self.create_timer(
