@@ -5,7 +5,7 @@
 import ast
 from pathlib import Path
 
-from ftde_msgs_py import topics
+from ftde_msgs_py import qos, topics
 
 REPO = Path(__file__).resolve().parents[1]
 SOURCE_ROOTS = ('ftde_msgs_py', 'ftde_control', 'ftde_sim', 'test', 'benchmarks')
@@ -59,12 +59,16 @@ def test_the_check_finds_a_literal(tmp_path):
     assert literal_topic_names(sample, product_topic_names()) == [(1, '/joint_states')]
 
 
+#: the profiles ftde_msgs_py.qos defines
+QOS_PROFILES = {name for name in vars(qos) if name.endswith('_QOS')}
+
+
 def qos_arguments_not_from_the_qos_module(path: Path):
     """(line, text) of create_publisher/create_subscription calls whose QoS is not a named profile.
 
     The QoS is the third positional argument of ``create_publisher`` and the fourth of
-    ``create_subscription`` (or ``qos_profile=``); it must be a name (imported from
-    ``ftde_msgs_py.qos``), not a depth or a profile built on the spot.
+    ``create_subscription`` (or ``qos_profile=``); it must be one of the profiles of
+    ``ftde_msgs_py.qos``, not a depth or a profile built on the spot.
     """
     found = []
     for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
@@ -77,7 +81,7 @@ def qos_arguments_not_from_the_qos_module(path: Path):
         if len(node.args) > position:
             given.append(node.args[position])
         for argument in given:
-            if not isinstance(argument, ast.Name):
+            if not (isinstance(argument, ast.Name) and argument.id in QOS_PROFILES):
                 found.append((node.lineno, ast.unparse(argument)))
     return found
 
@@ -94,5 +98,9 @@ def test_nodes_take_their_qos_profiles_from_ftde_msgs_py():
 
 def test_the_qos_check_finds_a_depth(tmp_path):
     sample = tmp_path / 'node.py'
-    sample.write_text('node.create_subscription(T, JOINT_STATES, callback, 10)\n')
-    assert qos_arguments_not_from_the_qos_module(sample) == [(1, '10')]
+    sample.write_text(
+        'node.create_subscription(T, JOINT_STATES, callback, 10)\n'
+        'node.create_publisher(T, JOINT_STATES, MY_QOS)\n'
+        'node.create_publisher(T, JOINT_STATES, STATE_QOS)\n'
+    )
+    assert qos_arguments_not_from_the_qos_module(sample) == [(1, '10'), (2, 'MY_QOS')]
