@@ -4,7 +4,9 @@
 
 Joint feedback and torque commands are RELIABLE with a short queue: in lockstep runs a
 lost message would stall the loop, and a real driver's joint_state_broadcaster offers
-RELIABLE too. /clock follows what rclpy's time source subscribes with.
+RELIABLE too. /clock is published RELIABLE with depth 1: rclpy's time source subscribes
+BEST_EFFORT with depth 1, which a RELIABLE publisher serves, and so does a RELIABLE subscriber
+(the recorder's).
 """
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy

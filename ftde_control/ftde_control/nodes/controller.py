@@ -35,6 +35,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.qos_overriding_options import QoSOverridingOptions
 from rclpy.time import Time
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -80,8 +81,14 @@ class ControllerNode(Node):
         config: Optional[ControllerConfig] = self._proposed_config  # set by the check
         assert config is not None
         self._start(config)
+        # a driver's QoS may differ from ours: qos_overrides.<topic>.<publisher|subscription>.*
+        # parameters (reliability, depth, ...) adapt the feedback and command endpoints
+        overridable = QoSOverridingOptions.with_default_policies()
         self._command_pub = self.create_publisher(
-            Float64MultiArray, topics.EFFORT_COMMANDS, COMMAND_QOS
+            Float64MultiArray,
+            topics.EFFORT_COMMANDS,
+            COMMAND_QOS,
+            qos_overriding_options=overridable,
         )
         self._state_pub = self.create_publisher(
             Float64MultiArray, topics.CONTROLLER_STATE, STATE_QOS
@@ -89,7 +96,13 @@ class ControllerNode(Node):
         self._diagnostics_pub = self.create_publisher(
             DiagnosticArray, topics.DIAGNOSTICS, DIAGNOSTICS_QOS
         )
-        self.create_subscription(JointState, topics.JOINT_STATES, self._on_joint_state, STATE_QOS)
+        self.create_subscription(
+            JointState,
+            topics.JOINT_STATES,
+            self._on_joint_state,
+            STATE_QOS,
+            qos_overriding_options=overridable,
+        )
         self.create_subscription(
             JointTrajectory, topics.REFERENCE, self._on_reference, REFERENCE_QOS
         )
