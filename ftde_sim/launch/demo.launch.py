@@ -8,8 +8,10 @@ The controller's parameter file follows the backend, because M̄ must satisfy (A
 being simulated: ``controller.yaml`` (M̄ = diag(7.5, 6.5), 0.361 on the eq. (23) arm) for
 ``analytic``, ``controller_pybullet.yaml`` (the full M̄ that gives 0.27 on the PyBullet arm,
 whose M(q) differs) for ``pybullet``. These are ``ftde demo``'s M̄ per backend
-(``ftde_sim.demo.INERTIA_BAR``); ftde_sim/test/test_launch.py checks both.
-(This machine has no `launch`; `ftde demo` starts the same three nodes as processes.)
+(``ftde_sim.demo.INERTIA_BAR``); ftde_sim/test/test_launch.py checks both. Like ``ftde demo``,
+the controller takes the applied torque that arm_sim reports in JointState.effort
+(``use_measured_effort``). Without ``launch`` (a pip-installed ROS 2), ``ftde demo`` starts the
+same three nodes as processes.
 """
 
 from launch import LaunchDescription
@@ -17,6 +19,8 @@ from launch.actions import DeclareLaunchArgument
 from launch.substitutions import LaunchConfiguration, PathJoinSubstitution, PythonExpression
 from launch_ros.actions import Node
 from launch_ros.substitutions import FindPackageShare
+
+from ftde_control.core import LAW_PARAMETERS
 
 #: the controller's parameter file (in ftde_control's share/config) for each backend of arm_sim
 CONTROLLER_PARAMETERS = {'analytic': 'controller.yaml', 'pybullet': 'controller_pybullet.yaml'}
@@ -39,7 +43,10 @@ def generate_launch_description() -> LaunchDescription:
                 description='simulated arm: pybullet | analytic (sets the controller M-bar)',
             ),
             DeclareLaunchArgument(
-                'law', default_value='ft_tde_ob', description='ft_tde_ob | ft_tde | fidc | tdc'
+                'law',
+                default_value='ft_tde_ob',
+                choices=sorted(LAW_PARAMETERS),
+                description='the control law (ft_tde_ob: positions only)',
             ),
             Node(
                 package='ftde_control',
@@ -51,7 +58,10 @@ def generate_launch_description() -> LaunchDescription:
                 package='ftde_control',
                 executable='controller',
                 name='controller',
-                parameters=[controller_params, {'law': law, 'use_sim_time': True}],
+                parameters=[
+                    controller_params,
+                    {'law': law, 'use_measured_effort': True, 'use_sim_time': True},
+                ],
             ),
             Node(
                 package='ftde_sim',

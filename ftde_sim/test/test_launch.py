@@ -17,9 +17,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from ftde_control.config import build_config, controller_parameters
-from ftde_control.core import configuration_grid, tde_contraction
+from ftde_control.core import LAW_PARAMETERS, configuration_grid, tde_contraction
 from ftde_control.models import TABLE1_ACTUAL, TwoLinkModel
 from ftde_sim.demo import INERTIA_BAR
 
@@ -156,3 +157,21 @@ def test_builds_with_the_real_launch_api():
     entities = description.entities
     assert sum(isinstance(e, DeclareLaunchArgument) for e in entities) == 2
     assert sum(isinstance(e, Node) for e in entities) == 3
+
+
+def test_laws_and_the_measured_effort_are_the_demos(description, tmp_path):
+    from ftde_sim.demo import write_params
+
+    arguments = {a.args[0]: a.kwargs for a in description.args[0] if 'executable' not in a.kwargs}
+    assert sorted(arguments['law']['choices']) == sorted(LAW_PARAMETERS)
+    node = next(a for a in description.args[0] if a.kwargs.get('executable') == 'controller')
+    overrides = node.kwargs['parameters'][1]
+    demo = yaml.safe_load(
+        write_params(
+            tmp_path, 'pybullet', 'ft_tde_ob', 1.0, 'lockstep', tmp_path / 'bag'
+        ).read_text()
+    )
+    assert (
+        overrides['use_measured_effort']
+        is demo['controller']['ros__parameters']['use_measured_effort']
+    )
