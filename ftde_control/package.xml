@@ -26,6 +26,9 @@
 
   <test_depend>builtin_interfaces</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-timeout</test_depend>
+  <!-- ruff: the linter test/test_lint.py runs (PyPI: ruff) -->
+  <test_depend>python3-ruff</test_depend>
   <test_depend>python3-rosbags</test_depend>
   <test_depend>python3-mcap</test_depend>
 

@@ -15,6 +15,7 @@
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
@@ -22,6 +23,9 @@
 
   <test_depend>rosgraph_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-timeout</test_depend>
+  <!-- ruff: the linter test/test_lint.py runs (PyPI: ruff) -->
+  <test_depend>python3-ruff</test_depend>
   <test_depend>python3-rosbags</test_depend>
 
   <export>

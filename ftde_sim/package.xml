@@ -26,6 +26,9 @@
   <!-- launch, launch_ros: for launch/demo.launch.py only -->
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-timeout</test_depend>
+  <!-- ruff: the linter test/test_lint.py runs (PyPI: ruff) -->
+  <test_depend>python3-ruff</test_depend>
   <test_depend>python3-scipy</test_depend>
   <test_depend>python3-matplotlib</test_depend>
 

@@ -26,7 +26,7 @@ setup(
     package_data={'ftde_sim': ['urdf/*.urdf', 'parameters/*.yaml']},
     # the non-ROS Python distributions this package imports (test/test_dependencies.py checks)
     install_requires=['setuptools', 'numpy', 'PyYAML', 'pybullet', 'numba'],
-    extras_require={'test': ['pytest', 'scipy', 'matplotlib']},
+    extras_require={'test': ['pytest', 'scipy', 'matplotlib', 'pytest-timeout', 'ruff']},
     zip_safe=False,  # numba caches compiled code next to plants/two_link.py
     maintainer='ftde developers',
     maintainer_email='ftde@example.com',

@@ -34,6 +34,11 @@ PYTHON_LIBRARIES = {
 }
 
 
+#: what every package's tests run without importing it: ruff (test/test_lint.py, through
+#: ftde_msgs_py.testing) and pytest-timeout (the timeout in setup.cfg), as (rosdep key, PyPI)
+TEST_TOOLS = {('python3-ruff', 'ruff'), ('python3-pytest-timeout', 'pytest-timeout')}
+
+
 def imported_modules(files) -> set:
     """Top-level names of the absolute imports in ``files`` that are not the standard library."""
     names = set()
@@ -91,7 +96,7 @@ def test_package_xml_declares_exactly_what_the_package_imports(package):
     test_modules = imported_modules(testing) - {package} - run_modules
     exec_depends, test_depends = manifest(package)
     assert exec_depends == {rosdep_key(m) for m in run_modules}
-    assert test_depends == {rosdep_key(m) for m in test_modules}
+    assert test_depends == {rosdep_key(m) for m in test_modules} | {k for k, _ in TEST_TOOLS}
 
 
 @pytest.mark.parametrize('package', PACKAGES)
@@ -101,7 +106,9 @@ def test_setup_py_declares_exactly_the_python_libraries_it_imports(package):
     test_modules = imported_modules(testing) - run_modules
     install, test = setup_requirements(package)
     assert install == {PYTHON_LIBRARIES[m][1] for m in run_modules if m in PYTHON_LIBRARIES}
-    assert test == {PYTHON_LIBRARIES[m][1] for m in test_modules if m in PYTHON_LIBRARIES}
+    assert test == {PYTHON_LIBRARIES[m][1] for m in test_modules if m in PYTHON_LIBRARIES} | {
+        name for _, name in TEST_TOOLS
+    }
 
 
 def test_the_controller_does_not_depend_on_the_simulator():

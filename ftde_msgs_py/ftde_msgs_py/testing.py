@@ -72,6 +72,10 @@ def ruff_problems(folder: Path) -> List[str]:
     ruff = shutil.which('ruff', path=str(Path(sys.executable).parent)) or shutil.which('ruff')
     if ruff is None:
         return ['ruff is not installed (a test dependency: pip install ruff)']
+    folder = Path(folder).resolve()
+    if not any((parent / 'ruff.toml').is_file() for parent in (folder, *folder.parents)):
+        # ruff's own defaults (88 columns, double quotes) would flag every file
+        return [f'no ruff.toml above {folder}: build the packages from the ftde repository']
     problems = []
     for command in (['check', '--quiet', '--output-format', 'concise'], ['format', '--check']):
         result = subprocess.run(
