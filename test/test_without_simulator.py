@@ -4,9 +4,11 @@
 
 The test builds a venv holding exactly the distributions that the two packages declare
 (package.xml and setup.py, closed over their own requirements) — files linked from this venv,
-so no download — and checks that pybullet, numba and ftde_sim are not importable there. In it,
-the controller, recorder and player run over real DDS, and ``ftde analyze`` and ``ftde rerun``
-work on the sample bag; ``ftde demo`` says which package it needs.
+so no download — installs the two packages into it with pip (not editable: console scripts in
+``lib/<package>``, config files in ``share/``), and checks that pybullet, numba and ftde_sim are
+not importable there. With the installed executables, the controller, recorder and player run
+over real DDS, and ``ftde analyze`` and ``ftde rerun`` work on the sample bag; ``ftde demo``
+says which package it needs.
 """
 
 import importlib.metadata as metadata
@@ -31,6 +33,8 @@ SIMULATOR = ('pybullet', 'numba', 'llvmlite', 'ftde-sim', 'ftde_sim')
 #: what an rclpy process needs beyond its imports: the bootstrap that sets LD_LIBRARY_PATH for
 #: the ROS wheels, and one RMW implementation (ros-jazzy-rclpy[fastrtps] in requirements.txt)
 RUNTIME = ('ros-wheels-bootstrapper', 'ros-rmw-fastrtps-cpp')
+#: what pip needs to build the two packages (ament_python: setuptools, with wheel)
+BUILD = ('wheel',)
 
 
 def _canonical(name: str) -> str:
@@ -82,22 +86,33 @@ def link_distribution(name: str, prefix: Path) -> None:
 @pytest.fixture(scope='module')
 def controller_venv(tmp_path_factory):
     prefix = tmp_path_factory.mktemp('controller_computer') / 'venv'
-    subprocess.run(
-        [sys.executable, '-m', 'venv', '--without-pip', str(prefix)], check=True, timeout=120
-    )
-    roots = set(RUNTIME)
+    subprocess.run([sys.executable, '-m', 'venv', str(prefix)], check=True, timeout=300)
+    roots = set(RUNTIME) | set(BUILD)
     for package in PACKAGES:
         roots |= declared_distributions(package)
     distributions = requirement_closure(roots)
     assert not distributions & set(SIMULATOR), distributions & set(SIMULATOR)
     for name in sorted(distributions):
         link_distribution(name, prefix)
-    # the two packages themselves, from source as `pip install -e` puts them
-    site = prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}'
-    (site / 'site-packages' / 'ftde.pth').write_text(
-        ''.join(f'{REPO / package}\n' for package in PACKAGES)
+    install = subprocess.run(
+        [str(prefix / 'bin' / 'python'), '-m', 'pip', 'install', '--quiet', '--no-deps']
+        + ['--no-index', '--no-build-isolation', '--disable-pip-version-check']
+        + [str(REPO / package) for package in PACKAGES],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env=_env(0),
+        cwd=prefix,
     )
+    assert install.returncode == 0, install.stdout[-3000:] + install.stderr[-3000:]
     return prefix
+
+
+def _executable(venv: Path, name: str) -> str:
+    """Return the path of an executable that pip installed (colcon's lib/<package>: test_colcon)."""
+    path = venv / 'bin' / name
+    assert path.is_file(), f'pip did not install {path}'
+    return str(path)
 
 
 def _env(domain_id: int) -> dict:
@@ -110,9 +125,11 @@ def _env(domain_id: int) -> dict:
     return env
 
 
-def _python(venv: Path, *args, timeout=120, **kwargs):
+def _run(venv: Path, executable, *args, timeout=120, **kwargs):
+    """Run an installed executable of ftde_control (``None``: the venv's python)."""
+    command = str(venv / 'bin' / 'python') if executable is None else _executable(venv, executable)
     return subprocess.run(
-        [str(venv / 'bin' / 'python'), *args],
+        [command, *args],
         capture_output=True,
         text=True,
         timeout=timeout,
@@ -128,7 +145,7 @@ def test_the_simulator_is_not_there(controller_venv):
         'print(json.dumps({m: u.find_spec(m) is not None for m in '
         '["pybullet", "numba", "ftde_sim", "ftde_control", "rclpy", "numpy"]}))'
     )
-    result = _python(controller_venv, '-c', probe)
+    result = _run(controller_venv, None, '-c', probe)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == (
         '{"pybullet": false, "numba": false, "ftde_sim": false, '
@@ -139,15 +156,12 @@ def test_the_simulator_is_not_there(controller_venv):
 def test_analyze_and_rerun_the_sample_bag(controller_venv, tmp_path):
     bag = REPO / 'bags' / 'paper_pybullet_1s'
     params = REPO / 'bags' / 'paper_pybullet_1s.params.yaml'
-    analyze = _python(
-        controller_venv, '-m', 'ftde_control.cli', 'analyze', str(bag), '--out', str(tmp_path / 'a')
-    )
+    analyze = _run(controller_venv, 'ftde', 'analyze', str(bag), '--out', str(tmp_path / 'a'))
     assert analyze.returncode == 0, analyze.stderr
     assert (tmp_path / 'a' / 'metrics.json').is_file()
-    rerun = _python(
+    rerun = _run(
         controller_venv,
-        '-m',
-        'ftde_control.cli',
+        'ftde',
         'rerun',
         str(bag),
         '--params',
@@ -161,14 +175,14 @@ def test_analyze_and_rerun_the_sample_bag(controller_venv, tmp_path):
 
 def test_simulator_commands_name_the_package_they_need(controller_venv):
     for command in ('demo', 'reproduce'):
-        result = _python(controller_venv, '-m', 'ftde_control.cli', command, '--out', 'x')
+        result = _run(controller_venv, 'ftde', command, '--out', 'x')
         assert result.returncode == 2
         assert 'needs the simulator package ftde_sim' in result.stderr
 
 
-def _start(venv: Path, module: str, domain_id: int, *ros_args: str) -> subprocess.Popen:
+def _start(venv: Path, name: str, domain_id: int, *ros_args: str) -> subprocess.Popen:
     return subprocess.Popen(
-        [str(venv / 'bin' / 'python'), '-m', module, '--ros-args', *ros_args],
+        [_executable(venv, name), '--ros-args', *ros_args],
         env=_env(domain_id),
         cwd=venv,
         stdout=subprocess.PIPE,
@@ -192,7 +206,7 @@ def test_player_feeds_the_controller_and_the_recorder_records_it(controller_venv
     recorded = tmp_path / 'commands'
     recorder = _start(
         controller_venv,
-        'ftde_control.nodes.recorder',
+        'recorder',
         domain,
         '-p',
         f'output:={recorded}',
@@ -201,15 +215,15 @@ def test_player_feeds_the_controller_and_the_recorder_records_it(controller_venv
     )
     controller = _start(
         controller_venv,
-        'ftde_control.nodes.controller',
+        'controller',
         domain,
-        '--params-file',
-        str(REPO / 'config' / 'controller_pybullet.yaml'),
+        '--params-file',  # as installed from config/ by ftde_control's setup.py
+        str(controller_venv / 'share' / 'ftde_control' / 'config' / 'controller_pybullet.yaml'),
     )
     time.sleep(3.0)  # discovery, on a busy machine too
     player = _start(
         controller_venv,
-        'ftde_control.nodes.player',
+        'player',
         domain,
         '-p',
         f'bag:={REPO / "bags" / "paper_pybullet_1s"}',
