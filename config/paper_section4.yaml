@@ -2,7 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 # Controller parameters of the paper's Section 4, per law, as `ftde reproduce --params` reads
 # them (these are also the library's defaults). Copy and edit to study other gains; any key that
-# make_controller() takes for that law is accepted, and anything else is an error.
+# make_controller() takes for that law is accepted, and anything else is an error. Not a ROS
+# parameter file: the keys are the library's keyword names (tde_filter_time_constant, not the
+# controller node's tde.filter_time_constant), and ftde_sim/test/test_reproduce_cli.py holds
+# the values to the library's defaults.
 ft_tde:
   xi: 0.8
   l0: [1.0, 1.0]
