@@ -2,8 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 """Conversions between ROS messages and numpy arrays: the one place that defines them.
 
-Joints are matched by *name*, never by position: a JointState may list the joints in
-any order and carry extra joints (ignored); a missing joint is an error.
+Joints are matched by *name*, never by position: a JointState (or JointTrajectory) may list
+the joints in any order and carry extra joints (ignored); a missing joint is an error. The
+layouts of ftde's labelled arrays (controller state, ground truth) are in :mod:`.layouts`.
 """
 
 from __future__ import annotations
@@ -11,9 +12,10 @@ from __future__ import annotations
 from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
-from builtin_interfaces.msg import Time
+from builtin_interfaces.msg import Duration, Time
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+from trajectory_msgs.msg import JointTrajectory
 
 
 class ConversionError(ValueError):
@@ -29,6 +31,11 @@ def seconds_to_time(seconds: float) -> Time:
 def time_to_seconds(stamp: Time) -> float:
     """Seconds of a ``builtin_interfaces/Time``."""
     return stamp.sec + stamp.nanosec * 1e-9
+
+
+def duration_to_seconds(duration: Duration) -> float:
+    """Seconds of a ``builtin_interfaces/Duration`` (``nanosec`` is always >= 0)."""
+    return duration.sec + duration.nanosec * 1e-9
 
 
 def time_to_nanoseconds(stamp: Time) -> int:
@@ -146,3 +153,51 @@ def labels_of(msg: Float64MultiArray) -> Tuple[str, ...]:
     if not msg.layout.dim:
         return ()
     return tuple(msg.layout.dim[0].label.split(','))
+
+
+def trajectory_arrays(
+    msg: JointTrajectory, joint_names: Sequence[str]
+) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Arrays of a JointTrajectory's points for ``joint_names``, matched by name.
+
+    Every point must give one position per joint name of the message; its velocities and
+    accelerations may be left out (empty), and are then NaN. Extra joints are ignored.
+
+    Returns:
+        ``(times, positions, velocities, accelerations)``: ``time_from_start`` of each point
+        (m,) s, and (m, n) rad, rad/s, rad/s² in the order of ``joint_names``; m is 0 for a
+        message without points.
+
+    Raises:
+        ConversionError: the message lacks some of ``joint_names`` (named), or a point (by
+            number) has values not one per joint name, or a value that is not finite.
+    """
+    names = list(msg.joint_names)
+    missing = [joint for joint in joint_names if joint not in names]
+    if missing:
+        raise ConversionError(
+            f'JointTrajectory lacks joints {missing}; it names {names}, wanted {list(joint_names)}'
+        )
+    index = [names.index(joint) for joint in joint_names]
+    width, n, m = len(names), len(index), len(msg.points)
+    times = np.empty(m)
+    arrays = [np.full((m, n), np.nan) for _ in range(3)]
+    for number, point in enumerate(msg.points):
+        given = (point.positions, point.velocities, point.accelerations)
+        lengths = {len(given[0])} | {len(values) for values in given[1:] if len(values)}
+        if lengths != {width}:
+            raise ConversionError(
+                f'point {number} has positions/velocities/accelerations of lengths '
+                f'{sorted(lengths)}, not one per joint name ({width})'
+            )
+        times[number] = duration_to_seconds(point.time_from_start)
+        for kind, array, values in zip(('positions', 'velocities', 'accelerations'), arrays, given):
+            if len(values):
+                picked = np.asarray(values, dtype=float)[index]
+                if not np.all(np.isfinite(picked)):
+                    raise ConversionError(
+                        f'point {number} has {kind} that are not finite: {picked.tolist()}'
+                    )
+                array[number] = picked
+    positions, velocities, accelerations = arrays
+    return times, positions, velocities, accelerations

@@ -9,6 +9,7 @@ from sensor_msgs.msg import JointState
 from ftde_msgs_py.conversions import (
     ConversionError,
     JointStateReader,
+    duration_to_seconds,
     joint_state_msg,
     labelled_array_msg,
     labels_of,
@@ -17,6 +18,7 @@ from ftde_msgs_py.conversions import (
     time_to_seconds,
     torque_from_msg,
     torque_msg,
+    trajectory_arrays,
 )
 from ftde_msgs_py.msgdefs import SEPARATOR, MessageDefinitionError, message_definition
 
@@ -84,3 +86,69 @@ def test_joint_state_schema_has_every_dependency_once():
 def test_unknown_type_is_a_lookup_error():
     with pytest.raises(MessageDefinitionError):
         message_definition('no_such_pkg/msg/Nothing')
+
+
+def _trajectory(names, *points):
+    from builtin_interfaces.msg import Duration
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    return JointTrajectory(
+        joint_names=list(names),
+        points=[
+            JointTrajectoryPoint(time_from_start=Duration(sec=sec, nanosec=nanosec), **values)
+            for (sec, nanosec), values in points
+        ],
+    )
+
+
+def test_trajectory_arrays_by_name_with_nan_for_what_a_point_leaves_out():
+    msg = _trajectory(
+        ['elbow', 'gripper', 'shoulder'],
+        ((0, 500_000_000), {'positions': [2.0, 9.0, 1.0]}),
+        ((1, 250_000_000), {'positions': [4.0, 9.0, 3.0], 'velocities': [0.2, 9.0, 0.1]}),
+        ((2, 0), {'positions': [6.0, 9.0, 5.0], 'accelerations': [-2.0, 9.0, -1.0]}),
+    )
+    times, positions, velocities, accelerations = trajectory_arrays(msg, ['shoulder', 'elbow'])
+    np.testing.assert_array_equal(times, [0.5, 1.25, 2.0])
+    np.testing.assert_array_equal(positions, [[1.0, 2.0], [3.0, 4.0], [5.0, 6.0]])
+    np.testing.assert_array_equal(velocities, [[np.nan] * 2, [0.1, 0.2], [np.nan] * 2])
+    np.testing.assert_array_equal(accelerations, [[np.nan] * 2, [np.nan] * 2, [-1.0, -2.0]])
+
+
+def test_trajectory_without_points_gives_empty_arrays():
+    times, positions, velocities, accelerations = trajectory_arrays(_trajectory(['a', 'b']), ['b'])
+    assert times.shape == (0,) and positions.shape == velocities.shape == (0, 1)
+    assert accelerations.shape == (0, 1)
+
+
+def test_trajectory_lacking_joints_is_an_error_naming_only_the_missing_ones():
+    msg = _trajectory(['elbow', 'gripper'], ((1, 0), {'positions': [0.1, 0.2]}))
+    with pytest.raises(ConversionError, match=r"lacks joints \['shoulder'\]; it names") as error:
+        trajectory_arrays(msg, ['shoulder', 'elbow'])
+    assert "'elbow'" not in str(error.value).split('lacks joints')[1].split(';')[0]
+    with pytest.raises(ConversionError, match='lacks joints'):
+        trajectory_arrays(_trajectory(['elbow']), ['shoulder'])  # also without points
+
+
+@pytest.mark.parametrize(
+    'values, match',
+    [
+        ({'positions': [0.5]}, r'point 1 has positions/velocities/accelerations of lengths \[1\]'),
+        ({}, r'point 1 .* lengths \[0\], not one per joint name \(2\)'),
+        ({'positions': [0.5, 0.5], 'velocities': [1.0]}, r'point 1 .* lengths \[1, 2\]'),
+        ({'positions': [0.5, float('nan')]}, 'point 1 has positions that are not finite'),
+        ({'positions': [0.5, 0.5], 'velocities': [0.0, np.inf]}, 'point 1 has velocities'),
+        ({'positions': [0.5, 0.5], 'accelerations': [np.nan, 0.0]}, 'point 1 has accelerations'),
+    ],
+)
+def test_a_bad_point_is_an_error_naming_it(values, match):
+    msg = _trajectory(['a', 'b'], ((1, 0), {'positions': [0.0, 0.0]}), ((2, 0), values))
+    with pytest.raises(ConversionError, match=match):
+        trajectory_arrays(msg, ['a', 'b'])
+
+
+def test_durations_in_seconds():
+    from builtin_interfaces.msg import Duration
+
+    assert duration_to_seconds(Duration(sec=3, nanosec=250_000_000)) == 3.25
+    assert duration_to_seconds(Duration(sec=-1, nanosec=500_000_000)) == -0.5

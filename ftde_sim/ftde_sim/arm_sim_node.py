@@ -40,11 +40,11 @@ from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import (
     ConversionError,
     joint_state_msg,
-    labelled_array_msg,
     seconds_to_time,
     time_to_seconds,
     torque_from_msg,
 )
+from ftde_msgs_py.layouts import GROUND_TRUTH_LAYOUT
 from ftde_msgs_py.qos import CLOCK_QOS, COMMAND_QOS, STATE_QOS
 
 from .parameters import arm_sim_schema
@@ -89,12 +89,7 @@ class ArmSimNode(Node):
         self._state_pub = self.create_publisher(JointState, topics.JOINT_STATES, STATE_QOS)
         self._clock_pub = self.create_publisher(Clock, topics.CLOCK, CLOCK_QOS)
         self._truth_pub = self.create_publisher(Float64MultiArray, topics.GROUND_TRUTH, STATE_QOS)
-        self._labels = (
-            ['t']
-            + [f'ddq:{n}' for n in self.joint_names]
-            + [f'tau_d:{n}' for n in self.joint_names]
-            + [f'tau:{n}' for n in self.joint_names]
-        )
+        GROUND_TRUTH_LAYOUT.labels(self.joint_names)  # refuses names it cannot label, now
         self.create_subscription(
             Float64MultiArray, topics.EFFORT_COMMANDS, self._on_command, COMMAND_QOS
         )
@@ -171,8 +166,8 @@ class ArmSimNode(Node):
             self.finished = True
             return
         self._truth_pub.publish(
-            labelled_array_msg(
-                self._labels, np.concatenate([[t], acceleration, disturbance, torque])
+            GROUND_TRUTH_LAYOUT.message(
+                self.joint_names, t, {'ddq': acceleration, 'tau_d': disturbance, 'tau': torque}
             )
         )
         self.steps += 1

@@ -12,7 +12,7 @@ has ``w_true = None`` and the metrics that need it are reported unavailable.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Optional
 
 import numpy as np
 from rclpy.serialization import deserialize_message
@@ -21,7 +21,8 @@ from std_msgs.msg import Float64MultiArray
 
 from ftde_msgs_py import topics
 from ftde_msgs_py.bag import BagFormatError, read_messages
-from ftde_msgs_py.conversions import labels_of, time_to_seconds
+from ftde_msgs_py.conversions import ConversionError, JointStateReader, time_to_seconds
+from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT, GROUND_TRUTH_LAYOUT
 
 from ..core.errors import ParameterError
 from .metrics import RunRecord
@@ -29,12 +30,6 @@ from .metrics import RunRecord
 STATE_TOPIC = topics.CONTROLLER_STATE_RESOLVED
 JOINT_STATES_TOPIC = topics.JOINT_STATES
 GROUND_TRUTH_TOPIC = topics.GROUND_TRUTH_RESOLVED
-
-
-def _labelled_rows(messages: List[Float64MultiArray]) -> Dict[str, np.ndarray]:
-    labels = labels_of(messages[0])
-    data = np.array([m.data for m in messages if labels_of(m) == labels])
-    return {label: data[:, i] for i, label in enumerate(labels)}
 
 
 def load_run(
@@ -56,6 +51,7 @@ def load_run(
     Raises:
         BagFormatError: the bag has no controller state (or is not a complete MCAP bag).
         BagIOError: no bag at ``bag``, or it cannot be read.
+        ConversionError: the controller state or ground truth is not of ftde's layout.
     """
     states, joint_states, truths = [], [], []
     for topic, _type, _log_time, data in read_messages(
@@ -69,17 +65,17 @@ def load_run(
             truths.append(deserialize_message(data, Float64MultiArray))
     if not states:
         raise BagFormatError(f'{bag} has no messages on {state_topic}: nothing to analyse')
-    rows = _labelled_rows(states)
-    t, unique = np.unique(rows['t'], return_index=True)
-    truth = _labelled_rows(truths) if truths and inertia_bar is not None else None
+    rows = CONTROLLER_STATE_LAYOUT.rows(states)
+    t, unique = np.unique(rows.t, return_index=True)
+    truth = GROUND_TRUTH_LAYOUT.rows(truths) if truths and inertia_bar is not None else None
     if truth is not None:
         # the simulator publishes the truth of a period when it starts it: the last sample has none
-        keep = np.isin(t, truth['t'])
+        keep = np.isin(t, truth.t)
         t, unique = t[keep], unique[keep]
-    joints = [label.split(':', 1)[1] for label in rows if label.startswith('error:')]
+    joints = list(rows.joints)
 
     def field(name: str) -> np.ndarray:
-        return np.column_stack([rows[f'{name}:{j}'][unique] for j in joints])
+        return rows.field(name)[unique]
 
     q_ref, error = field('q_ref'), field('error')
     record = dict(
@@ -95,18 +91,23 @@ def load_run(
     )
     w_hat = field('uncertainty_estimate')
     record['w_hat'] = w_hat if np.any(w_hat != 0.0) else None
+    reader = JointStateReader(joints)
     velocity_by_time = {}
     for msg in joint_states:
-        if len(msg.velocity) == len(msg.name):
-            velocity_by_time[time_to_seconds(msg.header.stamp)] = dict(zip(msg.name, msg.velocity))
+        try:
+            velocity = reader.velocities(msg)
+        except ConversionError:
+            continue  # not this arm's joints, or not usable: no measured velocity at this time
+        if velocity is not None:
+            velocity_by_time[time_to_seconds(msg.header.stamp)] = velocity
     if all(time in velocity_by_time for time in t):
-        record['dq'] = np.array([[velocity_by_time[time][j] for j in joints] for time in t])
+        record['dq'] = np.array([velocity_by_time[time] for time in t]).reshape(t.size, len(joints))
     if truth is not None and record['w_hat'] is not None:
-        index = {time: i for i, time in enumerate(truth['t'])}
+        index = {time: i for i, time in enumerate(truth.t)}
         if all(time in index for time in t):
             rows_at = [index[time] for time in t]
-            acceleration = np.column_stack([truth[f'ddq:{j}'][rows_at] for j in joints])
-            applied = np.column_stack([truth[f'tau:{j}'][rows_at] for j in joints])
+            acceleration = truth.field('ddq', joints)[rows_at]
+            applied = truth.field('tau', joints)[rows_at]
             inertia_bar = np.asarray(inertia_bar, dtype=float)
             if inertia_bar.shape != (len(joints), len(joints)):
                 raise ParameterError(f'inertia_bar must be {len(joints)}x{len(joints)}')

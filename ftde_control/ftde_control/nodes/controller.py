@@ -45,26 +45,17 @@ from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import (
     ConversionError,
     JointStateReader,
-    labelled_array_msg,
     time_to_seconds,
     torque_msg,
+    trajectory_arrays,
 )
+from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
 from ftde_msgs_py.qos import COMMAND_QOS, DIAGNOSTICS_QOS, REFERENCE_QOS, STATE_QOS
 
 from ..config import ControllerConfig, build_config, controller_schema
 from ..core.errors import FtdeError
 from ..core.references import TrajectoryReference
 from .parameters import DeclaredParameters
-
-STATE_FIELDS = (
-    'q_ref',
-    'dq_ref',
-    'ddq_ref',
-    'error',
-    'velocity_estimate',
-    'uncertainty_estimate',
-    'torque',
-)
 
 
 class ControllerNode(Node):
@@ -119,6 +110,7 @@ class ControllerNode(Node):
     def _check_config(self, values: dict) -> None:
         # the law is built from the values at start-up and for every change (refused if it fails)
         self._proposed_config = build_config(values)
+        CONTROLLER_STATE_LAYOUT.labels(self._proposed_config.joints)  # names ~/state can label
 
     def _config_changed(self, _values: dict) -> None:
         self._pending_config = self._proposed_config  # the next tick restarts the law with it
@@ -137,9 +129,6 @@ class ControllerNode(Node):
         self._last_feedback_time: Optional[Time] = None
         self.commands_sent = 0
         self._status = (DiagnosticStatus.WARN, 'waiting for joint states')
-        self._state_labels = ['t'] + [
-            f'{field}:{joint}' for field in STATE_FIELDS for joint in config.joints
-        ]
 
     # -- inputs --------------------------------------------------------------------------------
     def _on_joint_state(self, msg: JointState) -> None:
@@ -154,65 +143,44 @@ class ControllerNode(Node):
                 'reference.type is not "topic": ~/reference ignored', throttle_duration_sec=5.0
             )
             return
-        names = list(msg.joint_names)
-        missing = [j for j in self.config.joints if j not in names]
-        if missing:
-            self.get_logger().error(
-                f'trajectory refused: it lacks joints {missing}; it names {names}, '
-                f'the controller drives {list(self.config.joints)}'
+        try:
+            offsets, positions, velocities, accelerations = trajectory_arrays(
+                msg, self.config.joints
             )
+        except ConversionError as error:
+            self.get_logger().error(f'trajectory refused: {error}')
             return
-        index = [names.index(j) for j in self.config.joints]
-        if not msg.points:
+        if not offsets.size:
             return
-        width = len(msg.joint_names)
-        for number, point in enumerate(msg.points):
-            lengths = {len(point.positions)} | {
-                len(v) for v in (point.velocities, point.accelerations) if len(v)
-            }
-            if lengths != {width}:
-                self.get_logger().error(
-                    f'trajectory refused: point {number} has positions/velocities/accelerations '
-                    f'of lengths {sorted(lengths)}, not one per joint name ({width})'
-                )
-                return
         if self._start_time is None:
             self.get_logger().warn('trajectory ignored: no joint states yet')
             return
         # times relative to the law's start; like ros2_control's trajectory controller, the
-        # trajectory starts from where the reference is now
+        # trajectory starts from where the reference is now (TrajectoryReference fills in the
+        # NaN of what the points leave out)
         now = self._latest_time - self._start_time
-        unknown = np.full(len(index), np.nan)  # TrajectoryReference fills these in
-        pick = lambda values: np.asarray(values, dtype=float)[index] if len(values) else unknown  # noqa: E731
-        times = [now] + [
-            now + p.time_from_start.sec + p.time_from_start.nanosec * 1e-9 for p in msg.points
-        ]
+        n = len(self.config.joints)
         try:
             current = (
                 self.reference.sample(now)
                 if self.reference is not None
                 else (
                     self.reader.positions(self._latest),
-                    np.zeros(len(index)),
-                    np.zeros(len(index)),
+                    np.zeros(n),
+                    np.zeros(n),
                 )
             )
         except ConversionError as error:
             self.get_logger().error(f'trajectory ignored: {error}')
             return
-        positions = [current[0]] + [pick(p.positions) for p in msg.points]
-        velocities = [current[1]] + [pick(p.velocities) for p in msg.points]
-        accelerations = [current[2]] + [pick(p.accelerations) for p in msg.points]
-        if times[1] <= now:  # the first point is "now": it replaces the current state
-            times, positions, velocities, accelerations = (
-                times[1:],
-                positions[1:],
-                velocities[1:],
-                accelerations[1:],
-            )
+        times = np.concatenate([[now], now + offsets])
+        positions = np.vstack([current[0], positions])
+        velocities = np.vstack([current[1], velocities])
+        accelerations = np.vstack([current[2], accelerations])
+        first = 1 if times[1] <= now else 0  # a first point at "now" replaces the current state
         try:
             self.reference = TrajectoryReference(
-                times, np.array(positions), np.array(velocities), np.array(accelerations)
+                times[first:], positions[first:], velocities[first:], accelerations[first:]
             )
         except FtdeError as error:
             self.get_logger().error(f'trajectory refused: {error}')
@@ -278,19 +246,21 @@ class ControllerNode(Node):
         self._command_pub.publish(torque_msg(torque))
         self.commands_sent += 1
         self._status = (DiagnosticStatus.OK, 'tracking')
-        state = np.concatenate(
-            [
-                [t],
-                q_ref,
-                dq_ref,
-                ddq_ref,
-                q - q_ref,
-                self.controller.velocity_estimate,
-                self.controller.uncertainty_estimate,
-                torque,
-            ]
+        self._state_pub.publish(
+            CONTROLLER_STATE_LAYOUT.message(
+                self.config.joints,
+                t,
+                {
+                    'q_ref': q_ref,
+                    'dq_ref': dq_ref,
+                    'ddq_ref': ddq_ref,
+                    'error': q - q_ref,
+                    'velocity_estimate': self.controller.velocity_estimate,
+                    'uncertainty_estimate': self.controller.uncertainty_estimate,
+                    'torque': torque,
+                },
+            )
         )
-        self._state_pub.publish(labelled_array_msg(self._state_labels, state))
 
     def _publish_diagnostics(self) -> None:
         level, message = self._status
