@@ -25,6 +25,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>builtin_interfaces</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-pytest-timeout</test_depend>
   <!-- ruff: the linter test/test_lint.py runs (PyPI: ruff) -->

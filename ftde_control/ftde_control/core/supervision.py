@@ -1,0 +1,184 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""What stands between a driver's measurements and the law: sample checks and soft starts.
+
+A law may only see samples that could have come from a real arm: finite positions (and
+velocities where the law needs them), stamps that advance by a plausible period, and positions
+that moved no faster than the arm can. :class:`SampleGate` decides that for each sample and
+counts what it refuses, per reason, so that the node can report it. After a safe stop the gate
+forgets the old samples (:meth:`SampleGate.reset`), so that a clock that jumped back — a bag
+that loops, a driver that restarts — starts afresh instead of being refused for ever.
+
+:class:`BlendedReference` starts a law from the measured pose: it moves the reference from
+where the arm is to where the configured reference is, over a blend time, with a quintic whose
+velocity and acceleration are zero at both ends, so that activating or resuming a law asks for
+no step in position or velocity.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+from typing import Dict, Optional, Protocol, Sequence, Tuple
+
+import numpy as np
+
+from .errors import ParameterError
+from .linalg import FloatArray
+
+#: (q_d, q̇_d, q̈_d) in rad, rad/s, rad/s²
+Sample = Tuple[FloatArray, FloatArray, FloatArray]
+
+
+class RejectReason(str, Enum):
+    """Why a sample did not reach the law."""
+
+    NOT_FINITE = 'not finite'
+    STAMP_ZERO = 'stamp zero'
+    STAMP_REPEATED = 'stamp repeated'
+    STAMP_BACKWARDS = 'stamp backwards'
+    STAMP_FUTURE = 'stamp in the future'
+    POSITION_JUMP = 'position jump'
+
+
+@dataclass(frozen=True)
+class SampleChecks:
+    """Bounds a sample must keep to reach the law.
+
+    Attributes:
+        max_joint_speed: rad/s; a position that moved faster than this since the last accepted
+            sample is a glitch (an encoder wrap, a wrong joint), not motion.
+        max_future: s; how far a stamp may lie ahead of the receiver's clock.
+        jump_tolerance: rad added to the speed bound, for quantisation and stamp jitter.
+    """
+
+    max_joint_speed: float = 100.0
+    max_future: float = 1.0
+    jump_tolerance: float = 1e-3
+
+    def __post_init__(self) -> None:
+        for name in ('max_joint_speed', 'max_future', 'jump_tolerance'):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
+                raise ParameterError(f'{name} must be finite and > 0, got {value!r}')
+
+
+class SampleGate:
+    """Accept or refuse each measurement before it reaches the law; count the refusals.
+
+    Args:
+        checks: the bounds.
+        n_joints: n.
+    """
+
+    def __init__(self, checks: SampleChecks, n_joints: int) -> None:
+        self.checks = checks
+        self.n_joints = n_joints
+        self.rejected: Dict[RejectReason, int] = {reason: 0 for reason in RejectReason}
+        self.accepted = 0
+        self._last_stamp: Optional[float] = None
+        self._last_q: Optional[FloatArray] = None
+
+    def reset(self) -> None:
+        """Forget the last accepted sample: the next valid one starts afresh (after a stop)."""
+        self._last_stamp, self._last_q = None, None
+
+    def check(
+        self,
+        stamp: float,
+        q: Sequence[float],
+        now: float,
+        dq: Optional[Sequence[float]] = None,
+    ) -> Optional[RejectReason]:
+        """Judge one sample; an accepted one becomes the reference of the next check.
+
+        Args:
+            stamp: the measurement's time stamp, s.
+            q: positions (n,), rad.
+            now: the receiver's clock at this check, s (the same time base as the stamps).
+            dq: velocities (n,), rad/s, if the law uses them.
+
+        Returns:
+            ``None`` if accepted, else the reason (also counted in :attr:`rejected`).
+        """
+        reason = self._reason(stamp, q, now, dq)
+        if reason is None:
+            self.accepted += 1
+            self._last_stamp, self._last_q = stamp, np.array(q, dtype=float)
+        else:
+            self.rejected[reason] += 1
+        return reason
+
+    def _reason(
+        self, stamp: float, q: Sequence[float], now: float, dq: Optional[Sequence[float]]
+    ) -> Optional[RejectReason]:
+        positions = np.asarray(q, dtype=float)
+        if not (math.isfinite(stamp) and np.all(np.isfinite(positions))):
+            return RejectReason.NOT_FINITE
+        if dq is not None and not np.all(np.isfinite(np.asarray(dq, dtype=float))):
+            return RejectReason.NOT_FINITE
+        if stamp == 0.0:
+            return RejectReason.STAMP_ZERO
+        if math.isfinite(now) and stamp > now + self.checks.max_future:
+            return RejectReason.STAMP_FUTURE
+        if self._last_stamp is None or self._last_q is None:
+            return None
+        if stamp == self._last_stamp:
+            return RejectReason.STAMP_REPEATED
+        if stamp < self._last_stamp:
+            return RejectReason.STAMP_BACKWARDS
+        reach = self.checks.max_joint_speed * (stamp - self._last_stamp)
+        if np.any(np.abs(positions - self._last_q) > reach + self.checks.jump_tolerance):
+            return RejectReason.POSITION_JUMP
+        return None
+
+    def summary(self) -> str:
+        """Summarise: ``accepted N; refused: reason n, ...`` (the reasons that occurred)."""
+        refused = ', '.join(f'{r.value} {n}' for r, n in self.rejected.items() if n)
+        return f'accepted {self.accepted}' + (f'; refused: {refused}' if refused else '')
+
+
+class Reference(Protocol):
+    """Anything with ``sample(t) -> (q_d, q̇_d, q̈_d)``, t in s from the law's start."""
+
+    def sample(self, t: float) -> Sample:
+        """Return q_d (n,) rad, q̇_d (n,) rad/s, q̈_d (n,) rad/s² at t (s)."""
+        ...
+
+
+class BlendedReference:
+    """Move from the measured pose ``q0`` to ``target`` over ``duration`` seconds.
+
+    ``q_d(t) = q0 + s(t/T)·(q_t(t) − q0)`` with ``s(x) = 10x³ − 15x⁴ + 6x⁵`` for t < T and
+    ``q_d = q_t`` after, so q_d starts at q0 at rest (s, s', s'' are 0 at x = 0) and joins the
+    target with matching position, velocity and acceleration (s = 1, s' = s'' = 0 at x = 1).
+
+    Args:
+        target: the configured reference, sampled at the same t.
+        q0: the measured positions (n,) rad at t = 0.
+        duration: T, s (> 0).
+    """
+
+    def __init__(self, target: Reference, q0: Sequence[float], duration: float) -> None:
+        if not (math.isfinite(duration) and duration > 0.0):
+            raise ParameterError(f'blend duration must be finite and > 0, got {duration!r}')
+        self.target = target
+        self.q0 = np.array(q0, dtype=float)
+        self.duration = float(duration)
+
+    def sample(self, t: float) -> Sample:
+        """Return the blended (q_d, q̇_d, q̈_d) at t (s since the start)."""
+        q, dq, ddq = self.target.sample(t)
+        if t >= self.duration:
+            return q, dq, ddq
+        x = max(t, 0.0) / self.duration
+        s = x**3 * (10.0 + x * (-15.0 + 6.0 * x))
+        ds = 30.0 * x**2 * (1.0 - x) ** 2 / self.duration
+        dds = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / self.duration**2
+        gap = np.asarray(q, dtype=float) - self.q0
+        return (
+            self.q0 + s * gap,
+            ds * gap + s * np.asarray(dq, dtype=float),
+            dds * gap + 2.0 * ds * np.asarray(dq, dtype=float) + s * np.asarray(ddq, dtype=float),
+        )

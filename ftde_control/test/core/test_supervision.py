@@ -1,0 +1,129 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""The sample gate and the blended start: hand-made cases and arbitrary sequences."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ftde_control.core import ParameterError, SineReference
+from ftde_control.core.supervision import (
+    BlendedReference,
+    RejectReason,
+    SampleChecks,
+    SampleGate,
+)
+
+CHECKS = SampleChecks(max_joint_speed=10.0, max_future=0.5)
+
+
+def gate():
+    return SampleGate(CHECKS, 2)
+
+
+@pytest.mark.parametrize(
+    'stamp, q, dq, reason',
+    [
+        (1.0, [math.nan, 0.0], None, RejectReason.NOT_FINITE),
+        (1.0, [0.0, math.inf], None, RejectReason.NOT_FINITE),
+        (1.0, [0.0, 0.0], [0.0, math.nan], RejectReason.NOT_FINITE),
+        (math.nan, [0.0, 0.0], None, RejectReason.NOT_FINITE),
+        (0.0, [0.0, 0.0], None, RejectReason.STAMP_ZERO),
+        (12.0, [0.0, 0.0], None, RejectReason.STAMP_FUTURE),
+    ],
+)
+def test_a_first_sample_is_refused_for_its_own_faults(stamp, q, dq, reason):
+    sample_gate = gate()
+    assert sample_gate.check(stamp, q, now=10.0, dq=dq) is reason
+    assert sample_gate.rejected[reason] == 1 and sample_gate.accepted == 0
+
+
+@pytest.mark.parametrize(
+    'stamp, q, reason',
+    [
+        (1.0, [0.0, 0.0], RejectReason.STAMP_REPEATED),
+        (0.999, [0.0, 0.0], RejectReason.STAMP_BACKWARDS),
+        (1.001, [0.5, 0.0], RejectReason.POSITION_JUMP),  # 500 rad/s
+        (1.001, [0.0, -0.02], RejectReason.POSITION_JUMP),  # 20 rad/s
+        (1.001, [0.009, -0.009], None),  # 9 rad/s: possible
+        (2.0, [5.0, 0.0], None),  # 5 rad/s over a second
+    ],
+)
+def test_later_samples_are_judged_against_the_last_accepted_one(stamp, q, reason):
+    sample_gate = gate()
+    assert sample_gate.check(1.0, [0.0, 0.0], now=1.0) is None
+    assert sample_gate.check(stamp, q, now=2.0) is reason
+
+
+def test_a_refused_sample_does_not_become_the_reference():
+    sample_gate = gate()
+    sample_gate.check(1.0, [0.0, 0.0], now=1.0)
+    assert sample_gate.check(1.001, [3.0, 0.0], now=1.001) is RejectReason.POSITION_JUMP
+    assert sample_gate.check(1.002, [0.01, 0.0], now=1.002) is None  # judged against 1.0, [0, 0]
+
+
+def test_reset_lets_a_clock_that_jumped_back_start_afresh():
+    sample_gate = gate()
+    sample_gate.check(100.0, [0.0, 0.0], now=100.0)
+    assert sample_gate.check(1.0, [1.0, 1.0], now=1.0) is RejectReason.STAMP_BACKWARDS
+    sample_gate.reset()
+    assert sample_gate.check(1.0, [1.0, 1.0], now=1.0) is None
+    assert 'stamp backwards 1' in sample_gate.summary() and 'accepted 2' in sample_gate.summary()
+
+
+def test_checks_are_validated():
+    with pytest.raises(ParameterError, match='max_joint_speed'):
+        SampleChecks(max_joint_speed=0.0)
+    with pytest.raises(ParameterError, match='max_future'):
+        SampleChecks(max_future=math.nan)
+
+
+samples = st.tuples(
+    st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.just(0.0)),
+    st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=2, max_size=2),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(samples, max_size=40))
+def test_what_the_gate_lets_through_is_finite_advancing_and_physical(sequence):
+    sample_gate = gate()
+    accepted = []
+    for stamp, q in sequence:
+        if sample_gate.check(stamp, q, now=1e9) is None:
+            accepted.append((stamp, np.array(q)))
+    for (t0, q0), (t1, q1) in zip(accepted, accepted[1:]):
+        assert math.isfinite(t1) and t1 > t0 and t1 != 0.0
+        assert np.all(np.abs(q1 - q0) <= CHECKS.max_joint_speed * (t1 - t0) + CHECKS.jump_tolerance)
+    assert all(np.all(np.isfinite(q)) for _, q in accepted)
+    assert sample_gate.accepted + sum(sample_gate.rejected.values()) == len(sequence)
+
+
+def test_blend_starts_at_the_measured_pose_at_rest_and_joins_the_target():
+    target = SineReference(2, amplitude=1.0, frequency_hz=1.0)  # moves at 2π rad/s at t = 0
+    q0 = np.array([0.3, -0.2])
+    blend = BlendedReference(target, q0, duration=0.5)
+    q, dq, ddq = blend.sample(0.0)
+    np.testing.assert_allclose(q, q0)
+    np.testing.assert_allclose(dq, 0.0, atol=1e-12)
+    np.testing.assert_allclose(ddq, 0.0, atol=1e-12)
+    for t in (0.5, 0.7):
+        for got, want in zip(blend.sample(t), target.sample(t)):
+            np.testing.assert_allclose(got, want)
+
+
+def test_blend_derivatives_are_the_derivatives_of_its_position():
+    blend = BlendedReference(SineReference(2, 1.0, 1.0), [0.3, -0.2], duration=0.5)
+    h = 1e-6
+    for t in np.linspace(0.01, 0.49, 25):
+        (qm, dqm, _), (q, dq, ddq), (qp, dqp, _) = (blend.sample(t + k * h) for k in (-1, 0, 1))
+        np.testing.assert_allclose(dq, (qp - qm) / (2 * h), rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(ddq, (dqp - dqm) / (2 * h), rtol=1e-5, atol=1e-4)
+
+
+def test_blend_duration_is_validated():
+    with pytest.raises(ParameterError, match='blend'):
+        BlendedReference(SineReference(2), [0.0, 0.0], duration=0.0)
