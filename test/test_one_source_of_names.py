@@ -3,6 +3,7 @@
 """Topic names and QoS profiles are defined once, in ftde_msgs_py; everything else uses them."""
 
 import ast
+import re
 from pathlib import Path
 
 from ftde_msgs_py import qos, topics
@@ -22,13 +23,44 @@ def product_topic_names():
     return names | set(topics.MESSAGE_TYPES)
 
 
-def literal_topic_names(path: Path, names):
-    """(line, text) of every string constant in ``path`` that is one of ``names``."""
-    found = []
-    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
-        if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in names:
-            found.append((node.lineno, node.value))
+#: characters a ROS name is made of: a product name next to one is part of another name
+NAME_CHARACTERS = r'\w/~'
+
+
+def topic_pattern(names):
+    """Match any of ``names`` as a whole token: not inside a longer name (``/joint_states_x``)."""
+    alternatives = '|'.join(re.escape(name) for name in sorted(names, key=len, reverse=True))
+    return re.compile(rf'(?<![{NAME_CHARACTERS}])(?:{alternatives})(?![{NAME_CHARACTERS}])')
+
+
+def docstrings(tree: ast.AST) -> set:
+    """Return the string constants that are module, class or function docstrings."""
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            first = node.body[0] if node.body else None
+            if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant):
+                found.add(id(first.value))
     return found
+
+
+def literal_topic_names(path: Path, names):
+    """(line, name) of every one of ``names`` written in a string constant of ``path``.
+
+    A string constant is a whole string, or a constant part of an f-string; a name counts as a
+    whole token anywhere in it (``'topics:=["/joint_states"]'``), docstrings excepted.
+    """
+    tree = ast.parse(path.read_text(), filename=str(path))
+    pattern, skipped = topic_pattern(names), docstrings(tree)
+    found = []
+    for node in ast.walk(tree):
+        if (
+            isinstance(node, ast.Constant)
+            and isinstance(node.value, str)
+            and id(node) not in skipped
+        ):
+            found += [(node.lineno, match.group()) for match in pattern.finditer(node.value)]
+    return sorted(found)
 
 
 def python_files():
@@ -57,6 +89,39 @@ def test_the_check_finds_a_literal(tmp_path):
     sample = tmp_path / 'node.py'
     sample.write_text("pub = node.create_publisher(T, '/joint_states', 10)\n")
     assert literal_topic_names(sample, product_topic_names()) == [(1, '/joint_states')]
+
+
+def test_the_check_finds_names_inside_strings_and_f_strings_as_whole_tokens(tmp_path):
+    sample = tmp_path / 'test_node.py'
+    sample.write_text(
+        'args = [\'topics:=["/joint_states", "/clock"]\']\n'
+        "remap = f'{ns}/effort_controller/commands:=/arm{ns}'\n"
+        "log = f'reference.type is {kind}: ~/reference ignored'\n"
+        "others = ['/joint_states_raw', '/arm/joint_states', 'x/clock', '~/states', 'a~/state']\n"
+        "resolved = 'echo /controller/state'\n"
+    )
+    assert literal_topic_names(sample, product_topic_names()) == [
+        (1, '/clock'),
+        (1, '/joint_states'),
+        (2, '/effort_controller/commands'),
+        (3, '~/reference'),
+        (5, '/controller/state'),
+    ]
+
+
+def test_the_check_lets_docstrings_name_topics(tmp_path):
+    sample = tmp_path / 'node.py'
+    sample.write_text(
+        '"""Publishes /joint_states."""\n'
+        'class Node:\n'
+        '    """Subscribes to ~/reference."""\n'
+        '    def run(self):\n'
+        '        """Writes /clock."""\n'
+        "        return 'not a docstring: /clock'\n"
+        'async def go():\n'
+        '    """Reads /diagnostics."""\n'
+    )
+    assert literal_topic_names(sample, product_topic_names()) == [(6, '/clock')]
 
 
 #: the profiles ftde_msgs_py.qos defines

@@ -140,7 +140,8 @@ class ControllerNode(Node):
     def _on_reference(self, msg: JointTrajectory) -> None:
         if self.config.reference_type != 'topic':
             self.get_logger().warn(
-                'reference.type is not "topic": ~/reference ignored', throttle_duration_sec=5.0
+                f'reference.type is not "topic": {topics.REFERENCE} ignored',
+                throttle_duration_sec=5.0,
             )
             return
         try:

@@ -162,7 +162,7 @@ def test_start_offset_and_topic_selection(tmp_path, domain_id):
             '-p',
             'start_offset:=0.2',
             '-p',
-            'topics:=["/joint_states"]',
+            f'topics:=["{JOINT_STATES}"]',
             '-p',
             'rate:=10.0',
         ],
