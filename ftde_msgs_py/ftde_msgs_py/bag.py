@@ -423,6 +423,41 @@ def read_messages(
                 ) from error
 
 
+def topic_types(path: Path) -> Dict[str, str]:
+    """Map each topic with messages in the bag to its type name ``pkg/msg/Type``.
+
+    Read from the summary of each MCAP file (channels, schemas and message counts), without
+    reading the messages; a file without a summary (a recorder killed before closing it) is
+    read through instead.
+
+    Raises:
+        BagIOError: no bag at ``path``, or a file cannot be read.
+        BagFormatError: a file is not MCAP, or is truncated or damaged, or a topic has no schema.
+    """
+    types: Dict[str, str] = {}
+    for file in bag_files(path):
+        with _open_mcap(file) as stream:
+            try:
+                summary = make_reader(stream).get_summary()
+            except OSError as error:
+                raise BagIOError(f'cannot read {file}: {error.strerror or error}') from error
+            except (McapError, ValueError, EOFError, struct.error):
+                summary = None  # no footer: the file was not closed
+        if summary is None or summary.statistics is None:
+            for topic, type_name, _log_time, _data in read_messages(file):
+                types.setdefault(topic, type_name)
+            continue
+        counts = summary.statistics.channel_message_counts
+        for channel_id, channel in sorted(summary.channels.items()):
+            if not counts.get(channel_id):
+                continue
+            schema = summary.schemas.get(channel.schema_id)
+            if schema is None:  # schemaless channel: not written by rosbag2
+                raise BagFormatError(f'{file}: topic {channel.topic!r} has no schema')
+            types.setdefault(channel.topic, schema.name)
+    return types
+
+
 def recover(path: Path, out: Optional[Path] = None) -> Tuple[Path, int]:
     """Rewrite a damaged bag (e.g. after SIGKILL) into a clean one with ``metadata.yaml``.
 

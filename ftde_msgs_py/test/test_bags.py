@@ -17,6 +17,7 @@ from ftde_msgs_py.bag import (
     BagWriter,
     read_messages,
     recover,
+    topic_types,
 )
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time, torque_msg
 from ftde_msgs_py.topics import CLOCK, EFFORT_COMMANDS, JOINT_STATES
@@ -243,3 +244,56 @@ def test_full_disk_is_a_clear_error_and_keeps_what_was_written(tmp_path, monkeyp
     monkeypatch.undo()  # the disk has room again
     _, count = recover(tmp_path / 'full')
     assert count > 100  # the chunks that made it to disk
+
+
+def test_topic_types_come_from_the_summary_without_reading_the_messages(bag, monkeypatch):
+    import ftde_msgs_py.bag
+
+    def no_reading(*_args, **_kwargs):
+        raise AssertionError('read the messages')
+
+    monkeypatch.setattr(ftde_msgs_py.bag, 'read_messages', no_reading)
+    assert topic_types(bag) == {
+        JOINT_STATES: 'sensor_msgs/msg/JointState',
+        EFFORT_COMMANDS: 'std_msgs/msg/Float64MultiArray',
+        CLOCK: 'rosgraph_msgs/msg/Clock',
+    }
+    assert topic_types(bag / 'run_0.mcap') == topic_types(bag)  # a single file too
+
+
+def test_topic_types_leave_out_topics_without_messages_and_span_split_files(tmp_path):
+    path = tmp_path / 'split'
+    with BagWriter(path, max_file_duration_s=0.01) as writer:
+        writer.add_topic(JOINT_STATES, 'sensor_msgs/msg/JointState')
+        writer.add_topic(EFFORT_COMMANDS, 'std_msgs/msg/Float64MultiArray')  # never written
+        writer.add_topic(CLOCK, 'rosgraph_msgs/msg/Clock')
+        writer.write(JOINT_STATES, serialize_message(joint_state_msg(['j'], [0.0])), 0)
+        writer.write(CLOCK, serialize_message(Clock()), 50_000_000)  # in the second file
+    assert len(list(path.glob('*.mcap'))) == 2
+    assert topic_types(path) == {
+        JOINT_STATES: 'sensor_msgs/msg/JointState',
+        CLOCK: 'rosgraph_msgs/msg/Clock',
+    }
+
+
+def test_topic_types_of_a_file_without_statistics_are_read_through(tmp_path):
+    from mcap.writer import Writer
+
+    file = tmp_path / 'plain.mcap'
+    with open(file, 'wb') as stream:
+        writer = Writer(stream, use_statistics=False)
+        writer.start('ros2', 'test')
+        schema = writer.register_schema('rosgraph_msgs/msg/Clock', 'ros2msg', b'')
+        channel = writer.register_channel(CLOCK, 'cdr', schema)
+        writer.add_message(channel, 1, serialize_message(Clock()), 1)
+        writer.finish()
+    assert topic_types(file) == {CLOCK: 'rosgraph_msgs/msg/Clock'}
+
+
+def test_topic_types_of_a_truncated_bag_say_to_recover_it(tmp_path):
+    path = tmp_path / 'crash'
+    _write_run(path, 2000, chunk_size=4096)
+    data = (path / 'crash_0.mcap').read_bytes()
+    (path / 'crash_0.mcap').write_bytes(data[: len(data) // 2])
+    with pytest.raises(BagFormatError, match='recover'):
+        topic_types(path)

@@ -7,7 +7,12 @@ Publishes each message's recorded CDR bytes unchanged, at its recorded log time 
 selects (not set: all), and ``--ros-args -r old:=new`` remaps as for any node. With
 ``publish_clock`` (default) it publishes ``/clock`` at each replayed time and leaves out a
 recorded ``/clock``, so subscribers with ``use_sim_time`` follow the bag. Works on any
-rosbag2 MCAP bag (or single ``.mcap`` file) whose message types are installed.
+rosbag2 MCAP bag (or single ``.mcap`` file); the topics and types come from the bag's summary.
+
+A message type that is not installed: with ``topics`` set, a topic of that type is an error
+naming the topic and type (exit code 2, as for the other errors); without ``topics``, the
+topic is left out with a warning, and the rest is played. A ``topics`` entry the bag does not
+have is left out with a warning naming it; if none is left, that is an error.
 """
 
 from __future__ import annotations
@@ -15,7 +20,7 @@ from __future__ import annotations
 import sys
 import time
 from pathlib import Path
-from typing import Dict
+from typing import Dict, List
 
 import rclpy
 import rclpy.time
@@ -25,13 +30,17 @@ from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
 
 from ftde_msgs_py import topics as default_topics
-from ftde_msgs_py.bag import BagError, BagFormatError, read_messages
+from ftde_msgs_py.bag import BagError, BagFormatError, read_messages, topic_types
 from ftde_msgs_py.qos import CLOCK_QOS, RECORDER_QOS
 
 from ..parameters import node_schema
 from . import init_with_stop_signals
 from .parameters import DeclaredParameters
 from .recorder import message_class
+
+
+class UnknownTypeError(ValueError):
+    """A topic to play has a message type that is not installed."""
 
 
 class PlayerNode(Node):
@@ -50,17 +59,37 @@ class PlayerNode(Node):
         self.publish_clock = p['publish_clock']
         self.wait_for_subscribers = p['wait_for_subscribers']
         self._topic_publishers: Dict[str, Publisher] = {}
-        types: Dict[str, str] = {}
-        for topic, type_name, _time, _data in read_messages(self.bag, self.selected or None):
-            types.setdefault(topic, type_name)
+        types = topic_types(self.bag)
+        if self.selected:
+            absent = [topic for topic in self.selected if topic not in types]
+            if absent:
+                self.get_logger().warn(
+                    f'{self.bag} has no messages on {absent}: left out (it has {sorted(types)})'
+                )
+            types = {topic: types[topic] for topic in self.selected if topic in types}
         if self.publish_clock:
             types.pop(default_topics.CLOCK, None)
-        if not types:
-            raise BagFormatError(f'{self.bag} has none of the topics {self.selected or "(any)"}')
+        unknown: List[str] = []
         for topic, type_name in types.items():
-            self._topic_publishers[topic] = self.create_publisher(
-                message_class(type_name), topic, RECORDER_QOS
+            try:
+                message_type = message_class(type_name)
+            except (ImportError, AttributeError, ValueError) as error:
+                text = f'cannot play {topic}: message type {type_name} is not installed'
+                if self.selected:
+                    raise UnknownTypeError(
+                        f'{text} ({type(error).__name__}: {error}); install its package or '
+                        'leave it out of topics'
+                    ) from error
+                self.get_logger().warn(f'{text}: left out')
+                unknown.append(topic)
+                continue
+            self._topic_publishers[topic] = self.create_publisher(message_type, topic, RECORDER_QOS)
+        if not self._topic_publishers:
+            raise BagFormatError(
+                f'{self.bag} has none of the topics {self.selected or "(any)"}'
+                + (f' whose type is installed (left out: {unknown})' if unknown else '')
             )
+        types = {topic: types[topic] for topic in self._topic_publishers}
         self._clock_publisher = (  # not _clock: that is Node's own (get_clock())
             self.create_publisher(Clock, default_topics.CLOCK, CLOCK_QOS)
             if self.publish_clock

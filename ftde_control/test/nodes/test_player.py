@@ -234,3 +234,74 @@ def test_loop_plays_again_until_stopped(tmp_path, domain_id):
     assert player.returncode == 0, stderr
     played = int(stdout.split('player done: ')[1].split()[0])
     assert played > 3 * 300  # several passes over the 300 messages
+
+
+#: a topic whose message type is installed nowhere
+UNKNOWN_TOPIC, UNKNOWN_TYPE = '/camera/thing', 'no_such_pkg/msg/Thing'
+
+
+def _bag_with_an_uninstalled_type(path: Path, steps: int = 50) -> Path:
+    """Joint states and a topic of a type only the bag knows (written with rosbags)."""
+    from rosbags.typesys import get_types_from_msg
+
+    typestore = get_typestore(Stores.ROS2_JAZZY)
+    typestore.register(get_types_from_msg('float64 value\n', UNKNOWN_TYPE))
+    Thing = typestore.types[UNKNOWN_TYPE]
+    with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+        states = writer.add_connection(
+            JOINT_STATES, 'sensor_msgs/msg/JointState', typestore=typestore
+        )
+        things = writer.add_connection(UNKNOWN_TOPIC, UNKNOWN_TYPE, typestore=typestore)
+        for k in range(steps):
+            stamp = seconds_to_time(k * 1e-3)
+            state = joint_state_msg(['shoulder'], [k * 1e-3], [0.0], [0.0], stamp)
+            writer.write(states, 1_000_000_000 + k * 1_000_000, serialize_message(state))
+            writer.write(
+                things,
+                1_000_000_000 + k * 1_000_000 + 10,
+                typestore.serialize_cdr(Thing(value=float(k)), UNKNOWN_TYPE),
+            )
+    return path
+
+
+def _play(source: Path, domain: int, *parameters: str):
+    arguments = [find_executable('ftde_control', 'player'), '--ros-args', '-p', f'bag:={source}']
+    for parameter in ('rate:=10.0', *parameters):
+        arguments += ['-p', parameter]
+    return subprocess.run(
+        arguments,
+        env={**os.environ, 'ROS_DOMAIN_ID': str(domain)},
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+
+
+def test_a_topic_of_an_uninstalled_type_is_left_out_with_a_warning(tmp_path, domain_id):
+    """Without ``topics``: the rest of the bag plays; the warning names the topic and type."""
+    result = _play(_bag_with_an_uninstalled_type(tmp_path / 'bag'), domain_id)
+    assert result.returncode == 0, result.stderr
+    assert 'player done: 50 messages' in result.stdout  # the joint states only
+    warning = next(line for line in result.stderr.splitlines() if UNKNOWN_TOPIC in line)
+    assert 'WARN' in warning and UNKNOWN_TYPE in warning and 'not installed' in warning
+
+
+def test_a_selected_topic_of_an_uninstalled_type_is_an_error_naming_it(tmp_path, domain_id):
+    source = _bag_with_an_uninstalled_type(tmp_path / 'bag')
+    result = _play(source, domain_id, f'topics:=["{JOINT_STATES}", "{UNKNOWN_TOPIC}"]')
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert f'player: cannot play {UNKNOWN_TOPIC}: message type {UNKNOWN_TYPE}' in result.stderr
+    assert 'Traceback' not in result.stderr and 'player done' not in result.stdout
+
+
+def test_a_selected_topic_the_bag_lacks_is_named_in_a_warning(tmp_path, domain_id):
+    source = _own_bag(tmp_path / 'source', steps=20)
+    result = _play(source, domain_id, f'topics:=["{JOINT_STATES}", "/not/recorded"]')
+    assert result.returncode == 0, result.stderr
+    assert 'player done: 20 messages' in result.stdout
+    warning = next(line for line in result.stderr.splitlines() if '/not/recorded' in line)
+    assert 'WARN' in warning and 'no messages on' in warning
+    # none of the selected topics in the bag: nothing to play is an error
+    result = _play(source, domain_id, 'topics:=["/not/recorded"]')
+    assert result.returncode == 2 and 'has none of the topics' in result.stderr
+    assert 'Traceback' not in result.stderr
