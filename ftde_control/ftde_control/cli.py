@@ -16,6 +16,7 @@ from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Optional, Sequence
 
+from ftde_msgs_py import topics
 from ftde_msgs_py.bag import BagError
 from ftde_msgs_py.conversions import ConversionError
 
@@ -36,7 +37,12 @@ def _analyze(args: argparse.Namespace) -> int:
     from .config import build_config, controller_parameters, inertia_bar_parameter
     from .core.params import PAPER_TWO_LINK_INERTIA_BAR
 
-    record = load_run(Path(args.bag))
+    bag_topics = dict(
+        state_topic=args.state_topic,
+        joint_states_topic=args.joint_states_topic,
+        ground_truth_topic=args.ground_truth_topic,
+    )
+    record = load_run(Path(args.bag), **bag_topics)
     n = record.q.shape[1]
     inertia_bar = None
     config = None
@@ -50,7 +56,8 @@ def _analyze(args: argparse.Namespace) -> int:
     elif args.inertia_bar:
         inertia_bar = inertia_bar_parameter(args.inertia_bar, n)
     law = args.law or (config.law if config is not None else 'recorded')
-    record = load_run(Path(args.bag), inertia_bar, law=law) if inertia_bar is not None else record
+    if inertia_bar is not None:
+        record = load_run(Path(args.bag), inertia_bar, law=law, **bag_topics)
     record.law = law
     # z and V of the L2 ratio are the law's: γ, λ1, λ2, L0, L1, ξ of the file (else the paper's)
     gains = ft_hinf_gains(config.law, config.law_kwargs, n) if config is not None else None
@@ -161,12 +168,13 @@ def build_parser() -> argparse.ArgumentParser:
     analyze = commands.add_parser('analyze', help='metrics and figures of a recorded run')
     analyze.add_argument('bag', help='bag folder or .mcap file')
     analyze.add_argument('--out', default='out/analyze', help='output folder (default out/analyze)')
-    analyze.add_argument(
+    nominal = analyze.add_mutually_exclusive_group()
+    nominal.add_argument(
         '--params',
         help='controller parameter file of the run: its M-bar defines w, and its law and gains '
         'z and V, for the L2 ratio',
     )
-    analyze.add_argument(
+    nominal.add_argument(
         '--inertia-bar',
         nargs='+',
         type=float,
@@ -177,6 +185,18 @@ def build_parser() -> argparse.ArgumentParser:
         help="label of the run in tables and figures (default: the --params file's law, else "
         "'recorded')",
     )
+    for option, default, what in (
+        ('--state-topic', topics.CONTROLLER_STATE_RESOLVED, "the controller's state"),
+        ('--joint-states-topic', topics.JOINT_STATES, 'the joint states'),
+        ('--ground-truth-topic', topics.GROUND_TRUTH_RESOLVED, "the simulator's ground truth"),
+    ):
+        analyze.add_argument(
+            option,
+            default=default,
+            metavar='TOPIC',
+            help=f'topic of {what} in the bag, for a remapped or namespaced run '
+            f'(default {default})',
+        )
     analyze.set_defaults(handler=_analyze)
     rerun = commands.add_parser(
         'rerun', help='recompute the torques of a bag with other controller parameters'

@@ -23,7 +23,12 @@ from sensor_msgs.msg import JointState
 from ftde_msgs_py.bag import BagWriter, read_messages
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS
-from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, EFFORT_COMMANDS, JOINT_STATES
+from ftde_msgs_py.topics import (
+    CONTROLLER_STATE_RESOLVED,
+    EFFORT_COMMANDS,
+    GROUND_TRUTH_RESOLVED,
+    JOINT_STATES,
+)
 
 REPO = Path(__file__).resolve().parents[3]
 SAMPLE = REPO / 'bags' / 'paper_pybullet_1s'
@@ -254,3 +259,58 @@ def test_sigkilled_recorder_bag_is_recovered(tmp_path):
     assert positions == pytest.approx(
         [(first + k) * 1e-3 for k in range(len(positions))]
     )  # a gap-free run
+
+
+def test_analyze_refuses_params_together_with_inertia_bar(tmp_path):
+    """--inertia-bar would be ignored next to --params: the two are mutually exclusive."""
+    result = ftde(
+        'analyze',
+        SAMPLE,
+        '--out',
+        tmp_path,
+        '--params',
+        REPO / 'config' / 'controller_pybullet.yaml',
+        '--inertia-bar',
+        '12',
+        '5.5',
+    )
+    assert result.returncode == 2 and 'Traceback' not in result.stderr
+    assert 'argument --inertia-bar: not allowed with argument --params' in result.stderr
+    assert not (tmp_path / 'metrics.json').exists()
+
+
+def test_analyze_a_namespaced_run_with_the_topic_options(tmp_path):
+    """The sample bag's messages under /arm1/...: the same metrics, given the topics."""
+    renamed = {
+        topic: f'/arm1{topic}'
+        for topic in (CONTROLLER_STATE_RESOLVED, JOINT_STATES, GROUND_TRUTH_RESOLVED)
+    }
+    bag = tmp_path / 'arm1'
+    with BagWriter(bag) as writer:
+        for topic, type_name, log_time, data in read_messages(SAMPLE):
+            writer.add_topic(renamed.get(topic, topic), type_name)
+            writer.write(renamed.get(topic, topic), data, log_time)
+    params = ('--params', REPO / 'config' / 'controller_pybullet.yaml')
+    result = ftde(
+        'analyze',
+        bag,
+        '--out',
+        tmp_path / 'out',
+        *params,
+        '--state-topic',
+        renamed[CONTROLLER_STATE_RESOLVED],
+        '--joint-states-topic',
+        renamed[JOINT_STATES],
+        '--ground-truth-topic',
+        renamed[GROUND_TRUTH_RESOLVED],
+    )
+    assert result.returncode == 0, result.stderr
+    expected = ftde('analyze', SAMPLE, '--out', tmp_path / 'expected', *params)
+    assert expected.returncode == 0, expected.stderr
+    metrics = json.loads((tmp_path / 'out' / 'metrics.json').read_text())
+    # the L2 ratio needs the joint states' velocities and the ground truth: all three are read
+    assert metrics['dissipation_ratio'] is not None
+    assert metrics == json.loads((tmp_path / 'expected' / 'metrics.json').read_text())
+    # without the options the bag has no controller state where ftde's own runs put it
+    result = ftde('analyze', bag, '--out', tmp_path / 'default')
+    assert result.returncode == 1 and CONTROLLER_STATE_RESOLVED in result.stderr
