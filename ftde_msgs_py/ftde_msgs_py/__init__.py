@@ -3,8 +3,9 @@
 """ftde_msgs_py: the interface contract of ftde.
 
 Topic names and types (:mod:`.topics`), QoS profiles (:mod:`.qos`), message conversions by
-joint name (:mod:`.conversions`), message-definition text (:mod:`.msgdefs`) and rosbag2 MCAP
-bag I/O (:mod:`.bag`). Every other package takes names and conversions from here.
+joint name (:mod:`.conversions`), the layouts of the labelled controller state and ground truth
+(:mod:`.layouts`), message-definition text (:mod:`.msgdefs`) and rosbag2 MCAP bag I/O
+(:mod:`.bag`). Every other package takes names and conversions from here.
 """
 
 from .topics import (

@@ -9,7 +9,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.nodes.controller import ControllerNode
-from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
+from ftde_msgs_py.conversions import joint_state_msg, labels_of, seconds_to_time
 from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
 from ftde_msgs_py.topics import (
     CONTROLLER_STATE_RESOLVED,
@@ -217,7 +217,7 @@ def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_u
     finally:
         for node in (controller, probe.node, sender):
             node.destroy_node()
-    rows = [dict(zip(m.layout.dim[0].label.split(','), m.data)) for m in states_seen]
+    rows = [dict(zip(labels_of(m), m.data)) for m in states_seen]
     assert rows[0]['dq_ref:joint1'] == 0.0  # holding
     # 27 ms into a 1 s quintic from (0.2, 0.2) to (1, -1): moving towards the goal, by name
     assert rows[29]['dq_ref:joint1'] > 0.0 > rows[29]['dq_ref:joint2']
