@@ -19,7 +19,18 @@ from trajectory_msgs.msg import JointTrajectory
 
 
 class ConversionError(ValueError):
-    """A message does not match what the receiver expects (joints, sizes, finiteness)."""
+    """A message does not match what the receiver expects (joints, sizes, finiteness).
+
+    Args:
+        message: what is wrong, for a log.
+        reason: the kind of fault, short and fixed, for counting (e.g. ``'missing joint'``,
+            ``'duplicated joint'``, ``'wrong length'``, ``'not finite'``; ``'malformed'`` by
+            default).
+    """
+
+    def __init__(self, message: str, reason: str = 'malformed') -> None:
+        super().__init__(message)
+        self.reason = reason
 
 
 def seconds_to_time(seconds: float) -> Time:
@@ -46,6 +57,9 @@ def time_to_nanoseconds(stamp: Time) -> int:
 class JointStateReader:
     """Extracts one arm's joints, in a fixed order, from JointState messages.
 
+    A message that names a joint twice is refused (which of its values would be the joint's?),
+    as is one that lacks a wanted joint; joints it has beyond the wanted ones are ignored.
+
     Args:
         joint_names: the joints this reader wants, in the order of the arrays it returns.
     """
@@ -63,9 +77,16 @@ class JointStateReader:
         indices = self._index_cache.get(key)
         if indices is None:
             where = {name: i for i, name in enumerate(key)}
+            if len(where) != len(key):
+                repeated = sorted({name for name in key if key.count(name) > 1})
+                raise ConversionError(
+                    f'JointState names joint(s) {repeated} more than once', 'duplicated joint'
+                )
             missing = [name for name in self.joint_names if name not in where]
             if missing:
-                raise ConversionError(f'JointState lacks joint(s) {missing}; it has {list(key)}')
+                raise ConversionError(
+                    f'JointState lacks joint(s) {missing}; it has {list(key)}', 'missing joint'
+                )
             indices = np.array([where[name] for name in self.joint_names])
             if len(self._index_cache) > 16:
                 self._index_cache.clear()
@@ -88,12 +109,14 @@ class JointStateReader:
         values = getattr(msg, field)
         if len(values) != len(msg.name):
             raise ConversionError(
-                f'JointState has {len(msg.name)} names but {len(values)} {field} values'
+                f'JointState has {len(msg.name)} names but {len(values)} {field} values',
+                'wrong length',
             )
         array = np.asarray(values, dtype=float)[self._indices(msg.name)]
         if not np.all(np.isfinite(array)):
             raise ConversionError(
-                f'JointState {field} is not finite for {list(self.joint_names)}: {array.tolist()}'
+                f'JointState {field} is not finite for {list(self.joint_names)}: {array.tolist()}',
+                'not finite',
             )
         return array
 

@@ -38,6 +38,24 @@ def test_missing_joint_is_an_error_naming_it():
         JointStateReader(['joint1', 'joint2']).positions(joint_state_msg(['joint1'], [1.0]))
 
 
+def test_a_joint_named_twice_is_refused_and_each_fault_has_a_reason():
+    reader = JointStateReader(['joint1', 'joint2'])
+    twice = joint_state_msg(['joint1', 'joint2', 'joint1'], [1.0, 2.0, 3.0])
+    with pytest.raises(ConversionError, match=r"\['joint1'\] more than once") as raised:
+        reader.positions(twice)
+    assert raised.value.reason == 'duplicated joint'
+    with pytest.raises(ConversionError) as raised:
+        reader.positions(joint_state_msg(['joint1'], [1.0]))
+    assert raised.value.reason == 'missing joint'
+    with pytest.raises(ConversionError) as raised:
+        reader.positions(joint_state_msg(['joint1', 'joint2'], [1.0, float('nan')]))
+    assert raised.value.reason == 'not finite'
+    ragged = joint_state_msg(['joint1', 'joint2'], [1.0, 2.0], velocity=[0.0])
+    with pytest.raises(ConversionError) as raised:
+        reader.velocities(ragged)
+    assert raised.value.reason == 'wrong length'
+
+
 def test_non_finite_and_ragged_messages_are_refused():
     reader = JointStateReader(['a', 'b'])
     with pytest.raises(ConversionError, match='not finite'):

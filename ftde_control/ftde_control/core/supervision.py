@@ -67,6 +67,9 @@ class SampleChecks:
 class SampleGate:
     """Accept or refuse each measurement before it reaches the law; count the refusals.
 
+    A zero stamp is an unset one and refused, unless the receiver's clock itself is within
+    ``max_future`` of zero: a simulation's first sample, at sim time 0.
+
     Args:
         checks: the bounds.
         n_joints: n.
@@ -118,7 +121,8 @@ class SampleGate:
             return RejectReason.NOT_FINITE
         if dq is not None and not np.all(np.isfinite(np.asarray(dq, dtype=float))):
             return RejectReason.NOT_FINITE
-        if stamp == 0.0:
+        if stamp == 0.0 and not (math.isfinite(now) and abs(now) <= self.checks.max_future):
+            # an unset stamp; but at a simulation's start (sim time 0) 0 is the true time
             return RejectReason.STAMP_ZERO
         if math.isfinite(now) and stamp > now + self.checks.max_future:
             return RejectReason.STAMP_FUTURE

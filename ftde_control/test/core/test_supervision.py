@@ -74,6 +74,13 @@ def test_reset_lets_a_clock_that_jumped_back_start_afresh():
     assert 'stamp backwards 1' in sample_gate.summary() and 'accepted 2' in sample_gate.summary()
 
 
+def test_a_zero_stamp_is_the_true_time_only_at_a_simulations_start():
+    """Sim time starts at 0, so a simulator's first sample is stamped 0; a wall clock's is not."""
+    assert gate().check(0.0, [0.0, 0.0], now=0.0) is None  # sim time 0, before the first /clock
+    assert gate().check(0.0, [0.0, 0.0], now=0.4) is None
+    assert gate().check(0.0, [0.0, 0.0], now=1.7e9) is RejectReason.STAMP_ZERO
+
+
 def test_checks_are_validated():
     with pytest.raises(ParameterError, match='max_joint_speed'):
         SampleChecks(max_joint_speed=0.0)
