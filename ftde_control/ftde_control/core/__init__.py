@@ -44,7 +44,7 @@ from .references import (
     TrajectoryReference,
     paper_reference,
 )
-from .sig import sig, sig_derivative
+from .sig import sig, sig_derivative, sig_derivative_float, sig_float
 from .stability import (
     configuration_grid,
     observer_tde_error_matrix,
@@ -86,6 +86,8 @@ __all__ = [
     'paper_reference',
     'sig',
     'sig_derivative',
+    'sig_float',
+    'sig_derivative_float',
     'configuration_grid',
     'observer_tde_error_matrix',
     'observer_tde_spectral_radius',

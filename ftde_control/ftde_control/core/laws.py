@@ -41,7 +41,7 @@ from .linalg import ConstantMatrix, FloatArray, Floats
 from .models import RigidBodyModel
 from .observer import HighGainObserver
 from .params import EffortLimits, FidcGains, FtHinfGains, ObserverGains, PdGains, TdeParams
-from .sig import sig, sig_derivative
+from .sig import sig_derivative_float, sig_float
 from .stability import observer_tde_spectral_radius
 from .tde import TimeDelayEstimator
 
@@ -55,8 +55,9 @@ class FtHinfLaw:
 
     The gains are diagonal, so the law is decoupled per joint; it is written on Python
     floats because for n ≲ 10 numpy's per-call overhead would cost ~6× more than the math.
-    This is the fast path of :func:`ft_hinf_acceleration`, the vectorized definition built from
-    :func:`~.sig.sig` and :func:`~.sig.sig_derivative`; test_laws.py holds the two equal.
+    This is the one definition of v: it is composed of the float kernels
+    :func:`~.sig.sig_float` and :func:`~.sig.sig_derivative_float` (eq. 20), and
+    :func:`ft_hinf_acceleration` evaluates it on arrays.
     """
 
     def __init__(self, gains: FtHinfGains) -> None:
@@ -64,7 +65,7 @@ class FtHinfLaw:
         self._per_joint: List[Tuple[float, float, float]] = list(
             zip(gains.l0.tolist(), gains.l1.tolist(), gains.l2.tolist())
         )
-        self._constants = (gains.xi, gains.xi - 1.0, gains.zeta, gains.delta, gains.eta_gain)
+        self._constants = (gains.xi, gains.zeta, gains.delta, gains.eta_gain)
 
     def __call__(self, x1: Sequence[float], x2: Sequence[float]) -> Floats:
         """V for x1 = q − q_d (n floats, rad) and x2 ≈ q̇ − q̇_d (rad/s); n floats, rad/s²."""
@@ -88,8 +89,8 @@ class FtHinfLaw:
         ``dq`` is the measured q̇ (eq. 12) or the observer's estimate (eq. 22), rad/s;
         ``w_hat`` is the TDE estimate, rad/s². One pass over the joints: the law's hot path.
         """
-        xi, xi_minus_one, zeta, delta, eta_gain = self._constants
-        copysign = math.copysign
+        xi, zeta, delta, eta_gain = self._constants
+        sig, sig_derivative = sig_float, sig_derivative_float  # local names: read once per step
         bracket = []
         for position, reference, reference_speed, reference_acceleration, speed, w, (
             l0,
@@ -97,40 +98,45 @@ class FtHinfLaw:
             l2,
         ) in zip(q, q_ref, dq_ref, ddq_ref, dq, w_hat, self._per_joint):
             e1 = position - reference  # x1
-            e2 = speed - reference_speed  # x2
-            magnitude = abs(e1)
-            eta1 = e2 + l0 * e1 + l1 * copysign(magnitude**xi, e1)  # η1 = x2 − ρ1(x1)
-            sig_slope = xi * (magnitude if magnitude >= zeta else delta) ** xi_minus_one  # (20)
-            rho1_dot = -l0 * e2 - l1 * sig_slope * e2
-            v = -l2 * copysign(abs(eta1) ** xi, eta1) - e1 - eta_gain * eta1 + rho1_dot  # (11)
-            bracket.append(reference_acceleration + v - w)
+            e2 = speed - reference_speed  # x2 = ẋ1
+            eta1 = e2 + l0 * e1 + l1 * sig(e1, xi)  # η1 = x2 − ρ1(x1), (8)
+            # q̈_d + v − ŵ, v = ρ2(η1) − x1 − (1/(2γ²) + λ2²/2) η1 + ρ̇1 (11) with ρ2 of (9) and
+            # ρ̇1 = −L0 x2 − L1 [Sig^ξ(x1)]' (20), summed in one expression (no temporaries)
+            bracket.append(
+                reference_acceleration
+                - l2 * sig(eta1, xi)
+                - e1
+                - eta_gain * eta1
+                - l0 * e2
+                - l1 * sig_derivative(e1, e2, xi, zeta, delta)
+                - w
+            )
         return bracket
 
 
 def ft_hinf_acceleration(gains: FtHinfGains, x1: ArrayLike, x2: ArrayLike) -> FloatArray:
-    """Evaluate the virtual control v of eq. (11), vectorized: the definition of the law.
+    """Evaluate the virtual control v of eq. (11) on arrays, e.g. a run's records (offline).
 
-    Composed from the building blocks :func:`~.sig.sig` and :func:`~.sig.sig_derivative`
-    (eq. 20). The controllers evaluate the same v joint by joint on floats
-    (:class:`FtHinfLaw`), and test_laws.py holds the two equal.
+    The controllers' own :class:`FtHinfLaw` applied to each sample: one definition of v.
 
     Args:
         gains: the FT-H∞ gains (n joints).
         x1: ``q − q_d``, shape (..., n), rad (a leading axis may hold samples).
-        x2: ``q̇ − q̇_d``, the shape of x1, rad/s.
+        x2: ``q̇ − q̇_d``, broadcastable to the shape of x1, rad/s.
 
     Returns:
-        v, the shape of x1, rad/s².
+        v, the broadcast shape (..., n), rad/s².
+
+    Raises:
+        InputError: the last axis is not n long.
     """
-    x1 = np.asarray(x1, dtype=float)
-    x2 = np.asarray(x2, dtype=float)
-    xi = gains.xi
-    rho1 = -gains.l0 * x1 - gains.l1 * sig(x1, xi)  # virtual control ρ1 of (8)
-    eta1 = x2 - rho1  # (8)
-    # ρ̇1 with ẋ1 = x2 and the singularity-free derivative of Sig (20)
-    rho1_dot = -gains.l0 * x2 - gains.l1 * sig_derivative(x1, x2, xi, gains.zeta, gains.delta)
-    rho2 = -gains.l2 * sig(eta1, xi)  # (9)
-    v: FloatArray = rho2 - x1 - gains.eta_gain * eta1 + rho1_dot  # (11)
+    x1, x2 = np.broadcast_arrays(np.asarray(x1, dtype=float), np.asarray(x2, dtype=float))
+    n = gains.n_joints
+    if x1.shape[-1:] != (n,):
+        raise InputError(f'x1 and x2 must have shape (..., {n}), got {x1.shape}')
+    law = FtHinfLaw(gains)
+    rows = zip(x1.reshape(-1, n).tolist(), x2.reshape(-1, n).tolist())
+    v: FloatArray = np.array([law(a, b) for a, b in rows], dtype=float).reshape(x1.shape)
     return v
 
 
@@ -643,7 +649,7 @@ class FidcController(Controller):
     """FIDC, the finite-time inverse-dynamics baseline of eq. (24) (Su & Zheng 2011).
 
     ``τ = M0(q) [q̈_d − kp Sig^β1(e) − kd Sig^β2(ė)] + C0(q, q̇) q̇ + G0(q)`` on a nominal model;
-    state feedback (needs ``dq``). Sig is inlined on floats (:func:`~.sig.sig` defines it).
+    state feedback (needs ``dq``). Sig is :func:`~.sig.sig_float`, called per joint.
     """
 
     name = 'fidc'
@@ -675,9 +681,9 @@ class FidcController(Controller):
         applied_torque: Optional[Sequence[float]],
     ) -> Tuple[Floats, Floats]:
         assert dq is not None  # needs_velocity: _advance refused a step without it
-        beta1, beta2, copysign = self.gains.beta1, self.gains.beta2, math.copysign
-        acceleration = [
-            dd - kp * copysign(abs(e) ** beta1, e) - kd * copysign(abs(de) ** beta2, de)
+        beta1, beta2, sig = self.gains.beta1, self.gains.beta2, sig_float
+        acceleration = [  # the bracket of (24)
+            dd - kp * sig(e, beta1) - kd * sig(de, beta2)
             for e, de, dd, (kp, kd) in zip(
                 _difference(q, q_ref), _difference(dq, dq_ref), ddq_ref, self._gains
             )

@@ -231,31 +231,38 @@ _FOUR_JOINT_GAINS = dict(
 )
 
 
-def test_the_per_joint_fast_path_is_the_definition_composed_of_sig_and_sig_derivative():
-    """FtHinfLaw inlines Sig and eq. (20) on floats; ft_hinf_acceleration is built from them."""
+def _eq11_from_the_array_building_blocks(gains, x1, x2):
+    """V of eq. (11) written with the array forms sig and sig_derivative, term by term."""
+    rho1 = -gains.l0 * x1 - gains.l1 * sig(x1, gains.xi)  # (8)
+    eta1 = x2 - rho1
+    rho1_dot = -gains.l0 * x2 - gains.l1 * sig_derivative(
+        x1, x2, gains.xi, gains.zeta, gains.delta
+    )  # (20)
+    return -gains.l2 * sig(eta1, gains.xi) - x1 - gains.eta_gain * eta1 + rho1_dot
+
+
+def test_the_law_is_eq_11_composed_of_sig_and_sig_derivative():
+    """FtHinfLaw (and ft_hinf_acceleration, which applies it) against the paper's composition."""
     gains = FtHinfGains(4, **_FOUR_JOINT_GAINS)
     law = FtHinfLaw(gains)
     rng = np.random.default_rng(7)
     samples = [(rng.normal(scale=scale, size=4), rng.normal(size=4)) for scale in (1e-5, 1e-3, 1)]
     # on and either side of the band edge |x1| = ζ of eq. (20), and at x1 = 0
     samples.append((np.array([1e-3, -1e-3, np.nextafter(1e-3, 0.0), 0.0]), np.ones(4)))
+    samples.append((np.array([0.3, -2e-4, 1e-3, 0.0]), np.array([-1.0, 0.5, 2.0, 0.1])))
     for x1, x2 in samples:
-        np.testing.assert_allclose(
-            law(x1.tolist(), x2.tolist()),
-            ft_hinf_acceleration(gains, x1, x2),
-            rtol=1e-12,
-            atol=1e-12,
-        )
+        expected = _eq11_from_the_array_building_blocks(gains, x1, x2)
+        np.testing.assert_allclose(law(x1.tolist(), x2.tolist()), expected, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(ft_hinf_acceleration(gains, x1, x2), expected, rtol=1e-12)
 
 
-def test_ft_hinf_acceleration_is_the_composition_of_the_building_blocks():
-    gains = FtHinfGains(4, **_FOUR_JOINT_GAINS)
-    x1, x2 = np.array([0.3, -2e-4, 1e-3, 0.0]), np.array([-1.0, 0.5, 2.0, 0.1])
-    rho1 = -gains.l0 * x1 - gains.l1 * sig(x1, gains.xi)
-    eta1 = x2 - rho1
-    rho1_dot = -gains.l0 * x2 - gains.l1 * sig_derivative(x1, x2, gains.xi, 1e-3, 2e-3)
-    expected = -gains.l2 * sig(eta1, gains.xi) - x1 - gains.eta_gain * eta1 + rho1_dot
-    np.testing.assert_array_equal(ft_hinf_acceleration(gains, x1, x2), expected)
+def test_ft_hinf_acceleration_checks_the_joint_axis():
+    with pytest.raises(InputError, match=r'\(\.\.\., 2\)'):
+        ft_hinf_acceleration(FtHinfGains(2), np.zeros(3), np.zeros(3))
+    # x2 broadcasts against x1
+    np.testing.assert_array_equal(
+        ft_hinf_acceleration(FtHinfGains(2), np.zeros((5, 2)), 0.0), np.zeros((5, 2))
+    )
 
 
 def test_ft_hinf_acceleration_evaluates_a_whole_record_at_once():
