@@ -18,6 +18,12 @@ and last the torque-side input (``applied_torque``, or the TDE estimate ``w_hat`
     _compute(dt, q, *, q_ref, dq_ref, ddq_ref, dq, applied_torque)
     OuterLoop.command(q, *, q_ref, dq_ref, ddq_ref, dq, w_hat)  # FtHinfLaw, PdLaw
 
+So do the building blocks the laws are made of, with the period first::
+
+    TimeDelayEstimator.propose_from_velocity(dt, *, velocity, previous_velocity,
+                                             applied_torque=None)
+    HighGainObserver.propose(dt, q, *, u)
+
 Times are in s, positions in rad, velocities in rad/s, accelerations in rad/s², torques
 in N·m; vectors have shape (n,). The period used by a step is the measured ``t`` minus
 the ``t`` of the previous call, never a nominal one. The first step may be at the reset
@@ -514,7 +520,12 @@ class _TdeController(Controller):
     ) -> Tuple[Floats, Tuple[Floats, Floats]]:
         assert dq is not None  # needs_velocity: _advance refused a step without it
         if dt > 0.0 and self._has_history:
-            w_hat = self.tde.propose_from_velocity(dq, self._previous_velocity, dt, applied_torque)
+            w_hat = self.tde.propose_from_velocity(
+                dt,
+                velocity=dq,
+                previous_velocity=self._previous_velocity,
+                applied_torque=applied_torque,
+            )
         else:
             w_hat = self.tde.estimate_list
         bracket = self._command(q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=dq, w_hat=w_hat)
@@ -620,11 +631,16 @@ class FtTdeObController(Controller):
                 if applied_torque is None
                 else [a + w for a, w in zip(tde.normalize(applied_torque), tde.estimate_list)]
             )
-            position, velocity = observer.propose(q, observer_input, dt)
+            position, velocity = observer.propose(dt, q, u=observer_input)
         else:
             position, velocity = observer.position_list, observer.velocity_list
         if dt > 0.0 and self._has_history:
-            w_hat = tde.propose_from_velocity(velocity, observer.velocity_list, dt, applied_torque)
+            w_hat = tde.propose_from_velocity(
+                dt,
+                velocity=velocity,
+                previous_velocity=observer.velocity_list,
+                applied_torque=applied_torque,
+            )
         else:
             w_hat = tde.estimate_list
         bracket = self._law.command(  # (22): the law on the observed velocity

@@ -129,11 +129,18 @@ class HighGainObserver:
         return np.array(self.velocity_list)
 
     def propose(
-        self, q: Sequence[float], u: Sequence[float], dt: float
+        self, dt: float, q: Sequence[float], *, u: Sequence[float]
     ) -> Tuple[List[float], List[float]]:
-        """Predict over ``dt`` (s) under ``u`` (n, rad/s², held), then correct with ``q`` (n, rad).
+        """Predict over ``dt`` under ``u``, then correct with the measured ``q`` (eq. 21).
 
         Pure: the estimate changes only on :meth:`accept`, so a failed step loses nothing.
+        As in :meth:`~ftde_control.core.laws.Controller.step`, the time and the measured
+        position are positional and the other vector is keyword-only.
+
+        Args:
+            dt: the period since the last estimate, > 0, s.
+            q: measured position q_k, n floats, rad.
+            u: the input ``M̄⁻¹τ + ŵ`` held over the period, n floats, rad/s².
 
         Returns:
             (position estimate, n floats in rad; velocity estimate, n floats in rad/s).

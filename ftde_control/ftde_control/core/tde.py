@@ -55,18 +55,26 @@ class TimeDelayEstimator:
 
     def propose_from_velocity(
         self,
+        dt: float,
+        *,
         velocity: Sequence[float],
         previous_velocity: Sequence[float],
-        dt: float,
         applied_torque: Optional[Sequence[float]] = None,
     ) -> Floats:
-        """Propose ŵ from the velocities (n, rad/s) at both ends of the last ``dt`` s.
+        """Propose ŵ from the velocities at both ends of the last ``dt`` s.
 
         Eq. (5, corrected) with the mean acceleration ``ā = (q̇_k − q̇_{k−1}) / dt``:
-        ``ŵ_k = ā − M̄⁻¹τ_{k−1}``, low-passed if T_w > 0. ``applied_torque`` (n, N·m) is the
-        torque that acted over that period if it was measured; by default, the one committed
-        by the last :meth:`accept`. Pure: nothing changes until :meth:`accept`, so a step
-        that fails loses nothing.
+        ``ŵ_k = ā − M̄⁻¹τ_{k−1}``, low-passed if T_w > 0. Pure: nothing changes until
+        :meth:`accept`, so a step that fails loses nothing. The vectors are keyword-only,
+        as in :meth:`~ftde_control.core.laws.Controller.step`: the two velocities cannot
+        trade places unnoticed.
+
+        Args:
+            dt: the period L = t_k − t_{k−1} > 0, s.
+            velocity: q̇_k at its end, n floats, rad/s.
+            previous_velocity: q̇_{k−1} at its start, n floats, rad/s.
+            applied_torque: the torque τ_{k−1} (n, N·m) that acted over the period if it was
+                measured; by default, the one committed by the last :meth:`accept`.
 
         Returns:
             ŵ, n floats, rad/s².

@@ -32,7 +32,7 @@ def _track_sine(rate_hz, gains=ObserverGains(), duration=0.5, input_known=True):
             if input_known
             else np.zeros(1)
         )
-        position, velocity = observer.propose(np.array([math.sin(omega * t)]), u, dt)
+        position, velocity = observer.propose(dt, np.array([math.sin(omega * t)]), u=u)
         observer.accept(position, velocity)
         errors.append(abs(velocity[0] - omega * math.cos(omega * t)))
     return np.array(errors)
@@ -115,9 +115,11 @@ def test_error_matrix_predicts_simulated_loop():
         q, v = q + dt * v + 0.5 * dt * dt * (u_known + w), v + dt * (u_known + w)
         previous_velocity = observer.velocity
         position, velocity = observer.propose(
-            np.array([q]), np.array([u_known]) + estimator.estimate, dt
+            dt, np.array([q]), u=np.array([u_known]) + estimator.estimate
         )
-        w_hat = estimator.propose_from_velocity(velocity, previous_velocity, dt)
+        w_hat = estimator.propose_from_velocity(
+            dt, velocity=velocity, previous_velocity=previous_velocity
+        )
         observer.accept(position, velocity)
         estimator.accept(w_hat, np.array([u_known]))
         error = matrix @ error
@@ -138,9 +140,17 @@ def test_cached_gains_are_the_gains_of_each_measured_period():
     for t_previous, t in zip(times, times[1:]):
         dt = t - t_previous
         q = [math.sin(t)]
-        position, velocity = cached.propose(q, [0.0], dt)
+        position, velocity = cached.propose(dt, q, u=[0.0])
         cached.accept(position, velocity)
         fresh._gains_by_period.clear()  # recompute every time
-        assert (position, velocity) == fresh.propose(q, [0.0], dt)
+        assert (position, velocity) == fresh.propose(dt, q, u=[0.0])
         fresh.accept(position, velocity)
     assert len(cached._gains_by_period) <= 64
+
+
+def test_the_input_is_keyword_only():
+    """The measured position and the input (both (n,)) cannot trade places unnoticed."""
+    observer = HighGainObserver(ObserverGains(), 1)
+    with pytest.raises(TypeError):
+        observer.propose(1e-3, [0.0], [1.0])
+    assert observer.propose(1e-3, [0.0], u=[0.0]) == ([0.0], [0.0])

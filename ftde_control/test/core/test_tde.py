@@ -17,7 +17,12 @@ from ftde_control.core import TdeParams, TimeDelayEstimator
 def _mean(estimator, mean_acceleration, dt, applied_torque=None):
     """Propose ŵ for a mean acceleration (n, rad/s²) over dt: velocities 0 and a·dt."""
     velocity = [a * dt for a in mean_acceleration]
-    return estimator.propose_from_velocity(velocity, [0.0] * len(velocity), dt, applied_torque)
+    return estimator.propose_from_velocity(
+        dt,
+        velocity=velocity,
+        previous_velocity=[0.0] * len(velocity),
+        applied_torque=applied_torque,
+    )
 
 
 def test_estimate_is_mean_acceleration_minus_normalized_previous_torque():
@@ -53,7 +58,9 @@ def test_constant_uncertainty_is_recovered_exactly_on_a_linear_plant():
     for _ in range(5):
         acceleration = np.linalg.solve(mass, torque + d)
         new_velocity = velocity + dt * acceleration
-        w_hat = estimator.propose_from_velocity(new_velocity.tolist(), velocity.tolist(), dt)
+        w_hat = estimator.propose_from_velocity(
+            dt, velocity=new_velocity.tolist(), previous_velocity=velocity.tolist()
+        )
         estimator.accept(w_hat, torque)
         velocity = new_velocity
     np.testing.assert_allclose(
@@ -91,7 +98,22 @@ def test_the_estimate_is_eq_5_on_the_mean_acceleration_of_two_velocities(time_co
         torque = np.array([2.0, 4.0] if applied is None else applied)
         raw = (velocity - previous) / dt - np.linalg.solve(inertia_bar, torque)
         np.testing.assert_allclose(
-            estimator.propose_from_velocity(velocity.tolist(), previous.tolist(), dt, applied),
+            estimator.propose_from_velocity(
+                dt,
+                velocity=velocity.tolist(),
+                previous_velocity=previous.tolist(),
+                applied_torque=applied,
+            ),
             previous_estimate + beta * (raw - previous_estimate),
             rtol=1e-13,
         )
+
+
+def test_the_velocities_are_keyword_only():
+    """Two (n,) velocities cannot trade places unnoticed: positional vectors are refused."""
+    estimator = TimeDelayEstimator(TdeParams(1, inertia_bar=1.0))
+    with pytest.raises(TypeError):
+        estimator.propose_from_velocity(1e-3, [1.0], [0.0])
+    assert estimator.propose_from_velocity(1e-3, previous_velocity=[0.0], velocity=[1e-3]) == [
+        pytest.approx(1.0)
+    ]
