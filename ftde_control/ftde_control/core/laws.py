@@ -51,6 +51,8 @@ from .sig import sig_derivative_float, sig_float
 from .stability import observer_tde_spectral_radius
 from .tde import TimeDelayEstimator
 
+_FLOAT64 = np.dtype(np.float64)
+
 
 class FtHinfLaw:
     """The virtual control v of eq. (11), evaluated joint by joint.
@@ -410,8 +412,10 @@ class Controller(ABC):
 
     def _vector(self, name: str, value: ArrayLike) -> Floats:
         """Check an (n,) vector and return it as n floats."""
-        if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == self._shape:
-            floats: Floats = value.tolist()  # the common case, checked without a conversion
+        # the common case, checked without a conversion; `is` (not ==) on the shared dtype of
+        # native float64 arrays saves ~70 ns a vector, others take the converting path below
+        if type(value) is np.ndarray and value.dtype is _FLOAT64 and value.shape == self._shape:
+            floats: Floats = value.tolist()
             return floats
         array = np.asarray(value, dtype=float)
         if array.shape != self._shape:

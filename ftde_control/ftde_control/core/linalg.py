@@ -51,6 +51,8 @@ class ConstantMatrix:
         self._rows: Optional[List[Floats]] = (
             self.array.tolist() if len(self.array) < _NUMPY_FROM_SIZE else None
         )
+        # the bound method: ~0.2 µs less per product than np.dot, which dispatches first
+        self._dot = self.array.dot
 
     def apply(self, vector: Sequence[float]) -> Floats:
         """``matrix @ vector`` (n floats) as a list of n floats."""
@@ -58,5 +60,5 @@ class ConstantMatrix:
             return [d * v for d, v in zip(self._diagonal, vector)]
         if self._rows is not None:
             return [sum(map(operator.mul, row, vector)) for row in self._rows]
-        product: Floats = np.dot(self.array, vector).tolist()
+        product: Floats = self._dot(vector).tolist()
         return product

@@ -435,3 +435,16 @@ def test_fidc_uses_a_models_inverse_dynamics_and_agrees_with_composing_m_c_g():
             rtol=1e-13,
             atol=1e-12,
         )
+
+
+@pytest.mark.parametrize('dtype', ['>f8', np.float32, np.int64])
+def test_arrays_of_other_dtypes_give_the_torque_of_float64(dtype):
+    """The checked fast path is for native float64; byte-swapped, float32, int arrays convert."""
+    vectors = dict(q_ref=np.array([1.0, -2.0]), dq_ref=np.array([0.0, 1.0]), ddq_ref=np.zeros(2))
+    torques = []
+    for convert in (lambda a: a, lambda a: a.astype(dtype)):
+        controller = make_controller('ft_tde', 2)
+        controller.reset(0.0, np.zeros(2))
+        converted = {key: convert(value) for key, value in vectors.items()}
+        torques.append(controller.step(0.0, convert(np.zeros(2)), **converted, dq=np.zeros(2)))
+    np.testing.assert_array_equal(torques[0], torques[1])
