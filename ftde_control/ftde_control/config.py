@@ -21,9 +21,10 @@ parameter that is not set (``None``) means the library default (``inertia_bar``,
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Dict, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Iterable, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -54,6 +55,38 @@ REFERENCE_PARAMETERS: Dict[str, Tuple[str, ...]] = {
     'topic': (),
 }
 _COMMON = ('law', 'joints', 'rate_hz', 'effort_limits', 'feedback_timeout', 'use_measured_effort')
+_FT = ('xi', 'l0', 'l1', 'l2', 'gamma', 'lambda1', 'lambda2', 'zeta', 'delta')
+#: the library's names for what each law parameter group sets (make_controller's keywords and
+#: the parameter dataclasses' fields, as its error messages spell them) -> the ROS parameter
+LIBRARY_NAMES: Dict[str, Dict[str, str]] = {
+    'common': {'n_joints': 'joints', 'effort_limits': 'effort_limits'},
+    'inertia_bar': {'inertia_bar': 'inertia_bar'},
+    'tde': {
+        'tde_filter_time_constant': 'tde.filter_time_constant',
+        'filter_time_constant': 'tde.filter_time_constant',
+    },
+    'ft': {key: f'ft.{key}' for key in _FT},
+    # design_period is 1/rate_hz: the observer/TDE loop is checked at the rate it runs
+    'observer': {
+        'h1': 'observer.h1',
+        'h2': 'observer.h2',
+        'epsilon': 'observer.epsilon',
+        'design_period': 'rate_hz',
+    },
+    'fidc': {key: f'fidc.{key}' for key in ('kp', 'kd', 'beta1', 'beta2')},
+    'tdc': {key: f'tdc.{key}' for key in ('kp', 'kd')},
+}
+#: the same for the references' arguments and fields, by reference type
+REFERENCE_LIBRARY_NAMES: Dict[str, Dict[str, str]] = {
+    'sine': {key: f'reference.{key}' for key in ('amplitude', 'frequency_hz', 'offset', 'phase')},
+    'hold': {'position': 'reference.offset'},
+    'multisine': {
+        'amplitudes': 'reference.components_amplitude',
+        'frequencies_hz': 'reference.components_frequency_hz',
+        'offset': 'reference.offset',
+    },
+    'topic': {},
+}
 
 
 def used_parameters(law: str, reference_type: str) -> Tuple[str, ...]:
@@ -109,6 +142,28 @@ def inertia_bar_parameter(values, n: int) -> Optional[np.ndarray]:
     )
 
 
+def _naming_parameters(
+    error: ParameterError, names: Mapping[str, str], otherwise: Iterable[str]
+) -> ParameterError:
+    """Put the ROS parameters that a library error is about in front of its message.
+
+    Args:
+        error: raised by the library, its message naming the library's fields (``l0``, ...).
+        names: library name -> ROS parameter (:data:`LIBRARY_NAMES`, ...).
+        otherwise: the parameters to name if the message names none of ``names``.
+
+    Returns:
+        ``ParameterError('ft.l0, ft.lambda1: <the library's message>')``, in the order the
+        message names them.
+    """
+    message = str(error)
+    named: Dict[str, None] = {}  # ordered, without repeats
+    for word in re.findall(r'\w+', message):
+        if word in names:
+            named[names[word]] = None
+    return ParameterError(f'{", ".join(named or otherwise)}: {message}')
+
+
 def build_config(values: Mapping[str, Any]) -> ControllerConfig:
     """Validate parameter values (defaults filled in) and build the configuration.
 
@@ -118,8 +173,10 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
 
     Raises:
         ParameterError: any invalid value, with the parameter named. The schema checks
-            types and bounds; the law itself is built once here, so every error of the
-            library's validation (such as its theorem conditions) surfaces at configuration time.
+            types and bounds; the law and the reference are built once here, so every error of
+            the library's validation (such as its theorem conditions) surfaces at configuration
+            time, its message led by the ROS parameters involved (``ft.l0, ft.lambda1: min(l0)
+            = 0.1 violates ...``).
     """
     v = controller_schema().validate(values)
     law, reference_type = v['law'], v['reference.type']
@@ -148,7 +205,8 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
     if law == 'fidc':
         if n != 2:
             raise ParameterError(
-                'the fidc node law has a nominal model only for the two-link arm (2 joints)'
+                'law, joints: the fidc node law has a nominal model only for the two-link arm '
+                f'(2 joints), got {n} joints'
             )
         from .models.two_link import TABLE1_NOMINAL, TwoLinkModel
 
@@ -159,6 +217,30 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
             kwargs['beta2'] = v['fidc.beta2']
     if law == 'tdc':
         kwargs['kp'], kwargs['kd'] = _per_joint(v['tdc.kp'], n), _per_joint(v['tdc.kd'], n)
+    try:
+        reference = _reference(v, reference_type, n)
+    except ParameterError as error:
+        names = REFERENCE_LIBRARY_NAMES[reference_type]
+        raise _naming_parameters(error, names, sorted(set(names.values()))) from error
+    config = ControllerConfig(
+        law, joints, rate_hz, timeout, kwargs, v['use_measured_effort'], reference_type, reference
+    )
+    try:
+        config.make_controller()  # surfaces every validation error of the library now
+    except ParameterError as error:
+        names = {
+            key: name
+            for group in ('common',) + LAW_GROUPS[law]
+            for key, name in LIBRARY_NAMES[group].items()
+        }
+        raise _naming_parameters(error, names, ('law',)) from error
+    return config
+
+
+def _reference(
+    v: Mapping[str, Any], reference_type: str, n: int
+) -> Union[SineReference, HoldReference, MultiSineReference, None]:
+    """Build the reference generator of validated values (``None`` for ``topic``)."""
     offset = _per_joint(v['reference.offset'], n)
     reference: Union[SineReference, HoldReference, MultiSineReference, None]
     if reference_type == 'sine':
@@ -180,11 +262,7 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
         )
     else:
         reference = None
-    config = ControllerConfig(
-        law, joints, rate_hz, timeout, kwargs, v['use_measured_effort'], reference_type, reference
-    )
-    config.make_controller()  # surfaces every validation error of the library now
-    return config
+    return reference
 
 
 def controller_parameters(path: Path) -> Dict[str, object]:

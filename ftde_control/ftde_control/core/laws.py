@@ -598,9 +598,9 @@ class FtTdeObController(Controller):
         radius = observer_tde_spectral_radius(observer, tde.filter_time_constant, design_period)
         if radius >= 1.0:
             raise ParameterError(
-                f'observer/TDE loop is unstable at a period of {design_period} s (spectral '
+                f'observer/TDE loop is unstable at design_period = {design_period} s (spectral '
                 f'radius {radius:.4f}); increase tde_filter_time_constant (needs '
-                'h1*(T_w + period) > epsilon; see core/observer.py)'
+                'h1*(T_w + design_period) > epsilon; see core/observer.py)'
             )
         self.gains = gains
         self._law = FtHinfLaw(gains)

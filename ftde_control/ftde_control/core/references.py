@@ -154,7 +154,9 @@ class MultiSineReference:
         if np.any(frequencies < 0.0) or not np.all(
             np.isfinite(np.concatenate([amplitude_array, frequencies, phase_array]))
         ):
-            raise ParameterError('multi-sine components must be finite with frequencies >= 0')
+            raise ParameterError(
+                'amplitudes, frequencies_hz and phases must be finite, and frequencies_hz >= 0'
+            )
         _set(
             self,
             n_joints=n_joints,

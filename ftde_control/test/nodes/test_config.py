@@ -8,6 +8,11 @@ import numpy as np
 import pytest
 
 from ftde_control.config import (
+    LAW_GROUPS,
+    LIBRARY_NAMES,
+    REFERENCE_LIBRARY_NAMES,
+    REFERENCE_PARAMETERS,
+    _naming_parameters,
     build_config,
     controller_parameters,
     controller_schema,
@@ -141,3 +146,84 @@ def test_every_law_and_reference_the_schema_allows_is_built():
             config = build_config({'law': law, 'reference.type': reference})
             assert config.law == law and config.reference_type == reference
             assert set(used_parameters(law, reference)) <= set(schema.parameters)
+
+
+INF, NAN = float('inf'), float('nan')
+SINE = {'reference.type': 'sine'}
+
+
+@pytest.mark.parametrize(
+    'values, prefix',
+    [
+        # the law's parameters, by the library's field names (l0, lambda1, ...)
+        ({'ft.l0': [0.1]}, 'ft.l0, ft.lambda1: min(l0) = 0.1 violates the theorem condition'),
+        ({'ft.lambda1': 2.0}, 'ft.l0, ft.lambda1: min(l0) = 1.0 violates'),
+        ({'ft.l1': [INF]}, 'ft.l1: l1 must be finite'),
+        ({'ft.gamma': INF}, 'ft.gamma: gamma must be finite'),
+        ({'observer.epsilon': INF}, 'observer.epsilon: epsilon must be finite'),
+        (
+            {'tde.filter_time_constant': 0.0},
+            'rate_hz, tde.filter_time_constant, observer.h1, observer.epsilon: '
+            'observer/TDE loop is unstable at design_period = 0.001 s',
+        ),
+        (
+            {'tde.filter_time_constant': INF},
+            'tde.filter_time_constant: filter_time_constant must be finite',
+        ),
+        ({'inertia_bar': [1.0, 2.0, 3.0, 4.0]}, 'inertia_bar: inertia_bar must be symmetric'),
+        ({'joints': ['a', 'b', 'c']}, 'inertia_bar: inertia_bar (M̄) has a default only'),
+        ({'law': 'fidc', 'fidc.kp': [INF]}, 'fidc.kp: kp must be finite'),
+        ({'law': 'tdc', 'tdc.kd': [1.0, INF]}, 'tdc.kd: kd must be finite'),
+        ({'law': 'fidc', 'joints': ['a', 'b', 'c']}, 'law, joints: the fidc node law'),
+        # the reference's, by its argument names (amplitudes, frequencies_hz, position, ...)
+        (
+            {
+                'reference.type': 'multisine',
+                'reference.components_amplitude': [0.1, 0.2],
+                'reference.components_frequency_hz': [1.0],
+            },
+            'reference.components_amplitude, reference.components_frequency_hz: '
+            'amplitudes, frequencies_hz and phases must have the same, non-zero length',
+        ),
+        (
+            {'reference.type': 'multisine', 'reference.components_frequency_hz': [1.0, INF, 2.0]},
+            'reference.components_amplitude, reference.components_frequency_hz: '
+            'amplitudes, frequencies_hz and phases must be finite',
+        ),
+        ({'reference.type': 'multisine', 'reference.offset': [INF]}, 'reference.offset: offset'),
+        ({**SINE, 'reference.amplitude': [NAN]}, 'reference.amplitude: amplitude must be finite'),
+        ({**SINE, 'reference.frequency_hz': [INF]}, 'reference.frequency_hz: frequency_hz must'),
+        ({**SINE, 'reference.phase': [0.0, INF]}, 'reference.phase: phase must be finite'),
+        ({**SINE, 'reference.offset': [INF]}, 'reference.offset: offset must be finite'),
+        ({'reference.type': 'hold', 'reference.offset': [INF]}, 'reference.offset: position'),
+    ],
+)
+def test_library_errors_lead_with_the_ros_parameters(values, prefix):
+    with pytest.raises(ParameterError) as raised:
+        build_config(values)
+    message = str(raised.value)
+    assert message.startswith(prefix), message
+    cause = raised.value.__cause__
+    if cause is not None:  # the library's message is kept whole after the names
+        assert message.endswith(f': {cause}')
+
+
+def test_every_parameter_given_to_the_library_has_its_library_name():
+    """The maps from the library's names cover what the law groups and references read."""
+    schema = controller_schema()
+    for law, groups in LAW_GROUPS.items():
+        given = {'effort_limits'} | {
+            name for name in schema.parameters if name.split('.')[0] in groups
+        }
+        mapped = {ros for group in ('common',) + groups for ros in LIBRARY_NAMES[group].values()}
+        assert given <= mapped, (law, sorted(given - mapped))
+    for reference, names in REFERENCE_PARAMETERS.items():
+        mapped = set(REFERENCE_LIBRARY_NAMES[reference].values())
+        assert {f'reference.{name}' for name in names} <= mapped, reference
+
+
+def test_an_error_naming_no_known_field_is_led_by_the_fallback():
+    error = _naming_parameters(ParameterError('something else'), {'l0': 'ft.l0'}, ['law'])
+    assert str(error) == 'law: something else'
+    repeated = _naming_parameters(ParameterError('l0 and l0 again'), {'l0': 'ft.l0'}, ['law'])
+    assert str(repeated) == 'ft.l0: l0 and l0 again'
