@@ -63,11 +63,13 @@ class BagFormatError(BagError):
     """The content is not a usable rosbag2 MCAP bag: not MCAP, damaged, or missing a topic."""
 
 
-def qos_profiles_yaml(reliability: str = 'reliable', depth: int = 10) -> str:
+def qos_profiles_yaml(
+    reliability: str = 'reliable', depth: int = 10, history: str = 'keep_last'
+) -> str:
     """Return the ``offered_qos_profiles`` text rosbag2 stores for a publisher (one profile)."""
     infinite = {'sec': 9223372036, 'nsec': 854775807}
     profile = {
-        'history': 'keep_last',
+        'history': history,
         'depth': depth,
         'reliability': reliability,
         'durability': 'volatile',

@@ -1,55 +1,106 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""QoS profiles of ftde's topics.
+"""QoS profiles of ftde's topics, and why: nothing a recorder has not acknowledged is lost.
 
-Joint feedback and torque commands are RELIABLE with a short queue: in lockstep runs a
-lost message would stall the loop, and a real driver's joint_state_broadcaster offers
-RELIABLE too. /clock is published RELIABLE with depth 1: rclpy's time source subscribes
-BEST_EFFORT with depth 1, which a RELIABLE publisher serves, and so does a RELIABLE subscriber
-(the recorder's).
+Everything that feeds a recording is RELIABLE: a lost message would stall a lockstep loop,
+and a real driver's joint_state_broadcaster offers RELIABLE too. Reliability alone does not
+keep data, the writer's *history* does: a RELIABLE writer re-sends only what its history still
+holds, so a reader that stalls (a recorder swapped out, or stopped with SIGSTOP) loses every
+sample the writer dropped from its history before the reader acknowledged it. Measured with
+rmw_fastrtps (Fast DDS 2.14) on one machine, a reader stopped while a writer published at
+1 kHz:
+
+* KEEP_LAST(10) loses what exceeds the shared-memory transport's queue (~500 samples): a 2 s
+  stall lost 1490 of 3000. ``make demo`` lost 143 samples per topic in a 233 ms recorder stall.
+* KEEP_ALL loses nothing, but Fast DDS caps its history at 5000 samples (its default resource
+  limits); past that ``publish()`` blocks for 100 ms (``max_blocking_time``) and then raises
+  ``RCLError: cannot publish data``. A reader killed with SIGKILL counts as a stalled one until
+  its participant's lease runs out (~20 s): a KEEP_ALL writer is held up that long.
+* KEEP_LAST(depth) with a deep history never blocks and loses nothing of a stall shorter than
+  ``depth`` samples (10 000: 10 s at 1 kHz lost nothing of a 6 s stall); beyond, the oldest go.
+
+Hence two kinds of writers. Those that may wait — the simulator (:data:`STATE_QOS`,
+:data:`CLOCK_QOS`) — are KEEP_ALL and publish with :func:`publish_waiting`: in lockstep a
+stalled recorder slows the loop instead of losing data, for as long as it stalls. Those that
+must never wait for a recorder — the controller, which may drive a real arm, and the player —
+keep :data:`REPAIR_DEPTH` samples (:data:`COMMAND_QOS`, :data:`CONTROLLER_STATE_QOS`,
+:data:`PLAYBACK_QOS`). In lockstep the controller publishes one command and one state per
+simulated step, so its backlog toward a stalled recorder is the simulator's, which the
+simulator's KEEP_ALL history bounds at 5000: the controller loses nothing either.
+
+Readers: the recorder's (:data:`RECORDER_QOS`) is KEEP_ALL, so that a recorder whose Python
+thread falls behind its DDS threads acknowledges nothing it has not queued, and the writer
+keeps the rest. The controller needs only the newest joint state (:data:`FEEDBACK_QOS`, depth
+1): a KEEP_LAST reader acknowledges what it overwrites, so it never holds a writer back. rclpy's
+time source subscribes /clock BEST_EFFORT, depth 1, which a RELIABLE writer serves and which
+acknowledges nothing either.
 """
 
+from typing import Any, Callable
+
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-#: /joint_states and ground truth
-STATE_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=10,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)
-#: /effort_controller/commands
-COMMAND_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=10,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)
-#: /clock
-CLOCK_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=1,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)
-#: what the recorder subscribes with: reliable, deep enough for 1 kHz bursts
-RECORDER_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=1000,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)
+#: samples a writer that must never wait keeps for a reader that has not acknowledged them
+REPAIR_DEPTH = 10_000
+
+
+def _keep_all() -> QoSProfile:
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_ALL,
+        reliability=ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.VOLATILE,
+    )
+
+
+def _keep_last(depth: int) -> QoSProfile:
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST,
+        depth=depth,
+        reliability=ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.VOLATILE,
+    )
+
+
+#: /joint_states and ground truth as the simulator publishes them: waits for slow readers
+STATE_QOS = _keep_all()
+#: /clock as the simulator publishes it: waits for slow readers
+CLOCK_QOS = _keep_all()
+#: /effort_controller/commands (the controller's publisher, the simulator's subscription)
+COMMAND_QOS = _keep_last(REPAIR_DEPTH)
+#: ~/state of the controller: never waits, keeps REPAIR_DEPTH samples
+CONTROLLER_STATE_QOS = _keep_last(REPAIR_DEPTH)
+#: the controller's /joint_states subscription: the newest state is the one that matters
+FEEDBACK_QOS = _keep_last(1)
+#: what the recorder subscribes with: acknowledges only what it has queued
+RECORDER_QOS = _keep_all()
+#: what the player publishes a bag with: never waits, keeps REPAIR_DEPTH samples
+PLAYBACK_QOS = _keep_last(REPAIR_DEPTH)
 #: /diagnostics: what diagnostic_updater publishes with (the default, reliable, depth 10)
-DIAGNOSTICS_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=10,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)
+DIAGNOSTICS_QOS = _keep_last(10)
 #: ~/reference: trajectories are rare and each one matters, so reliable
-REFERENCE_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=10,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)
+REFERENCE_QOS = _keep_last(10)
+
+
+def publish_waiting(
+    publisher: Publisher, msg: Any, keep_waiting: Callable[[], bool], on_wait=None
+) -> None:
+    """Publish ``msg`` on a KEEP_ALL writer, waiting while a reader holds its history full.
+
+    Fast DDS gives up a ``publish()`` after 100 ms with a full KEEP_ALL history (see above);
+    this tries again while ``keep_waiting()`` (e.g. the context is still valid), calling
+    ``on_wait()`` before each new try.
+
+    Raises:
+        RCLError: publishing failed and ``keep_waiting()`` is false.
+    """
+    while True:
+        try:
+            publisher.publish(msg)
+            return
+        except _rclpy.RCLError:
+            if not keep_waiting():
+                raise
+            if on_wait is not None:
+                on_wait()

@@ -45,7 +45,7 @@ from ftde_msgs_py.conversions import (
     torque_from_msg,
 )
 from ftde_msgs_py.layouts import GROUND_TRUTH_LAYOUT
-from ftde_msgs_py.qos import CLOCK_QOS, COMMAND_QOS, STATE_QOS
+from ftde_msgs_py.qos import CLOCK_QOS, COMMAND_QOS, STATE_QOS, publish_waiting
 
 from .parameters import arm_sim_schema
 from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, PybulletArm, TwoLinkPlant
@@ -165,10 +165,11 @@ class ArmSimNode(Node):
             self.get_logger().error(f'simulation stopped: {error}')
             self.finished = True
             return
-        self._truth_pub.publish(
+        self._send(
+            self._truth_pub,
             GROUND_TRUTH_LAYOUT.message(
                 self.joint_names, t, {'ddq': acceleration, 'tau_d': disturbance, 'tau': torque}
-            )
+            ),
         )
         self.steps += 1
         self._publish()
@@ -177,11 +178,25 @@ class ArmSimNode(Node):
 
     def _publish(self) -> None:
         stamp = seconds_to_time(self.plant.time)
-        self._clock_pub.publish(Clock(clock=stamp))
-        self._state_pub.publish(
+        self._send(self._clock_pub, Clock(clock=stamp))
+        self._send(
+            self._state_pub,
             joint_state_msg(
                 self.joint_names, self.plant.position, self.plant.velocity, self._applied, stamp
-            )
+            ),
+        )
+
+    def _send(self, publisher, msg) -> None:
+        # KEEP_ALL (ftde_msgs_py.qos): a reader that has not acknowledged 5000 samples, e.g. a
+        # stalled recorder, makes this wait (the loop slows) rather than lose what it has not got
+        publish_waiting(
+            publisher,
+            msg,
+            self.context.ok,
+            lambda: self.get_logger().warn(
+                f'waiting for a subscriber of {publisher.topic_name} to catch up (a recorder?)',
+                throttle_duration_sec=5.0,
+            ),
         )
 
 

@@ -50,7 +50,13 @@ from ftde_msgs_py.conversions import (
     trajectory_arrays,
 )
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
-from ftde_msgs_py.qos import COMMAND_QOS, DIAGNOSTICS_QOS, REFERENCE_QOS, STATE_QOS
+from ftde_msgs_py.qos import (
+    COMMAND_QOS,
+    CONTROLLER_STATE_QOS,
+    DIAGNOSTICS_QOS,
+    FEEDBACK_QOS,
+    REFERENCE_QOS,
+)
 
 from ..config import ControllerConfig, build_config, controller_schema
 from ..core.errors import FtdeError
@@ -82,7 +88,7 @@ class ControllerNode(Node):
             qos_overriding_options=overridable,
         )
         self._state_pub = self.create_publisher(
-            Float64MultiArray, topics.CONTROLLER_STATE, STATE_QOS
+            Float64MultiArray, topics.CONTROLLER_STATE, CONTROLLER_STATE_QOS
         )
         self._diagnostics_pub = self.create_publisher(
             DiagnosticArray, topics.DIAGNOSTICS, DIAGNOSTICS_QOS
@@ -91,7 +97,7 @@ class ControllerNode(Node):
             JointState,
             topics.JOINT_STATES,
             self._on_joint_state,
-            STATE_QOS,
+            FEEDBACK_QOS,
             qos_overriding_options=overridable,
         )
         self.create_subscription(

@@ -31,7 +31,7 @@ from rosgraph_msgs.msg import Clock
 
 from ftde_msgs_py import topics as default_topics
 from ftde_msgs_py.bag import BagError, BagFormatError, read_messages, topic_types
-from ftde_msgs_py.qos import CLOCK_QOS, RECORDER_QOS
+from ftde_msgs_py.qos import PLAYBACK_QOS
 
 from ..parameters import node_schema
 from . import init_with_stop_signals
@@ -83,7 +83,7 @@ class PlayerNode(Node):
                 self.get_logger().warn(f'{text}: left out')
                 unknown.append(topic)
                 continue
-            self._topic_publishers[topic] = self.create_publisher(message_type, topic, RECORDER_QOS)
+            self._topic_publishers[topic] = self.create_publisher(message_type, topic, PLAYBACK_QOS)
         if not self._topic_publishers:
             raise BagFormatError(
                 f'{self.bag} has none of the topics {self.selected or "(any)"}'
@@ -91,7 +91,7 @@ class PlayerNode(Node):
             )
         types = {topic: types[topic] for topic in self._topic_publishers}
         self._clock_publisher = (  # not _clock: that is Node's own (get_clock())
-            self.create_publisher(Clock, default_topics.CLOCK, CLOCK_QOS)
+            self.create_publisher(Clock, default_topics.CLOCK, PLAYBACK_QOS)
             if self.publish_clock
             else None
         )

@@ -90,7 +90,7 @@ class RecorderNode(Node):
             self.get_logger().error(f'cannot record {name}: unknown type {type_name}')
             self._recorded[name] = None
             return
-        self.writer.add_topic(name, type_name, qos_profiles_yaml(depth=RECORDER_QOS.depth))
+        self.writer.add_topic(name, type_name, qos_profiles_yaml(history='keep_all', depth=0))
         self._recorded[name] = self.create_subscription(
             cls, name, partial(self._write, name), RECORDER_QOS, raw=True
         )
