@@ -15,3 +15,6 @@ recorder:
     - /clock
     # chunk compression (string, read-only, one of zstd | lz4 | none)
     compression: zstd
+    # seconds (wall clock) a chunk stays open at most, also on quiet topics: a crash loses at most
+    # this much, plus a tenth of a second (double, read-only, > 0.0)
+    max_chunk_duration: 0.5

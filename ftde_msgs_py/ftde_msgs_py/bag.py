@@ -9,7 +9,13 @@ the serialized ``metadata.yaml``. Messages are the CDR bytes as they came off th
 
 Durability: chunks go to the file unbuffered and are fsync'ed when written, so after a
 SIGKILL or a power cut every completed chunk is on disk; :func:`recover` rewrites such a
-bag (no summary, no ``metadata.yaml``) into a clean one.
+bag (no summary, no ``metadata.yaml``) into a clean one. A chunk closes when it holds
+``chunk_size`` bytes or when it has been open ``max_chunk_duration_s`` seconds of *wall* time
+(steady clock), whichever comes first: on the next :meth:`BagWriter.write`, or when the owner
+calls :meth:`BagWriter.close_chunk_if_due` (the recorder does from a timer, so a quiet topic
+does not hold data back). Wall time, not the messages' log time: what a crash loses is what
+the process held in memory for so long, and log times may be simulated ones that run faster
+than the wall clock, or stop.
 
 Errors: every failure of this module is a :class:`BagError` (like ``mcap``'s ``McapError``:
 one root, typed subclasses): :class:`BagArgumentError` (also a ``ValueError``) for a bad
@@ -22,6 +28,7 @@ from __future__ import annotations
 import datetime
 import os
 import struct
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Dict, Iterator, List, Optional, Tuple
@@ -129,6 +136,8 @@ class BagWriter:
         path: the bag folder to create (must not exist yet).
         compression: ``'zstd'``, ``'lz4'`` or ``'none'`` chunk compression.
         chunk_size: uncompressed bytes per chunk; a crash loses at most the chunk being filled.
+        max_chunk_duration_s: close a chunk open for this many wall-clock seconds (0: by size
+            only); see the module docstring.
         max_file_bytes: start a new ``.mcap`` file past this size (0: never).
         max_file_duration_s: start a new file when a file spans this many seconds (0: never).
 
@@ -145,20 +154,24 @@ class BagWriter:
         chunk_size: int = 1 << 20,
         max_file_bytes: int = 0,
         max_file_duration_s: float = 0.0,
+        max_chunk_duration_s: float = 1.0,
     ) -> None:
         self.path = Path(path)
         if compression not in COMPRESSIONS:
             raise BagArgumentError(
                 f'compression must be one of {sorted(COMPRESSIONS)}, got {compression!r}'
             )
-        if chunk_size < 1024 or max_file_bytes < 0 or max_file_duration_s < 0:
-            raise BagArgumentError('chunk_size must be >= 1024 and the split limits >= 0')
+        if chunk_size < 1024 or min(max_file_bytes, max_file_duration_s, max_chunk_duration_s) < 0:
+            raise BagArgumentError('chunk_size must be >= 1024 and the time and size limits >= 0')
         if self.path.exists():
             raise BagIOError(f'bag folder {self.path} already exists')
         self.compression = compression
         self.chunk_size = int(chunk_size)
         self.max_file_bytes = int(max_file_bytes)
         self.max_file_duration_ns = int(max_file_duration_s * 1e9)
+        self.max_chunk_duration_s = float(max_chunk_duration_s)
+        #: steady-clock time of the first message of the chunk being filled (None: it has none)
+        self._chunk_opened: Optional[float] = None
         self._topics: Dict[str, _Topic] = {}
         self._files: List[_File] = []
         self._closed = False
@@ -185,6 +198,7 @@ class BagWriter:
             self._stream, chunk_size=self.chunk_size, compression=COMPRESSIONS[self.compression]
         )
         self._guard('writing', self._writer.start, 'ros2', 'ftde_msgs_py')
+        self._chunk_opened = None
         self._files.append(entry)
         self._schema_ids: Dict[str, int] = {}
         self._channel_ids: Dict[str, int] = {}
@@ -245,6 +259,7 @@ class BagWriter:
             self._finish_file()
             self._open_file()
             current = self._files[-1]
+        written = self._stream.bytes_written
         self._guard(
             'writing',
             self._writer.add_message,
@@ -254,12 +269,37 @@ class BagWriter:
             log_time_ns,
             entry.count,
         )
+        if self._stream.bytes_written != written:  # the chunk was full: written, a new one begins
+            self._chunk_opened = None
+        elif self._chunk_opened is None:
+            self._chunk_opened = time.monotonic()
         entry.count += 1
         current.count += 1
         current.start_ns = (
             log_time_ns if current.start_ns is None else min(current.start_ns, log_time_ns)
         )
         current.end_ns = log_time_ns if current.end_ns is None else max(current.end_ns, log_time_ns)
+        self.close_chunk_if_due()
+
+    def close_chunk_if_due(self) -> bool:
+        """Write and fsync the chunk being filled if it has been open ``max_chunk_duration_s``.
+
+        Returns:
+            Whether a chunk was written.
+
+        Raises:
+            BagIOError: writing failed.
+        """
+        if (
+            self._closed
+            or self._chunk_opened is None
+            or not self.max_chunk_duration_s
+            or time.monotonic() - self._chunk_opened < self.max_chunk_duration_s
+        ):
+            return False
+        self._guard('writing', self._writer.flush)  # finishes the chunk; fsyncs (_DurableFile)
+        self._chunk_opened = None
+        return True
 
     def metadata(self) -> dict:
         """Return the ``rosbag2_bagfile_information`` mapping of what has been written so far."""

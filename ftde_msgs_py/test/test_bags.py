@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """rosbag2 MCAP bags, read back by readers the project did not write (rosbags, mcap)."""
 
+import time
+
 import pytest
 import yaml
 from mcap.reader import make_reader
@@ -220,6 +222,9 @@ class _FullDisk:
     def tell(self):
         return self.inner.tell()
 
+    def flush(self):
+        self.inner.flush()
+
     def close(self):
         self.inner.close()
 
@@ -297,3 +302,43 @@ def test_topic_types_of_a_truncated_bag_say_to_recover_it(tmp_path):
     (path / 'crash_0.mcap').write_bytes(data[: len(data) // 2])
     with pytest.raises(BagFormatError, match='recover'):
         topic_types(path)
+
+
+def _what_a_crash_leaves(path, into):
+    """Copy the bag's file as it is on disk now (the writer still open) and recover the copy."""
+    into.mkdir()
+    (into / 'copy_0.mcap').write_bytes((path / f'{path.name}_0.mcap').read_bytes())
+    return recover(into, into.with_name(into.name + '_recovered'))[1]
+
+
+@pytest.mark.parametrize('max_chunk_duration_s, on_disk', [(0.05, 2), (0.0, 0)])
+def test_a_chunk_open_longer_than_its_duration_is_written_on_the_next_write(
+    tmp_path, max_chunk_duration_s, on_disk
+):
+    writer = BagWriter(tmp_path / 'open', max_chunk_duration_s=max_chunk_duration_s)
+    writer.add_topic(CLOCK, 'rosgraph_msgs/msg/Clock')
+    writer.write(CLOCK, serialize_message(Clock()), 1)
+    assert _what_a_crash_leaves(tmp_path / 'open', tmp_path / 'early') == 0  # 1 MB chunks
+    time.sleep(0.1)
+    writer.write(CLOCK, serialize_message(Clock()), 2)  # closes the chunk (if timed), with it
+    assert _what_a_crash_leaves(tmp_path / 'open', tmp_path / 'late') == on_disk
+    writer.close()
+    assert len(list(read_messages(tmp_path / 'open'))) == 2
+
+
+def test_a_quiet_topic_does_not_keep_its_chunk_open_when_the_owner_asks(tmp_path):
+    writer = BagWriter(tmp_path / 'quiet', max_chunk_duration_s=0.05)
+    writer.add_topic(CLOCK, 'rosgraph_msgs/msg/Clock')
+    assert not writer.close_chunk_if_due()  # nothing to write
+    writer.write(CLOCK, serialize_message(Clock()), 1)
+    assert not writer.close_chunk_if_due()  # not yet due
+    time.sleep(0.1)
+    assert writer.close_chunk_if_due()  # e.g. from the recorder's timer: no write needed
+    assert _what_a_crash_leaves(tmp_path / 'quiet', tmp_path / 'copy') == 1
+    writer.close()
+    assert len(list(read_messages(tmp_path / 'quiet'))) == 1
+
+
+def test_a_negative_chunk_duration_is_refused(tmp_path):
+    with pytest.raises(BagArgumentError, match='limits >= 0'):
+        BagWriter(tmp_path / 'x', max_chunk_duration_s=-1.0)

@@ -7,6 +7,10 @@ writes ``<output>/`` (not set: ``bags/ftde_<local time>``) with ``metadata.yaml`
 closed cleanly on SIGINT/SIGTERM. Log times are the node clock's (sim time under
 ``use_sim_time``, as ``ros2 bag record --use-sim-time``).
 
+Durability: a chunk is written and fsync'ed when it holds ``chunk_size`` bytes or has been
+open ``max_chunk_duration`` seconds (wall clock, checked on every message and every 0.1 s), so
+a SIGKILL loses at most that much (``ftde bag recover`` returns the rest).
+
 Executor: ``EventsExecutor`` driven by ``spin_once`` — measured here to take 20 000 msg/s
 where the default executor dropped above ~4 000 msg/s (measured on 2 cores), and ``spin_once``
 loops stop on SIGINT where its ``spin()`` was seen not to.
@@ -62,6 +66,7 @@ class RecorderNode(Node):
             chunk_size=p['chunk_size'],
             max_file_bytes=p['max_bag_size'] or 0,  # not set: no split
             max_file_duration_s=p['max_bag_duration'] or 0.0,
+            max_chunk_duration_s=p['max_chunk_duration'],
         )
         self.error: Optional[BagError] = None
         self._recorded: Dict[str, Optional[Subscription]] = {}  # None: type unknown
@@ -69,8 +74,11 @@ class RecorderNode(Node):
         for name in self.wanted:
             if name in KNOWN_TYPES:
                 self._subscribe(name, KNOWN_TYPES[name])
-        # graph discovery runs on the steady clock: under use_sim_time there may be no /clock yet
-        self.create_timer(0.1, self._discover, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        # graph discovery and chunk deadlines run on the steady clock: under use_sim_time there
+        # may be no /clock yet, or a quiet one
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.1, self._discover, clock=steady)
+        self.create_timer(0.1, self._close_due_chunk, clock=steady)
         self._discover()
         self.get_logger().info(f'recording {self.wanted} to {self.path}')
 
@@ -101,8 +109,19 @@ class RecorderNode(Node):
         try:
             self.writer.write(topic, data, self.get_clock().now().nanoseconds)
         except BagError as error:  # e.g. the disk is full: stop recording, keep what is on disk
-            self.error = error
-            self.get_logger().error(f'recording stopped: {error}')
+            self._failed(error)
+
+    def _close_due_chunk(self) -> None:
+        if self.error is not None:
+            return
+        try:
+            self.writer.close_chunk_if_due()
+        except BagError as error:
+            self._failed(error)
+
+    def _failed(self, error: BagError) -> None:
+        self.error = error
+        self.get_logger().error(f'recording stopped: {error}')
 
     def close(self) -> None:
         """Finish the bag: its last chunk, the summary and metadata.yaml."""

@@ -38,6 +38,15 @@ recorder:
     description: uncompressed bytes per chunk; a crash loses at most the chunk being filled
     validation:
       gt_eq: [1024]
+  max_chunk_duration:
+    type: double
+    default_value: 0.5
+    read_only: true
+    description: >-
+      seconds (wall clock) a chunk stays open at most, also on quiet topics: a crash loses at
+      most this much, plus a tenth of a second
+    validation:
+      gt: [0.0]
   max_bag_size:
     type: int
     read_only: true

@@ -1,22 +1,28 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""The recorder as a process: records what is published, closes the bag on SIGTERM and SIGINT."""
+"""The recorder as a process: records what is published, closes the bag on SIGTERM and SIGINT.
+
+Also: a SIGKILL loses at most the last second.
+"""
 
 import os
 import signal
 import subprocess
+import time
 
 import pytest
 import rclpy.executors
 import rclpy.node
 import yaml
 from rclpy.context import Context
+from rclpy.serialization import deserialize_message
 from rosbags.highlevel import AnyReader
 from sensor_msgs.msg import JointState
 
 from ftde_control.processes import find_executable
+from ftde_msgs_py.bag import read_messages
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
-from ftde_msgs_py.qos import RECORDER_QOS
+from ftde_msgs_py.qos import RECORDER_QOS, STATE_QOS
 from ftde_msgs_py.topics import JOINT_STATES
 
 
@@ -99,3 +105,65 @@ def test_a_parameter_of_the_wrong_type_is_a_clear_error(tmp_path):
     assert result.returncode == 2
     assert "parameter 'chunk_size' expects an int, got a string: 'big'" in result.stderr
     assert 'Traceback' not in result.stderr and not (tmp_path / 'bag').exists()
+
+
+def _start_recorder(bag, domain_id, *ros_args):
+    recorder = subprocess.Popen(
+        [
+            find_executable('ftde_control', 'recorder'),
+            '--ros-args',
+            '-p',
+            f'output:={bag}',
+            *ros_args,
+        ],
+        env={**os.environ, 'ROS_DOMAIN_ID': str(domain_id)},
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert 'recorder ready' in recorder.stdout.readline()
+    return recorder
+
+
+def test_a_killed_recorder_loses_at_most_the_last_second(tmp_path, spin_until, domain_id):
+    """SIGKILL after 3 s of 1 kHz joint states: `ftde bag recover` returns all but the end."""
+    bag = tmp_path / 'bag'
+    recorder = _start_recorder(bag, domain_id, '-p', 'topics:=["/joint_states"]')
+    context = Context()
+    rclpy.init(context=context, domain_id=domain_id)
+    node = rclpy.node.Node('arm', context=context)
+    publisher = node.create_publisher(JointState, JOINT_STATES, STATE_QOS)
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    published = []  # wall time of each message k (its position is k ms)
+    try:
+        assert spin_until(executor, lambda: publisher.get_subscription_count() >= 1, 15.0)
+        spin_until(executor, lambda: False, 0.5)  # the reader's side matches a little later
+        start = time.monotonic()
+        while time.monotonic() - start < 3.0:
+            k = len(published)
+            publisher.publish(joint_state_msg(['j1'], [k * 1e-3], stamp=seconds_to_time(k * 1e-3)))
+            published.append(time.monotonic())
+            time.sleep(max(0.0, start + (k + 1) * 1e-3 - time.monotonic()))
+        recorder.kill()
+        killed = time.monotonic()
+        recorder.communicate(timeout=15)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+        if recorder.poll() is None:
+            recorder.kill()
+    result = subprocess.run(
+        [find_executable('ftde_control', 'ftde'), 'bag', 'recover', str(bag)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert result.returncode == 0, result.stderr
+    recovered = [
+        deserialize_message(data, JointState).position[0]
+        for _topic, _type, _time, data in read_messages(tmp_path / 'bag_recovered')
+    ]
+    older_than_a_second = sum(1 for t in published if t < killed - 1.0)
+    assert len(recovered) >= older_than_a_second, (len(recovered), len(published))
+    assert recovered == pytest.approx([k * 1e-3 for k in range(len(recovered))])  # a prefix
