@@ -7,6 +7,11 @@ writes ``<output>/`` (not set: ``bags/ftde_<local time>``) with ``metadata.yaml`
 closed cleanly on SIGINT/SIGTERM. Log times are the node clock's (sim time under
 ``use_sim_time``, as ``ros2 bag record --use-sim-time``).
 
+Names: ``--ros-args -r /joint_states:=/my_arm/joint_states`` remaps the recorder as it does
+the controller, and the bag holds (and the graph is searched for) the name the data really
+travels on, ``/my_arm/joint_states``. A topic with no publisher :data:`NO_PUBLISHER_WARNING_S`
+seconds after start-up is warned about once, by name.
+
 Durability: a chunk is written and fsync'ed when it holds ``chunk_size`` bytes or has been
 open ``max_chunk_duration`` seconds (wall clock, checked on every message and every 0.1 s), so
 a SIGKILL loses at most that much (``ftde bag recover`` returns the rest).
@@ -20,6 +25,7 @@ from __future__ import annotations
 
 import importlib
 import sys
+import time
 from functools import partial
 from pathlib import Path
 from typing import Dict, Optional, Set
@@ -43,6 +49,8 @@ from .parameters import DeclaredParameters
 DEFAULT_TOPICS = list(default_topics.RECORDED_BY_DEFAULT)
 #: types of ftde's own topics, subscribed at start-up so that nothing is lost to discovery
 KNOWN_TYPES = default_topics.MESSAGE_TYPES
+#: seconds after start-up when a topic without a publisher is warned about (once)
+NO_PUBLISHER_WARNING_S = 3.0
 
 
 def message_class(type_name: str):
@@ -58,7 +66,9 @@ class RecorderNode(Node):
         """Declare the parameters and open the bag; ``node_options`` go to :class:`Node`."""
         super().__init__('recorder', **node_options)
         p = DeclaredParameters(self, node_schema('recorder')).values  # read-only: read once
-        self.wanted = list(p['topics'])
+        # the names as given (what rclpy remaps when subscribing) by the names the data travels on
+        self._given = {self.resolve_topic_name(name): name for name in p['topics']}
+        self.wanted = list(self._given)
         self.path = Path(p['output']) if p['output'] is not None else default_bag_path()
         self.writer = BagWriter(
             self.path,
@@ -71,12 +81,15 @@ class RecorderNode(Node):
         self.error: Optional[BagError] = None
         self._recorded: Dict[str, Optional[Subscription]] = {}  # None: type unknown
         self._announced: Set[str] = set()
-        for name in self.wanted:
-            if name in KNOWN_TYPES:
-                self._subscribe(name, KNOWN_TYPES[name])
+        self._warned: Set[str] = set()
+        for name, given in self._given.items():
+            known = KNOWN_TYPES.get(given, KNOWN_TYPES.get(name))  # ftde's names, or remapped
+            if known is not None:
+                self._subscribe(name, known)
         # graph discovery and chunk deadlines run on the steady clock: under use_sim_time there
         # may be no /clock yet, or a quiet one
         steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._started = time.monotonic()
         self.create_timer(0.1, self._discover, clock=steady)
         self.create_timer(0.1, self._close_due_chunk, clock=steady)
         self._discover()
@@ -90,6 +103,18 @@ class RecorderNode(Node):
             if name not in self._announced and self.count_publishers(name) > 0:
                 self._announced.add(name)
                 print(f'recorder matched {name}', flush=True)  # orchestrators wait for this line
+        if time.monotonic() - self._started >= NO_PUBLISHER_WARNING_S:
+            for name in self.wanted:
+                if name not in self._announced and name not in self._warned:
+                    self._warned.add(name)
+                    remapped = (
+                        f' (remapped from {self._given[name]})' if name != self._given[name] else ''
+                    )
+                    self.get_logger().warn(
+                        f'no publisher of {name}{remapped} after {NO_PUBLISHER_WARNING_S:g} s: '
+                        'nothing is recorded from it until one appears; is its node running, '
+                        'or does the topic need a remap (-r FROM:=TO)?'
+                    )
 
     def _subscribe(self, name: str, type_name: str) -> None:
         try:
@@ -99,8 +124,8 @@ class RecorderNode(Node):
             self._recorded[name] = None
             return
         self.writer.add_topic(name, type_name, qos_profiles_yaml(history='keep_all', depth=0))
-        self._recorded[name] = self.create_subscription(
-            cls, name, partial(self._write, name), RECORDER_QOS, raw=True
+        self._recorded[name] = self.create_subscription(  # rclpy remaps the given name
+            cls, self._given[name], partial(self._write, name), RECORDER_QOS, raw=True
         )
 
     def _write(self, topic: str, data: bytes) -> None:

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The recorder as a process: records what is published, closes the bag on SIGTERM and SIGINT.
 
-Also: a SIGKILL loses at most the last second.
+Also: a SIGKILL loses at most the last second, remapped topics keep their remapped names.
 """
 
 import os
@@ -19,11 +19,12 @@ from rclpy.serialization import deserialize_message
 from rosbags.highlevel import AnyReader
 from sensor_msgs.msg import JointState
 
+from ftde_control.nodes.recorder import NO_PUBLISHER_WARNING_S
 from ftde_control.processes import find_executable
 from ftde_msgs_py.bag import read_messages
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS, STATE_QOS
-from ftde_msgs_py.topics import JOINT_STATES
+from ftde_msgs_py.topics import CLOCK, JOINT_STATES
 
 
 @pytest.mark.parametrize('signum', [signal.SIGTERM, signal.SIGINT])
@@ -167,3 +168,50 @@ def test_a_killed_recorder_loses_at_most_the_last_second(tmp_path, spin_until, d
     older_than_a_second = sum(1 for t in published if t < killed - 1.0)
     assert len(recovered) >= older_than_a_second, (len(recovered), len(published))
     assert recovered == pytest.approx([k * 1e-3 for k in range(len(recovered))])  # a prefix
+
+
+def test_remapped_topics_are_recorded_by_their_remapped_names(tmp_path, spin_until, domain_id):
+    """``-r /joint_states:=/my_arm/joint_states`` as for the controller; silent topics warned."""
+    bag = tmp_path / 'bag'
+    remapped = '/my_arm/joint_states'
+    recorder = _start_recorder(
+        bag,
+        domain_id,
+        '-r',
+        f'{JOINT_STATES}:={remapped}',
+        '-p',
+        f'topics:=["{JOINT_STATES}", "{CLOCK}"]',
+    )
+    context = Context()
+    rclpy.init(context=context, domain_id=domain_id)
+    node = rclpy.node.Node('driver', context=context)
+    publisher = node.create_publisher(JointState, remapped, STATE_QOS)
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: publisher.get_subscription_count() >= 1, 15.0), (
+            f'the recorder never subscribed to {remapped}'
+        )
+        spin_until(executor, lambda: False, 0.5)
+        for k in range(100):
+            publisher.publish(joint_state_msg(['j1'], [k * 1e-3]))
+        # past NO_PUBLISHER_WARNING_S and a few discovery rounds more: /clock has no publisher
+        spin_until(executor, lambda: False, NO_PUBLISHER_WARNING_S + 1.5)
+        recorder.send_signal(signal.SIGINT)
+        stdout, stderr = recorder.communicate(timeout=15)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+        if recorder.poll() is None:
+            recorder.kill()
+    assert recorder.returncode == 0, stderr
+    assert f'recorder matched {remapped}' in stdout
+    metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    counts = {
+        t['topic_metadata']['name']: t['message_count']
+        for t in metadata['topics_with_message_count']
+    }
+    assert counts == {remapped: 100, CLOCK: 0}
+    assert len(list(read_messages(bag, [remapped]))) == 100
+    warnings = [line for line in stderr.splitlines() if 'no publisher of' in line]
+    assert len(warnings) == 1 and f'no publisher of {CLOCK} after' in warnings[0], stderr
