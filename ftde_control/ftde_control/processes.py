@@ -53,12 +53,16 @@ def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> int:
     import rclpy
     from rclpy.context import Context
     from rclpy.node import Node
+    from rclpy.signals import SignalHandlerOptions
 
     generator = random.SystemRandom()
     domain = generator.randint(1, 100)
     for _ in range(candidates):
         context = Context()
-        rclpy.init(context=context, domain_id=domain)
+        # a probe installs no signal handlers: those of the program that asks (ftde demo) stay
+        rclpy.init(
+            context=context, domain_id=domain, signal_handler_options=SignalHandlerOptions.NO
+        )
         node = Node('ftde_demo_probe', context=context)
         try:
             deadline = time.monotonic() + listen_s

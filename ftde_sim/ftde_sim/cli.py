@@ -68,10 +68,13 @@ def _demo(args: argparse.Namespace) -> int:
     from ftde_control.analysis.metrics import metrics_table
     from ftde_control.processes import ProcessError
 
-    from .demo import DemoError, run_demo
+    from .demo import DemoError, DemoInterrupted, run_demo
 
     try:
         summary = run_demo(Path(args.out), args.backend, args.controller, args.duration, args.mode)
+    except DemoInterrupted as error:
+        print(f'ftde demo: {error}', file=sys.stderr)
+        return error.exit_code
     except (DemoError, ProcessError) as error:
         print(f'ftde demo: {error}', file=sys.stderr)
         return 1
