@@ -20,9 +20,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import Enum
-from typing import Dict, Optional, Protocol, Sequence, Tuple
+from typing import Dict, Optional, Protocol, Tuple
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import ParameterError
 from .linalg import FloatArray
@@ -90,9 +91,9 @@ class SampleGate:
     def check(
         self,
         stamp: float,
-        q: Sequence[float],
+        q: ArrayLike,
         now: float,
-        dq: Optional[Sequence[float]] = None,
+        dq: Optional[ArrayLike] = None,
     ) -> Optional[RejectReason]:
         """Judge one sample; an accepted one becomes the reference of the next check.
 
@@ -114,7 +115,7 @@ class SampleGate:
         return reason
 
     def _reason(
-        self, stamp: float, q: Sequence[float], now: float, dq: Optional[Sequence[float]]
+        self, stamp: float, q: ArrayLike, now: float, dq: Optional[ArrayLike]
     ) -> Optional[RejectReason]:
         positions = np.asarray(q, dtype=float)
         if not (math.isfinite(stamp) and np.all(np.isfinite(positions))):
@@ -158,18 +159,34 @@ class BlendedReference:
     ``q_d = q_t`` after, so q_d starts at q0 at rest (s, s', s'' are 0 at x = 0) and joins the
     target with matching position, velocity and acceleration (s = 1, s' = s'' = 0 at x = 1).
 
+    An arm that is moving when the law starts (a resume after a stop) starts from its measured
+    velocity ``dq0`` instead: ``q_d = q_t + (1 − s)·(q0 + dq0·t − q_t)``, which starts at q0
+    with velocity dq0 and no acceleration, and is the blend above for dq0 = 0.
+
     Args:
         target: the configured reference, sampled at the same t.
         q0: the measured positions (n,) rad at t = 0.
         duration: T, s (> 0).
+        dq0: the measured velocities (n,) rad/s at t = 0; ``None``: at rest.
     """
 
-    def __init__(self, target: Reference, q0: Sequence[float], duration: float) -> None:
+    def __init__(
+        self,
+        target: Reference,
+        q0: ArrayLike,
+        duration: float,
+        dq0: Optional[ArrayLike] = None,
+    ) -> None:
         if not (math.isfinite(duration) and duration > 0.0):
             raise ParameterError(f'blend duration must be finite and > 0, got {duration!r}')
         self.target = target
         self.q0 = np.array(q0, dtype=float)
         self.duration = float(duration)
+        self.dq0 = None if dq0 is None else np.array(dq0, dtype=float)
+        if self.dq0 is not None and not (
+            self.dq0.shape == self.q0.shape and np.all(np.isfinite(self.dq0))
+        ):
+            raise ParameterError(f'dq0 must be finite, of the shape of q0, got {dq0!r}')
 
     def sample(self, t: float) -> Sample:
         """Return the blended (q_d, q̇_d, q̈_d) at t (s since the start)."""
@@ -180,6 +197,16 @@ class BlendedReference:
         s = x**3 * (10.0 + x * (-15.0 + 6.0 * x))
         ds = 30.0 * x**2 * (1.0 - x) ** 2 / self.duration
         dds = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / self.duration**2
+        if self.dq0 is not None:
+            t = max(t, 0.0)
+            q_t, dq_t, ddq_t = (np.asarray(v, dtype=float) for v in (q, dq, ddq))
+            offset = self.q0 + self.dq0 * t - q_t  # from the extrapolated start to the target
+            speed = self.dq0 - dq_t
+            return (
+                q_t + (1.0 - s) * offset,
+                dq_t + (1.0 - s) * speed - ds * offset,
+                s * ddq_t - 2.0 * ds * speed - dds * offset,
+            )
         gap = np.asarray(q, dtype=float) - self.q0
         return (
             self.q0 + s * gap,

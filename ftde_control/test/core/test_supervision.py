@@ -134,3 +134,26 @@ def test_blend_derivatives_are_the_derivatives_of_its_position():
 def test_blend_duration_is_validated():
     with pytest.raises(ParameterError, match='blend'):
         BlendedReference(SineReference(2), [0.0, 0.0], duration=0.0)
+
+
+def test_a_blend_from_a_moving_arm_starts_at_its_velocity_and_joins_the_target():
+    target = SineReference(2, amplitude=1.0, frequency_hz=1.0)
+    q0, dq0 = np.array([0.3, -0.2]), np.array([-0.8, 0.5])
+    blend = BlendedReference(target, q0, duration=0.5, dq0=dq0)
+    q, dq, ddq = blend.sample(0.0)
+    np.testing.assert_allclose(q, q0)
+    np.testing.assert_allclose(dq, dq0)
+    np.testing.assert_allclose(ddq, 0.0, atol=1e-12)
+    for t in (0.5, 0.7):
+        for mine, theirs in zip(blend.sample(t), target.sample(t)):
+            np.testing.assert_allclose(mine, theirs)
+    h = 1e-6  # the derivatives are those of q_d
+    for t in np.linspace(0.01, 0.49, 9):
+        (q_a, dq_a, _), (q_b, dq_b, _) = blend.sample(t - h), blend.sample(t + h)
+        _, dq, ddq = blend.sample(t)
+        np.testing.assert_allclose((q_b - q_a) / (2 * h), dq, atol=1e-6)
+        np.testing.assert_allclose((dq_b - dq_a) / (2 * h), ddq, atol=1e-4)
+    at_rest = BlendedReference(target, q0, 0.5, dq0=[0.0, 0.0])
+    for t in (0.0, 0.1, 0.3):
+        for mine, theirs in zip(at_rest.sample(t), BlendedReference(target, q0, 0.5).sample(t)):
+            np.testing.assert_allclose(mine, theirs, atol=1e-12)
