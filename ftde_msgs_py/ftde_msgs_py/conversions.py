@@ -9,7 +9,7 @@ layouts of ftde's labelled arrays (controller state, ground truth) are in :mod:`
 
 from __future__ import annotations
 
-from typing import Dict, Optional, Sequence, Tuple
+from typing import Dict, Optional, Protocol, Sequence, Tuple
 
 import numpy as np
 from builtin_interfaces.msg import Duration, Time
@@ -54,6 +54,30 @@ def time_to_nanoseconds(stamp: Time) -> int:
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
+class JointStateLike(Protocol):
+    """What :class:`JointStateReader` reads: a ``sensor_msgs/JointState``, or plain sequences."""
+
+    @property
+    def name(self) -> Sequence[str]:
+        """Joint names."""
+        ...
+
+    @property
+    def position(self) -> Sequence[float]:
+        """Positions, rad (one per name)."""
+        ...
+
+    @property
+    def velocity(self) -> Sequence[float]:
+        """Velocities, rad/s (one per name, or none)."""
+        ...
+
+    @property
+    def effort(self) -> Sequence[float]:
+        """Efforts, N·m (one per name, or none)."""
+        ...
+
+
 class JointStateReader:
     """Extracts one arm's joints, in a fixed order, from JointState messages.
 
@@ -93,19 +117,19 @@ class JointStateReader:
             self._index_cache[key] = indices
         return indices
 
-    def positions(self, msg: JointState) -> np.ndarray:
+    def positions(self, msg: JointStateLike) -> np.ndarray:
         """Positions (n,) rad of the wanted joints; ConversionError if missing or not finite."""
         return self._field(msg, 'position')
 
-    def velocities(self, msg: JointState) -> Optional[np.ndarray]:
+    def velocities(self, msg: JointStateLike) -> Optional[np.ndarray]:
         """Velocities (n,) rad/s, or ``None`` when the message carries none."""
         return self._field(msg, 'velocity') if len(msg.velocity) else None
 
-    def efforts(self, msg: JointState) -> Optional[np.ndarray]:
+    def efforts(self, msg: JointStateLike) -> Optional[np.ndarray]:
         """Efforts (n,) N·m, or ``None`` when the message carries none."""
         return self._field(msg, 'effort') if len(msg.effort) else None
 
-    def _field(self, msg: JointState, field: str) -> np.ndarray:
+    def _field(self, msg: JointStateLike, field: str) -> np.ndarray:
         values = getattr(msg, field)
         if len(values) != len(msg.name):
             raise ConversionError(
