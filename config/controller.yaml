@@ -1,11 +1,14 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
 # The controller node on the paper's arm (the analytic eq. (23) plant): the paper's Section 4
-# parameters, which are also the node's defaults. Use with
+# parameters (the law's are also the node's defaults). Use with
 #   ros2 run ftde_control controller --ros-args --params-file config/controller.yaml
-# and remap /joint_states and /effort_controller/commands for a real arm. Not set here, so the
-# library's defaults: effort_limits (unlimited) and tde.filter_time_constant (4 ms for
-# ft_tde_ob, needed for stability). M-bar = diag(7.5, 6.5) has the (A5) margin 0.361 on this arm.
+# A simulation's file: the paper's sine from t = 0 (start_blend_time 0: no blend from the
+# measured pose) and no effort limits (allow_unlimited_effort; the first-sample torques are
+# ~3.3 kN m). For a real arm start from config/controller_real_arm.yaml instead. Not set here,
+# so the library's default: tde.filter_time_constant (4 ms for ft_tde_ob, needed for
+# stability). M-bar = diag(7.5, 6.5) has the (A5) margin 0.361 on this arm
+# (nominal_model: paper_two_link checks it at configure).
 # The comments come from the schema (docs/parameters.md); after editing a value, regenerate with
 #   python -m ftde_control.parameters config controller --values F --out F
 controller:
@@ -19,8 +22,19 @@ controller:
     joints: [joint1, joint2]
     # control rate, Hz (double, read-only, > 0.0, <= 20000.0)
     rate_hz: 1000.0
-    # s without new joint states before the controller stops commanding (double, > 0.0)
+    # let the controller run without effort_limits (a simulation); it warns at configure (bool)
+    allow_unlimited_effort: true
+    # s (steady clock, also under use_sim_time) without an accepted joint state before the
+    # controller stops safely: zero torque, ERROR on /diagnostics (double, > 0.0)
     feedback_timeout: 0.1
+    # s over which the reference is blended (a quintic) from the measured pose into the configured
+    # one at activation and at every resume; 0, none (the paper's start: for a simulation only)
+    # (double, >= 0.0)
+    start_blend_time: 0.0
+    # the arm the controller is for, if known: paper_two_link, the paper's Table 1 arm, whose model
+    # checks condition (A5) of M-bar at configure (a warning); not set, none (string, one of
+    # paper_two_link)
+    nominal_model: paper_two_link
     # TDE uses JointState.effort as the torque that acted (if the driver reports the applied effort
     # in N m), instead of the last command (bool)
     use_measured_effort: false
@@ -55,15 +69,15 @@ controller:
       # time constant epsilon of ft_tde_ob's high-gain observer, s (double, > 0.0)
       epsilon: 0.001
     reference:
-      # the reference: sine, hold (at reference.offset), multisine, or topic, the
-      # trajectory_msgs/JointTrajectory messages on ~/reference (string, one of sine | hold |
-      # multisine | topic)
+      # the reference: hold, the pose measured at activation; sine; multisine; or topic, the
+      # trajectory_msgs/JointTrajectory messages on ~/reference (holding the pose until one comes)
+      # (string, one of sine | hold | multisine | topic)
       type: sine
       # sine amplitude, rad (double_array, 1 or len(joints) values)
       amplitude: [1.0, 1.0]
       # sine frequency, Hz (double_array, 1 or len(joints) values, each >= 0.0)
       frequency_hz: [1.0, 1.0]
-      # sine and multisine offset, or the hold position, rad (double_array, 1 or len(joints) values)
+      # sine and multisine offset, rad (double_array, 1 or len(joints) values)
       offset: [0.0, 0.0]
       # sine phase, rad (double_array, 1 or len(joints) values)
       phase: [0.0, 0.0]

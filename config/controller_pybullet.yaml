@@ -3,7 +3,7 @@
 # The controller node on the PyBullet Table 1 arm. Its M(q) differs from eq. (23) (link 2's
 # inertia also enters m11 and m12), and the analytic arm's M-bar violates (A5) on it
 # (||I - M^-1 M-bar|| = 2.2); this full M-bar gives 0.27 over the workspace. The gains are the
-# paper's (config/controller.yaml).
+# paper's, and so is the start (config/controller.yaml): a simulation's file.
 # The comments come from the schema (docs/parameters.md); after editing a value, regenerate with
 #   python -m ftde_control.parameters config controller --values F --out F
 controller:
@@ -17,8 +17,15 @@ controller:
     joints: [joint1, joint2]
     # control rate, Hz (double, read-only, > 0.0, <= 20000.0)
     rate_hz: 1000.0
-    # s without new joint states before the controller stops commanding (double, > 0.0)
+    # let the controller run without effort_limits (a simulation); it warns at configure (bool)
+    allow_unlimited_effort: true
+    # s (steady clock, also under use_sim_time) without an accepted joint state before the
+    # controller stops safely: zero torque, ERROR on /diagnostics (double, > 0.0)
     feedback_timeout: 0.1
+    # s over which the reference is blended (a quintic) from the measured pose into the configured
+    # one at activation and at every resume; 0, none (the paper's start: for a simulation only)
+    # (double, >= 0.0)
+    start_blend_time: 0.0
     # TDE uses JointState.effort as the torque that acted (if the driver reports the applied effort
     # in N m), instead of the last command (bool)
     use_measured_effort: false
@@ -53,15 +60,15 @@ controller:
       # time constant epsilon of ft_tde_ob's high-gain observer, s (double, > 0.0)
       epsilon: 0.001
     reference:
-      # the reference: sine, hold (at reference.offset), multisine, or topic, the
-      # trajectory_msgs/JointTrajectory messages on ~/reference (string, one of sine | hold |
-      # multisine | topic)
+      # the reference: hold, the pose measured at activation; sine; multisine; or topic, the
+      # trajectory_msgs/JointTrajectory messages on ~/reference (holding the pose until one comes)
+      # (string, one of sine | hold | multisine | topic)
       type: sine
       # sine amplitude, rad (double_array, 1 or len(joints) values)
       amplitude: [1.0, 1.0]
       # sine frequency, Hz (double_array, 1 or len(joints) values, each >= 0.0)
       frequency_hz: [1.0, 1.0]
-      # sine and multisine offset, or the hold position, rad (double_array, 1 or len(joints) values)
+      # sine and multisine offset, rad (double_array, 1 or len(joints) values)
       offset: [0.0, 0.0]
       # sine phase, rad (double_array, 1 or len(joints) values)
       phase: [0.0, 0.0]

@@ -65,15 +65,21 @@ def test_demo_bag_reads_in_rosbags_with_counts_of_metadata(pybullet_runs):
         t['topic_metadata']['name']: t['message_count']
         for t in metadata['topics_with_message_count']
     }
-    # one command and one controller state per simulation step: exactly 1000 + the first at t = 0
-    assert counts[EFFORT_COMMANDS] == counts[CONTROLLER_STATE_RESOLVED] == 1001
+    # one command and one controller state per simulation step: exactly 1000 + the first at t = 0;
+    # once the simulation has ended, the controller's safe stop (feedback lost, then SIGINT)
+    # publishes zero torques, which the recorder still sees
+    assert counts[CONTROLLER_STATE_RESOLVED] == 1001 <= counts[EFFORT_COMMANDS]
     assert counts[GROUND_TRUTH_RESOLVED] == 1000
     decoded = {}
+    commands = []
     with AnyReader([bag]) as reader:
         for connection, _, raw in reader.messages():
-            reader.deserialize(raw, connection.msgtype)
+            msg = reader.deserialize(raw, connection.msgtype)
             decoded[connection.topic] = decoded.get(connection.topic, 0) + 1
+            if connection.topic == EFFORT_COMMANDS:
+                commands.append(list(msg.data))
     assert decoded == counts
+    assert all(any(c) for c in commands[:1001]) and all(not any(c) for c in commands[1001:])
 
 
 def test_analytic_backend_over_dds_matches_the_offline_reproduction(tmp_path):
@@ -155,8 +161,10 @@ def test_picked_domain_is_free(monkeypatch):
                 return domain
 
         monkeypatch.setattr(processes.random, 'SystemRandom', Always)
+        # a probe stops listening as soon as it sees a node: a long listen_s costs nothing here,
+        # and a busy machine took more than 1 s to discover the squatter
         with pytest.raises(processes.ProcessError, match='no free'):
-            processes.pick_domain_id(candidates=2, listen_s=1.0)
+            processes.pick_domain_id(candidates=2, listen_s=10.0)
     finally:
         squatter.destroy_node()
         rclpy.try_shutdown(context=context)

@@ -71,7 +71,14 @@ def _demo(args: argparse.Namespace) -> int:
     from .demo import DemoError, DemoInterrupted, run_demo
 
     try:
-        summary = run_demo(Path(args.out), args.backend, args.controller, args.duration, args.mode)
+        summary = run_demo(
+            Path(args.out),
+            args.backend,
+            args.controller,
+            args.duration,
+            args.mode,
+            domain_id=args.domain_id,
+        )
     except DemoInterrupted as error:
         print(f'ftde demo: {error}', file=sys.stderr)
         return error.exit_code
@@ -152,5 +159,12 @@ def add_demo(commands: argparse._SubParsersAction) -> None:
         choices=('lockstep', 'realtime'),
         default='lockstep',
         help='lockstep: the arm steps on each command (reproducible); realtime: on the wall clock',
+    )
+    demo.add_argument(
+        '--domain-id',
+        type=int,
+        choices=range(0, 233),
+        metavar='ID',
+        help='ROS_DOMAIN_ID to run on (0..232; default: one in 1..100 where no node is seen)',
     )
     demo.set_defaults(handler=_demo)

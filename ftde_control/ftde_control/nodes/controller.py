@@ -1,54 +1,63 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""``controller``: FT-TDE(-OB), FIDC or TDC at a fixed rate, from ROS topics.
+"""``controller``: FT-TDE(-OB), FIDC or TDC at a fixed rate, from ROS topics; a lifecycle node.
 
-Thin glue over :mod:`ftde_control.core`: parameters (see :mod:`ftde_control.config`; the
-schema, declared by :mod:`.parameters`, gives their types and validation; ``joints`` and
-``rate_hz`` are read-only, a change of the others restarts the law) build the law; a timer at
-``rate_hz`` computes one torque per new joint-state sample.
+Thin glue over :class:`ftde_control.runtime.ControllerRuntime`, which holds the whole message
+path (checks, safe stops, blends, limits) without ROS. Parameters: see docs/parameters.md (the
+schema, declared by :mod:`.parameters`, gives their types and validation; ``joints``,
+``rate_hz`` and ``autostart`` are read-only).
 
-Sampling: a timer tick marks a sample as due; it is taken with the newest JointState
-(its header stamp is the sample time, as joint_state_broadcaster and drivers set it)
-whose stamp is newer than the last one used, either at the tick or when such a state
-arrives after it. So the node never commands twice from the same measurement, and in a
-lockstep simulation (which waits for each command) it sends exactly one command per
-simulation step. The law's time is the JointState's stamp: measured sample times.
+Lifecycle (``rclpy.lifecycle``, as ros2_control's controllers): ``configure`` validates the
+parameters and the law's stability conditions and builds the law; it fails without
+``effort_limits`` unless ``allow_unlimited_effort`` (then it warns), and warns when
+``nominal_model: paper_two_link`` says M-bar violates (A5). ``activate`` commands from the
+first accepted joint state, the reference blended from the measured pose over
+``start_blend_time``. ``deactivate`` publishes zero torque (as JointGroupEffortController does
+when deactivated), then stops commanding. ``cleanup`` forgets the law; ``shutdown`` sends zero
+torque if it was commanding. ``autostart`` (default true) configures and activates at start,
+so that ``ros2 run ftde_control controller`` drives a simulator at once; a real arm's file
+(config/controller_real_arm.yaml) starts inactive: ``ftde lifecycle controller configure``,
+then ``activate`` (or ``ros2 lifecycle set``).
 
-Safety: a torque is published only if finite and within ``effort_limits`` (the law clips
-to them). Without new feedback for ``feedback_timeout`` the node stops commanding, reports
-ERROR on /diagnostics, and restarts the law when feedback returns.
+Sampling: a timer tick at ``rate_hz`` (ROS clock) marks a sample as due; it is taken with the
+newest accepted JointState, at the tick or when one arrives after it, so that in a lockstep
+simulation (which waits for each command) the node sends one command per step. The law's
+time is the JointState's stamp. A steady-clock watchdog (every 10 ms) detects feedback loss
+also when a simulation's /clock stops (use_sim_time).
+
+Safe stop (feedback loss, a refused sample while commanding, position limits, an error of the
+law): zero torque on the (reliable) command topic at once and at every tick for
+``stop_hold_time``, ERROR once in the log and on /diagnostics (with the reason; the key/values
+count the refused samples per reason), and a resume from a fresh sample with a new law and a
+blended reference. SIGINT/SIGTERM: the node sends its zero torque (held for
+``stop_hold_time`` and acknowledged by the subscribers, at most 1 s) before it exits 0.
 
 Executor: ``EventsExecutor`` driven by ``spin_once``. Against rclpy's default executor it
 raised the share of 1 kHz realtime steps answered from 74 % to 93 % on 2 cores
-(benchmarks/bench_realtime.py); its ``spin()`` ignores SIGINT, ``spin_once`` loops do not.
+(benchmarks/bench_realtime.py).
 """
 
 from __future__ import annotations
 
 import sys
-from typing import Optional
+import time
+from typing import List, Optional, Sequence
 
-import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
-from rclpy.node import Node
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
+from rclpy.publisher import Publisher
 from rclpy.qos_overriding_options import QoSOverridingOptions
-from rclpy.time import Time
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
 
 from ftde_msgs_py import topics
-from ftde_msgs_py.conversions import (
-    ConversionError,
-    JointStateReader,
-    time_to_seconds,
-    torque_msg,
-    trajectory_arrays,
-)
+from ftde_msgs_py.conversions import ConversionError, torque_msg, trajectory_arrays
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
 from ftde_msgs_py.qos import (
     COMMAND_QOS,
@@ -60,37 +69,62 @@ from ftde_msgs_py.qos import (
 
 from ..config import ControllerConfig, build_config, controller_schema
 from ..core.errors import FtdeError
-from ..core.references import TrajectoryReference
+from ..runtime import ControllerRuntime, Output, Supervision, start_checks, supervision_from
+from . import init_with_stop_signals
 from .parameters import DeclaredParameters
 
+#: s between the steady-clock watchdog's checks (feedback loss, a stop's repeated zeros)
+WATCHDOG_PERIOD = 0.01
+#: s that shutdown waits at most for the subscribers to acknowledge the zero torque
+ACK_TIMEOUT = 1.0
 
-class ControllerNode(Node):
+USAGE = """\
+usage: ros2 run ftde_control controller [--ros-args -p NAME:=VALUE | --params-file FILE ...]
+
+The ftde torque controller, a ROS 2 lifecycle node: FT-TDE-OB, FT-TDE, FIDC or TDC on
+/joint_states, publishing /effort_controller/commands (std_msgs/Float64MultiArray, N m).
+Its parameters, with types, defaults and constraints, are in docs/parameters.md; commented
+files: config/controller.yaml (the paper's arm, simulated), config/controller_pybullet.yaml,
+config/controller_real_arm.yaml (a real arm's template: starts inactive).
+
+With autostart (the default) it configures and activates at once; else drive it with
+  ftde lifecycle controller configure|activate|deactivate|cleanup|shutdown|status
+(or `ros2 lifecycle set /controller activate` with a full ROS install).
+Exit codes: 0 after SIGINT/SIGTERM (zero torque sent first), 2 on invalid parameters or a
+failed autostart.
+"""
+
+
+class ControllerNode(LifecycleNode):
     """The controller node; see the module docstring."""
 
     def __init__(self, **node_options) -> None:
         """Build the node; ``node_options`` go to :class:`rclpy.node.Node` (``context``, …)."""
         super().__init__('controller', **node_options)
-        self._proposed_config: Optional[ControllerConfig] = None
-        self._pending_config: Optional[ControllerConfig] = None
+        self._proposed: Optional[tuple] = None
         self.parameters = DeclaredParameters(
             self, controller_schema(), check=self._check_config, on_change=self._config_changed
         )
-        config: Optional[ControllerConfig] = self._proposed_config  # set by the check
-        assert config is not None
-        self._start(config)
+        assert self._proposed is not None  # set by the check at start-up
+        self.config: ControllerConfig = self._proposed[0]
+        self.supervision: Supervision = self._proposed[1]
+        self.runtime: Optional[ControllerRuntime] = None
+        self.autostart_error: Optional[str] = None
+        self._configure_error: str = ''
         # a driver's QoS may differ from ours: qos_overrides.<topic>.<publisher|subscription>.*
         # parameters (reliability, depth, ...) adapt the feedback and command endpoints
         overridable = QoSOverridingOptions.with_default_policies()
-        self._command_pub = self.create_publisher(
+        # plain publishers, not lifecycle ones: the zero torque of a stop goes out in any state
+        self._command_pub: Publisher = self.create_publisher(
             Float64MultiArray,
             topics.EFFORT_COMMANDS,
             COMMAND_QOS,
             qos_overriding_options=overridable,
         )
-        self._state_pub = self.create_publisher(
+        self._state_pub: Publisher = self.create_publisher(
             Float64MultiArray, topics.CONTROLLER_STATE, CONTROLLER_STATE_QOS
         )
-        self._diagnostics_pub = self.create_publisher(
+        self._diagnostics_pub: Publisher = self.create_publisher(
             DiagnosticArray, topics.DIAGNOSTICS, DIAGNOSTICS_QOS
         )
         self.create_subscription(
@@ -103,198 +137,224 @@ class ControllerNode(Node):
         self.create_subscription(
             JointTrajectory, topics.REFERENCE, self._on_reference, REFERENCE_QOS
         )
-        self._timer = self.create_timer(1.0 / self.config.rate_hz, self._on_tick)
-        # health ticks in wall time, also when a simulation (and so sim time) has stopped
-        self.create_timer(
-            1.0, self._publish_diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME)
-        )
+        self.create_timer(1.0 / self.config.rate_hz, self._on_tick)
+        # feedback loss and health on the steady clock, also when sim time has stopped
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(WATCHDOG_PERIOD, self._on_watchdog, clock=steady)
+        self.create_timer(1.0, self._publish_diagnostics, clock=steady)
+        if self.parameters['autostart']:
+            self._autostart()
+
+    # -- lifecycle -----------------------------------------------------------------------------
+    def _autostart(self) -> None:
+        if self.trigger_configure() != TransitionCallbackReturn.SUCCESS:
+            self.autostart_error = f'configure failed: {self._configure_error}'
+        elif self.trigger_activate() != TransitionCallbackReturn.SUCCESS:
+            self.autostart_error = 'activate failed'
+
+    @property
+    def lifecycle_state(self) -> str:
+        """The lifecycle state's label: unconfigured, inactive, active, finalized, ..."""
+        label: str = self._state_machine.current_state[1]
+        return label
+
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Validate the parameters and the stability conditions; build the law."""
+        try:
+            config = build_config(self.parameters.values)
+            supervision = supervision_from(self.parameters.values, len(config.joints))
+            for warning in start_checks(config, supervision):
+                self.get_logger().warn(warning)
+            self.config, self.supervision = config, supervision
+            self.runtime = ControllerRuntime(config, supervision)
+        except (FtdeError, ValueError) as error:
+            self._configure_error = str(error)
+            self.get_logger().error(f'configure failed: {error}')
+            return TransitionCallbackReturn.FAILURE
         self.get_logger().info(
-            f'{self.config.law} on joints {list(self.config.joints)} at {self.config.rate_hz:g} Hz'
+            f'configured: {config.law} on joints {list(config.joints)} at {config.rate_hz:g} Hz, '
+            f'reference {config.reference_type}'
         )
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Command from the next accepted joint state, from the measured pose."""
+        assert self.runtime is not None  # configured
+        self.runtime.activate(time.monotonic())
+        self._emit([])
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Publish zero torque, then stop commanding."""
+        if self.runtime is not None:
+            self._emit(self.runtime.deactivate(time.monotonic()))
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Forget the law (back to unconfigured)."""
+        self.runtime = None
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Send zero torque if commanding; the node then does nothing more."""
+        self.stop('shutdown')
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_error(self, state: LifecycleState) -> TransitionCallbackReturn:
+        """Send zero torque if commanding, then fall back to unconfigured."""
+        self.stop('lifecycle error')
+        self.runtime = None
+        return TransitionCallbackReturn.SUCCESS
+
+    def stop(self, reason: str) -> None:
+        """Send zero torque (repeated for ``stop_hold_time``) if anything was commanded."""
+        if self.runtime is not None:
+            self._emit(self.runtime.shutdown(time.monotonic(), reason))
+
+    def finish(self, executor, reason: str) -> None:
+        """Stop before the process exits: zero torque, held, and acknowledged (at most 1 s)."""
+        self.stop(reason)
+        runtime = self.runtime
+        deadline = time.monotonic() + self.supervision.stop_hold_time + ACK_TIMEOUT
+        while runtime is not None and runtime.holding(time.monotonic()):
+            if time.monotonic() > deadline:
+                break
+            executor.spin_once(timeout_sec=WATCHDOG_PERIOD)
+        self._command_pub.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT))
 
     # -- configuration -------------------------------------------------------------------------
     def _check_config(self, values: dict) -> None:
         # the law is built from the values at start-up and for every change (refused if it fails)
-        self._proposed_config = build_config(values)
-        CONTROLLER_STATE_LAYOUT.labels(self._proposed_config.joints)  # names ~/state can label
+        config = build_config(values)
+        supervision = supervision_from(values, len(config.joints))
+        CONTROLLER_STATE_LAYOUT.labels(config.joints)  # names ~/state can label
+        if hasattr(self, '_state_machine') and self.lifecycle_state in ('inactive', 'active'):
+            start_checks(config, supervision)  # no change may remove the effort limits
+        self._proposed = (config, supervision)
 
     def _config_changed(self, _values: dict) -> None:
-        self._pending_config = self._proposed_config  # the next tick restarts the law with it
-
-    def _start(self, config: ControllerConfig) -> None:
-        self.config = config
-        self.controller = config.make_controller()
-        self.reader = JointStateReader(config.joints)
-        self.reference = config.reference
-        self._limits = config.law_kwargs.get('effort_limits')
-        self._latest: Optional[JointState] = None
-        self._latest_time = -np.inf
-        self._last_used_time: Optional[float] = None
-        self._start_time: Optional[float] = None
-        self._due = True  # the first sample is due at once: a lockstep simulation waits for it
-        self._last_feedback_time: Optional[Time] = None
-        self.commands_sent = 0
-        self._status = (DiagnosticStatus.WARN, 'waiting for joint states')
+        assert self._proposed is not None  # set by the check of this change
+        self.config, self.supervision = self._proposed
+        if self.runtime is not None:
+            self.runtime.reconfigure(self.config, self.supervision)
+            self._emit([])
 
     # -- inputs --------------------------------------------------------------------------------
+    def _ros_now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
     def _on_joint_state(self, msg: JointState) -> None:
-        self._latest, self._latest_time = msg, time_to_seconds(msg.header.stamp)
-        self._last_feedback_time = self.get_clock().now()
-        if self._due:
-            self._sample()
+        if self.runtime is None:
+            return
+        stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        self._emit(
+            self.runtime.on_joint_state(
+                stamp,
+                msg.name,
+                msg.position,
+                msg.velocity,
+                msg.effort,
+                self._ros_now(),
+                time.monotonic(),
+            )
+        )
+
+    def _on_tick(self) -> None:
+        if self.runtime is not None:
+            self._emit(self.runtime.on_tick(time.monotonic()))
+
+    def _on_watchdog(self) -> None:
+        if self.runtime is not None:
+            self._emit(self.runtime.on_watchdog(time.monotonic(), WATCHDOG_PERIOD))
 
     def _on_reference(self, msg: JointTrajectory) -> None:
-        if self.config.reference_type != 'topic':
-            self.get_logger().warn(
-                f'reference.type is not "topic": {topics.REFERENCE} ignored',
-                throttle_duration_sec=5.0,
-            )
-            return
         try:
-            offsets, positions, velocities, accelerations = trajectory_arrays(
-                msg, self.config.joints
-            )
+            arrays = trajectory_arrays(msg, self.config.joints)
         except ConversionError as error:
             self.get_logger().error(f'trajectory refused: {error}')
             return
-        if not offsets.size:
+        if self.runtime is None:
+            self.get_logger().warn('trajectory ignored: not configured', throttle_duration_sec=5.0)
             return
-        if self._start_time is None:
-            self.get_logger().warn('trajectory ignored: no joint states yet')
-            return
-        # times relative to the law's start; like ros2_control's trajectory controller, the
-        # trajectory starts from where the reference is now (TrajectoryReference fills in the
-        # NaN of what the points leave out)
-        now = self._latest_time - self._start_time
-        n = len(self.config.joints)
-        try:
-            current = (
-                self.reference.sample(now)
-                if self.reference is not None
-                else (
-                    self.reader.positions(self._latest),
-                    np.zeros(n),
-                    np.zeros(n),
+        problem = self.runtime.set_trajectory(*arrays)
+        if problem is not None:
+            self.get_logger().warn(problem, throttle_duration_sec=5.0)
+
+    # -- outputs -------------------------------------------------------------------------------
+    def _emit(self, outputs: Sequence[Output]) -> None:
+        runtime = self.runtime
+        for output in outputs:
+            self._command_pub.publish(torque_msg(output.torque))
+            if output.state is not None:
+                self._state_pub.publish(
+                    CONTROLLER_STATE_LAYOUT.message(self.config.joints, output.stamp, output.state)
                 )
-            )
-        except ConversionError as error:
-            self.get_logger().error(f'trajectory ignored: {error}')
+        if runtime is None:
             return
-        times = np.concatenate([[now], now + offsets])
-        positions = np.vstack([current[0], positions])
-        velocities = np.vstack([current[1], velocities])
-        accelerations = np.vstack([current[2], accelerations])
-        first = 1 if times[1] <= now else 0  # a first point at "now" replaces the current state
-        try:
-            self.reference = TrajectoryReference(
-                times[first:], positions[first:], velocities[first:], accelerations[first:]
-            )
-        except FtdeError as error:
-            self.get_logger().error(f'trajectory refused: {error}')
-
-    # -- sampling ------------------------------------------------------------------------------
-    def _on_tick(self) -> None:
-        if self._pending_config is not None:
-            config, self._pending_config = self._pending_config, None
-            self._start(config)
-            self.get_logger().info('parameters changed: law restarted')
-        stale = (
-            self._last_feedback_time is None
-            or (self.get_clock().now() - self._last_feedback_time).nanoseconds * 1e-9
-            > self.config.feedback_timeout
-        )
-        if stale and self._last_used_time is not None:
-            if self._status[0] != DiagnosticStatus.ERROR:
-                self.get_logger().error('joint states stale: commanding stopped')
-            self._status = (DiagnosticStatus.ERROR, 'joint states stale; not commanding')
-            # restart from the next fresh measurement; the stale one is never used again
-            self._last_used_time, self._start_time, self._latest = None, None, None
-            return
-        self._due = True
-        self._sample()
-
-    def _sample(self) -> None:
-        msg = self._latest
-        if msg is None or (
-            self._last_used_time is not None and self._latest_time <= self._last_used_time
-        ):
-            return
-        self._due = False
-        t = self._latest_time
-        try:
-            q = self.reader.positions(msg)
-            dq = self.reader.velocities(msg) if self.controller.needs_velocity else None
-            if self.controller.needs_velocity and dq is None:
-                raise ConversionError(f'{self.config.law} needs velocities in the JointState')
-            if self._last_used_time is None:
-                self._start_time = t
-                self.controller.reset(t, q)
-            if (
-                self.reference is None
-            ):  # reference.type 'topic' before any trajectory: hold where we are
-                self.reference = TrajectoryReference([0.0], q[np.newaxis, :])
-            assert self._start_time is not None  # set with the first sample
-            q_ref, dq_ref, ddq_ref = self.reference.sample(t - self._start_time)
-            applied = self.reader.efforts(msg) if self.config.use_measured_effort else None
-            torque = self.controller.step(
-                t, q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=dq, applied_torque=applied
-            )
-        except (ConversionError, FtdeError) as error:
-            self._status = (DiagnosticStatus.ERROR, str(error))
-            self.get_logger().error(f'no command: {error}', throttle_duration_sec=1.0)
-            self._last_used_time = t
-            return
-        if not np.all(np.isfinite(torque)) or (
-            self._limits is not None and np.any(np.abs(torque) > self._limits)
-        ):
-            self._status = (DiagnosticStatus.ERROR, f'torque refused: {torque.tolist()}')
-            return
-        self._last_used_time = t
-        self._command_pub.publish(torque_msg(torque))
-        self.commands_sent += 1
-        self._status = (DiagnosticStatus.OK, 'tracking')
-        self._state_pub.publish(
-            CONTROLLER_STATE_LAYOUT.message(
-                self.config.joints,
-                t,
-                {
-                    'q_ref': q_ref,
-                    'dq_ref': dq_ref,
-                    'ddq_ref': ddq_ref,
-                    'error': q - q_ref,
-                    'velocity_estimate': self.controller.velocity_estimate,
-                    'uncertainty_estimate': self.controller.uncertainty_estimate,
-                    'torque': torque,
-                },
-            )
-        )
+        log = self.get_logger()
+        for level, text in runtime.take_events():  # one call site per severity (rclpy's rule)
+            if level == 'error':
+                log.error(text)
+            elif level == 'warn':
+                log.warn(text)
+            else:
+                log.info(text)
+        if runtime.report_now:
+            self._publish_diagnostics()
 
     def _publish_diagnostics(self) -> None:
-        level, message = self._status
+        values: List[KeyValue] = []
+        if self.runtime is not None:
+            level, message, pairs = self.runtime.status()
+            values = [KeyValue(key=key, value=value) for key, value in pairs]
+        elif self._configure_error:
+            level, message = 2, f'configure failed: {self._configure_error}'
+        else:
+            level, message = 1, f'{self.lifecycle_state}: not configured'
         status = DiagnosticStatus(
-            level=level,
+            level=bytes([level]),
             name=f'{self.get_name()}: {self.config.law}',
             message=message,
             hardware_id=','.join(self.config.joints),
-            values=[KeyValue(key='commands_sent', value=str(self.commands_sent))],
+            values=[KeyValue(key='lifecycle_state', value=self.lifecycle_state)] + values,
         )
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.get_clock().now().to_msg()
         self._diagnostics_pub.publish(array)
 
 
+def _wants_help(argv: Sequence[str]) -> bool:
+    own = list(argv[1:])
+    if '--ros-args' in own:
+        own = own[: own.index('--ros-args')]
+    return '-h' in own or '--help' in own
+
+
 def main(args=None) -> int:
-    """Run the controller node until shutdown; returns the exit code (2: bad parameters)."""
-    rclpy.init(args=args)
+    """Run the controller node until SIGINT/SIGTERM; returns the exit code (2: bad parameters)."""
+    if _wants_help(sys.argv if args is None else args):
+        print(USAGE, end='')
+        return 0
+    stopped = init_with_stop_signals(args)  # the node sends its zero torque before it goes
     node = None
     code = 0
     try:
         node = ControllerNode()
+        if node.autostart_error is not None:
+            print(f'controller: {node.autostart_error}', file=sys.stderr)
+            return 2
         executor = EventsExecutor()
         executor.add_node(node)
-        while rclpy.ok():
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
+        while rclpy.ok() and not stopped():
+            try:
+                executor.spin_once(timeout_sec=0.1)
+            except ExternalShutdownException:
+                raise
+            except Exception as error:  # noqa: BLE001 - a failing callback must not end the node
+                node.get_logger().error(f'callback failed: {type(error).__name__}: {error}')
+        if rclpy.ok():
+            node.finish(executor, 'stopped by a signal')
+    except ExternalShutdownException:
         pass
     except (FtdeError, ValueError) as error:
         print(f'controller: {error}', file=sys.stderr)

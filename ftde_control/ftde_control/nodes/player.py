@@ -24,6 +24,7 @@ from typing import Dict, List
 
 import rclpy
 import rclpy.time
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.publisher import Publisher
@@ -37,6 +38,12 @@ from ..parameters import node_schema
 from . import init_with_stop_signals
 from .parameters import DeclaredParameters
 from .recorder import message_class
+
+#: seconds to wait after the subscribers are seen: the writer sees a match before the reader
+#: does, and a reliable, volatile reader drops what comes before its side has matched
+MATCH_SETTLE_S = 0.5
+#: seconds to wait at the end for reliable subscribers to acknowledge the last messages
+ACK_TIMEOUT_S = 10.0
 
 
 class UnknownTypeError(ValueError):
@@ -105,6 +112,17 @@ class PlayerNode(Node):
             for p in self._topic_publishers.values()
         )
 
+    def wait_for_acks(self, timeout_s: float) -> bool:
+        """Wait until every subscriber acknowledged what was published; false on a timeout."""
+        deadline = time.monotonic() + timeout_s
+        publishers = list(self._topic_publishers.values())
+        if self._clock_publisher is not None:
+            publishers.append(self._clock_publisher)
+        return all(
+            p.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
+            for p in publishers
+        )
+
     def play_once(self, should_stop) -> None:
         """Publish the bag once, paced by the recorded log times."""
         first = None
@@ -140,14 +158,18 @@ def main(args=None) -> int:
         deadline = time.monotonic() + 30.0
         while not node.ready() and not stopped() and time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.05)
+        settled = time.monotonic() + (MATCH_SETTLE_S if node.wait_for_subscribers else 0.0)
+        while time.monotonic() < settled and not stopped():
+            rclpy.spin_once(node, timeout_sec=0.05)
         print('player ready', flush=True)
         while not stopped():
             node.play_once(stopped)
             if not node.loop:
                 break
-        end = time.monotonic() + 0.5  # let reliable subscribers take the last messages
-        while time.monotonic() < end and not stopped():
-            rclpy.spin_once(node, timeout_sec=0.05)
+        if not stopped() and not node.wait_for_acks(ACK_TIMEOUT_S):  # reliable ones get it all
+            node.get_logger().warn(
+                f'a subscriber did not acknowledge the last messages within {ACK_TIMEOUT_S:g} s'
+            )
         print(f'player done: {node.played} messages', flush=True)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

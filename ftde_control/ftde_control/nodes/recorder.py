@@ -4,8 +4,8 @@
 
 Subscribes raw to each topic in ``topics`` once its type is known from the graph, and
 writes ``<output>/`` (not set: ``bags/ftde_<local time>``) with ``metadata.yaml``. The bag is
-closed cleanly on SIGINT/SIGTERM. Log times are the node clock's (sim time under
-``use_sim_time``, as ``ros2 bag record --use-sim-time``).
+closed cleanly on SIGINT/SIGTERM, once what DDS had delivered is written. Log times are the
+node clock's (sim time under ``use_sim_time``, as ``ros2 bag record --use-sim-time``).
 
 Names: ``--ros-args -r /joint_states:=/my_arm/joint_states`` remaps the recorder as it does
 the controller, and the bag holds (and the graph is searched for) the name the data really
@@ -51,6 +51,8 @@ DEFAULT_TOPICS = list(default_topics.RECORDED_BY_DEFAULT)
 KNOWN_TYPES = default_topics.MESSAGE_TYPES
 #: seconds after start-up when a topic without a publisher is warned about (once)
 NO_PUBLISHER_WARNING_S = 3.0
+#: seconds at most that a stopping recorder spends writing what DDS has delivered already
+DRAIN_S = 1.0
 
 
 def message_class(type_name: str):
@@ -79,6 +81,7 @@ class RecorderNode(Node):
             max_chunk_duration_s=p['max_chunk_duration'],
         )
         self.error: Optional[BagError] = None
+        self.written = 0
         self._recorded: Dict[str, Optional[Subscription]] = {}  # None: type unknown
         self._announced: Set[str] = set()
         self._warned: Set[str] = set()
@@ -133,6 +136,7 @@ class RecorderNode(Node):
             return
         try:
             self.writer.write(topic, data, self.get_clock().now().nanoseconds)
+            self.written += 1
         except BagError as error:  # e.g. the disk is full: stop recording, keep what is on disk
             self._failed(error)
 
@@ -147,6 +151,19 @@ class RecorderNode(Node):
     def _failed(self, error: BagError) -> None:
         self.error = error
         self.get_logger().error(f'recording stopped: {error}')
+
+    def drain(self, executor, limit_s: float) -> None:
+        """Write what DDS has delivered already: spin ``executor`` until two rounds bring nothing.
+
+        A stop signal ends the main loop between two messages; those queued behind it (a
+        recorder that fell behind) are still the run's.
+        """
+        deadline = time.monotonic() + limit_s
+        quiet = 0
+        while quiet < 2 and self.error is None and rclpy.ok() and time.monotonic() < deadline:
+            before = self.written
+            executor.spin_once(timeout_sec=0.02)
+            quiet = quiet + 1 if self.written == before else 0
 
     def close(self) -> None:
         """Finish the bag: its last chunk, the summary and metadata.yaml."""
@@ -165,6 +182,7 @@ def main(args=None) -> int:
         print(f'recorder ready: {node.path}', flush=True)
         while not stopped() and rclpy.ok() and node.error is None:
             executor.spin_once(timeout_sec=0.05)
+        node.drain(executor, DRAIN_S)
         if node.error is not None:
             print(f'recorder: {node.error}', file=sys.stderr)
             code = 1

@@ -4,6 +4,13 @@
 # ftde_control/parameters/schema.py. ftde_control.config builds the law from them; the library
 # (ftde_control.core) checks what a schema cannot, such as min(ft.l0) >= ft.lambda1^2/2.
 controller:
+  autostart:
+    type: bool
+    default_value: true
+    read_only: true
+    description: >-
+      configure and activate at start (for a simulator); false, the node starts unconfigured
+      and waits for its lifecycle transitions (ftde lifecycle controller configure, activate)
   law:
     type: string
     default_value: ft_tde_ob
@@ -31,16 +38,87 @@ controller:
       lt_eq: [20000.0]
   effort_limits:
     type: double_array
-    description: torque limit per joint, N m; not set, unlimited
+    description: >-
+      torque limit per joint, N m; not set (or inf), unlimited, and configure fails unless
+      allow_unlimited_effort
     validation:
       per_joint: [joints]
+      gt: [0.0]
+  allow_unlimited_effort:
+    type: bool
+    default_value: false
+    description: >-
+      let the controller run without effort_limits (a simulation); it warns at configure
+  max_torque_rate:
+    type: double_array
+    description: >-
+      limit of the torque's rate of change per joint, N m/s; not set, none
+    validation:
+      per_joint: [joints]
+      gt: [0.0]
+  position_limits:
+    lower:
+      type: double_array
+      description: >-
+        lowest joint position, rad; a sample below it stops the controller safely (zero
+        torque); not set, none
+      validation:
+        per_joint: [joints]
+    upper:
+      type: double_array
+      description: >-
+        highest joint position, rad; a sample above it stops the controller safely; not set,
+        none
+      validation:
+        per_joint: [joints]
+  max_joint_speed:
+    type: double
+    default_value: 100.0
+    description: >-
+      rad/s; a sample whose position moved faster since the last accepted one is refused as a
+      glitch (and stops a commanding controller safely)
+    validation:
       gt: [0.0]
   feedback_timeout:
     type: double
     default_value: 0.1
-    description: s without new joint states before the controller stops commanding
+    description: >-
+      s (steady clock, also under use_sim_time) without an accepted joint state before the
+      controller stops safely: zero torque, ERROR on /diagnostics
     validation:
       gt: [0.0]
+  stop_hold_time:
+    type: double
+    default_value: 0.5
+    description: >-
+      s for which a safe stop repeats its zero torque, at the control rate; the controller
+      resumes (from a fresh sample) only after it
+    validation:
+      gt_eq: [0.0]
+  start_blend_time:
+    type: double
+    default_value: 2.0
+    description: >-
+      s over which the reference is blended (a quintic) from the measured pose into the
+      configured one at activation and at every resume; 0, none (the paper's start: for a
+      simulation only)
+    validation:
+      gt_eq: [0.0]
+  change_blend_time:
+    type: double
+    default_value: 0.5
+    description: >-
+      s over which a runtime change of the law's or the reference's parameters is blended in
+      (torque and reference cross-fade from the old to the new; the reference clock runs on)
+    validation:
+      gt: [0.0]
+  nominal_model:
+    type: string
+    description: >-
+      the arm the controller is for, if known: paper_two_link, the paper's Table 1 arm, whose
+      model checks condition (A5) of M-bar at configure (a warning); not set, none
+    validation:
+      one_of: [[paper_two_link]]
   use_measured_effort:
     type: bool
     default_value: false
@@ -186,10 +264,11 @@ controller:
   reference:
     type:
       type: string
-      default_value: sine
+      default_value: hold
       description: >-
-        the reference: sine, hold (at reference.offset), multisine, or topic, the
-        trajectory_msgs/JointTrajectory messages on ~/reference
+        the reference: hold, the pose measured at activation; sine; multisine; or topic, the
+        trajectory_msgs/JointTrajectory messages on ~/reference (holding the pose until one
+        comes)
       validation:
         one_of: [[sine, hold, multisine, topic]]
     amplitude:
@@ -208,7 +287,7 @@ controller:
     offset:
       type: double_array
       default_value: [0.0]
-      description: sine and multisine offset, or the hold position, rad
+      description: sine and multisine offset, rad
       validation:
         per_joint: [joints]
     phase:

@@ -78,14 +78,23 @@ def _states(
                 velocities + [9.0],
                 effort + [0.0],
             )
-        states.append(
-            joint_state_msg(listed, position, velocities, effort, seconds_to_time(k * 1e-3))
-        )
+        stamp = seconds_to_time((k + 1) * 1e-3)  # a zero stamp is refused (unset) on a wall clock
+        states.append(joint_state_msg(listed, position, velocities, effort, stamp))
     return states
+
+
+#: what the tests of the law's behaviour run with: the paper's start (a sine from t = 0, no
+#: blend) and limits that the paper's first-sample torques (~3.3 kN m) stay within
+PAPER_START = {
+    'effort_limits': [5000.0, 5000.0],
+    'reference.type': 'sine',
+    'start_blend_time': 0.0,
+}
 
 
 def _run(context, spin_until, states, **parameters):
     executor = SingleThreadedExecutor(context=context)
+    parameters = {**PAPER_START, **parameters}
     overrides = [Parameter(name, value=value) for name, value in parameters.items()]
     controller = ControllerNode(context=context, parameter_overrides=overrides)
     executor.add_node(controller)
@@ -164,6 +173,7 @@ def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_u
             Parameter('reference.type', value='topic'),
             Parameter('law', value='tdc'),
             Parameter('feedback_timeout', value=10.0),
+            Parameter('effort_limits', value=[5000.0, 5000.0]),
         ],
     )  # the test pauses between samples
     executor.add_node(controller)
@@ -249,6 +259,7 @@ def test_a_trajectory_lacking_joints_is_refused_naming_the_missing_ones(ros_cont
         parameter_overrides=[
             Parameter('reference.type', value='topic'),
             Parameter('joints', value=['shoulder', 'elbow']),
+            Parameter('effort_limits', value=[100.0]),
         ],
     )
     executor.add_node(controller)
@@ -289,6 +300,7 @@ def _diagnostics_after_three_states(ros_context, spin_until, quiet_s, **paramete
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
     executor = SingleThreadedExecutor(context=ros_context)
+    parameters = {**PAPER_START, **parameters}
     overrides = [Parameter(name, value=value) for name, value in parameters.items()]
     controller = ControllerNode(context=ros_context, parameter_overrides=overrides)
     executor.add_node(controller)
@@ -324,5 +336,5 @@ def test_diagnostics_report_error_once_feedback_is_stale(ros_context, spin_until
     # 0.5 s without joint states is 5 times feedback_timeout: commanding has stopped
     status = _diagnostics_after_three_states(ros_context, spin_until, 0.5, feedback_timeout=0.1)
     assert status.level == DiagnosticStatus.ERROR
-    assert status.message == 'joint states stale; not commanding'
+    assert status.message.startswith('safe stop: feedback lost: no accepted joint state for')
     assert {kv.key: kv.value for kv in status.values}['commands_sent'] == '3'

@@ -7,6 +7,7 @@ import math
 import pytest
 from rcl_interfaces.msg import ParameterType
 from rclpy.exceptions import ParameterUninitializedException
+from rclpy.lifecycle import TransitionCallbackReturn
 from rclpy.parameter import Parameter
 
 from ftde_control.nodes.controller import ControllerNode
@@ -23,6 +24,21 @@ from ftde_control.parameters import (
 @pytest.fixture
 def controller(ros_context):
     node = ControllerNode(context=ros_context)
+    yield node
+    node.destroy_node()
+
+
+#: what a controller needs to configure (and so to autostart)
+LIMITS = {'effort_limits': [100.0]}
+
+
+@pytest.fixture
+def active_controller(ros_context):
+    node = ControllerNode(
+        context=ros_context,
+        parameter_overrides=[Parameter(name, value=value) for name, value in LIMITS.items()],
+    )
+    assert node.lifecycle_state == 'active'
     yield node
     node.destroy_node()
 
@@ -158,25 +174,84 @@ def test_read_only_parameters_cannot_be_set_at_runtime(controller, name, value):
     ],
 )
 def test_a_runtime_change_that_fails_validation_is_refused_with_the_reason(
-    controller, name, value, words
+    active_controller, name, value, words
 ):
-    law = controller.controller
+    controller = active_controller
+    runtime, config = controller.runtime, controller.runtime.config
     result = controller.set_parameters([Parameter(name, value=value)])[0]
     assert not result.successful and words in result.reason, result.reason
-    assert controller.parameters.values == node_schema('controller').validate({})
+    assert controller.parameters.values == node_schema('controller').validate(LIMITS)
     controller._on_tick()
-    assert controller.controller is law  # not restarted
+    assert controller.runtime is runtime and runtime.config is config  # nothing changed
 
 
-def test_a_valid_runtime_change_restarts_the_law_and_integers_are_doubles(controller):
-    law = controller.controller
+def test_a_valid_runtime_change_reaches_the_running_law_and_integers_are_doubles(
+    active_controller,
+):
+    controller = active_controller
+    runtime = controller.runtime
     result = controller.set_parameters([Parameter('ft.gamma', value=2)])[0]
     assert result.successful, result.reason
     assert controller.get_parameter('ft.gamma').value == 2.0
     assert controller.get_parameter('ft.gamma').type_ == Parameter.Type.DOUBLE
     assert controller.parameters['ft.gamma'] == 2.0
     controller._on_tick()
-    assert controller.controller is not law and controller.config.law_kwargs['gamma'] == 2.0
+    # not restarted: the running law cross-fades into the new one (ftde_control.runtime)
+    assert controller.runtime is runtime and runtime.config.law_kwargs['gamma'] == 2.0
+
+
+@pytest.mark.parametrize('value', [[math.nan, math.nan], [math.nan], [100.0, math.nan]])
+def test_nan_effort_limits_are_refused_at_start_up_and_at_runtime(
+    ros_context, active_controller, value
+):
+    result = active_controller.set_parameters([Parameter('effort_limits', value=value)])[0]
+    assert not result.successful and 'effort_limits' in result.reason
+    assert active_controller.runtime.config.law_kwargs['effort_limits'].tolist() == [100.0, 100.0]
+    with pytest.raises(ParameterValueError, match='effort_limits'):
+        ControllerNode(
+            context=ros_context, parameter_overrides=[Parameter('effort_limits', value=value)]
+        )
+
+
+def test_without_effort_limits_configure_fails_unless_unlimited_effort_is_allowed(ros_context):
+    refused = ControllerNode(context=ros_context)
+    try:
+        assert refused.lifecycle_state == 'unconfigured' and refused.runtime is None
+        assert 'effort_limits: not set' in refused.autostart_error
+    finally:
+        refused.destroy_node()
+    allowed = ControllerNode(
+        context=ros_context,
+        parameter_overrides=[Parameter('allow_unlimited_effort', value=True)],
+    )
+    try:
+        assert allowed.lifecycle_state == 'active' and allowed.autostart_error is None
+        # while configured, no change may take the limits away
+        result = allowed.set_parameters([Parameter('allow_unlimited_effort', value=False)])[0]
+        assert not result.successful and 'effort_limits' in result.reason
+    finally:
+        allowed.destroy_node()
+
+
+def test_autostart_false_waits_unconfigured_for_its_transitions(ros_context):
+    node = ControllerNode(
+        context=ros_context,
+        parameter_overrides=[
+            Parameter('autostart', value=False),
+            Parameter('effort_limits', value=[10.0]),
+        ],
+    )
+    try:
+        assert node.lifecycle_state == 'unconfigured' and node.autostart_error is None
+        assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS
+        assert node.lifecycle_state == 'inactive' and node.runtime.phase.value == 'inactive'
+        assert node.trigger_activate() == TransitionCallbackReturn.SUCCESS
+        assert node.runtime.phase.value == 'waiting'
+        assert node.trigger_deactivate() == TransitionCallbackReturn.SUCCESS
+        assert node.trigger_cleanup() == TransitionCallbackReturn.SUCCESS
+        assert node.lifecycle_state == 'unconfigured' and node.runtime is None
+    finally:
+        node.destroy_node()
 
 
 def test_a_wrong_type_at_runtime_is_refused_by_ros(controller):

@@ -228,6 +228,8 @@ def test_loop_plays_again_until_stopped(tmp_path, domain_id):
         stderr=subprocess.PIPE,
         text=True,
     )
+    # from when it plays: a busy machine took more than 1.5 s to start the player
+    assert 'player ready' in player.stdout.readline()
     time.sleep(1.5)
     player.send_signal(2)
     stdout, stderr = player.communicate(timeout=15)

@@ -20,7 +20,11 @@ BEST_EFFORT = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
 def _commands_from_a_best_effort_driver(ros_context, spin_until, overrides):
     controller = ControllerNode(
         context=ros_context,
-        parameter_overrides=[Parameter('inertia_bar', value=[7.5, 6.5]), *overrides],
+        parameter_overrides=[
+            Parameter('inertia_bar', value=[7.5, 6.5]),
+            Parameter('effort_limits', value=[5000.0, 5000.0]),
+            *overrides,
+        ],
     )
     driver = rclpy.node.Node('driver', context=ros_context)
     publisher = driver.create_publisher(JointState, JOINT_STATES, BEST_EFFORT)

@@ -26,6 +26,7 @@ CONFIG = Path(__file__).resolve().parents[3] / 'config'
 FILES = {
     'controller.yaml': 'controller',
     'controller_pybullet.yaml': 'controller',
+    'controller_real_arm.yaml': 'controller',
     'recorder.yaml': 'recorder',
 }
 

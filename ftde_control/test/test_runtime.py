@@ -1,0 +1,388 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""The controller's message path without ROS: checks, safe stops, resumes, blends, limits."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from ftde_control.config import build_config, controller_schema
+from ftde_control.core import ParameterError
+from ftde_control.runtime import (
+    ERROR,
+    OK,
+    REJECT_REASONS,
+    WARN,
+    ControllerRuntime,
+    Phase,
+    start_checks,
+    supervision_from,
+)
+
+JOINTS = ('joint1', 'joint2')
+DT = 1e-3
+T0 = 1000.0  # stamps and the ROS clock, s (a wall clock would be ~1.7e9)
+#: parameters for the test arm below (inertia 2 kg m^2: M-bar 1.5 keeps (A5), 0.25 < 1)
+ARM = {'effort_limits': [300.0, 300.0], 'law': 'tdc', 'inertia_bar': [1.5, 1.5]}
+
+
+def make(**values):
+    """Return a configured runtime, activated at steady time 0."""
+    values = {**ARM, **values}
+    checked = controller_schema().validate(values)
+    runtime = ControllerRuntime(build_config(checked), supervision_from(checked, 2))
+    runtime.activate(0.0)
+    return runtime
+
+
+def change(runtime, **values):
+    """Set runtime parameters, as the node does after validating them."""
+    checked = controller_schema().validate({**ARM, **values})
+    runtime.reconfigure(build_config(checked), supervision_from(checked, 2))
+
+
+class Arm:
+    """A unit-inertia double integrator per joint, with gravity-like load, stepped at 1 kHz."""
+
+    def __init__(self, q=(0.3, -0.2)):
+        self.q, self.dq, self.t = np.array(q, dtype=float), np.zeros(2), T0
+        self.torque = np.zeros(2)
+
+    def step(self):
+        ddq = self.torque / 2.0 - np.array([3.0, 1.0])
+        self.dq = self.dq + DT * ddq
+        self.q = self.q + DT * self.dq
+        self.t += DT
+
+    def state(self):
+        return dict(
+            stamp=self.t,
+            names=list(JOINTS),
+            positions=self.q.tolist(),
+            velocities=self.dq.tolist(),
+            efforts=[],
+        )
+
+
+def feed(runtime, arm, steps, now, apply=True):
+    """Run the loop: the arm publishes, the runtime commands; returns (outputs, steady now)."""
+    outputs = []
+    for _ in range(steps):
+        arm.step()
+        now += DT
+        out = runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now)
+        out += runtime.on_tick(now)
+        for output in out:
+            if apply:
+                arm.torque = output.torque
+        outputs += out
+    return outputs, now
+
+
+def torques(outputs):
+    return np.array([o.torque for o in outputs])
+
+
+def test_a_bad_first_message_is_counted_and_the_next_good_one_starts_the_law():
+    runtime = make()
+    arm = Arm()
+    assert runtime.on_joint_state(T0, ['joint1'], [0.1], [], [], T0, 0.0) == []  # missing
+    assert runtime.on_joint_state(T0, list(JOINTS), [0.1, math.nan], [0, 0], [], T0, 0.0) == []
+    twice = ['joint1', 'joint1', 'joint2']
+    assert runtime.on_joint_state(T0, twice, [0, 0, 0], [0, 0, 0], [], T0, 0.0) == []
+    assert runtime.on_joint_state(T0, list(JOINTS), [0.1, 0.2], [], [], T0, 0.0) == []  # no dq
+    assert runtime.phase == Phase.WAITING
+    level, message, _ = runtime.status()
+    assert level == WARN and 'no velocity' in message
+    outputs, _ = feed(runtime, arm, 5, 0.0)
+    assert len(outputs) == 5 and not any(o.stop for o in outputs)
+    counts = dict(runtime.status()[2])
+    assert counts['rejected: missing joint'] == '1' and counts['rejected: not finite'] == '1'
+    assert counts['rejected: no velocity'] == '1' and counts['rejected: duplicated joint'] == '1'
+    assert counts['commands_sent'] == '5' and runtime.status()[:2] == (OK, 'tracking')
+
+
+def test_hold_starts_at_the_measured_pose_without_a_torque_step():
+    runtime = make(law='tdc')
+    arm = Arm(q=(0.7, -0.4))
+    outputs, _ = feed(runtime, arm, 3000, 0.0)
+    first = outputs[0].state
+    np.testing.assert_allclose(first['error'], 0.0, atol=1e-12)  # q_ref: the measured pose
+    assert np.abs(first['dq_ref']).max() < 0.01  # the arm's velocity: nearly at rest
+    assert np.abs(torques(outputs[:1])).max() < 1.0  # no error, no estimate yet: no kick
+    assert np.abs(np.diff(torques(outputs), axis=0)).max() < 6.5  # TDE takes up the 6 N m load
+    np.testing.assert_allclose(arm.q, [0.7, -0.4], atol=2e-3)  # held against the load
+
+
+@pytest.mark.parametrize(
+    'bad, reason',
+    [
+        (dict(stamp=0.0), 'stamp zero'),
+        (dict(same_stamp=True), 'stamp repeated'),
+        (dict(stamp_shift=-0.5), 'stamp backwards'),
+        (dict(stamp_shift=100.0), 'stamp in the future'),
+        (dict(jump=1.0), 'position jump'),
+        (dict(nan=True), 'not finite'),
+        (dict(names=['joint2', 'joint2']), 'duplicated joint'),
+        (dict(short=True), 'wrong length'),
+    ],
+)
+def test_a_refused_sample_while_commanding_stops_safely_and_the_law_resumes(bad, reason):
+    runtime = make(stop_hold_time=0.05, start_blend_time=0.2)
+    arm = Arm()
+    outputs, now = feed(runtime, arm, 200, 0.0)
+    if not bad.get('same_stamp'):
+        arm.step()
+    state = arm.state()
+    if 'stamp' in bad:
+        state['stamp'] = bad['stamp']
+    if bad.get('same_stamp'):
+        state['stamp'] = arm.t
+    state['stamp'] += bad.get('stamp_shift', 0.0)
+    if 'jump' in bad:
+        state['positions'] = (arm.q + bad['jump']).tolist()
+    if bad.get('nan'):
+        state['positions'] = [math.nan, 0.0]
+    if 'names' in bad:
+        state['names'] = bad['names']
+    if bad.get('short'):
+        state['positions'] = [0.1]
+    stop = runtime.on_joint_state(**state, now_ros=arm.t, now=now)
+    assert [o.stop for o in stop] == [True] and np.all(stop[0].torque == 0.0)
+    level, message, values = runtime.status()
+    assert level == ERROR and reason in message, message
+    assert dict(values)[f'rejected: {reason}'] == '1'
+    assert [text for level, text in runtime.take_events() if level == 'error'] == [
+        f'safe stop: joint state refused ({runtime._last_refusal}); zero torque sent, '
+        'not commanding'
+    ]
+    arm.torque = np.zeros(2)
+    during, now = feed(runtime, arm, 40, now)  # the hold: zero torque at every tick
+    assert during and all(o.stop and np.all(o.torque == 0.0) for o in during)
+    after, now = feed(runtime, arm, 400, now)
+    commands = [o for o in after if not o.stop]
+    assert commands and runtime.phase == Phase.RUNNING
+    # resumed from the measured pose, without a torque spike
+    np.testing.assert_allclose(commands[0].state['error'], 0.0, atol=1e-9)
+    assert np.abs(commands[0].torque).max() < 5.0
+    assert runtime.take_events().count(('error', '')) == 0
+
+
+def test_feedback_loss_stops_within_the_timeout_on_the_steady_clock():
+    runtime = make(feedback_timeout=0.05, stop_hold_time=0.1)
+    arm = Arm()
+    _, now = feed(runtime, arm, 100, 0.0)
+    assert runtime.on_watchdog(now + 0.049, 0.01) == []
+    stop = runtime.on_watchdog(now + 0.051, 0.01)  # a simulation's clock stopped: no ticks
+    assert len(stop) == 1 and stop[0].stop and np.all(stop[0].torque == 0.0)
+    assert runtime.status()[0] == ERROR and 'feedback lost' in runtime.status()[1]
+    repeats = [runtime.on_watchdog(now + 0.051 + 0.01 * k, 0.01) for k in range(1, 20)]
+    assert sum(len(r) for r in repeats) == 9  # every watchdog period until the hold ends
+    assert runtime.on_tick(now + 0.3) == []  # then silence: the driver holds the zero
+
+
+def test_the_reference_clock_runs_on_through_a_stop():
+    runtime = make(
+        law='tdc', **{'reference.type': 'sine'}, start_blend_time=0.1, stop_hold_time=0.05
+    )
+    arm = Arm(q=(0.0, 0.0))
+    outputs, now = feed(runtime, arm, 500, 0.0)
+    runtime.on_watchdog(now + 1.0, 0.01)  # feedback lost
+    arm.t += 1.0
+    resumed, now = feed(runtime, arm, 300, now + 1.0)
+    # the sine is where it would have been (t = 1.5 s + 0.3 s), not restarted at t = 0
+    last = resumed[-1].state
+    t = arm.t - (T0 + DT)
+    np.testing.assert_allclose(last['q_ref'], np.sin(2 * np.pi * t), atol=1e-9)
+
+
+def test_a_runtime_gain_change_keeps_the_reference_and_the_torque_continuous():
+    runtime = make(law='tdc', **{'reference.type': 'sine'}, start_blend_time=0.5)
+    arm = Arm(q=(0.0, 0.0))
+    before, now = feed(runtime, arm, 1500, 0.0)
+    change(runtime, law='tdc', **{'reference.type': 'sine', 'tdc.kp': [400.0], 'tdc.kd': [40.0]})
+    after, now = feed(runtime, arm, 1500, now)
+    steps = np.abs(np.diff(torques(before[-200:] + after), axis=0)).max(axis=0)
+    typical = np.abs(np.diff(torques(before[-200:]), axis=0)).max(axis=0)
+    assert np.all(steps <= 3.0 * typical + 0.5), (steps, typical)
+    q_ref = np.array([o.state['q_ref'] for o in before[-10:] + after[:10]])
+    assert np.abs(np.diff(q_ref, axis=0)).max() < 0.01  # no step: the clock ran on
+    assert runtime.config.law_kwargs['kp'].tolist() == [400.0, 400.0]
+    # ...and a change of law, and of reference, too
+    change(runtime, law='ft_tde', **{'reference.type': 'hold'})
+    switched, now = feed(runtime, arm, 1500, now)
+    assert not any(o.stop for o in switched)
+    steps = np.abs(np.diff(torques(after[-5:] + switched), axis=0)).max()
+    assert steps < 10.0, steps
+
+
+def test_position_limits_stop_and_block_the_start():
+    runtime = make(**{'position_limits.lower': [-1.0], 'position_limits.upper': [1.0]})
+    arm = Arm(q=(0.999, 0.0))
+    feed(runtime, arm, 10, 0.0)
+    arm.step()
+    arm.q = np.array([1.0005, 0.0])  # within the speed bound, beyond the limit
+    out = runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=0.02)
+    assert out and out[0].stop and 'outside position limits' in runtime.status()[1]
+
+
+def test_torques_keep_to_the_rate_and_effort_limits():
+    runtime = make(law='tdc', max_torque_rate=[100.0, 50.0], effort_limits=[4.0, 3.0])
+    arm = Arm(q=(0.3, -0.2))
+    outputs, _ = feed(runtime, arm, 500, 0.0)
+    tau = torques(outputs)
+    assert np.all(np.abs(tau) <= [4.0, 3.0])
+    assert np.all(np.abs(np.diff(tau, axis=0)) <= np.array([100.0, 50.0]) * DT + 1e-12)
+    assert np.abs(tau[0]).max() <= 0.1 + 1e-12  # from zero
+
+
+def test_deactivate_sends_zero_and_shutdown_only_if_commanding():
+    runtime = make()
+    arm = Arm()
+    feed(runtime, arm, 5, 0.0)
+    out = runtime.deactivate(1.0)
+    assert len(out) == 1 and out[0].stop and np.all(out[0].torque == 0.0)
+    assert runtime.phase == Phase.INACTIVE and runtime.status()[0] == OK
+    assert feed(runtime, arm, 5, 2.0)[0] == []  # after the hold: silence, whatever comes
+    assert runtime.shutdown(3.0, 'signal') == []  # nothing was commanded since the zero
+    runtime.activate(4.0)
+    feed(runtime, arm, 5, 4.0)
+    assert runtime.shutdown(5.0, 'signal')[0].stop
+
+
+def test_configure_needs_effort_limits_and_checks_a5_on_the_paper_arm():
+    def checks(**values):
+        checked = controller_schema().validate(values)
+        return start_checks(build_config(checked), supervision_from(checked, 2))
+
+    with pytest.raises(ParameterError, match='effort_limits: not set'):
+        checks()
+    with pytest.raises(ParameterError, match='effort_limits'):
+        checks(effort_limits=[math.inf])
+    assert 'unlimited' in checks(allow_unlimited_effort=True)[0]
+    assert checks(effort_limits=[10.0], nominal_model='paper_two_link') == []  # M-bar: 0.361
+    (warning,) = checks(
+        effort_limits=[10.0], nominal_model='paper_two_link', inertia_bar=[25.0, 25.0]
+    )
+    assert '(A5)' in warning
+    assert checks(effort_limits=[10.0], inertia_bar=[25.0, 25.0]) == []  # arm not known
+    with pytest.raises(ParameterError, match='position_limits.lower must be below'):
+        checks(**{'position_limits.lower': [1.0], 'position_limits.upper': [0.0]})
+
+
+# -- properties --------------------------------------------------------------------------------
+LIMITS = np.array([30.0, 20.0])
+finite = st.floats(-3.0, 3.0, allow_nan=False)
+weird = st.sampled_from([math.nan, math.inf, -math.inf, 1e300, -0.0])
+event = st.one_of(
+    st.tuples(st.just('good'), st.integers(1, 30)),
+    st.tuples(st.just('tick'), st.integers(1, 5)),
+    st.tuples(st.just('gap'), st.floats(0.0, 0.5)),
+    st.tuples(
+        st.just('bad'),
+        st.fixed_dictionaries(
+            {
+                'names': st.lists(st.sampled_from(['joint1', 'joint2', 'x', '']), max_size=4),
+                'positions': st.lists(st.one_of(finite, weird), max_size=4),
+                'velocities': st.lists(st.one_of(finite, weird), max_size=4),
+                'stamp': st.one_of(
+                    st.just(0.0), st.sampled_from([math.nan, -1.0, 1e12]), st.floats(-1.0, 1.0)
+                ),
+                'relative': st.booleans(),
+            }
+        ),
+    ),
+    st.tuples(st.just('clock_back'), st.floats(0.1, 100.0)),
+    st.tuples(
+        st.just('params'),
+        st.fixed_dictionaries(
+            {
+                'law': st.sampled_from(['tdc', 'ft_tde', 'ft_tde_ob', 'fidc']),
+                'reference.type': st.sampled_from(['hold', 'sine', 'multisine', 'topic']),
+                'tdc.kp': st.lists(st.floats(1.0, 500.0), min_size=1, max_size=1),
+                'max_torque_rate': st.sampled_from([None, [1000.0], [5e4, 1e4]]),
+            }
+        ),
+    ),
+    st.tuples(st.just('lifecycle'), st.sampled_from(['deactivate', 'activate'])),
+)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(event, max_size=25))
+def test_any_sequence_of_inputs_keeps_torques_bounded_stops_zero_and_recovers(events):
+    values = {'effort_limits': LIMITS.tolist(), 'stop_hold_time': 0.02, 'start_blend_time': 0.05}
+    runtime = make(**values)
+    arm = Arm()
+    now = 0.0
+    active = True
+    published = []
+
+    def call(outputs, was_running):
+        published.extend(outputs)
+        for output in outputs:
+            assert np.all(np.isfinite(output.torque)) and output.torque.shape == (2,)
+            assert np.all(np.abs(output.torque) <= LIMITS), output.torque
+        if was_running and runtime.phase != Phase.RUNNING:  # a stop: its zero goes out at once
+            assert outputs and outputs[0].stop and np.all(outputs[0].torque == 0.0)
+        for output in outputs:
+            arm.torque = np.clip(output.torque, -LIMITS, LIMITS)
+
+    for kind, arg in events:
+        running = runtime.phase == Phase.RUNNING
+        if kind == 'good':
+            for _ in range(arg):
+                arm.step()
+                now += DT
+                running = runtime.phase == Phase.RUNNING
+                call(runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now), running)
+                running = runtime.phase == Phase.RUNNING
+                call(runtime.on_tick(now), running)
+        elif kind == 'tick':
+            for _ in range(arg):
+                now += DT
+                running = runtime.phase == Phase.RUNNING
+                call(runtime.on_tick(now), running)
+        elif kind == 'gap':
+            now += arg
+            call(runtime.on_watchdog(now, 0.01), running)
+        elif kind == 'bad':
+            stamp = arm.t + arg['stamp'] if arg['relative'] else arg['stamp']
+            out = runtime.on_joint_state(
+                stamp, arg['names'], arg['positions'], arg['velocities'], [], arm.t, now
+            )
+            call(out, running)
+        elif kind == 'clock_back':
+            arm.t -= arg
+        elif kind == 'params':
+            params = {k: v for k, v in arg.items() if v is not None}
+            change(runtime, **{**values, **params})
+            values = {**values, **params}
+            call([], running)
+        elif kind == 'lifecycle':
+            if arg == 'deactivate' and active:
+                call(runtime.deactivate(now), running)
+                active = False
+            elif arg == 'activate' and not active:
+                runtime.activate(now)
+                active = True
+        assert runtime.status()[2]  # always reportable
+    # good data again: the controller commands again, after the hold and the blend
+    if not active:
+        runtime.activate(now)
+    arm = Arm(q=arm.q if np.all(np.isfinite(arm.q)) and np.abs(arm.q).max() < 3 else (0.1, 0.1))
+    arm.t = max(arm.t, T0) + 10.0  # a fresh timeline, as after a driver restart
+    before = runtime.counts.commands_sent
+    for _ in range(300):
+        arm.step()
+        now += DT
+        running = runtime.phase == Phase.RUNNING
+        call(runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now), running)
+        running = runtime.phase == Phase.RUNNING
+        call(runtime.on_tick(now), running)
+    assert runtime.phase == Phase.RUNNING, runtime.status()
+    assert runtime.counts.commands_sent > before + 200
+    assert set(dict(runtime.status()[2])) >= {f'rejected: {r}' for r in REJECT_REASONS}
