@@ -2,8 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The ``ftde`` command line: bag tools here, simulator commands from the simulator package.
 
-``analyze``, ``rerun`` and ``bag recover`` need only this package. Packages add subcommands
-through the ``ftde.commands`` entry-point group (each entry a ``register(subparsers)``
+``analyze``, ``rerun``, ``lifecycle`` and ``bag recover`` need only this package. Packages add
+subcommands through the ``ftde.commands`` entry-point group (each entry a ``register(subparsers)``
 callable): ``ftde_sim`` adds ``reproduce`` and ``demo``. Without it those two still parse and
 say which package to install.
 """
@@ -120,6 +120,12 @@ def _rerun(args: argparse.Namespace) -> int:
     return 0
 
 
+def _lifecycle(args: argparse.Namespace) -> int:
+    from .lifecycle_client import run
+
+    return run(args.node, args.transition, args.timeout)
+
+
 def _bag_recover(args: argparse.Namespace) -> int:
     from ftde_msgs_py.bag import recover
 
@@ -207,6 +213,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rerun.add_argument('--out', default='out/rerun', help='output folder (default out/rerun)')
     rerun.set_defaults(handler=_rerun)
+    from .lifecycle_client import COMMANDS
+
+    lifecycle = commands.add_parser(
+        'lifecycle',
+        help='drive a lifecycle node (the controller) through its states, as `ros2 lifecycle`',
+    )
+    lifecycle.add_argument('node', help='the node name, e.g. controller or /arm/controller')
+    lifecycle.add_argument('transition', choices=COMMANDS, help='a transition, or status')
+    lifecycle.add_argument(
+        '--timeout', type=float, default=5.0, help='s to wait for the node (default 5)'
+    )
+    lifecycle.set_defaults(handler=_lifecycle)
     bag = commands.add_parser('bag', help='bag tools')
     bag_commands = bag.add_subparsers(dest='bag_command', required=True)
     recover = bag_commands.add_parser(

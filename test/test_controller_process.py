@@ -1,0 +1,133 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""The controller as a process: --help, SIGINT under live traffic, and ftde lifecycle."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import rclpy.node
+from rclpy.executors import SingleThreadedExecutor
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from ftde_control.processes import find_executable
+from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
+from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
+from ftde_msgs_py.topics import EFFORT_COMMANDS, JOINT_STATES
+
+
+def _env(context):
+    return {**os.environ, 'ROS_DOMAIN_ID': str(context.get_domain_id()), 'PYTHONUNBUFFERED': '1'}
+
+
+def _controller(context, *parameters):
+    args = [find_executable('ftde_control', 'controller'), '--ros-args']
+    for parameter in parameters:
+        args += ['-p', parameter]
+    return subprocess.Popen(
+        args, env=_env(context), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
+
+
+def test_help_prints_the_usage_and_exits_without_starting():
+    for flag in ('--help', '-h'):
+        result = subprocess.run(
+            [find_executable('ftde_control', 'controller'), flag],
+            capture_output=True,
+            text=True,
+            timeout=30,
+        )
+        assert result.returncode == 0, result.stderr
+        assert result.stdout.startswith('usage: ros2 run ftde_control controller')
+        assert 'docs/parameters.md' in result.stdout and '[controller]' not in result.stderr
+
+
+def test_sigint_under_live_traffic_sends_zero_torque_and_exits_0(ros_context, spin_until):
+    """The issue: rc 1, "publisher's context is invalid"; now zero torque, then rc 0, each time."""
+    arm = rclpy.node.Node('arm', context=ros_context)
+    states = arm.create_publisher(JointState, JOINT_STATES, STATE_QOS)
+    commands = []
+    arm.create_subscription(
+        Float64MultiArray, EFFORT_COMMANDS, lambda m: commands.append(list(m.data)), COMMAND_QOS
+    )
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(arm)
+    try:
+        for run in range(3):
+            commands.clear()
+            process = _controller(
+                ros_context,
+                'effort_limits:=[50.0, 50.0]',
+                'reference.type:=sine',
+                'stop_hold_time:=0.2',
+            )
+            try:
+                assert spin_until(executor, lambda: states.get_subscription_count() >= 1, 20.0)
+                t0, k = time.time(), 0
+
+                def traffic(until):
+                    nonlocal k
+                    while time.monotonic() < until:
+                        k += 1
+                        stamp = seconds_to_time(t0 + 0.001 * k)
+                        states.publish(
+                            joint_state_msg(['joint1', 'joint2'], [0.2, 0.2], stamp=stamp)
+                        )
+                        executor.spin_once(timeout_sec=0.001)
+
+                traffic(time.monotonic() + 1.0)
+                assert any(any(c) for c in commands), f'run {run}: no command under traffic'
+                process.send_signal(signal.SIGINT)
+                traffic(time.monotonic() + 0.5)  # traffic goes on while it stops
+                output, _ = process.communicate(timeout=20)
+            finally:
+                if process.poll() is None:
+                    process.kill()
+                    process.wait()
+            assert process.returncode == 0, f'run {run}:\n{output}'
+            assert 'context is invalid' not in output and 'Traceback' not in output, output
+            spin_until(executor, lambda: False, 0.2)
+            assert commands and not any(commands[-1]), f'run {run}: the last command {commands[-1]}'
+    finally:
+        arm.destroy_node()
+
+
+def _lifecycle(context, *args):
+    return subprocess.run(
+        [sys.executable, '-m', 'ftde_control.cli', 'lifecycle', *args],
+        env=_env(context),
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+
+
+def test_ftde_lifecycle_drives_the_controller_through_its_states(ros_context):
+    process = _controller(ros_context, 'autostart:=false', 'effort_limits:=[10.0]')
+    try:
+        status = _lifecycle(ros_context, 'controller', 'status', '--timeout', '20')
+        assert (status.returncode, status.stdout) == (0, 'controller: unconfigured\n'), status
+        refused = _lifecycle(ros_context, 'controller', 'activate')
+        assert refused.returncode == 3 and "'activate' failed in state 'unconfigured'" in (
+            refused.stderr
+        ), refused
+        for transition, before, after in (
+            ('configure', 'unconfigured', 'inactive'),
+            ('activate', 'inactive', 'active'),
+            ('deactivate', 'active', 'inactive'),
+            ('cleanup', 'inactive', 'unconfigured'),
+            ('shutdown', 'unconfigured', 'finalized'),
+        ):
+            result = _lifecycle(ros_context, '/controller', transition)
+            assert result.returncode == 0, result
+            assert result.stdout == f'/controller: {transition}: {before} -> {after}\n'
+    finally:
+        process.send_signal(signal.SIGINT)
+        output, _ = process.communicate(timeout=20)
+    assert process.returncode == 0, output
+    missing = _lifecycle(ros_context, 'no_such_node', 'status', '--timeout', '1')
+    assert missing.returncode == 1
+    assert "no lifecycle node 'no_such_node'" in missing.stderr, missing.stderr
