@@ -448,3 +448,12 @@ def test_arrays_of_other_dtypes_give_the_torque_of_float64(dtype):
         converted = {key: convert(value) for key, value in vectors.items()}
         torques.append(controller.step(0.0, convert(np.zeros(2)), **converted, dq=np.zeros(2)))
     np.testing.assert_array_equal(torques[0], torques[1])
+
+
+def test_finite_torques_whose_sum_overflows_are_returned():
+    """The finiteness check sums the torque first; an overflowing sum is checked entry by entry."""
+    controller = make_controller('tdc', 2, kp=1e308, kd=1.0, inertia_bar=[1.0, 1.0])
+    controller.reset(0.0, np.array([-1.0, -1.0]))
+    zeros = np.zeros(2)
+    tau = controller.step(0.0, -np.ones(2), q_ref=zeros, dq_ref=zeros, ddq_ref=zeros, dq=zeros)
+    assert np.all(np.isfinite(tau)) and not math.isfinite(sum(tau.tolist()))
