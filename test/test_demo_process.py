@@ -12,9 +12,17 @@ import time
 from pathlib import Path
 from typing import Dict
 
+import numpy as np
 import pytest
+from rclpy.serialization import deserialize_message
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
 
 from ftde_control.processes import find_executable
+from ftde_msgs_py.bag import read_messages
+from ftde_msgs_py.conversions import time_to_seconds
+from ftde_msgs_py.topics import CLOCK, EFFORT_COMMANDS, GROUND_TRUTH_RESOLVED, JOINT_STATES
 
 NODES = ('recorder', 'controller', 'arm_sim')
 
@@ -60,6 +68,20 @@ def _running(pid: int, out: Path) -> bool:
     return state != 'Z' and str(out).encode() in cmdline
 
 
+def _times(bag: Path, topic: str, message_type) -> np.ndarray:
+    """Return the distinct times (s) of a topic's messages: stamps, clocks or ``t`` entries."""
+    times = []
+    for _topic, _type, _time, data in read_messages(bag, [topic]):
+        msg = deserialize_message(data, message_type)
+        if message_type is Clock:
+            times.append(time_to_seconds(msg.clock))
+        elif message_type is JointState:
+            times.append(time_to_seconds(msg.header.stamp))
+        else:  # a labelled array (ftde_msgs_py.layouts): the time first
+            times.append(msg.data[0])
+    return np.unique(np.round(times, 9))
+
+
 @pytest.mark.skipif(not sys.platform.startswith('linux'), reason='reads /proc')
 def test_a_recorder_stopped_for_a_second_loses_nothing(tmp_path):
     """SIGSTOP the recorder mid-run: the writers wait for it (KEEP_ALL), the bag is complete."""
@@ -74,10 +96,19 @@ def test_a_recorder_stopped_for_a_second_loses_nothing(tmp_path):
         if demo.poll() is None:
             demo.send_signal(signal.SIGINT)
             demo.communicate(timeout=30)
-    assert demo.returncode == 0, stdout + stderr
     summary = json.loads((out / 'metrics.json').read_text())
-    assert summary['recording_complete'] and summary['samples'] == 3000, summary
     assert summary['exit_codes'] == {'arm_sim': 0, 'controller': 0, 'recorder': 0}
+    # every step the arm took is in the bag: 3000 steps, 3001 states and clocks (t = 0 … 3 s)
+    bag, steps = out / 'bag', np.round(np.arange(3001) * 1e-3, 9)
+    np.testing.assert_allclose(_times(bag, GROUND_TRUTH_RESOLVED, Float64MultiArray), steps[:-1])
+    np.testing.assert_allclose(_times(bag, JOINT_STATES, JointState), steps)
+    np.testing.assert_allclose(_times(bag, CLOCK, Clock), steps)
+    assert len(list(read_messages(bag, [EFFORT_COMMANDS]))) >= 3000  # a step per command
+    # the demo's own check, unless the controller stopped safely (it then sends no ~/state): a
+    # loaded machine can pause the loop beyond its feedback_timeout, which is not the recorder's
+    if 'safe stop' not in (out / 'controller.log').read_text():
+        assert demo.returncode == 0, stdout + stderr
+        assert summary['recording_complete'] and summary['samples'] == 3000, summary
 
 
 @pytest.mark.skipif(not sys.platform.startswith('linux'), reason='reads /proc')

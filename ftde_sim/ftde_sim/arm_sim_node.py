@@ -27,6 +27,7 @@ from typing import Optional
 
 import numpy as np
 import rclpy
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -51,6 +52,9 @@ from .parameters import arm_sim_schema
 from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, PybulletArm, TwoLinkPlant
 
 BACKENDS = ('pybullet', 'analytic')
+#: seconds a finished simulation waits for reliable subscribers (a recorder that fell behind)
+#: to acknowledge what it published, before it exits and its unsent history is gone
+ACK_TIMEOUT_S = 10.0
 MODES = ('lockstep', 'realtime')
 
 
@@ -186,6 +190,14 @@ class ArmSimNode(Node):
             ),
         )
 
+    def wait_for_acks(self, timeout_s: float) -> bool:
+        """Wait until every reliable subscriber acknowledged all states; false on a timeout."""
+        deadline = time.monotonic() + timeout_s
+        return all(
+            publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
+            for publisher in (self._truth_pub, self._clock_pub, self._state_pub)
+        )
+
     def _send(self, publisher, msg) -> None:
         # KEEP_ALL (ftde_msgs_py.qos): a reader that has not acknowledged 5000 samples, e.g. a
         # stalled recorder, makes this wait (the loop slows) rather than lose what it has not got
@@ -222,9 +234,10 @@ def main(args=None) -> int:
         code = 2
     finally:
         if node is not None:
-            deadline = time.monotonic() + 0.3  # let the last state reach reliable subscribers
-            while node.finished and rclpy.ok() and time.monotonic() < deadline:
-                executor.spin_once(timeout_sec=0.05)
+            if node.finished and rclpy.ok() and not node.wait_for_acks(ACK_TIMEOUT_S):
+                node.get_logger().warn(
+                    f'a subscriber did not acknowledge the last states within {ACK_TIMEOUT_S:g} s'
+                )
             if isinstance(node.plant, PybulletArm):
                 node.plant.close()
             node.destroy_node()
