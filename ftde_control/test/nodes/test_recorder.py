@@ -129,7 +129,7 @@ def _start_recorder(bag, domain_id, *ros_args):
 def test_a_killed_recorder_loses_at_most_the_last_second(tmp_path, spin_until, domain_id):
     """SIGKILL after 3 s of 1 kHz joint states: `ftde bag recover` returns all but the end."""
     bag = tmp_path / 'bag'
-    recorder = _start_recorder(bag, domain_id, '-p', 'topics:=["/joint_states"]')
+    recorder = _start_recorder(bag, domain_id, '-p', f'topics:=["{JOINT_STATES}"]')
     context = Context()
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.node.Node('arm', context=context)
