@@ -5,7 +5,6 @@
 from pathlib import Path
 
 import pytest
-import yaml
 from rclpy.exceptions import ParameterUninitializedException
 from rclpy.parameter import Parameter
 
@@ -52,14 +51,13 @@ def test_no_sentinels_not_set_means_the_shipped_arm_and_forever():
 @pytest.mark.parametrize('mode', ['lockstep', 'realtime'])
 def test_the_demos_parameter_file_is_valid_for_every_node(tmp_path, backend, mode):
     path = write_params(tmp_path, backend, 'ft_tde_ob', 5.0, mode, tmp_path / 'bag')
-    content = yaml.safe_load(path.read_text())
     schemas = {
         'arm_sim': arm_sim_schema(),
         'controller': controller_schema(),
         'recorder': node_schema('recorder'),
     }
     for node, schema in schemas.items():
-        values = dict(content[node]['ros__parameters'])
+        values = read_parameter_file(path, node)  # nested groups flattened, as ROS reads them
         values.pop('use_sim_time')
         schema.validate(values)
 
