@@ -97,10 +97,14 @@ def write_params(out: Path, backend: str, law: str, duration: float, mode: str, 
         # arm_sim reports the torque it applied in JointState.effort: in realtime mode commands
         # can arrive a period late, and TDE must know what acted (config.py, use_measured_effort).
         # The paper's task: its sine from t = 0 (no blend from the measured pose) and no effort
-        # limits (its first-sample torques are ~3.3 kN m), which a simulation may allow
+        # limits (its first-sample torques are ~3.3 kN m), which a simulation may allow. In
+        # lockstep the arm waits for every command and every subscriber (a stalled recorder
+        # stalls the loop, losing nothing), so a pause of the whole loop on a busy machine is not
+        # feedback loss: the steady-clock feedback timeout is 2 s there, not 0.1 s
         'controller': {
             'ros__parameters': {
                 'law': law,
+                'feedback_timeout': 2.0 if mode == 'lockstep' else 0.1,
                 'rate_hz': 1000.0,
                 'inertia_bar': INERTIA_BAR[backend],
                 'use_measured_effort': True,

@@ -78,11 +78,11 @@ WATCHDOG_PERIOD = 0.01
 #: s that shutdown waits at most for the subscribers to acknowledge the zero torque
 ACK_TIMEOUT = 1.0
 
-USAGE = """\
+USAGE = f"""\
 usage: ros2 run ftde_control controller [--ros-args -p NAME:=VALUE | --params-file FILE ...]
 
 The ftde torque controller, a ROS 2 lifecycle node: FT-TDE-OB, FT-TDE, FIDC or TDC on
-/joint_states, publishing /effort_controller/commands (std_msgs/Float64MultiArray, N m).
+{topics.JOINT_STATES}, publishing {topics.EFFORT_COMMANDS} (std_msgs/Float64MultiArray, N m).
 Its parameters, with types, defaults and constraints, are in docs/parameters.md; commented
 files: config/controller.yaml (the paper's arm, simulated), config/controller_pybullet.yaml,
 config/controller_real_arm.yaml (a real arm's template: starts inactive).

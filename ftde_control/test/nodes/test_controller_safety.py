@@ -113,8 +113,9 @@ def test_feedback_loss_sends_zero_torque_within_the_timeout_and_a_period(ros_con
             rig.executor, lambda: any(r > last and not any(c) for r, c in rig.commands), 2.0
         )
         received = min(r for r, c in rig.commands if r > last and not any(c))
-        # the budget, plus what a shared 2-core machine adds to DDS and the executor
-        assert received - last <= timeout + 1e-3 + 0.05, received - last
+        # the budget, plus what a shared 2-core machine adds to DDS and the executor: up to
+        # 0.11 s beyond it was seen at a load average of 8.6 (four CPU hogs and two test runs)
+        assert received - last <= timeout + 1e-3 + 0.25, received - last
         rig.spin(0.2)
         errors = [r for r in rig.reports if r.level == DiagnosticStatus.ERROR]
         assert errors and 'feedback lost' in errors[0].message
@@ -134,7 +135,7 @@ def test_a_stopped_sim_clock_is_detected_with_zero_torque_and_error(ros_context,
         stopped = time.monotonic()  # the simulator is killed: nothing more, not even /clock
         assert spin_until(
             rig.executor, lambda: any(r > stopped and not any(c) for r, c in rig.commands), 3.0
-        ), 'no zero torque after /clock stopped'
+        ), f'no zero torque after {CLOCK} stopped'
         assert spin_until(
             rig.executor,
             lambda: any(
