@@ -370,6 +370,7 @@ class ControllerRuntime:
         self._last_zero = -math.inf
         self._pending: Optional[_Accepted] = None
         self._newest: Optional[_Accepted] = None  # the last accepted sample ...
+        self._resent = False  # the last refused sample was the last accepted one sent again
         self._previous: Optional[_Accepted] = None  # ... and the one before (a velocity)
         self._last_accepted: Optional[float] = None  # steady time of the last accepted sample
         self._last_refusal = ''
@@ -479,7 +480,7 @@ class ControllerRuntime:
             self._refuse('malformed', f'{type(error).__name__}: {error}')
             sample = None
         if sample is None:
-            if self.phase == Phase.RUNNING:
+            if self.phase == Phase.RUNNING and not self._resent:
                 return self._stop(f'joint state refused ({self._last_refusal})', now)
             return []
         self._last_accepted = now
@@ -560,6 +561,7 @@ class ControllerRuntime:
         now_ros: float,
         now: float,
     ) -> Optional[_Accepted]:
+        self._resent = False
         msg = _JointSample(names, positions, velocities, efforts)
         needs_velocity = self._needs_velocity()
         try:
@@ -578,6 +580,15 @@ class ControllerRuntime:
         if gate_reason is not None:
             self.counts.rejected[gate_reason.value] += 1
             self._last_refusal = f'{gate_reason.value} (stamp {stamp!r})'
+            # the last accepted state sent again (a driver's or a lockstep arm's heartbeat) is
+            # not used twice, but it is no fault: no stop. A driver that only repeats itself
+            # still ends in the feedback timeout, since nothing new is accepted.
+            newest = self._newest
+            self._resent = (
+                gate_reason is RejectReason.STAMP_REPEATED
+                and newest is not None
+                and np.array_equal(np.asarray(q, dtype=float), np.asarray(newest.q, dtype=float))
+            )
             return None
         outside = self._outside_limits(q)
         if outside:

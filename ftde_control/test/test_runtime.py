@@ -121,7 +121,7 @@ def test_hold_starts_at_the_measured_pose_without_a_torque_step():
     'bad, reason',
     [
         (dict(stamp=0.0), 'stamp zero'),
-        (dict(same_stamp=True), 'stamp repeated'),
+        (dict(same_stamp=True, jump=1e-4), 'stamp repeated'),  # another state, same stamp
         (dict(stamp_shift=-0.5), 'stamp backwards'),
         (dict(stamp_shift=100.0), 'stamp in the future'),
         (dict(jump=1.0), 'position jump'),
@@ -169,6 +169,19 @@ def test_a_refused_sample_while_commanding_stops_safely_and_the_law_resumes(bad,
     np.testing.assert_allclose(commands[0].state['error'], 0.0, atol=1e-9)
     assert np.abs(commands[0].torque).max() < 5.0
     assert runtime.take_events().count(('error', '')) == 0
+
+
+def test_the_last_state_sent_again_is_not_used_twice_and_is_no_fault():
+    """A lockstep arm (or a driver) re-sends its state while it waits: a heartbeat."""
+    runtime = make()
+    arm = Arm()
+    outputs, now = feed(runtime, arm, 100, 0.0)
+    again = runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now + 0.02)
+    assert again == [] and runtime.phase == Phase.RUNNING
+    assert runtime.on_tick(now + 0.021) == []  # nothing new: no second command from it
+    more, _ = feed(runtime, arm, 10, now + 0.021)
+    assert len(more) == 10 and not any(o.stop for o in more)
+    assert dict(runtime.status()[2])['rejected: stamp repeated'] == '1'
 
 
 def test_feedback_loss_stops_within_the_timeout_on_the_steady_clock():
