@@ -35,24 +35,23 @@ test: $(STAMP)
 	$(PY) -m pytest
 
 # `make test` three times in a row on a busy machine: two CPU-bound processes and a second ROS
-# system (`ftde demo` in a loop, on domain LOAD_DOMAIN, outside the tests' 1..100, and in its
-# own folder) run beside it; all of them are stopped at the end (trap), also on Ctrl-C. Fails
-# if any of the three runs fails. Takes about 15 minutes.
-LOAD_DOMAIN ?= 150
+# system (`ftde demo` in a loop, in its own folder; it claims its ROS domain as the tests do,
+# ftde_msgs_py/domains.py) run beside it; all of them are stopped at the end (trap), also on
+# Ctrl-C. Fails if any of the three runs fails. Takes about 20 minutes.
 test-under-load: $(STAMP)
 	@mkdir -p $(OUT); \
 	python3 -c 'while True: pass' & hog1=$$!; \
 	python3 -c 'while True: pass' & hog2=$$!; \
 	( trap 'kill -TERM $$demo 2>/dev/null; wait $$demo; exit 0' TERM; \
 	  while :; do \
-	    $(VENV)/bin/ftde demo --domain-id $(LOAD_DOMAIN) --out $(OUT)/load-demo \
+	    $(VENV)/bin/ftde demo --out $(OUT)/load-demo \
 	      >>$(OUT)/load-demo.log 2>&1 & demo=$$!; wait $$demo; \
 	  done ) & loop=$$!; \
 	trap 'kill $$hog1 $$hog2 2>/dev/null; kill -TERM $$loop 2>/dev/null; wait $$loop' EXIT; \
 	trap 'exit 130' INT; trap 'exit 143' TERM; \
 	failed=''; \
 	for run in 1 2 3; do \
-	  echo "== make test, run $$run of 3, beside 2 CPU hogs and ftde demo on domain $(LOAD_DOMAIN)"; \
+	  echo "== make test, run $$run of 3, beside 2 CPU hogs and a loop of ftde demo"; \
 	  $(MAKE) --no-print-directory test || failed="$$failed $$run"; \
 	done; \
 	if [ -n "$$failed" ]; then echo "test-under-load: run(s)$$failed failed"; exit 1; fi; \

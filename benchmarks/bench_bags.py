@@ -12,7 +12,6 @@ Run with ``make bench`` (after the step benchmark) or ``.venv/bin/python benchma
 from __future__ import annotations
 
 import os
-import random
 import signal
 import statistics
 import subprocess
@@ -30,6 +29,7 @@ from sensor_msgs.msg import JointState
 from ftde_control.processes import find_executable
 from ftde_msgs_py.bag import read_messages
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
+from ftde_msgs_py.domains import claim_domain_id
 from ftde_msgs_py.qos import RECORDER_QOS
 
 LOADS = [(1, 1000), (5, 1000), (1, 5000), (5, 2000), (5, 4000)]  # (topics, messages/s per topic)
@@ -37,7 +37,8 @@ SECONDS = 3.0
 
 
 def record_load(folder: Path, topics: int, rate: float) -> tuple:
-    domain = random.SystemRandom().randint(1, 100)
+    claim = claim_domain_id()  # no other ftde run (a test, a demo) shares the domain
+    domain = claim.domain_id
     names = [f'/bench{i}' for i in range(topics)]
     bag = folder / f'load_{topics}x{int(rate)}'
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
@@ -96,6 +97,7 @@ def record_load(folder: Path, topics: int, rate: float) -> tuple:
     recorder.communicate(timeout=30)
     node.destroy_node()
     rclpy.try_shutdown(context=context)
+    claim.release()
     recorded = sum(1 for _ in read_messages(bag))
     return sent, recorded, achieved, bag
 

@@ -57,11 +57,11 @@ def test_build_installs_executables_config_and_urdf(workspace):
         ).is_file()
 
 
-def test_installed_controller_runs_like_ros2_run(workspace):
+def test_installed_controller_runs_like_ros2_run(workspace, domain_id):
     """Resolve lib/<pkg>/<exe> through the ament index, as `ros2 run` does."""
     install = workspace / 'install'
     prefixes = os.pathsep.join(str(install / p) for p in PACKAGES)
-    env = {**os.environ, 'AMENT_PREFIX_PATH': prefixes, 'ROS_DOMAIN_ID': '77'}
+    env = {**os.environ, 'AMENT_PREFIX_PATH': prefixes, 'ROS_DOMAIN_ID': str(domain_id)}
     locate = (
         'from ament_index_python.packages import get_package_prefix; '
         'print(get_package_prefix("ftde_control"))'
@@ -88,11 +88,11 @@ def test_installed_controller_runs_like_ros2_run(workspace):
     assert 'ft_tde_ob on joints' in stderr
 
 
-def test_colcon_test_runs_a_packages_own_tests_and_lint(workspace):
+def test_colcon_test_runs_a_packages_own_tests_and_lint(workspace, domain_id):
     """`colcon test` finds the package's test/ folder: its tests and its lint checks run."""
     colcon = Path(sys.executable).parent / 'colcon'
     env = {k: v for k, v in os.environ.items() if k != 'ROS_DOMAIN_ID'}
-    env['ROS_DOMAIN_ID'] = '78'
+    env['ROS_DOMAIN_ID'] = str(domain_id)
     result = subprocess.run(
         [
             str(colcon),

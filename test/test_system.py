@@ -141,26 +141,30 @@ def test_realtime_mode_runs_at_wall_clock_rate_and_converges(tmp_path):
     assert max(metrics['rms_error_rad']) < 2e-3, metrics
 
 
-def test_picked_domain_is_free(monkeypatch):
+def test_picked_domain_is_claimed_and_free(monkeypatch):
     import rclpy
     from rclpy.context import Context
     from rclpy.node import Node
 
     from ftde_control import processes
+    from ftde_msgs_py import domains
 
-    domain = processes.pick_domain_id(listen_s=0.3)
-    assert 1 <= domain <= 100
+    claim = processes.pick_domain_id(listen_s=0.3)
+    domain = claim.domain_id
+    assert 1 <= domain <= 101 and claim.held
+    with pytest.raises(domains.DomainClaimError):  # no other ftde process can take it now
+        domains.claim_domain_id(candidates=[domain])
+    claim.release()
     context = Context()
     rclpy.init(context=context, domain_id=domain)
-    squatter = Node('squatter', context=context)
+    squatter = Node('squatter', context=context)  # a ROS system that claims nothing
     try:
         time.sleep(0.3)
-
-        class Always:  # every candidate is the squatted domain
-            def randint(self, a, b):
-                return domain
-
-        monkeypatch.setattr(processes.random, 'SystemRandom', Always)
+        real_claim = domains.claim_domain_id
+        # every claim lands on the squatted domain
+        monkeypatch.setattr(
+            processes, 'claim_domain_id', lambda exclude=(): real_claim(candidates=[domain])
+        )
         # a probe stops listening as soon as it sees a node: a long listen_s costs nothing here,
         # and a busy machine took more than 1 s to discover the squatter
         with pytest.raises(processes.ProcessError, match='no free'):

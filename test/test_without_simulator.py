@@ -25,7 +25,7 @@ from packaging.requirements import Requirement
 
 from ftde_msgs_py import topics
 from ftde_msgs_py.bag import read_messages
-from ftde_msgs_py.testing import private_domain_id
+from ftde_msgs_py.testing import private_domain
 
 REPO = Path(__file__).resolve().parents[1]
 PACKAGES = ('ftde_msgs_py', 'ftde_control')
@@ -128,15 +128,16 @@ def _env(domain_id: int) -> dict:
 def _run(venv: Path, executable, *args, timeout=120, **kwargs):
     """Run an installed executable of ftde_control (``None``: the venv's python)."""
     command = str(venv / 'bin' / 'python') if executable is None else _executable(venv, executable)
-    return subprocess.run(
-        [command, *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=_env(private_domain_id()),
-        cwd=venv,  # not the repository, whose folders would be importable as namespace packages
-        **kwargs,
-    )
+    with private_domain() as claim:
+        return subprocess.run(
+            [command, *args],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            env=_env(claim.domain_id),
+            cwd=venv,  # not the repository, whose folders would be importable as namespace packages
+            **kwargs,
+        )
 
 
 def test_the_simulator_is_not_there(controller_venv):
@@ -200,9 +201,11 @@ def _stop(process: subprocess.Popen) -> tuple:
         return process.communicate()
 
 
-def test_player_feeds_the_controller_and_the_recorder_records_it(controller_venv, tmp_path):
+def test_player_feeds_the_controller_and_the_recorder_records_it(
+    controller_venv, tmp_path, domain_id
+):
     """Play the sample bag's joint states into a controller; record its commands."""
-    domain = private_domain_id()
+    domain = domain_id
     recorded = tmp_path / 'commands'
     recorder = _start(
         controller_venv,

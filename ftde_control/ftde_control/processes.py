@@ -8,11 +8,12 @@ Used by ``ftde demo`` (in ``ftde_sim``), the benchmarks and the tests over real 
 from __future__ import annotations
 
 import os
-import random
 import shutil
 import sys
 import time
 from pathlib import Path
+
+from ftde_msgs_py.domains import DomainClaim, DomainClaimError, claim_domain_id
 
 
 class ProcessError(RuntimeError):
@@ -44,24 +45,36 @@ def find_executable(package: str, name: str) -> str:
     return found
 
 
-def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> int:
-    """Pick a ROS_DOMAIN_ID in 1..100 where no other node is seen within ``listen_s`` seconds.
+def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> DomainClaim:
+    """Claim a ROS domain that no other ftde process uses and where no other node is seen.
+
+    The claim (:mod:`ftde_msgs_py.domains`) keeps ftde's own runs apart; listening for
+    ``listen_s`` seconds finds ROS systems that do not claim (a user's own nodes).
+
+    Returns:
+        The claim; keep it for as long as the domain is in use (its ``domain_id``).
 
     Raises:
-        ProcessError: every one of ``candidates`` random domains had a node in it.
+        ProcessError: every one of ``candidates`` claimed domains had a node in it, or no
+            domain could be claimed.
     """
     import rclpy
     from rclpy.context import Context
     from rclpy.node import Node
     from rclpy.signals import SignalHandlerOptions
 
-    generator = random.SystemRandom()
-    domain = generator.randint(1, 100)
+    occupied: list[int] = []
     for _ in range(candidates):
+        try:
+            claim = claim_domain_id(exclude=occupied)
+        except DomainClaimError as error:
+            raise ProcessError(str(error)) from None
         context = Context()
         # a probe installs no signal handlers: those of the program that asks (ftde demo) stay
         rclpy.init(
-            context=context, domain_id=domain, signal_handler_options=SignalHandlerOptions.NO
+            context=context,
+            domain_id=claim.domain_id,
+            signal_handler_options=SignalHandlerOptions.NO,
         )
         node = Node('ftde_demo_probe', context=context)
         try:
@@ -74,6 +87,9 @@ def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> int:
             node.destroy_node()
             rclpy.try_shutdown(context=context)
         if not others:
-            return domain
-        domain = generator.randint(1, 100)
-    raise ProcessError(f'no free ROS_DOMAIN_ID found in {candidates} tries')
+            return claim
+        occupied.append(claim.domain_id)
+        claim.release()
+    raise ProcessError(
+        f'no free ROS_DOMAIN_ID found in {candidates} tries: nodes seen on domains {occupied}'
+    )

@@ -8,7 +8,6 @@ import domain_id, ...``): a private ROS domain per test and a spin helper. Its
 package's folder, as ROS 2 packages run ament_flake8, ament_pep257 and ament_copyright.
 """
 
-import random
 import shutil
 import subprocess
 import sys
@@ -21,25 +20,32 @@ import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 
+from .domains import DomainClaim, claim_domain_id
 
-def private_domain_id() -> int:
-    """Draw a random ROS_DOMAIN_ID in 1..100, so parallel runs do not cross-talk."""
-    return random.SystemRandom().randint(1, 100)
+
+def private_domain() -> DomainClaim:
+    """Claim a ROS domain no other ftde process on this machine uses (:mod:`.domains`).
+
+    The claim holds until it is released (it is a context manager) or the process exits.
+    """
+    return claim_domain_id()
 
 
 @pytest.fixture
 def domain_id():
-    """Give one test a private ROS_DOMAIN_ID."""
-    return private_domain_id()
+    """Give one test a private ROS_DOMAIN_ID, claimed for the test's duration."""
+    with private_domain() as claim:
+        yield claim.domain_id
 
 
 @pytest.fixture
 def ros_context():
     """Give one test an initialised rclpy context on a private domain, shut down after it."""
-    context = Context()
-    rclpy.init(context=context, domain_id=private_domain_id())
-    yield context
-    rclpy.try_shutdown(context=context)
+    with private_domain() as claim:
+        context = Context()
+        rclpy.init(context=context, domain_id=claim.domain_id)
+        yield context
+        rclpy.try_shutdown(context=context)
 
 
 def _spin_until(executor: SingleThreadedExecutor, condition, timeout: float = 10.0) -> bool:

@@ -165,6 +165,7 @@ def add_demo(commands: argparse._SubParsersAction) -> None:
         type=int,
         choices=range(0, 233),
         metavar='ID',
-        help='ROS_DOMAIN_ID to run on (0..232; default: one in 1..100 where no node is seen)',
+        help='ROS_DOMAIN_ID to run on (0..232; default: one in 1..101 that no other ftde run has '
+        'claimed and where no node is seen)',
     )
     demo.set_defaults(handler=_demo)

@@ -32,6 +32,7 @@ import yaml
 
 from ftde_control.processes import find_executable, pick_domain_id
 from ftde_msgs_py import topics
+from ftde_msgs_py.domains import DomainClaim, DomainClaimError, claim_domain_id
 
 #: M̄ per backend. The PyBullet arm's M(q) is not eq. (23)'s (link 2's inertia J2 also enters
 #: m11 and m12), and the paper arm's default M̄ violates (A5) on it (‖I − M⁻¹M̄‖ = 2.2): this full
@@ -196,10 +197,11 @@ def run_demo(
     params = write_params(out, backend, law, duration, mode, bag)
     started = time.monotonic()
     with _stop_signals() as signals:
-        domain = domain_id if domain_id is not None else pick_domain_id()
-        nodes = _Nodes(out, params, domain, signals)
-        nodes.check_signals()
-        codes = nodes.run(f'[domain {domain}] {backend}/{law}/{mode}', duration, show_progress)
+        with _claim_domain(domain_id) as claim:  # held until the nodes are reaped
+            domain = claim.domain_id
+            nodes = _Nodes(out, params, domain, signals)
+            nodes.check_signals()
+            codes = nodes.run(f'[domain {domain}] {backend}/{law}/{mode}', duration, show_progress)
     record = load_run(bag, np.array(INERTIA_BAR[backend]).reshape(2, 2), law=law)
     metrics = compute_metrics(record)
     expected = int(round(duration * 1000.0))
@@ -223,6 +225,16 @@ def run_demo(
     figure.savefig(out / 'overview.png', dpi=110)
     plt.close(figure)
     return summary
+
+
+def _claim_domain(domain_id: Optional[int]) -> DomainClaim:
+    """Claim ``domain_id``, or else a free domain (:func:`pick_domain_id`), for the run."""
+    if domain_id is None:
+        return pick_domain_id()  # ProcessError when none is free
+    try:
+        return claim_domain_id(candidates=[domain_id])
+    except DomainClaimError:
+        raise DemoError(f'ROS domain {domain_id} is in use by another ftde run') from None
 
 
 class _Nodes:

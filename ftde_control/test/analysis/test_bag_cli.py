@@ -198,11 +198,11 @@ def test_recover_refuses_a_file_that_is_not_a_bag(tmp_path):
     assert not (tmp_path / 'notes.txt_recovered').exists()
 
 
-def test_sigkilled_recorder_bag_is_recovered(tmp_path):
+def test_sigkilled_recorder_bag_is_recovered(tmp_path, domain_id):
     """A SIGKILLed recorder leaves no summary, no metadata.yaml: recover keeps every whole chunk."""
     from ftde_control.processes import find_executable
 
-    domain = 90 + os.getpid() % 10
+    domain = domain_id
     bag = tmp_path / 'killed'
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
     recorder = subprocess.Popen(
