@@ -24,6 +24,8 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- pinocchio: the rigid-body model of a URDF arm (PyPI: pin) -->
+  <exec_depend>pinocchio</exec_depend>
 
   <test_depend>builtin_interfaces</test_depend>
   <test_depend>python3-hypothesis</test_depend>

@@ -23,7 +23,7 @@ setup(
     ],
     package_data={'ftde_control': ['parameters/*.yaml']},  # the nodes' parameter schemas
     # the non-ROS Python distributions this package imports (test/test_dependencies.py checks)
-    install_requires=['setuptools', 'numpy', 'PyYAML', 'matplotlib'],
+    install_requires=['setuptools', 'numpy', 'PyYAML', 'matplotlib', 'pin'],
     extras_require={'test': ['pytest', 'rosbags', 'mcap', 'hypothesis', 'pytest-timeout', 'ruff']},
     zip_safe=True,
     maintainer='ftde developers',

@@ -31,6 +31,7 @@ PYTHON_LIBRARIES = {
     'rosbags': ('python3-rosbags', 'rosbags'),
     'hypothesis': ('python3-hypothesis', 'hypothesis'),
     'packaging': ('python3-packaging', 'packaging'),
+    'pinocchio': ('pinocchio', 'pin'),
 }
 
 

@@ -35,6 +35,9 @@ SIMULATOR = ('pybullet', 'numba', 'llvmlite', 'ftde-sim', 'ftde_sim')
 RUNTIME = ('ros-wheels-bootstrapper', 'ros-rmw-fastrtps-cpp')
 #: what pip needs to build the two packages (ament_python: setuptools, with wheel)
 BUILD = ('wheel',)
+#: rosdep key -> distribution, where the distribution's files do not name the module at their top
+#: level: pin installs pinocchio under cmeel.prefix/ (its .pth puts that on sys.path)
+DISTRIBUTION_OF_KEY = {'pinocchio': 'pin'}
 
 
 def _canonical(name: str) -> str:
@@ -50,6 +53,8 @@ def declared_distributions(package: str) -> set:
     for key in keys - set(PACKAGES):
         module = key.removeprefix('python3-')
         found = providers.get(module) or providers.get(key)
+        if not found and key in DISTRIBUTION_OF_KEY:
+            found = [DISTRIBUTION_OF_KEY[key]]
         assert found, f'{package} declares {key}, which nothing installed here provides'
         names.update(found)
     return names
