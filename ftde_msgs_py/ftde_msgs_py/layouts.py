@@ -6,7 +6,9 @@ A labelled message (:func:`~ftde_msgs_py.conversions.labelled_array_msg`) carrie
 labels in its one dimension's label: the time ``t``, then for each field of the layout one value
 per joint, ``<field>:<joint>``, field by field. The controller's ``~/state`` and the simulator's
 ``~/ground_truth`` are such messages; their labels are what recorded bags hold, so they must not
-change. A reader finds the joints in the labels and matches them by name.
+change. A reader finds the joints in the labels and matches them by name. Counters that are
+not per joint (ftde_sim's driver_arm ``~/stats``) are :class:`LabelledCounters`: ``t``, then one
+value per name.
 """
 
 from __future__ import annotations
@@ -178,3 +180,67 @@ CONTROLLER_STATE_LAYOUT = LabelledLayout(
 #: the simulator's ``~/ground_truth``: true acceleration, disturbance and applied torque per
 #: joint, at the start of each period
 GROUND_TRUTH_LAYOUT = LabelledLayout(('ddq', 'tau_d', 'tau'))
+
+
+@dataclass(frozen=True)
+class LabelledCounters:
+    """A labelled Float64MultiArray of named scalars: ``t``, then one value per name.
+
+    Args:
+        names: the scalars, in the order they are written.
+    """
+
+    names: Tuple[str, ...]
+
+    @property
+    def labels(self) -> Tuple[str, ...]:
+        """The labels of a message, in the order of its values."""
+        return (TIME_LABEL,) + self.names
+
+    def message(self, t: float, values: Mapping[str, float]) -> Float64MultiArray:
+        """Make the message of time ``t`` with ``values[name]`` for each of :attr:`names`.
+
+        Raises:
+            ConversionError: a name missing or unknown.
+        """
+        if set(values) != set(self.names):
+            raise ConversionError(f'values for {sorted(values)}, the layout has {list(self.names)}')
+        return labelled_array_msg(self.labels, np.array([t, *(values[n] for n in self.names)]))
+
+    def read(self, msg: Float64MultiArray) -> Tuple[float, Dict[str, float]]:
+        """Return the time and every labelled value of one message, by name.
+
+        Raises:
+            ConversionError: the message lacks some of :attr:`names`, or its size is not its
+                labels'.
+        """
+        labels = labels_of(msg)
+        if len(msg.data) != len(labels) or not labels or labels[0] != TIME_LABEL:
+            raise ConversionError(f'labels {list(labels)} for {len(msg.data)} values')
+        values = dict(zip(labels[1:], (float(v) for v in msg.data[1:])))
+        missing = [name for name in self.names if name not in values]
+        if missing:
+            raise ConversionError(f'the message lacks {missing}; it has {list(values)}')
+        return float(msg.data[0]), values
+
+
+#: ftde_sim's driver_arm ``~/stats``: its counters since it started, at ``t`` (its clock, s).
+#: Every tick is one of fresh (a command arrived since the last tick), held (the last one,
+#: younger than the command timeout), timeout (zero torque: the last one is older) or idle
+#: (zero torque: no command yet); a rejected command is counted by its reason; a late tick
+#: came more than two periods after the one before; max_tick_interval is in s
+DRIVER_STATS_LAYOUT = LabelledCounters(
+    (
+        'ticks',
+        'fresh_command_ticks',
+        'held_command_ticks',
+        'timeout_ticks',
+        'idle_ticks',
+        'commands_accepted',
+        'rejected_wrong_length',
+        'rejected_non_finite',
+        'rejected_over_limit',
+        'late_ticks',
+        'max_tick_interval',
+    )
+)

@@ -26,6 +26,8 @@ GROUND_TRUTH = '~/ground_truth'
 DIAGNOSTICS = '/diagnostics'
 #: rosgraph_msgs/Clock simulated time
 CLOCK = '/clock'
+#: std_msgs/Float64MultiArray, labelled: the counters of ftde_sim's driver_arm, relative
+DRIVER_STATS = '~/stats'
 
 #: default node names, which the relative names above resolve under
 CONTROLLER_NODE = 'controller'
@@ -47,6 +49,8 @@ CONTROLLER_STATE_RESOLVED = resolve(CONTROLLER_NODE, CONTROLLER_STATE)
 REFERENCE_RESOLVED = resolve(CONTROLLER_NODE, REFERENCE)
 #: ``~/ground_truth`` of the arm_sim node
 GROUND_TRUTH_RESOLVED = resolve(ARM_SIM_NODE, GROUND_TRUTH)
+#: ``~/stats`` of the driver_arm node (its default name, the executable's)
+DRIVER_STATS_RESOLVED = resolve('driver_arm', DRIVER_STATS)
 
 #: the message type of each of ftde's topics (resolved names), as rosbag2 writes it
 MESSAGE_TYPES = {
@@ -57,6 +61,7 @@ MESSAGE_TYPES = {
     GROUND_TRUTH_RESOLVED: 'std_msgs/msg/Float64MultiArray',
     CLOCK: 'rosgraph_msgs/msg/Clock',
     DIAGNOSTICS: 'diagnostic_msgs/msg/DiagnosticArray',
+    DRIVER_STATS_RESOLVED: 'std_msgs/msg/Float64MultiArray',
 }
 #: what a recorder of ftde's runs records by default
 RECORDED_BY_DEFAULT = (
