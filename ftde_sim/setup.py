@@ -34,7 +34,10 @@ setup(
     'arm_sim node, the paper reproduction and the demo.',
     license='Apache-2.0',
     entry_points={
-        'console_scripts': ['arm_sim = ftde_sim.arm_sim_node:main'],
+        'console_scripts': [
+            'arm_sim = ftde_sim.arm_sim_node:main',
+            'driver_arm = ftde_sim.driver_arm_node:main',
+        ],
         # subcommands of `ftde` (ftde_control's command line) that need the simulator
         'ftde.commands': [
             'demo = ftde_sim.cli:add_demo',
