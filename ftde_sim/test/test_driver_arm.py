@@ -115,10 +115,10 @@ def probe(ros_context):
     probe.close()
 
 
-def _wait_for_states(probe, spin_until, count=1):
-    assert spin_until(probe.executor, lambda: len(probe.states) >= count, START_S), (
-        'no JointState from driver_arm'
-    )
+def _wait_for_states(probe, spin_until, process, log_path):
+    """Wait for the driver's first JointState; fail at once, with its log, if it exited."""
+    spin_until(probe.executor, lambda: probe.states or process.poll() is not None, START_S)
+    assert probe.states, f'no JointState from driver_arm:\n{log_path.read_text()}'
 
 
 def _stamps(states):
@@ -144,7 +144,7 @@ def test_publishes_on_the_wall_clock_at_its_rate_as_a_driver_does(
 ):
     process = _driver(ros_context, tmp_path, 'stats_period:=0.2')  # the pybullet arm
     try:
-        _wait_for_states(probe, spin_until)
+        _wait_for_states(probe, spin_until, process, tmp_path / 'driver_arm.log')
         first = len(probe.states)
         probe.spin(2.0)
         assert process.poll() is None, (tmp_path / 'driver_arm.log').read_text()
@@ -187,7 +187,7 @@ def test_applies_zero_torque_after_its_command_timeout(ros_context, probe, spin_
         'stats_period:=0.2',
     )
     try:
-        _wait_for_states(probe, spin_until)
+        _wait_for_states(probe, spin_until, process, tmp_path / 'driver_arm.log')
         assert spin_until(probe.executor, lambda: probe.commands.get_subscription_count(), START_S)
         commanding_from = len(probe.states)
         probe.spin(1.5, publish=lambda: probe.command([5.0, -5.0]), period=0.01)
@@ -232,7 +232,7 @@ def test_rejects_invalid_commands_and_stays_up(ros_context, probe, spin_until, t
         'rejected_over_limit': [20.0, 0.0],
     }
     try:
-        _wait_for_states(probe, spin_until)
+        _wait_for_states(probe, spin_until, process, tmp_path / 'driver_arm.log')
         assert spin_until(probe.executor, lambda: probe.commands.get_subscription_count(), START_S)
 
         def counted(name, at_least=1):
@@ -296,7 +296,7 @@ def test_the_controller_process_tracks_on_the_driver(ros_context, probe, spin_un
         'feedback_timeout:=0.5',  # a loaded machine stalls; the test is about tracking
     )
     try:
-        _wait_for_states(probe, spin_until)
+        _wait_for_states(probe, spin_until, driver, tmp_path / 'driver_arm.log')
         assert spin_until(probe.executor, lambda: probe.controller_states, START_S), (
             tmp_path / 'controller.log'
         ).read_text()
