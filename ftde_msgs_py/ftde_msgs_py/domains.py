@@ -136,11 +136,11 @@ def claim_domain_id(
     domains = [d for d in dict.fromkeys(candidates) if d not in excluded]
     shuffle = random.SystemRandom()
 
-    def last_claimed(domain_id: int) -> tuple[float, float]:
+    def last_claimed(domain_id: int) -> tuple[int, float]:
         try:
             claimed = (folder / f'{domain_id}.lock').stat().st_mtime_ns
         except FileNotFoundError:
-            claimed = float('-inf')
+            claimed = -1  # never claimed: first
         return claimed, shuffle.random()  # ties (never claimed) in random order
 
     for domain_id in sorted(domains, key=last_claimed):
