@@ -56,7 +56,14 @@ from .core.errors import FtdeError, ParameterError
 from .core.laws import Controller
 from .core.linalg import FloatArray
 from .core.references import HoldReference, TrajectoryReference
-from .core.supervision import BlendedReference, Reference, RejectReason, SampleChecks, SampleGate
+from .core.supervision import (
+    RELATIVE_REASONS,
+    BlendedReference,
+    Reference,
+    RejectReason,
+    SampleChecks,
+    SampleGate,
+)
 
 Sample = Tuple[FloatArray, FloatArray, FloatArray]
 
@@ -589,6 +596,14 @@ class ControllerRuntime:
                 and newest is not None
                 and np.array_equal(np.asarray(q, dtype=float), np.asarray(newest.q, dtype=float))
             )
+            if gate_reason in RELATIVE_REASONS and self.phase in (Phase.WAITING, Phase.STOPPED):
+                # not commanding, and this sample contradicts the last accepted one: judge the
+                # next against this one, so that the arm's own samples start the law once a
+                # stray one (another publisher, a far-future stamp) or a restarted driver's
+                # older clock has stopped contradicting them: the law starts from the first
+                # sample consistent with this one.
+                self._gate.restart_from(stamp, q)
+                self._pending = None
             return None
         outside = self._outside_limits(q)
         if outside:

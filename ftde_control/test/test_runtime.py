@@ -171,6 +171,33 @@ def test_a_refused_sample_while_commanding_stops_safely_and_the_law_resumes(bad,
     assert runtime.take_events().count(('error', '')) == 0
 
 
+def test_a_stray_sample_ahead_of_the_arm_in_a_stop_does_not_block_its_samples():
+    """Another publisher's valid-looking sample, stamped ahead of the arm, during a stop's hold.
+
+    Found by a flood over DDS: accepted during the hold, it had every later sample of the arm
+    refused as "stamp backwards", and the controller never resumed once the flood ended.
+    """
+    runtime = make(stop_hold_time=0.05, start_blend_time=0.2)
+    arm = Arm()
+    _, now = feed(runtime, arm, 100, 0.0)
+    jump = runtime.on_joint_state(arm.t + 1e-3, list(JOINTS), [2, 2], [0, 0], [], arm.t, now)
+    assert jump[0].stop and runtime.phase == Phase.STOPPED
+    arm.torque = np.zeros(2)
+    _, now = feed(runtime, arm, 10, now)
+    assert runtime.holding(now)
+    # ahead of the arm's clock, not of the receiver's (now_ros): accepted, not commanded
+    stray = dict(names=list(JOINTS), positions=[0.0, 0.0], velocities=[0, 0], efforts=[])
+    assert runtime.on_joint_state(arm.t + 50.0, **stray, now_ros=arm.t + 60.0, now=now) == []
+    refused = runtime.counts.rejected['stamp backwards']
+    outputs, now = feed(runtime, arm, 300, now)
+    assert runtime.counts.rejected['stamp backwards'] == refused + 1  # the arm's first, only
+    commands = [o for o in outputs if not o.stop]
+    assert runtime.phase == Phase.RUNNING and len(commands) >= 200, runtime.status()
+    # started from the arm's pose, not from the stray sample's
+    np.testing.assert_allclose(commands[0].state['error'], 0.0, atol=1e-9)
+    np.testing.assert_allclose(commands[0].state['q_ref'], arm.q, atol=0.05)
+
+
 def test_the_last_state_sent_again_is_not_used_twice_and_is_no_fault():
     """A lockstep arm (or a driver) re-sends its state while it waits: a heartbeat."""
     runtime = make()
@@ -325,8 +352,8 @@ event = st.one_of(
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.lists(event, max_size=25))
-def test_any_sequence_of_inputs_keeps_torques_bounded_stops_zero_and_recovers(events):
+@given(st.lists(event, max_size=25), st.booleans())
+def test_any_sequence_of_inputs_keeps_torques_bounded_stops_zero_and_recovers(events, earlier):
     values = {'effort_limits': LIMITS.tolist(), 'stop_hold_time': 0.02, 'start_blend_time': 0.05}
     runtime = make(**values)
     arm = Arm()
@@ -387,7 +414,9 @@ def test_any_sequence_of_inputs_keeps_torques_bounded_stops_zero_and_recovers(ev
     if not active:
         runtime.activate(now)
     arm = Arm(q=arm.q if np.all(np.isfinite(arm.q)) and np.abs(arm.q).max() < 3 else (0.1, 0.1))
-    arm.t = max(arm.t, T0) + 10.0  # a fresh timeline, as after a driver restart
+    # a fresh timeline, as after a driver restart: ahead of everything sent so far, or (its
+    # clock reset) behind all of it
+    arm.t = T0 - 5.0 if earlier else max(arm.t, T0) + 10.0
     before = runtime.counts.commands_sent
     for _ in range(300):
         arm.step()

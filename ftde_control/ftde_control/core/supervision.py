@@ -43,6 +43,10 @@ class RejectReason(str, Enum):
     POSITION_JUMP = 'position jump'
 
 
+#: the refusals that compare a sample with the last accepted one (the others judge it alone)
+RELATIVE_REASONS = frozenset({RejectReason.STAMP_BACKWARDS, RejectReason.POSITION_JUMP})
+
+
 @dataclass(frozen=True)
 class SampleChecks:
     """Bounds a sample must keep to reach the law.
@@ -87,6 +91,16 @@ class SampleGate:
     def reset(self) -> None:
         """Forget the last accepted sample: the next valid one starts afresh (after a stop)."""
         self._last_stamp, self._last_q = None, None
+
+    def restart_from(self, stamp: float, q: ArrayLike) -> None:
+        """Judge the next samples against this one, without accepting it (nor counting it).
+
+        For a receiver that is not commanding and was sent a sample that contradicts the last
+        accepted one (stamp backwards, position jump): one of the two is not the arm's present,
+        and only what follows can tell which. Without this, one stray sample (a far-future
+        stamp from another publisher) would have every later sample of the arm refused.
+        """
+        self._last_stamp, self._last_q = float(stamp), np.array(q, dtype=float)
 
     def check(
         self,

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from ftde_control.core import ParameterError, SineReference
 from ftde_control.core.supervision import (
+    RELATIVE_REASONS,
     BlendedReference,
     RejectReason,
     SampleChecks,
@@ -72,6 +73,18 @@ def test_reset_lets_a_clock_that_jumped_back_start_afresh():
     sample_gate.reset()
     assert sample_gate.check(1.0, [1.0, 1.0], now=1.0) is None
     assert 'stamp backwards 1' in sample_gate.summary() and 'accepted 2' in sample_gate.summary()
+
+
+def test_restart_from_judges_the_next_sample_against_a_refused_one_without_accepting_it():
+    sample_gate = gate()
+    sample_gate.check(100.0, [0.0, 0.0], now=100.0)  # a stray sample, far ahead
+    assert sample_gate.check(1.0, [1.0, 1.0], now=100.0) is RejectReason.STAMP_BACKWARDS
+    sample_gate.restart_from(1.0, [1.0, 1.0])
+    assert sample_gate.accepted == 1  # not accepted, not counted
+    assert sample_gate.check(1.0, [1.0, 1.0], now=100.0) is RejectReason.STAMP_REPEATED
+    assert sample_gate.check(1.001, [3.0, 1.0], now=100.0) is RejectReason.POSITION_JUMP
+    assert sample_gate.check(1.001, [1.001, 1.0], now=100.0) is None
+    assert RELATIVE_REASONS == {RejectReason.STAMP_BACKWARDS, RejectReason.POSITION_JUMP}
 
 
 def test_a_zero_stamp_is_the_true_time_only_at_a_simulations_start():
