@@ -1,7 +1,8 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-# The simulated arm: PyBullet Table 1 arm in lockstep with the paper's disturbance. Not set here:
-# urdf (the shipped Table 1 arm) and duration (run until stopped).
+# The simulated arm: PyBullet Table 1 arm in lockstep with the paper's disturbance, horizontal (no
+# gravity, as the paper simulates it). Not set here: urdf (the shipped Table 1 arm) and duration
+# (run until stopped).
 # The comments come from the schema (docs/parameters.md); after editing a value, regenerate with
 #   python -m ftde_control.parameters config ftde_sim/ftde_sim/parameters/arm_sim.yaml \
 #     --values F --out F
@@ -19,8 +20,11 @@ arm_sim:
     rate_hz: 1000.0
     # q(0), rad (double_array, read-only, len(joints) values)
     initial_positions: [0.2, 0.2]
-    # gravity in the plane of motion, m/s^2; 0, a horizontal arm (double, read-only)
-    gravity: 0.0
+    # gravitational acceleration (x, y, z) in the URDF's root frame, m/s^2; not set, (0, 0, -9.81)
+    # for a urdf given, none for the paper's arm (urdf not set, or analytic), which is horizontal:
+    # it moves in the x-y plane about z axes, so (0, -9.81, 0) hangs it vertically and z exerts no
+    # torque (analytic refuses x and +y components) (double_array, read-only, 3 values)
+    gravity: [0.0, 0.0, 0.0]
     # apply the paper's disturbance tau_d = 0.5 dq^2 + 0.2 q + 0.1 (bool, read-only)
     disturbance: true
     # s without a command before realtime mode applies zero torque; lockstep mode re-publishes the

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import sys
 import time
-from typing import Optional
+from typing import Optional, Sequence
 
 import numpy as np
 import rclpy
@@ -37,6 +37,7 @@ from std_msgs.msg import Float64MultiArray
 
 from ftde_control.models.two_link import TABLE1_ACTUAL, TwoLinkParameters
 from ftde_control.nodes.parameters import DeclaredParameters
+from ftde_control.parameters import ParameterValueError
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import (
     ConversionError,
@@ -58,6 +59,30 @@ ACK_TIMEOUT_S = 10.0
 MODES = ('lockstep', 'realtime')
 
 
+def planar_gravity(gravity: Optional[Sequence[float]]) -> float:
+    """Map the ``gravity`` parameter (x, y, z), m/s², onto the analytic arm's g ≥ 0, m/s².
+
+    The eq. (23) arm moves in the x-y plane about z axes, like the shipped URDF, with q1 from
+    the x axis; its point-mass G(q) takes gravity along −y (``TwoLinkParameters.gravity``). A z
+    component exerts no torque on it; not set, it is horizontal (g = 0), as the paper's.
+
+    Raises:
+        ParameterValueError: an x component, or y > 0 (G(q) of the analytic arm has neither).
+    """
+    if gravity is None:
+        return 0.0
+    x, y, _ = gravity
+    if x != 0.0 or y > 0.0:
+        raise ParameterValueError(
+            'gravity',
+            'double_array',
+            list(gravity),
+            'the analytic arm takes gravity along -y of its x-y plane (and z, which exerts no '
+            'torque), not along x or +y; use the pybullet backend for any direction',
+        )
+    return -y if y != 0.0 else 0.0  # not -0.0
+
+
 class ArmSimNode(Node):
     """Simulated arm node; see the module docstring for topics and modes."""
 
@@ -68,10 +93,11 @@ class ArmSimNode(Node):
         self.joint_names = list(p['joints'])
         disturbance = PaperDisturbance() if p['disturbance'] else NO_DISTURBANCE
         if p['backend'] == 'analytic':
-            parameters = TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': p['gravity']})
+            gravity = planar_gravity(p['gravity'])
+            parameters = TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': gravity})
             self.plant = TwoLinkPlant(parameters, disturbance, joint_names=self.joint_names)
         else:
-            self.plant = PybulletArm(  # urdf not set: the shipped Table 1 arm
+            self.plant = PybulletArm(  # urdf not set: the shipped Table 1 arm, and no gravity
                 p['urdf'], p['gravity'], disturbance, joint_names=self.joint_names
             )
         self.plant.reset(

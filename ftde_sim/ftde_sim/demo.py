@@ -89,6 +89,7 @@ def write_params(out: Path, backend: str, law: str, duration: float, mode: str, 
                 'duration': duration,
                 'rate_hz': 1000.0,
                 'initial_positions': [0.2, 0.2],
+                'gravity': [0.0, 0.0, 0.0],  # the paper's arm is horizontal
                 'disturbance': True,
                 'wait_for_subscribers': 2,
                 'start_delay': 0.5,

@@ -82,7 +82,7 @@ def run_paper_scenario(
         if law == 'ft_tde_ob':
             params.setdefault('design_period', 1.0 / rate_hz)  # check the loop at the rate it runs
         controller = make_controller(law, 2, **params)
-        plant = paper_two_link_plant()
+        plant = paper_two_link_plant(gravity=0.0)  # horizontal, as Section 4 (eq. (23) has no G)
         start = time.perf_counter()
         records[law] = simulate(controller, plant, paper_reference(2), duration, rate_hz)
         wall[law] = time.perf_counter() - start

@@ -88,7 +88,9 @@ def test_the_node_declares_the_schema_read_only(ros_context):
     [
         ('backend', 'mujoco', ParameterValueError, 'must be one of pybullet | analytic'),
         ('initial_positions', [0.1], ParameterValueError, 'must have len(joints) values, has 1'),
-        ('gravity', 'down', ParameterTypeError, "'gravity' expects a double, got a string"),
+        ('gravity', 'down', ParameterTypeError, "'gravity' expects a double_array, got a string"),
+        ('gravity', [0.0, -9.81], ParameterValueError, 'must have 3 values, has 2'),
+        ('gravity', [1.0, -9.81, 0.0], ParameterValueError, 'analytic arm takes gravity along -y'),
         ('urdf', '', ParameterValueError, "'urdf' (string) = '': is empty"),
     ],
 )

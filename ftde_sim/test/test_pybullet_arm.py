@@ -1,7 +1,8 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""The PyBullet arm: real torque control, its mass matrix against eq. (23), and (A5) for its M̄."""
+"""The PyBullet arm: real torque control, M against eq. (23), (A5) for its M̄, gravity vectors."""
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -15,9 +16,12 @@ from ftde_control.core import (
     paper_reference,
     tde_contraction,
 )
-from ftde_control.models import TABLE1_ACTUAL, TwoLinkModel
+from ftde_control.models import STANDARD_GRAVITY, TABLE1_ACTUAL, TwoLinkModel
+from ftde_control.parameters import ParameterValueError
+from ftde_sim.arm_sim_node import planar_gravity
 from ftde_sim.demo import INERTIA_BAR
-from ftde_sim.plants import PaperDisturbance, PlantError, PybulletArm
+from ftde_sim.plants import PaperDisturbance, PlantError, PybulletArm, shipped_urdf
+from ftde_sim.plants.pybullet_arm import PAPER_ARM_GRAVITY
 
 
 @pytest.fixture
@@ -87,6 +91,56 @@ def test_bad_urdf_and_joint_names_are_plant_errors(tmp_path):
         PybulletArm(joint_names=['joint1', 'elbow'])
 
 
+def _run(arm, steps=2000, seed=0):
+    """Positions, velocities and accelerations under random torques from q = (0.2, 0.2)."""
+    rng = np.random.default_rng(seed)
+    arm.reset(np.array([0.2, 0.2]))
+    rows = []
+    for _ in range(steps):
+        acceleration = arm.step(rng.normal(0.0, 50.0, 2), 1e-3)
+        rows.append(np.concatenate([arm.position, arm.velocity, acceleration]))
+    arm.close()
+    return np.array(rows)
+
+
+def test_gravity_is_a_vector_none_for_the_shipped_arm_and_z_down_for_a_urdf(tmp_path):
+    arm = PybulletArm()
+    np.testing.assert_array_equal(arm.gravity, PAPER_ARM_GRAVITY)
+    assert PAPER_ARM_GRAVITY == (0.0, 0.0, 0.0)
+    arm.close()
+    arm = PybulletArm(shipped_urdf())  # a URDF given, even this one: z up
+    np.testing.assert_array_equal(arm.gravity, STANDARD_GRAVITY)
+    arm.close()
+    for bad in (9.81, (0.0, -9.81), (0.0, float('nan'), 0.0)):
+        with pytest.raises(PlantError, match='gravity must be 3 finite values'):
+            PybulletArm(gravity=bad)
+
+
+def test_gravity_along_the_joint_axes_leaves_the_shipped_arm_bit_identical():
+    """The Table 1 arm moves in the x-y plane about z: -9.81 z is horizontal, exactly."""
+    horizontal = _run(PybulletArm(disturbance=PaperDisturbance()))
+    z_down = _run(PybulletArm(gravity=STANDARD_GRAVITY, disturbance=PaperDisturbance()))
+    np.testing.assert_array_equal(z_down, horizontal)
+    vertical = _run(PybulletArm(gravity=(0.0, -9.81, 0.0), disturbance=PaperDisturbance()))
+    assert np.abs(vertical - horizontal).max() > 1e-3
+
+
+@pytest.mark.parametrize(
+    'gravity, g',
+    [(None, 0.0), ([0.0, 0.0, 0.0], 0.0), ([0.0, 0.0, -9.81], 0.0), ([0.0, -9.81, 0.0], 9.81)],
+)
+def test_the_analytic_arm_takes_the_planes_component(gravity, g):
+    value = planar_gravity(gravity)
+    assert value == g and math.copysign(1.0, value) == 1.0  # never -0.0
+
+
+@pytest.mark.parametrize('gravity', [[1.0, -9.81, 0.0], [0.0, 9.81, 0.0]])
+def test_the_analytic_arm_refuses_gravity_outside_its_model(gravity):
+    with pytest.raises(ParameterValueError, match='analytic arm takes gravity along -y') as raised:
+        planar_gravity(gravity)
+    assert raised.value.name == 'gravity'
+
+
 THREE_LINK_URDF = (
     """<?xml version="1.0"?>
 <robot name="three_link">
@@ -109,12 +163,12 @@ THREE_LINK_URDF = (
 
 
 def test_any_urdf_three_joints_with_gravity(tmp_path):
-    """A URDF the project does not ship: three joints, gravity in the plane, FT-TDE-OB tracks."""
+    """A URDF the project does not ship: three joints, gravity -y in the plane, FT-TDE-OB tracks."""
     from ftde_control.core import SineReference
 
     urdf = tmp_path / 'three_link.urdf'
     urdf.write_text(THREE_LINK_URDF)
-    arm = PybulletArm(urdf, gravity=9.81)
+    arm = PybulletArm(urdf, gravity=(0.0, -9.81, 0.0))
     try:
         assert arm.joint_names == ('j0', 'j1', 'j2')
         arm.reset(np.array([0.3, -0.2, 0.1]))

@@ -47,10 +47,15 @@ arm_sim:
     validation:
       size_of: [joints]
   gravity:
-    type: double
-    default_value: 0.0
+    type: double_array
     read_only: true
-    description: gravity in the plane of motion, m/s^2; 0, a horizontal arm
+    description: >-
+      gravitational acceleration (x, y, z) in the URDF's root frame, m/s^2; not set, (0, 0,
+      -9.81) for a urdf given, none for the paper's arm (urdf not set, or analytic), which is
+      horizontal: it moves in the x-y plane about z axes, so (0, -9.81, 0) hangs it vertically
+      and z exerts no torque (analytic refuses x and +y components)
+    validation:
+      fixed_size: [3]
   disturbance:
     type: bool
     default_value: true

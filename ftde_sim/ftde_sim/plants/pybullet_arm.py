@@ -22,8 +22,13 @@ from typing import Optional, Sequence
 import numpy as np
 import pybullet
 
+from ftde_control.models import STANDARD_GRAVITY
+
 from .base import PlantError
 from .two_link import NO_DISTURBANCE, PaperDisturbance
+
+#: the shipped Table 1 arm's gravity, m/s²: none, the paper simulates it horizontal (eq. (23))
+PAPER_ARM_GRAVITY = (0.0, 0.0, 0.0)
 
 
 def shipped_urdf(name: str = 'two_link.urdf') -> Path:
@@ -36,7 +41,11 @@ class PybulletArm:
 
     Args:
         urdf: URDF path (the Table 1 two-link arm by default).
-        gravity: m/s² along −y (the plane of the shipped arm); 0 for a horizontal arm.
+        gravity: gravitational acceleration (x, y, z) in the URDF's root frame, m/s², 3 values;
+            ``None``, :data:`PAPER_ARM_GRAVITY` (none) for the shipped Table 1 arm (``urdf``
+            ``None``), which the paper simulates horizontal, and ``STANDARD_GRAVITY``
+            (0, 0, −9.81), z up, for any other URDF. The shipped arm moves in the x-y plane
+            about z axes: (0, −9.81, 0) hangs it vertically, a z component exerts no torque.
         disturbance: τ_d per joint from that joint's (q, q̇); :data:`NO_DISTURBANCE` disables it.
         max_step: largest physics substep, s.
         joint_names: the joints to actuate, in array order (default: all movable joints).
@@ -45,13 +54,18 @@ class PybulletArm:
     def __init__(
         self,
         urdf: Optional[Path] = None,
-        gravity: float = 0.0,
+        gravity: Optional[Sequence[float]] = None,
         disturbance: PaperDisturbance = NO_DISTURBANCE,
         max_step: float = 1e-3,
         joint_names: Optional[Sequence[str]] = None,
     ) -> None:
         if not max_step > 0.0:
             raise PlantError(f'max_step must be > 0, got {max_step!r}')
+        if gravity is None:
+            gravity = PAPER_ARM_GRAVITY if urdf is None else STANDARD_GRAVITY
+        gravity_vector = np.array(gravity, dtype=float)
+        if gravity_vector.shape != (3,) or not np.all(np.isfinite(gravity_vector)):
+            raise PlantError(f'gravity must be 3 finite values (x, y, z), m/s², got {gravity!r}')
         urdf = shipped_urdf() if urdf is None else Path(urdf)
         if not urdf.is_file():
             raise PlantError(f'URDF not found: {urdf}')
@@ -83,8 +97,10 @@ class PybulletArm:
         self._indices = [movable[n] for n in names]
         self.disturbance_model = disturbance
         self.max_step = float(max_step)
-        self.gravity = float(gravity)
-        pybullet.setGravity(0.0, -self.gravity, 0.0, physicsClientId=self._client)
+        #: gravitational acceleration in the root frame, (3,), m/s²
+        self.gravity = gravity_vector
+        self.gravity.setflags(write=False)
+        pybullet.setGravity(*self.gravity.tolist(), physicsClientId=self._client)
         pybullet.setTimeStep(self.max_step, physicsClientId=self._client)
         for link in range(-1, pybullet.getNumJoints(self._robot, physicsClientId=self._client)):
             pybullet.changeDynamics(
