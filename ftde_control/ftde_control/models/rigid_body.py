@@ -251,9 +251,9 @@ class UrdfModel:
         return tangent
 
     def _joint_vector(self, tangent: ArrayLike) -> FloatArray:
-        """Return pinocchio's vector (a view into its Data) as a new (n,) array in our order."""
+        """Return pinocchio's vector (a new array, not a view of its Data) in our order, (n,)."""
         values = np.asarray(tangent, dtype=float)
-        return values.copy() if self._identity else values[self._v]
+        return values if self._identity else values[self._v]
 
     # the dynamics
 
@@ -263,15 +263,13 @@ class UrdfModel:
         Args:
             q: joint positions, shape (n,), rad (m).
         """
-        mass = np.asarray(
+        # pinocchio 4's binding returns a new, whole symmetric matrix (tests hold both)
+        mass: FloatArray = np.asarray(
             pinocchio.crba(self._model, self._data, self._configuration(q)), dtype=float
         )
-        # pinocchio 4's binding returns the whole symmetric matrix (older ones filled the upper
-        # triangle only: symmetrize from it so that either is right)
-        symmetric: FloatArray = np.triu(mass) + np.triu(mass, 1).T
         if self._identity:
-            return symmetric
-        selected: FloatArray = symmetric[np.ix_(self._v, self._v)]
+            return mass
+        selected: FloatArray = mass[np.ix_(self._v, self._v)]
         return selected
 
     def coriolis_times_velocity(self, q: ArrayLike, dq: ArrayLike) -> FloatArray:

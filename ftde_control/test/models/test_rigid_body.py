@@ -180,6 +180,24 @@ def test_mass_matrix_is_symmetric_positive_definite_with_known_entries(lift_arm_
         assert mass[2, 2] == pytest.approx(elbow, rel=1e-12)
 
 
+@pytest.mark.parametrize('joints', [None, ['elbow', 'shoulder']])
+def test_results_are_new_arrays_not_views_of_pinocchios_workspace(lift_arm_urdf, joints):
+    model = UrdfModel.from_urdf(lift_arm_urdf, joints)
+    n = model.n_joints
+    calls = (
+        lambda q: model.mass_matrix(q),
+        lambda q: model.gravity_torque(q),
+        lambda q: model.coriolis_times_velocity(q, np.ones(n)),
+        lambda q: model.inverse_dynamics(q, np.ones(n), np.ones(n)),
+        lambda q: model.forward_dynamics(q, np.ones(n), np.ones(n)),
+    )
+    for call in calls:
+        first = call(np.full(n, 0.1))
+        kept = first.copy()
+        call(np.full(n, 1.3))  # another state: the first result must not change
+        np.testing.assert_array_equal(first, kept)
+
+
 def test_inverse_dynamics_is_m_ddq_plus_c_dq_plus_g(lift_arm_urdf):
     model = UrdfModel.from_urdf(lift_arm_urdf)
     for q, dq, ddq in _states(3):
