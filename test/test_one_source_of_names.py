@@ -146,7 +146,11 @@ def qos_arguments_not_from_the_qos_module(path: Path):
         if len(node.args) > position:
             given.append(node.args[position])
         for argument in given:
-            if not (isinstance(argument, ast.Name) and argument.id in QOS_PROFILES):
+            # a profile, or a choice between two (``STATE_QOS if lockstep else LIVE_STATE_QOS``)
+            choices = (
+                [argument.body, argument.orelse] if isinstance(argument, ast.IfExp) else [argument]
+            )
+            if not all(isinstance(c, ast.Name) and c.id in QOS_PROFILES for c in choices):
                 found.append((node.lineno, ast.unparse(argument)))
     return found
 
@@ -167,5 +171,11 @@ def test_the_qos_check_finds_a_depth(tmp_path):
         'node.create_subscription(T, JOINT_STATES, callback, 10)\n'
         'node.create_publisher(T, JOINT_STATES, MY_QOS)\n'
         'node.create_publisher(T, JOINT_STATES, STATE_QOS)\n'
+        'node.create_publisher(T, JOINT_STATES, STATE_QOS if a else LIVE_STATE_QOS)\n'
+        'node.create_publisher(T, JOINT_STATES, STATE_QOS if a else 5)\n'
     )
-    assert qos_arguments_not_from_the_qos_module(sample) == [(1, '10'), (2, 'MY_QOS')]
+    assert qos_arguments_not_from_the_qos_module(sample) == [
+        (1, '10'),
+        (2, 'MY_QOS'),
+        (5, 'STATE_QOS if a else 5'),
+    ]

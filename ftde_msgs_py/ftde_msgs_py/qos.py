@@ -19,19 +19,23 @@ rmw_fastrtps (Fast DDS 2.14) on one machine, a reader stopped while a writer pub
 * KEEP_LAST(depth) with a deep history never blocks and loses nothing of a stall shorter than
   ``depth`` samples (10 000: 10 s at 1 kHz lost nothing of a 6 s stall); beyond, the oldest go.
 
-Hence two kinds of writers. Those that may wait — the simulator (:data:`STATE_QOS`,
-:data:`CLOCK_QOS`) — are KEEP_ALL and publish with :func:`publish_waiting`: in lockstep a
-stalled recorder slows the loop instead of losing data, for as long as it stalls. Those that
-must never wait for a recorder — the controller, which may drive a real arm, and the player —
-keep :data:`REPAIR_DEPTH` samples (:data:`COMMAND_QOS`, :data:`CONTROLLER_STATE_QOS`,
-:data:`PLAYBACK_QOS`). In lockstep the controller publishes one command and one state per
+Hence two kinds of writers. Those that may wait — the simulator in lockstep
+(:data:`STATE_QOS`, :data:`CLOCK_QOS`) — are KEEP_ALL and publish with
+:func:`publish_waiting`: a stalled recorder slows the loop instead of losing data, for as long
+as it stalls. Those that must never wait for a reader — the controller, which may drive a real
+arm, the player, and an arm on its own clock (arm_sim in realtime mode, driver_arm; a real
+driver does not wait either) — keep :data:`REPAIR_DEPTH` samples (:data:`COMMAND_QOS`,
+:data:`CONTROLLER_STATE_QOS`, :data:`PLAYBACK_QOS`, :data:`LIVE_STATE_QOS`). A realtime arm
+that waited stalled for seconds when a 20 kHz command flood held up a reader of its states.
+In lockstep the controller publishes one command and one state per
 simulated step, so its backlog toward a stalled recorder is the simulator's, which the
 simulator's KEEP_ALL history bounds at 5000: the controller loses nothing either.
 
 Readers: the recorder's (:data:`RECORDER_QOS`) is KEEP_ALL, so that a recorder whose Python
 thread falls behind its DDS threads acknowledges nothing it has not queued, and the writer
-keeps the rest. The controller needs only the newest joint state (:data:`FEEDBACK_QOS`, depth
-1): a KEEP_LAST reader acknowledges what it overwrites, so it never holds a writer back. rclpy's
+keeps the rest. The controller needs only the newest joint state, and an arm only the newest
+command (:data:`FEEDBACK_QOS`, depth 1): a KEEP_LAST reader acknowledges what it overwrites,
+so it never holds a writer back, and a flood leaves no backlog of stale messages behind it. rclpy's
 time source subscribes /clock BEST_EFFORT, depth 1, which a RELIABLE writer serves and which
 acknowledges nothing either.
 """
@@ -67,12 +71,14 @@ def _keep_last(depth: int) -> QoSProfile:
 STATE_QOS = _keep_all()
 #: /clock as the simulator publishes it: waits for slow readers
 CLOCK_QOS = _keep_all()
-#: /effort_controller/commands (the controller's publisher, the simulator's subscription)
+#: /effort_controller/commands as the controller publishes them (and a recorder reads them)
 COMMAND_QOS = _keep_last(REPAIR_DEPTH)
 #: ~/state of the controller: never waits, keeps REPAIR_DEPTH samples
 CONTROLLER_STATE_QOS = _keep_last(REPAIR_DEPTH)
-#: the controller's /joint_states subscription: the newest state is the one that matters
+#: the controller's /joint_states and an arm's command subscription: only the newest matters
 FEEDBACK_QOS = _keep_last(1)
+#: /joint_states, /clock and ground truth of an arm on its own clock: never waits
+LIVE_STATE_QOS = _keep_last(REPAIR_DEPTH)
 #: what the recorder subscribes with: acknowledges only what it has queued
 RECORDER_QOS = _keep_all()
 #: what the player publishes a bag with: never waits, keeps REPAIR_DEPTH samples

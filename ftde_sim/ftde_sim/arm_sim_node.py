@@ -31,6 +31,7 @@ from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -47,7 +48,13 @@ from ftde_msgs_py.conversions import (
     torque_from_msg,
 )
 from ftde_msgs_py.layouts import GROUND_TRUTH_LAYOUT
-from ftde_msgs_py.qos import CLOCK_QOS, COMMAND_QOS, STATE_QOS, publish_waiting
+from ftde_msgs_py.qos import (
+    CLOCK_QOS,
+    FEEDBACK_QOS,
+    LIVE_STATE_QOS,
+    STATE_QOS,
+    publish_waiting,
+)
 
 from .parameters import arm_sim_schema
 from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, PybulletArm, TwoLinkPlant
@@ -116,14 +123,34 @@ class ArmSimNode(Node):
         self._command: Optional[np.ndarray] = None
         self._command_wall_time = -np.inf
         self._applied = np.zeros(self.plant.n_joints)
-        self._state_pub = self.create_publisher(JointState, topics.JOINT_STATES, STATE_QOS)
-        self._clock_pub = self.create_publisher(Clock, topics.CLOCK, CLOCK_QOS)
-        self._truth_pub = self.create_publisher(Float64MultiArray, topics.GROUND_TRUTH, STATE_QOS)
-        GROUND_TRUTH_LAYOUT.labels(self.joint_names)  # refuses names it cannot label, now
-        self.create_subscription(
-            Float64MultiArray, topics.EFFORT_COMMANDS, self._on_command, COMMAND_QOS
+        # lockstep waits for slow readers and loses nothing; realtime keeps its own clock as a
+        # driver does, and never waits (ftde_msgs_py.qos)
+        lockstep = self.mode == 'lockstep'
+        self._state_pub = self.create_publisher(
+            JointState, topics.JOINT_STATES, STATE_QOS if lockstep else LIVE_STATE_QOS
         )
-        if self.mode == 'realtime':
+        self._clock_pub = self.create_publisher(
+            Clock, topics.CLOCK, CLOCK_QOS if lockstep else LIVE_STATE_QOS
+        )
+        self._truth_pub = self.create_publisher(
+            Float64MultiArray, topics.GROUND_TRUTH, STATE_QOS if lockstep else LIVE_STATE_QOS
+        )
+        GROUND_TRUTH_LAYOUT.labels(self.joint_names)  # refuses names it cannot label, now
+        # realtime: a command's bytes are only kept on arrival, and the newest is decoded and
+        # checked at the tick. Decoding and checking each one on arrival (about 35 us) let a
+        # 20 kHz command flood fill the executor's queue ahead of the timer: the arm ran at 2-28 %
+        # of real time for as long as the flood lasted.
+        realtime = self.mode == 'realtime'
+        self._raw_command: Optional[bytes] = None
+        self._raw_command_time = -np.inf
+        self.create_subscription(
+            Float64MultiArray,
+            topics.EFFORT_COMMANDS,
+            self._keep_raw_command if realtime else self._on_command,
+            FEEDBACK_QOS,
+            raw=realtime,
+        )
+        if realtime:
             self.create_timer(self.period, self._advance_realtime)
         else:
             self.create_timer(self.command_timeout, self._heartbeat)
@@ -131,21 +158,44 @@ class ArmSimNode(Node):
             f'{p["backend"]} arm, {self.mode}, joints {self.joint_names}, {1.0 / self.period:g} Hz'
         )
 
-    def _on_command(self, msg: Float64MultiArray) -> None:
+    def _checked(self, msg: Float64MultiArray) -> Optional[np.ndarray]:
+        """Return the command's torque (n,) N m, or ``None`` (and a warning) if it is refused."""
         try:
             torque = torque_from_msg(msg, self.plant.n_joints)
         except ConversionError as error:
             self.get_logger().warn(f'ignored command: {error}', throttle_duration_sec=1.0)
-            return
+            return None
         if np.any(np.abs(torque) > self.effort_limit):
             self.get_logger().warn(
                 f'ignored command beyond {self.effort_limit} N m: {torque.tolist()}',
                 throttle_duration_sec=1.0,
             )
-            return
-        self._command, self._command_wall_time = torque, time.monotonic()
-        if self.mode == 'lockstep':
+            return None
+        return torque
+
+    def _on_command(self, msg: Float64MultiArray) -> None:
+        """Lockstep: each command advances the simulation one period."""
+        torque = self._checked(msg)
+        if torque is not None:
+            self._command, self._command_wall_time = torque, time.monotonic()
             self._advance(torque)
+
+    def _keep_raw_command(self, data: bytes) -> None:
+        """Realtime: keep the newest command's bytes for the next tick (nothing else)."""
+        self._raw_command, self._raw_command_time = data, time.monotonic()
+
+    def _take_raw_command(self) -> None:
+        if self._raw_command is None:
+            return
+        data, self._raw_command = self._raw_command, None
+        try:
+            msg = deserialize_message(data, Float64MultiArray)
+        except (RuntimeError, ValueError) as error:  # RCLError: bytes that are not a message
+            self.get_logger().warn(f'ignored command: {error}', throttle_duration_sec=1.0)
+            return
+        torque = self._checked(msg)
+        if torque is not None:
+            self._command, self._command_wall_time = torque, self._raw_command_time
 
     def _ready(self) -> bool:
         """Tell whether to start, so that nothing is lost.
@@ -177,6 +227,7 @@ class ArmSimNode(Node):
     def _advance_realtime(self) -> None:
         if not self._ready():
             return
+        self._take_raw_command()
         fresh = time.monotonic() - self._command_wall_time <= self.command_timeout
         self._advance(
             self._command if fresh and self._command is not None else np.zeros(self.plant.n_joints)

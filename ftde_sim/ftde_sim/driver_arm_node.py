@@ -20,7 +20,7 @@ controller on a real arm, over a plant of :mod:`ftde_sim.plants` (``pybullet``, 
   and the ``extra_joints`` (a gripper's, constant at 0, taking no command) in alphabetical
   order, not in command order; position and velocity filled; effort empty unless
   ``publish_effort`` (then the torque applied over the last period, 0 for the extra joints).
-  Published with a deep KEEP_LAST history (:data:`~ftde_msgs_py.qos.PLAYBACK_QOS`): a driver
+  Published with a deep KEEP_LAST history (:data:`~ftde_msgs_py.qos.LIVE_STATE_QOS`): a driver
   never waits for a slow reader.
 * **/effort_controller/commands** (std_msgs/Float64MultiArray, N m, in ``joints`` order, as
   JointGroupEffortController takes it). A command of the wrong length, with a non-finite value,
@@ -67,7 +67,7 @@ from ftde_control.parameters import Schema, load_schema
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import joint_state_msg
 from ftde_msgs_py.layouts import DRIVER_STATS_LAYOUT
-from ftde_msgs_py.qos import COMMAND_QOS, DIAGNOSTICS_QOS, PLAYBACK_QOS
+from ftde_msgs_py.qos import DIAGNOSTICS_QOS, FEEDBACK_QOS, LIVE_STATE_QOS
 
 from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, TwoLinkPlant
 
@@ -131,14 +131,13 @@ class DriverArmNode(Node):
         self._new_command = False  # one arrived since the last tick
         self._applied = np.zeros(n)  # the torque held until the next tick
         self._last_tick: Optional[float] = None
-        # a driver never waits for a reader: not arm_sim's KEEP_ALL STATE_QOS but a writer that
-        # keeps REPAIR_DEPTH samples, as the player's (which publishes recorded joint states)
-        self._state_pub = self.create_publisher(JointState, topics.JOINT_STATES, PLAYBACK_QOS)
+        # a driver never waits for a reader (ftde_msgs_py.qos)
+        self._state_pub = self.create_publisher(JointState, topics.JOINT_STATES, LIVE_STATE_QOS)
         self._stats_pub = self.create_publisher(
             Float64MultiArray, topics.DRIVER_STATS, DIAGNOSTICS_QOS
         )
         self.create_subscription(
-            Float64MultiArray, topics.EFFORT_COMMANDS, self._on_command, COMMAND_QOS
+            Float64MultiArray, topics.EFFORT_COMMANDS, self._on_command, FEEDBACK_QOS
         )
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(self.period, self._on_tick, clock=steady)
