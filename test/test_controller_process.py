@@ -45,7 +45,11 @@ def test_help_prints_the_usage_and_exits_without_starting():
         assert 'docs/parameters.md' in result.stdout and '[controller]' not in result.stderr
 
 
-def test_sigint_under_live_traffic_sends_zero_torque_and_exits_0(ros_context, spin_until):
+#: the stops under live traffic: 20 SIGINTs (Ctrl-C), then 5 SIGTERMs (a process manager)
+STOP_SIGNALS = [signal.SIGINT] * 20 + [signal.SIGTERM] * 5
+
+
+def test_sigint_and_sigterm_under_live_traffic_send_zero_torque_and_exit_0(ros_context, spin_until):
     """The issue: rc 1, "publisher's context is invalid"; now zero torque, then rc 0, each time."""
     arm = rclpy.node.Node('arm', context=ros_context)
     states = arm.create_publisher(JointState, JOINT_STATES, STATE_QOS)
@@ -56,7 +60,7 @@ def test_sigint_under_live_traffic_sends_zero_torque_and_exits_0(ros_context, sp
     executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(arm)
     try:
-        for run in range(3):
+        for run, stop_signal in enumerate(STOP_SIGNALS):
             commands.clear()
             process = _controller(
                 ros_context,
@@ -68,9 +72,9 @@ def test_sigint_under_live_traffic_sends_zero_torque_and_exits_0(ros_context, sp
                 assert spin_until(executor, lambda: states.get_subscription_count() >= 1, 20.0)
                 t0, k = time.time(), 0
 
-                def traffic(until):
+                def traffic(until, done=lambda: False):
                     nonlocal k
-                    while time.monotonic() < until:
+                    while time.monotonic() < until and not done():
                         k += 1
                         stamp = seconds_to_time(t0 + 0.001 * k)
                         states.publish(
@@ -78,9 +82,13 @@ def test_sigint_under_live_traffic_sends_zero_torque_and_exits_0(ros_context, sp
                         )
                         executor.spin_once(timeout_sec=0.001)
 
-                traffic(time.monotonic() + 1.0)
-                assert any(any(c) for c in commands), f'run {run}: no command under traffic'
-                process.send_signal(signal.SIGINT)
+                def commanding():
+                    return any(any(c) for c in commands)
+
+                traffic(time.monotonic() + 20.0, commanding)
+                assert commanding(), f'run {run}: no command under traffic'
+                traffic(time.monotonic() + 0.3)
+                process.send_signal(stop_signal)
                 traffic(time.monotonic() + 0.5)  # traffic goes on while it stops
                 output, _ = process.communicate(timeout=20)
             finally:

@@ -1,0 +1,384 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""Faults over real DDS between real processes: a killed arm, floods, Ctrl-C under traffic.
+
+The arm is ``arm_sim`` in realtime mode (its own wall-clock timer, like a driver); the
+controller is the installed ``controller`` executable; this test's own node watches the
+command topic and the controller's ``~/state`` as a downstream effort controller would.
+Bounds carry slack for a busy machine (``make test-under-load``); each says what it is.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rclpy.node
+from rclpy.experimental import EventsExecutor
+from std_msgs.msg import Float64MultiArray
+
+from ftde_control.processes import find_executable
+from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
+from ftde_msgs_py.qos import COMMAND_QOS, CONTROLLER_STATE_QOS
+from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, EFFORT_COMMANDS, GROUND_TRUTH_RESOLVED
+
+pytestmark = pytest.mark.slow
+
+ARM_RATE_HZ = 500.0
+FEEDBACK_TIMEOUT_S = 0.1
+EFFORT_LIMIT = 1500.0  # N m; the paper's 1 rad, 1 Hz sine takes about 450 on this arm
+#: the analytic paper arm's M̄ (ftde_sim.demo.INERTIA_BAR['analytic'])
+INERTIA_BAR = [7.5, 0.0, 0.0, 6.5]
+#: scheduling slack of a loaded 2-core machine on top of what the controller promises
+SCHEDULING_SLACK_S = 0.15
+
+
+def _controller_parameters(use_sim_time: bool) -> list:
+    return [
+        'law:=ft_tde_ob',
+        f'inertia_bar:={INERTIA_BAR}',
+        f'effort_limits:=[{EFFORT_LIMIT}, {EFFORT_LIMIT}]',
+        'reference.type:=sine',
+        'use_measured_effort:=true',
+        f'feedback_timeout:={FEEDBACK_TIMEOUT_S}',
+        'stop_hold_time:=0.3',
+        'start_blend_time:=0.5',
+        f'use_sim_time:={str(use_sim_time).lower()}',
+    ]
+
+
+ARM_PARAMETERS = [
+    'backend:=analytic',
+    'mode:=realtime',
+    f'rate_hz:={ARM_RATE_HZ}',
+    'wait_for_subscribers:=0',  # a driver does not wait for its controller
+    # the paper's disturbance has a 0.5 dq^2 term: an arm left without torque (a stopped
+    # controller) spins up until the simulation diverges
+    'disturbance:=false',
+    'effort_limit:=3000.0',
+]
+
+
+class Node:
+    """One node as a child process in its own session, its output in a log file."""
+
+    def __init__(self, package: str, executable: str, domain: int, log: Path, *parameters):
+        self.log_path = log
+        args = [find_executable(package, executable), '--ros-args']
+        for parameter in parameters:
+            args += ['-p', parameter]
+        env = {**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'}
+        with open(log, 'w') as out:
+            self.process = subprocess.Popen(
+                args, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True
+            )
+
+    @property
+    def log(self) -> str:
+        return self.log_path.read_text(errors='replace')
+
+    def rss_kib(self) -> int:
+        for line in Path(f'/proc/{self.process.pid}/status').read_text().splitlines():
+            if line.startswith('VmRSS:'):
+                return int(line.split()[1])
+        raise AssertionError(f'no VmRSS for {self.process.pid}')
+
+    def stop(self, sig=signal.SIGINT, timeout: float = 20.0) -> int:
+        if self.process.poll() is None:
+            self.process.send_signal(sig)
+            try:
+                self.process.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+                raise AssertionError(f'did not stop within {timeout} s:\n{self.log}') from None
+        return self.process.returncode
+
+
+class Watcher:
+    """The test's node: every command and controller state, stamped on arrival (steady clock)."""
+
+    def __init__(self, context, commands: bool = True):
+        self.node = rclpy.node.Node('watcher', context=context)
+        self.commands: list = []  # (steady time, torque list)
+        self.errors: list = []  # (steady time, tracking error per joint)
+        self.torques: list = []  # (steady time, the torque of a command, from ~/state)
+        if commands:  # a command flood would swamp this process: ~/state has the torques too
+            self.node.create_subscription(
+                Float64MultiArray, EFFORT_COMMANDS, self._on_command, COMMAND_QOS
+            )
+        self.node.create_subscription(
+            Float64MultiArray, CONTROLLER_STATE_RESOLVED, self._on_state, CONTROLLER_STATE_QOS
+        )
+        # the events executor keeps up with 1 kHz commands and states where the default one lags
+        self.executor = EventsExecutor(context=context)
+        self.executor.add_node(self.node)
+
+    def _on_command(self, msg: Float64MultiArray) -> None:
+        if msg.layout.data_offset != FLOOD_MARK:  # not the flood's (test_floods_...)
+            self.commands.append((time.monotonic(), list(msg.data)))
+
+    def _on_state(self, msg: Float64MultiArray) -> None:
+        _, values = CONTROLLER_STATE_LAYOUT.split(msg)
+        self.errors.append((time.monotonic(), values['error']))
+        self.torques.append((time.monotonic(), values['torque']))
+
+    def spin(self, seconds: float, until=lambda: False) -> bool:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            if until():
+                return True
+            self.executor.spin_once(timeout_sec=0.005)
+        return until()
+
+    def commands_since(self, t: float) -> list:
+        return [(s, c) for s, c in self.commands if s >= t]
+
+    def close(self) -> None:
+        self.node.destroy_node()
+
+
+def _commanding(watcher: Watcher, since: float) -> bool:
+    return any(any(c) for _, c in watcher.commands_since(since))
+
+
+def _peak(commands: list) -> float:
+    return max((max(abs(x) for x in c) for _, c in commands if c), default=0.0)
+
+
+@pytest.mark.parametrize('use_sim_time', [False, True], ids=['steady', 'use_sim_time'])
+def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a_spike(
+    ros_context, tmp_path, use_sim_time
+):
+    """SIGKILL the arm mid-run: zero torque within the timeout and a period; restart: no spike.
+
+    With ``use_sim_time`` the arm's /clock dies with it: the watchdog runs on the steady clock,
+    so the loss is seen all the same (the issue: never detected, 7.8e5 N m on the restart).
+    """
+    domain = ros_context.get_domain_id()
+    watcher = Watcher(ros_context)
+    controller = Node(
+        'ftde_control',
+        'controller',
+        domain,
+        tmp_path / 'controller.log',
+        *_controller_parameters(use_sim_time),
+    )
+    arm = None
+    try:
+        phases = []
+        for phase in ('first start', 'restart'):
+            arm = Node(
+                'ftde_sim', 'arm_sim', domain, tmp_path / f'arm_{len(phases)}.log', *ARM_PARAMETERS
+            )
+            started = time.monotonic()
+            assert watcher.spin(60.0, lambda: _commanding(watcher, started)), (
+                f'{phase}: no command\n{controller.log}\n{arm.log}'
+            )
+            commanding_from = min(s for s, c in watcher.commands_since(started) if any(c))
+            watcher.spin(2.0)  # the blend (0.5 s) and the law's convergence
+            window = watcher.commands_since(commanding_from)
+            errors = [e for s, e in watcher.errors if s >= time.monotonic() - 0.5]
+            phases.append({'peak': _peak(window), 'errors': errors})
+            before_kill = len(watcher.commands)
+            arm.process.send_signal(signal.SIGKILL)
+            arm.process.wait(10)
+            assert watcher.spin(
+                FEEDBACK_TIMEOUT_S + 5.0,
+                lambda: any(not any(c) for _, c in watcher.commands[before_kill:]),
+            ), f'{phase}: no zero torque after the arm died\n{controller.log}'
+            watcher.spin(0.8)  # the stop's hold (0.3 s), then silence
+            after_kill = watcher.commands[before_kill:]
+            first_zero = next(i for i, (_, c) in enumerate(after_kill) if not any(c))
+            # what was in flight at the kill arrives first; from the first zero on, only zeros
+            assert all(not any(c) for _, c in after_kill[first_zero:]), after_kill[-5:]
+            # the last torque answered the arm's last state; the zero follows it within the
+            # feedback timeout and a period (both as the watcher received them)
+            last_answer = watcher.commands[before_kill + first_zero - 1][0]
+            gap = after_kill[first_zero][0] - last_answer
+            assert gap <= FEEDBACK_TIMEOUT_S + 1.0 / ARM_RATE_HZ + SCHEDULING_SLACK_S, (phase, gap)
+            held = after_kill[-1][0] - after_kill[first_zero][0]
+            assert 0.25 <= held <= 0.3 + SCHEDULING_SLACK_S, (phase, held)  # stop_hold_time
+            print(f'{phase}: zero {gap * 1e3:.1f} ms after the last torque, held {held:.3f} s')
+            silent_from = time.monotonic()
+            watcher.spin(0.3)
+            assert not watcher.commands_since(silent_from), 'commands after the hold time'
+        first, restart = phases
+        print(f'peak torque: first start {first["peak"]:.1f}, restart {restart["peak"]:.1f} N m')
+        # the restart starts from the arm's pose (blended reference, estimators reset): its
+        # peak torque is that of the first start, not a spike
+        assert restart['peak'] <= 1.5 * first['peak'] + 1.0, phases
+        assert restart['peak'] < EFFORT_LIMIT, phases
+        for phase in phases:
+            assert phase['errors'], phases
+            worst = max(float(np.max(np.abs(e))) for e in phase['errors'])
+            assert worst < 0.05, ('tracking after 2 s', worst)
+        log = controller.log
+        assert log.count('feedback lost') == 2, log
+        assert controller.stop() == 0, log
+        assert 'Traceback' not in controller.log
+    finally:
+        if arm is not None:
+            arm.stop(signal.SIGKILL)
+        controller.stop(signal.SIGKILL)
+        watcher.close()
+
+
+#: a flood publisher: ``kind`` (state or command), rate in Hz, seconds. It cycles through
+#: messages a driver or a buggy node could send, most of them bad, and prints what it sent.
+FLOOD = r"""
+import math, sys, time
+import rclpy
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+from ftde_msgs_py.conversions import seconds_to_time
+from ftde_msgs_py.qos import FEEDBACK_QOS
+from ftde_msgs_py.topics import EFFORT_COMMANDS, JOINT_STATES
+
+kind, rate, seconds = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+FLOOD_MARK = int(sys.argv[4])
+rclpy.init()
+node = Node('flood_' + kind)
+nan = math.nan
+
+
+def state(names, position, stamp):
+    msg = JointState(name=names, position=position, velocity=[0.0] * len(position))
+    msg.header.stamp = seconds_to_time(stamp)
+    msg.header.frame_id = 'flood'
+    return msg
+
+
+if kind == 'state':
+    publisher = node.create_publisher(JointState, JOINT_STATES, FEEDBACK_QOS)
+    messages = [
+        state(['joint1', 'joint2'], [nan, 0.2], 1.0),
+        state(['joint1', 'joint1'], [0.2, 0.2], 1.0),
+        state(['joint1'], [0.2], 1.0),
+        state(['joint1', 'joint2'], [0.2, 0.2], 1e9),
+        state(['joint1', 'joint2'], [0.2, 0.2], 0.0),
+        state(['joint1', 'joint2'], [50.0, -50.0], 2.0),
+        state([], [], 3.0),
+    ]
+else:
+    publisher = node.create_publisher(Float64MultiArray, EFFORT_COMMANDS, FEEDBACK_QOS)
+    messages = [
+        Float64MultiArray(data=data)
+        for data in ([0.0, 0.0], [nan, 0.0], [1e12, 0.0], [1.0, 2.0, 3.0], [], [5.0, -5.0])
+    ]
+    for message in messages:
+        message.layout.data_offset = FLOOD_MARK  # so that the test tells them from the controller's
+deadline = time.monotonic() + 20.0
+while publisher.get_subscription_count() < 1 and time.monotonic() < deadline:
+    time.sleep(0.01)
+print('flooding', flush=True)
+sent, start = 0, time.monotonic()
+while (elapsed := time.monotonic() - start) < seconds:
+    while sent < rate * elapsed:
+        publisher.publish(messages[sent % len(messages)])
+        sent += 1
+    time.sleep(0.001)
+print(f'sent {sent} in {time.monotonic() - start:.3f} s', flush=True)
+node.destroy_node()
+rclpy.shutdown()
+"""
+FLOOD_RATE_HZ = 20_000.0
+#: the flood's commands carry this ``layout.data_offset`` (the controller's carry 0)
+FLOOD_MARK = 7
+FLOOD_S = 30.0
+
+
+def _flood(kind: str, domain: int, log: Path) -> subprocess.Popen:
+    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'}
+    with open(log, 'w') as out:
+        return subprocess.Popen(
+            [sys.executable, '-c', FLOOD, kind, str(FLOOD_RATE_HZ), str(FLOOD_S), str(FLOOD_MARK)],
+            env=env,
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
+
+
+def test_floods_on_the_state_and_command_topics_crash_nothing_and_memory_stays_bounded(
+    ros_context, tmp_path
+):
+    """20 kHz of mostly bad states into the controller and commands into the arm, for 30 s."""
+    domain = ros_context.get_domain_id()
+    watcher = Watcher(ros_context, commands=False)
+    arm_times = []  # (steady time, the arm's simulated time) from its ground truth
+    watcher.node.create_subscription(
+        Float64MultiArray,
+        GROUND_TRUTH_RESOLVED,
+        lambda msg: arm_times.append((time.monotonic(), msg.data[0])),
+        CONTROLLER_STATE_QOS,
+    )
+    controller = Node(
+        'ftde_control',
+        'controller',
+        domain,
+        tmp_path / 'controller.log',
+        *_controller_parameters(False),
+    )
+    arm = Node('ftde_sim', 'arm_sim', domain, tmp_path / 'arm.log', *ARM_PARAMETERS)
+    logs = {kind: tmp_path / f'flood_{kind}.log' for kind in ('state', 'command')}
+    floods = []
+
+    def commanding_since(t):
+        return any(s >= t for s, _ in watcher.torques)
+
+    try:
+        assert watcher.spin(60.0, lambda: commanding_since(0.0)), controller.log
+        watcher.spin(1.0)
+        floods = [_flood(kind, domain, log) for kind, log in logs.items()]
+        assert watcher.spin(
+            30.0, lambda: all('flooding' in log.read_text() for log in logs.values())
+        )
+        flood_start = time.monotonic()
+        rss = {'controller': [], 'arm': []}
+        while time.monotonic() - flood_start < FLOOD_S:
+            watcher.spin(1.0)
+            for name, node in (('controller', controller), ('arm', arm)):
+                assert node.process.poll() is None, f'{name} exited under the flood:\n{node.log}'
+                rss[name].append(node.rss_kib())
+        for flood in floods:
+            flood.wait(30)
+        rates = [
+            int(log.read_text().split('sent ')[1].split()[0]) / FLOOD_S for log in logs.values()
+        ]
+        # the arm kept its own clock: its simulated time advanced with the wall clock
+        during = [(s, t) for s, t in arm_times if flood_start + 1.0 <= s <= flood_start + FLOOD_S]
+        assert len(during) >= 2, (len(arm_times), flood_start, arm.log[-2000:])
+        realtime_share = (during[-1][1] - during[0][1]) / (during[-1][0] - during[0][0])
+        recovered = time.monotonic()
+        # good data again: the controller commands the arm again (from a resumed safe stop)
+        assert watcher.spin(20.0, lambda: commanding_since(recovered)), controller.log
+        torques = np.array([torque for _, torque in watcher.torques])
+        print(f'flood rates {rates} Hz, arm realtime share {realtime_share:.2f}, rss {rss}')
+        assert min(rates) >= 0.5 * FLOOD_RATE_HZ, rates  # a flood it was (a busy machine: 1/2)
+        # the arm shares 2 cores with both floods and the controller here: 0.45 idle, 1.0 with
+        # the command flood alone. Before it kept the commands' bytes only (decoding them all on
+        # arrival), it ran at 0.01-0.03 under both floods and 0.28 under the command flood.
+        assert realtime_share >= 0.25, realtime_share
+        assert np.isfinite(torques).all() and np.abs(torques).max() <= EFFORT_LIMIT
+        for name, sizes in rss.items():
+            # past the first seconds (allocator warm-up), no growth with the messages
+            assert sizes[-1] - sizes[4] <= 16 * 1024, (name, sizes)
+        assert controller.stop() == 0 and arm.stop() == 0
+        for node in (controller, arm):
+            assert 'Traceback' not in node.log, node.log
+    finally:
+        for flood in floods:
+            if flood.poll() is None:
+                flood.kill()
+                flood.wait()
+        arm.stop(signal.SIGKILL)
+        controller.stop(signal.SIGKILL)
+        watcher.close()
