@@ -45,9 +45,6 @@ from __future__ import annotations
 import math
 import sys
 import time
-from functools import lru_cache
-from importlib.resources import files
-from pathlib import Path
 from typing import Dict, List, Optional, Sequence
 
 import numpy as np
@@ -63,16 +60,14 @@ from std_msgs.msg import Float64MultiArray
 from ftde_control.models.two_link import TABLE1_ACTUAL
 from ftde_control.nodes import init_with_stop_signals
 from ftde_control.nodes.parameters import DeclaredParameters
-from ftde_control.parameters import Schema, load_schema
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import joint_state_msg
 from ftde_msgs_py.layouts import DRIVER_STATS_LAYOUT
 from ftde_msgs_py.qos import DIAGNOSTICS_QOS, FEEDBACK_QOS, LIVE_STATE_QOS
 
+from .parameters import driver_arm_schema
 from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, TwoLinkPlant
 
-#: the schema file of the driver_arm node
-DRIVER_ARM_SCHEMA = Path(str(files('ftde_sim.parameters') / 'driver_arm.yaml'))
 #: a tick more than this many periods after the one before is counted late
 LATE_TICK_PERIODS = 2.0
 #: s that the node waits at exit for its subscribers to acknowledge the last counters
@@ -93,12 +88,6 @@ ftde_sim/ftde_sim/parameters/driver_arm.yaml (`ros2 param describe` shows them t
 
 Exit codes: 0 after SIGINT/SIGTERM, 1 if the simulation diverged, 2 on invalid parameters.
 """
-
-
-@lru_cache(maxsize=None)
-def driver_arm_schema() -> Schema:
-    """Return the driver_arm node's schema."""
-    return load_schema(DRIVER_ARM_SCHEMA)
 
 
 class DriverArmNode(Node):

@@ -3,7 +3,8 @@
 r"""Regenerate the parameter docs and commented parameter files from the schemas.
 
     python -m ftde_control.parameters markdown controller recorder player \
-        ftde_sim/ftde_sim/parameters/arm_sim.yaml --out docs/parameters.md
+        ftde_sim/ftde_sim/parameters/arm_sim.yaml ftde_sim/ftde_sim/parameters/driver_arm.yaml \
+        --out docs/parameters.md
     python -m ftde_control.parameters config controller --values config/controller.yaml \
         --out config/controller.yaml
 
@@ -35,11 +36,12 @@ DOCS_PREAMBLE = """\
 # Node parameters
 
 Generated from the nodes' parameter schemas (`ftde_control/ftde_control/parameters/*.yaml`,
-`ftde_sim/ftde_sim/parameters/arm_sim.yaml`; the format is described in
+`ftde_sim/ftde_sim/parameters/*.yaml`; the format is described in
 `ftde_control/ftde_control/parameters/schema.py`); do not edit, regenerate with
 
     python -m ftde_control.parameters markdown controller recorder player \\
-        ftde_sim/ftde_sim/parameters/arm_sim.yaml --out docs/parameters.md
+        ftde_sim/ftde_sim/parameters/arm_sim.yaml ftde_sim/ftde_sim/parameters/driver_arm.yaml \\
+        --out docs/parameters.md
 
 A test holds this file equal to the schemas. A parameter without a default is *not set*
 unless given: the description says what that means (a library default, or none). Read-only
