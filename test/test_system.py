@@ -12,6 +12,7 @@ import yaml
 from rclpy.serialization import deserialize_message
 from rosbags.highlevel import AnyReader
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
 
 from ftde_control.processes import find_executable
 from ftde_msgs_py.bag import read_messages
@@ -34,6 +35,11 @@ def _joint_states(bag: Path) -> np.ndarray:
     return np.unique(np.array(rows), axis=0)
 
 
+def _last_message(bag: Path, topic: str) -> Float64MultiArray:
+    *_, (_topic, _type, _time, data) = read_messages(bag, [topic])
+    return deserialize_message(data, Float64MultiArray)
+
+
 @pytest.fixture(scope='module')
 def pybullet_runs(tmp_path_factory):
     base = tmp_path_factory.mktemp('demo')
@@ -44,10 +50,17 @@ def pybullet_runs(tmp_path_factory):
 
 
 def test_full_loop_converges_on_pybullet_and_every_process_exits_cleanly(pybullet_runs):
-    (summary, _), _base = pybullet_runs
+    (summary, _), base = pybullet_runs
     assert summary['exit_codes'] == {'arm_sim': 0, 'controller': 0, 'recorder': 0}
     assert summary['samples'] == 1000 and summary['recording_complete']
     assert summary['metrics']['response_time_s'] < 0.3
+    # the demo stops the controller when the simulation ends, before the arm falls silent: its
+    # only stop is the signal's, not a "feedback lost" ERROR at the end of every run
+    log = (base / 'run1' / 'controller.log').read_text()
+    assert 'ERROR' not in log and 'stopped by a signal' in log, log
+    # the controller stopped last on its zero torque, acknowledged: the bag's last command
+    last_command = _last_message(base / 'run1' / 'bag', EFFORT_COMMANDS)
+    assert not any(last_command.data), last_command
 
 
 def test_lockstep_runs_are_reproducible(pybullet_runs):

@@ -58,11 +58,9 @@ from ftde_msgs_py.qos import (
 
 from .parameters import arm_sim_schema
 from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, PybulletArm, TwoLinkPlant
+from .progress import ACK_TIMEOUT_S, finished_line, progress_line
 
 BACKENDS = ('pybullet', 'analytic')
-#: seconds a finished simulation waits for reliable subscribers (a recorder that fell behind)
-#: to acknowledge what it published, before it exits and its unsent history is gone
-ACK_TIMEOUT_S = 10.0
 MODES = ('lockstep', 'realtime')
 
 
@@ -303,7 +301,10 @@ def main(args=None) -> int:
             executor.spin_once(timeout_sec=0.1)
             if node.duration > 0.0 and node.plant.time - last_report >= 0.5:
                 last_report = node.plant.time
-                print(f'progress {node.plant.time:.2f}/{node.duration:g} s', flush=True)
+                print(progress_line(node.plant.time, node.duration), flush=True)
+        if node.finished:
+            # before the wait for acknowledgements: who runs the arm may stop the rest now
+            print(finished_line(node.plant.time), flush=True)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, PlantError) as error:

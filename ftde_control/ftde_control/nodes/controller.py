@@ -212,7 +212,11 @@ class ControllerNode(LifecycleNode):
             self._emit(self.runtime.shutdown(time.monotonic(), reason))
 
     def finish(self, executor, reason: str) -> None:
-        """Stop before the process exits: zero torque, held, and acknowledged (at most 1 s)."""
+        """Stop before the process exits: zero torque, held, and acknowledged (at most 1 s).
+
+        What it published last (the zero torque, ``~/state``) is acknowledged by its reliable
+        subscribers (a recorder), or the wait times out, before the process goes.
+        """
         self.stop(reason)
         runtime = self.runtime
         deadline = time.monotonic() + self.supervision.stop_hold_time + ACK_TIMEOUT
@@ -220,7 +224,9 @@ class ControllerNode(LifecycleNode):
             if time.monotonic() > deadline:
                 break
             executor.spin_once(timeout_sec=WATCHDOG_PERIOD)
-        self._command_pub.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT))
+        deadline = time.monotonic() + ACK_TIMEOUT
+        for publisher in (self._command_pub, self._state_pub):  # a recorder's last samples
+            publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
 
     # -- configuration -------------------------------------------------------------------------
     def _check_config(self, values: dict) -> None:
