@@ -361,7 +361,12 @@ def test_floods_on_the_state_and_command_topics_crash_nothing_and_memory_stays_b
         # good data again: the controller commands the arm again (from a resumed safe stop)
         assert watcher.spin(20.0, lambda: commanding_since(recovered)), controller.log
         torques = np.array([torque for _, torque in watcher.torques])
-        print(f'flood rates {rates} Hz, arm realtime share {realtime_share:.2f}, rss {rss}')
+        print(
+            f'flood rates {rates} Hz, arm realtime share {realtime_share:.2f}; '
+            f'{len(torques)} torques, max |tau| {np.abs(torques).max():.1f} N m; '
+            f'RSS growth after 5 s (kB): '
+            f'{ {name: sizes[-1] - sizes[4] for name, sizes in rss.items()} }'
+        )
         assert min(rates) >= 0.5 * FLOOD_RATE_HZ, rates  # a flood it was (a busy machine: 1/2)
         # the arm shares 2 cores with both floods and the controller here: 0.45 idle, 1.0 with
         # the command flood alone. Before it kept the commands' bytes only (decoding them all on
