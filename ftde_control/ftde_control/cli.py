@@ -94,7 +94,12 @@ def _rerun(args: argparse.Namespace) -> int:
     from .analysis.plots import label, plt, rerun_figure
     from .analysis.rerun import rerun
 
-    result = rerun(Path(args.bag), Path(args.params) if args.params else None)
+    result = rerun(
+        Path(args.bag),
+        Path(args.params) if args.params else None,
+        state_topic=args.state_topic,
+        joint_states_topic=args.joint_states_topic,
+    )
     record, recomputed = result['record'], result['recomputed']
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -132,6 +137,26 @@ def _bag_recover(args: argparse.Namespace) -> int:
     out, count = recover(Path(args.path), Path(args.out) if args.out else None)
     print(f'recovered {count} messages into {out}')
     return 0
+
+
+def _add_topic_options(parser: argparse.ArgumentParser, ground_truth: bool) -> None:
+    """--state-topic, --joint-states-topic (and --ground-truth-topic): where a bag has them."""
+    options = [
+        ('--state-topic', topics.CONTROLLER_STATE_RESOLVED, "the controller's state"),
+        ('--joint-states-topic', topics.JOINT_STATES, 'the joint states'),
+    ]
+    if ground_truth:
+        options.append(
+            ('--ground-truth-topic', topics.GROUND_TRUTH_RESOLVED, "the simulator's ground truth")
+        )
+    for option, default, what in options:
+        parser.add_argument(
+            option,
+            default=default,
+            metavar='TOPIC',
+            help=f'topic of {what} in the bag, for a remapped or namespaced run '
+            f'(default {default})',
+        )
 
 
 #: subcommands that a simulator package provides, and the package that provides them
@@ -191,18 +216,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="label of the run in tables and figures (default: the --params file's law, else "
         "'recorded')",
     )
-    for option, default, what in (
-        ('--state-topic', topics.CONTROLLER_STATE_RESOLVED, "the controller's state"),
-        ('--joint-states-topic', topics.JOINT_STATES, 'the joint states'),
-        ('--ground-truth-topic', topics.GROUND_TRUTH_RESOLVED, "the simulator's ground truth"),
-    ):
-        analyze.add_argument(
-            option,
-            default=default,
-            metavar='TOPIC',
-            help=f'topic of {what} in the bag, for a remapped or namespaced run '
-            f'(default {default})',
-        )
+    _add_topic_options(analyze, ground_truth=True)
     analyze.set_defaults(handler=_analyze)
     rerun = commands.add_parser(
         'rerun', help='recompute the torques of a bag with other controller parameters'
@@ -212,6 +226,7 @@ def build_parser() -> argparse.ArgumentParser:
         '--params', help='controller parameter file (like config/controller.yaml); none: defaults'
     )
     rerun.add_argument('--out', default='out/rerun', help='output folder (default out/rerun)')
+    _add_topic_options(rerun, ground_truth=False)
     rerun.set_defaults(handler=_rerun)
     from .lifecycle_client import COMMANDS
 

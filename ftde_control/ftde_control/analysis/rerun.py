@@ -23,7 +23,7 @@ from ftde_msgs_py.conversions import JointStateReader, time_to_seconds
 
 from ..config import build_config, controller_parameters
 from ..core.errors import ParameterError
-from .bags import JOINT_STATES_TOPIC, load_run
+from .bags import JOINT_STATES_TOPIC, STATE_TOPIC, load_run
 from .metrics import RunRecord
 
 
@@ -35,21 +35,34 @@ class RerunResult(TypedDict):
     law: str
 
 
-def rerun(bag: Path, params_file: Optional[Path]) -> RerunResult:
+def rerun(
+    bag: Path,
+    params_file: Optional[Path],
+    state_topic: str = STATE_TOPIC,
+    joint_states_topic: str = JOINT_STATES_TOPIC,
+) -> RerunResult:
     """Recompute the torques of ``bag`` with the controller parameters in ``params_file``.
+
+    Args:
+        bag: the bag (folder or .mcap file).
+        params_file: a controller parameter file; ``None``: the defaults.
+        state_topic, joint_states_topic: where the bag holds the controller's state and the
+            joint states (a remapped or namespaced run).
 
     Returns:
         ``{'record': RunRecord, 'recomputed': (N, n) N·m, 'law': name}``.
     """
     config = build_config(controller_parameters(params_file) if params_file else {})
-    record: RunRecord = load_run(bag)
+    record: RunRecord = load_run(
+        bag, state_topic=state_topic, joint_states_topic=joint_states_topic
+    )
     if len(config.joints) != record.q.shape[1]:
         raise ParameterError(
             f'{params_file} has {len(config.joints)} joints, the bag {record.q.shape[1]}'
         )
     reader = JointStateReader(config.joints)
     measured = {}
-    for _topic, _type, _time, data in read_messages(bag, [JOINT_STATES_TOPIC]):
+    for _topic, _type, _time, data in read_messages(bag, [joint_states_topic]):
         msg = deserialize_message(data, JointState)
         measured[time_to_seconds(msg.header.stamp)] = msg
     controller = config.make_controller()

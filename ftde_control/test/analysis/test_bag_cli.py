@@ -279,8 +279,8 @@ def test_analyze_refuses_params_together_with_inertia_bar(tmp_path):
     assert not (tmp_path / 'metrics.json').exists()
 
 
-def test_analyze_a_namespaced_run_with_the_topic_options(tmp_path):
-    """The sample bag's messages under /arm1/...: the same metrics, given the topics."""
+def test_analyze_and_rerun_a_namespaced_run_with_the_topic_options(tmp_path):
+    """The sample bag's messages under /arm1/...: the same metrics and torques, given the topics."""
     renamed = {
         topic: f'/arm1{topic}'
         for topic in (CONTROLLER_STATE_RESOLVED, JOINT_STATES, GROUND_TRUTH_RESOLVED)
@@ -314,3 +314,14 @@ def test_analyze_a_namespaced_run_with_the_topic_options(tmp_path):
     # without the options the bag has no controller state where ftde's own runs put it
     result = ftde('analyze', bag, '--out', tmp_path / 'default')
     assert result.returncode == 1 and CONTROLLER_STATE_RESOLVED in result.stderr
+    # rerun reads the same two topics of the controller (it needs no ground truth)
+    rerun_topics = (
+        '--state-topic',
+        renamed[CONTROLLER_STATE_RESOLVED],
+        '--joint-states-topic',
+        renamed[JOINT_STATES],
+    )
+    result = ftde('rerun', bag, *params, '--out', tmp_path / 'rerun', *rerun_topics)
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / 'rerun' / 'rerun.json').read_text())
+    assert summary['samples'] == 1001 and summary['max_abs_difference_nm'] == [0.0, 0.0]
