@@ -44,7 +44,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import InputError, NumericalError, ParameterError, SampleTimeError, StateError
-from .linalg import ConstantMatrix, FloatArray, Floats
+from .linalg import (
+    ConfigurationInertia,
+    ConstantInertia,
+    FloatArray,
+    Floats,
+    NominalInertia,
+)
 from .models import RigidBodyModel
 from .observer import HighGainObserver
 from .params import EffortLimits, FidcGains, FtHinfGains, ObserverGains, PdGains, TdeParams
@@ -488,6 +494,11 @@ class Controller(ABC):
         """Adopt the pending state; ``torque`` (n floats, N·m, limited) is sent to the arm."""
 
 
+def _constant_product(inertia: NominalInertia) -> Optional[Callable[[Sequence[float]], Floats]]:
+    """``M̄ @ v`` of a constant M̄ as one call (the paper's case), else ``None``."""
+    return inertia.matrix.apply if isinstance(inertia, ConstantInertia) else None
+
+
 def _difference(a: Sequence[float], b: Sequence[float]) -> Floats:
     return list(map(operator.sub, a, b))  # ~0.15 µs less than a comprehension at n <= 7
 
@@ -500,14 +511,20 @@ class _TdeController(Controller):
     """
 
     def __init__(
-        self, n_joints: int, law: OuterLoop, tde: TdeParams, effort_limits: EffortLimits
+        self,
+        n_joints: int,
+        law: OuterLoop,
+        tde: TdeParams,
+        effort_limits: EffortLimits,
+        inertia: Optional[NominalInertia] = None,
     ) -> None:
         super().__init__(n_joints, effort_limits)
         # the bound method itself, not a method that calls it: one call less every step
         self._command = law.command
-        self.tde = TimeDelayEstimator(tde)
+        self.tde = TimeDelayEstimator(tde, inertia)
         self.inertia_bar = tde.inertia_bar
-        self._inertia_bar = ConstantMatrix(tde.inertia_bar)
+        self._inertia = self.tde.inertia
+        self._constant = _constant_product(self._inertia)
         self._previous_velocity = [0.0] * n_joints
 
     def _reset(self, q: Floats, dq: Optional[Floats]) -> None:
@@ -524,7 +541,7 @@ class _TdeController(Controller):
         ddq_ref: Sequence[float],
         dq: Optional[Floats],
         applied_torque: Optional[Sequence[float]],
-    ) -> Tuple[Floats, Tuple[Floats, Floats]]:
+    ) -> Tuple[Floats, Tuple[Floats, Floats, Sequence[float]]]:
         assert dq is not None  # needs_velocity: _advance refused a step without it
         if dt > 0.0 and self._has_history:
             w_hat = self.tde.propose_from_velocity(
@@ -536,11 +553,13 @@ class _TdeController(Controller):
         else:
             w_hat = self.tde.estimate_list
         bracket = self._command(q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=dq, w_hat=w_hat)
-        return self._inertia_bar.apply(bracket), (w_hat, dq)
+        constant = self._constant
+        torque = constant(bracket) if constant is not None else self._inertia.apply(q, bracket)
+        return torque, (w_hat, dq, q)
 
-    def _commit(self, pending: Tuple[Floats, Floats], torque: Floats) -> None:
-        w_hat, velocity = pending
-        self.tde.accept(w_hat, torque)
+    def _commit(self, pending: Tuple[Floats, Floats, Sequence[float]], torque: Floats) -> None:
+        w_hat, velocity, q = pending
+        self.tde.accept(w_hat, torque, q)
         self._previous_velocity = velocity
         self._last_uncertainty = w_hat
         self._last_velocity = velocity
@@ -555,9 +574,15 @@ class FtTdeController(_TdeController):
     name = 'ft_tde'
     needs_velocity = True
 
-    def __init__(self, gains: FtHinfGains, tde: TdeParams, effort_limits: EffortLimits) -> None:
+    def __init__(
+        self,
+        gains: FtHinfGains,
+        tde: TdeParams,
+        effort_limits: EffortLimits,
+        inertia: Optional[NominalInertia] = None,
+    ) -> None:
         self._law = FtHinfLaw(gains)
-        super().__init__(gains.n_joints, self._law, tde, effort_limits)
+        super().__init__(gains.n_joints, self._law, tde, effort_limits, inertia)
         self.gains = gains
 
 
@@ -567,9 +592,15 @@ class TdcController(_TdeController):
     name = 'tdc'
     needs_velocity = True
 
-    def __init__(self, gains: PdGains, tde: TdeParams, effort_limits: EffortLimits) -> None:
+    def __init__(
+        self,
+        gains: PdGains,
+        tde: TdeParams,
+        effort_limits: EffortLimits,
+        inertia: Optional[NominalInertia] = None,
+    ) -> None:
         self._law = PdLaw(gains)
-        super().__init__(gains.n_joints, self._law, tde, effort_limits)
+        super().__init__(gains.n_joints, self._law, tde, effort_limits, inertia)
         self.gains = gains
 
 
@@ -594,6 +625,7 @@ class FtTdeObController(Controller):
         tde: TdeParams,
         effort_limits: EffortLimits,
         design_period: float = 1e-3,
+        inertia: Optional[NominalInertia] = None,
     ) -> None:
         super().__init__(gains.n_joints, effort_limits)
         if not design_period > 0.0:
@@ -609,9 +641,10 @@ class FtTdeObController(Controller):
         self._law = FtHinfLaw(gains)
         self.observer_gains = observer
         self.observer = HighGainObserver(observer, gains.n_joints)
-        self.tde = TimeDelayEstimator(tde)
+        self.tde = TimeDelayEstimator(tde, inertia)
         self.inertia_bar = tde.inertia_bar
-        self._inertia_bar = ConstantMatrix(tde.inertia_bar)
+        self._inertia = self.tde.inertia
+        self._constant = _constant_product(self._inertia)
         self._observer_input = [0.0] * gains.n_joints
 
     def _reset(self, q: Floats, dq: Optional[Floats]) -> None:
@@ -629,14 +662,20 @@ class FtTdeObController(Controller):
         ddq_ref: Sequence[float],
         dq: Optional[Floats],
         applied_torque: Optional[Sequence[float]],
-    ) -> Tuple[Floats, Tuple[Floats, Floats, Floats]]:
+    ) -> Tuple[Floats, Tuple[Floats, Floats, Floats, Sequence[float]]]:
         observer, tde = self.observer, self.tde
         if dt > 0.0:
             # input u = M̄⁻¹τ + ŵ of the observer (21), in joint coordinates
             observer_input = (
                 self._observer_input
                 if applied_torque is None
-                else list(map(operator.add, tde.normalize(applied_torque), tde.estimate_list))
+                else list(
+                    map(
+                        operator.add,
+                        tde.normalize(applied_torque, tde.configuration),
+                        tde.estimate_list,
+                    )
+                )
             )
             position, velocity = observer.propose(dt, q, u=observer_input)
         else:
@@ -653,12 +692,16 @@ class FtTdeObController(Controller):
         bracket = self._law.command(  # (22): the law on the observed velocity
             q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=velocity, w_hat=w_hat
         )
-        return self._inertia_bar.apply(bracket), (position, velocity, w_hat)
+        constant = self._constant
+        torque = constant(bracket) if constant is not None else self._inertia.apply(q, bracket)
+        return torque, (position, velocity, w_hat, q)
 
-    def _commit(self, pending: Tuple[Floats, Floats, Floats], torque: Floats) -> None:
-        position, velocity, w_hat = pending
+    def _commit(
+        self, pending: Tuple[Floats, Floats, Floats, Sequence[float]], torque: Floats
+    ) -> None:
+        position, velocity, w_hat, q = pending
         self.observer.accept(position, velocity)
-        normalized_torque = self.tde.accept(w_hat, torque)
+        normalized_torque = self.tde.accept(w_hat, torque, q)
         self._observer_input = list(map(operator.add, normalized_torque, w_hat))
         self._last_uncertainty = w_hat
         self._last_velocity = velocity
@@ -728,7 +771,7 @@ class FidcController(Controller):
 
 #: registry of law names and the keyword arguments each accepts (besides effort_limits)
 _FT_KEYS = ('xi', 'l0', 'l1', 'l2', 'gamma', 'lambda1', 'lambda2', 'zeta', 'delta')
-_TDE_KEYS = ('inertia_bar', 'tde_filter_time_constant')
+_TDE_KEYS = ('inertia_bar', 'tde_filter_time_constant', 'inertia_model', 'inertia_scale')
 LAW_PARAMETERS: Dict[str, Tuple[str, ...]] = {
     'ft_tde': _FT_KEYS + _TDE_KEYS,
     'ft_tde_ob': _FT_KEYS + _TDE_KEYS + ('h1', 'h2', 'epsilon', 'design_period'),
@@ -748,7 +791,11 @@ def make_controller(name: str, n_joints: int, **params: Any) -> Controller:
         **params: overrides, by the field names of the parameter dataclasses:
             FT-H∞ gains ``xi, l0, l1, l2, gamma, lambda1, lambda2, zeta, delta``
             (:class:`FtHinfGains`); ``inertia_bar`` (M̄) and ``tde_filter_time_constant``
-            (:class:`TdeParams`); observer ``h1, h2, epsilon`` (:class:`ObserverGains`) and
+            (:class:`TdeParams`), or instead ``inertia_model`` (anything with
+            ``mass_matrix(q)``, e.g. a :class:`~ftde_control.models.rigid_body.UrdfModel`)
+            and ``inertia_scale`` s (default 1) for ``M̄(q) = s·M(q)``, an extension beyond the
+            paper (:class:`~ftde_control.core.linalg.ConfigurationInertia`); observer
+            ``h1, h2, epsilon`` (:class:`ObserverGains`) and
             ``design_period`` (s) for ``ft_tde_ob``; ``kp, kd, beta1, beta2`` and the required
             nominal ``model`` (a :class:`RigidBodyModel`) for ``fidc``;
             ``kp, kd`` for ``tdc``; ``effort_limits`` for all (N·m: one value or n, ``None`` or
@@ -773,16 +820,34 @@ def make_controller(name: str, n_joints: int, **params: Any) -> Controller:
                 "ftde_control.models.TABLE1_NOMINAL) for the paper's arm"
             )
         return FidcController(FidcGains(n_joints, **params), model, limits)
+    inertia_bar = params.pop('inertia_bar', None)
+    inertia_model = params.pop('inertia_model', None)
+    inertia_scale = params.pop('inertia_scale', None)
+    inertia: Optional[ConfigurationInertia] = None
+    if inertia_model is not None:
+        if inertia_bar is not None:
+            raise ParameterError('give inertia_bar (a constant M̄) or inertia_model, not both')
+        mass_matrix = getattr(inertia_model, 'mass_matrix', None)
+        if not callable(mass_matrix):
+            raise ParameterError('inertia_model needs a mass_matrix(q) method (n, n)')
+        inertia = ConfigurationInertia(
+            mass_matrix, 1.0 if inertia_scale is None else inertia_scale, n_joints
+        )
+        inertia_bar = inertia.at([0.0] * n_joints).copy()  # M̄(0), what TdeParams reports
+    elif inertia_scale is not None:
+        raise ParameterError('inertia_scale scales an inertia_model, and none is given')
     tde = TdeParams(
         n_joints,
-        params.pop('inertia_bar', None),
+        inertia_bar,
         params.pop('tde_filter_time_constant', DEFAULT_TDE_FILTER_TIME_CONSTANT[name]),
     )
     if name == 'tdc':
-        return TdcController(PdGains(n_joints, **params), tde, limits)
+        return TdcController(PdGains(n_joints, **params), tde, limits, inertia)
     observer_params = {key: params.pop(key) for key in ('h1', 'h2', 'epsilon') if key in params}
     design_period = params.pop('design_period', 1e-3)
     gains = FtHinfGains(n_joints, **params)
     if name == 'ft_tde':
-        return FtTdeController(gains, tde, limits)
-    return FtTdeObController(gains, ObserverGains(**observer_params), tde, limits, design_period)
+        return FtTdeController(gains, tde, limits, inertia)
+    return FtTdeObController(
+        gains, ObserverGains(**observer_params), tde, limits, design_period, inertia
+    )

@@ -1,6 +1,6 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""A constant matrix applied to short vectors of floats.
+"""A constant matrix applied to short vectors of floats, and M̄ as the laws use it.
 
 The control laws run at 1 kHz on n ≲ 10 joints, where numpy's per-call overhead
 (≈ 0.4 µs) costs more than the arithmetic; the per-step vectors are therefore plain
@@ -13,7 +13,7 @@ Arrays at the public interfaces are :data:`FloatArray`.
 from __future__ import annotations
 
 import operator
-from typing import List, Optional, Sequence
+from typing import Callable, List, Optional, Protocol, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -62,3 +62,95 @@ class ConstantMatrix:
             return [sum(map(operator.mul, row, vector)) for row in self._rows]
         product: Floats = self._dot(vector).tolist()
         return product
+
+
+class NominalInertia(Protocol):
+    """M̄ as the TDE laws use it, at the sample's configuration q (n floats, rad).
+
+    ``τ = M̄ v`` (eqs. (12), (22)) and ``M̄⁻¹ τ`` (the TDE, eq. (5)); a constant M̄, the
+    paper's, ignores q (:class:`ConstantInertia`).
+    """
+
+    def apply(self, q: Sequence[float], vector: Sequence[float]) -> Floats:
+        """``M̄(q) @ vector`` (n floats)."""
+        ...
+
+    def solve(self, q: Sequence[float], vector: Sequence[float]) -> Floats:
+        """``M̄(q)⁻¹ @ vector`` (n floats)."""
+        ...
+
+
+class ConstantInertia:
+    """The paper's constant M̄ (n, n): q is ignored; products as in :class:`ConstantMatrix`."""
+
+    def __init__(self, matrix: ArrayLike) -> None:
+        """Take M̄ (n, n), symmetric positive definite (validated by ``TdeParams``)."""
+        #: M̄ and M̄⁻¹; the laws' hot path calls their ``apply`` directly (a call less)
+        self.matrix = ConstantMatrix(matrix)
+        self.inverse = ConstantMatrix(np.linalg.inv(self.matrix.array))
+
+    def apply(self, q: Sequence[float], vector: Sequence[float]) -> Floats:
+        """``M̄ @ vector``."""
+        return self.matrix.apply(vector)
+
+    def solve(self, q: Sequence[float], vector: Sequence[float]) -> Floats:
+        """``M̄⁻¹ @ vector``."""
+        return self.inverse.apply(vector)
+
+
+class ConfigurationInertia:
+    """``M̄(q) = s·M(q)`` from a model's mass matrix: an extension beyond the paper.
+
+    With M̄(q) = s·M(q), (A5)'s ``I − M⁻¹M̄ = (1 − s) I`` wherever the model is exact, so
+    any 0 < s < 2 keeps it, at every configuration; a constant M̄ on a coupled arm cannot
+    (see ``ftde check-mbar``). The TDE then estimates only what the model misses. It costs a
+    mass matrix per sample (about 10-30 µs at n = 7 with pinocchio) and a solve; the matrix
+    of the last q is kept, so the law's product and the TDE's solve of one sample share it.
+
+    Args:
+        mass_matrix: ``M(q)`` (n, n), kg·m², for q (n,) rad, e.g. a
+            :class:`~ftde_control.models.rigid_body.UrdfModel`'s ``mass_matrix``.
+        scale: s > 0.
+        n_joints: n.
+
+    Raises:
+        ParameterError: ``scale`` not finite and > 0.
+    """
+
+    def __init__(
+        self, mass_matrix: Callable[[FloatArray], ArrayLike], scale: float, n_joints: int
+    ) -> None:
+        if not (isinstance(scale, (int, float)) and np.isfinite(scale) and scale > 0.0):
+            raise ParameterError(f'the inertia scale must be finite and > 0, got {scale!r}')
+        self._mass_matrix = mass_matrix
+        self.scale = float(scale)
+        self.n_joints = n_joints
+        self._q: Optional[List[float]] = None
+        self._matrix: FloatArray = np.eye(n_joints)
+
+    def at(self, q: Sequence[float]) -> FloatArray:
+        """Return ``M̄(q)`` (n, n), computed once per configuration.
+
+        Raises:
+            ParameterError: the model's matrix is not (n, n) and finite.
+        """
+        key = list(q)
+        if key != self._q:
+            matrix = self.scale * np.asarray(self._mass_matrix(np.array(key)), dtype=float)
+            if matrix.shape != (self.n_joints, self.n_joints) or not np.all(np.isfinite(matrix)):
+                raise ParameterError(
+                    f'the model gave M(q) of shape {matrix.shape} (finite: '
+                    f'{bool(np.all(np.isfinite(matrix)))}) for {self.n_joints} joints'
+                )
+            self._q, self._matrix = key, matrix
+        return self._matrix
+
+    def apply(self, q: Sequence[float], vector: Sequence[float]) -> Floats:
+        """``M̄(q) @ vector``."""
+        product: Floats = self.at(q).dot(vector).tolist()
+        return product
+
+    def solve(self, q: Sequence[float], vector: Sequence[float]) -> Floats:
+        """``M̄(q)⁻¹ @ vector``."""
+        solution: Floats = np.linalg.solve(self.at(q), np.asarray(vector, dtype=float)).tolist()
+        return solution

@@ -14,6 +14,10 @@ the held torque ``τ_{k−1}`` acted, and L is the measured period ``t_k − t_{
 An optional first-order low-pass of time constant T_w (exactly discretized:
 ``ŵ_k = ŵ_{k−1} + β (raw − ŵ_{k−1})``, ``β = 1 − exp(−L/T_w)``) is what makes the
 observer-based law stable (see :mod:`ftde_control.core.observer`).
+
+M̄ may depend on the configuration, ``M̄(q) = s·M(q)`` of a model (an extension beyond the
+paper, :class:`~ftde_control.core.linalg.ConfigurationInertia`): ``τ_{k−1}`` is then
+normalised with ``M̄(q_{k−1})``, the matrix it was computed with.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from .linalg import ConstantMatrix, FloatArray, Floats
+from .linalg import ConstantInertia, FloatArray, Floats, NominalInertia
 from .params import TdeParams
 
 
@@ -36,10 +40,16 @@ class TimeDelayEstimator:
         params: validated :class:`TdeParams` (M̄ and the filter time constant).
     """
 
-    def __init__(self, params: TdeParams) -> None:
+    def __init__(self, params: TdeParams, inertia: Optional[NominalInertia] = None) -> None:
         self.params = params
         self.inertia_bar = params.inertia_bar
-        self._inertia_bar_inv = ConstantMatrix(np.linalg.inv(params.inertia_bar))
+        self.inertia: NominalInertia = (
+            ConstantInertia(params.inertia_bar) if inertia is None else inertia
+        )
+        # a constant M̄⁻¹ is applied directly: the paper's case costs no call for q
+        self._constant_inverse = (
+            self.inertia.inverse.apply if isinstance(self.inertia, ConstantInertia) else None
+        )
         self._time_constant = params.filter_time_constant
         self.reset()
 
@@ -47,6 +57,8 @@ class TimeDelayEstimator:
         """Forget the history: ŵ = 0 and no torque applied yet."""
         self.estimate_list: Floats = [0.0] * self.params.n_joints
         self._normalized_torque: Floats = [0.0] * self.params.n_joints
+        #: the configuration of the last accepted sample, where its torque was computed
+        self.configuration: Floats = [0.0] * self.params.n_joints
 
     @property
     def estimate(self) -> FloatArray:
@@ -80,7 +92,9 @@ class TimeDelayEstimator:
             ŵ, n floats, rad/s².
         """
         normalized = (
-            self._normalized_torque if applied_torque is None else self.normalize(applied_torque)
+            self._normalized_torque
+            if applied_torque is None
+            else self.normalize(applied_torque, self.configuration)
         )
         if self._time_constant == 0.0:
             return [(v - v0) / dt - b for v, v0, b in zip(velocity, previous_velocity, normalized)]
@@ -90,12 +104,18 @@ class TimeDelayEstimator:
             for w, v, v0, b in zip(self.estimate_list, velocity, previous_velocity, normalized)
         ]
 
-    def normalize(self, torque: Sequence[float]) -> Floats:
-        """``M̄⁻¹τ`` for a torque (n) N·m, in rad/s²."""
-        return self._inertia_bar_inv.apply(torque)
+    def normalize(self, torque: Sequence[float], q: Sequence[float]) -> Floats:
+        """``M̄(q)⁻¹τ`` for a torque (n) N·m at the configuration q (n) rad, in rad/s²."""
+        return self.inertia.solve(q, torque)
 
-    def accept(self, estimate: Sequence[float], torque: Sequence[float]) -> Floats:
-        """Commit ``estimate`` (n) and the torque (n) N·m applied from now; returns M̄⁻¹τ."""
+    def accept(
+        self, estimate: Sequence[float], torque: Sequence[float], q: Sequence[float]
+    ) -> Floats:
+        """Commit ``estimate`` (n) and the torque (n) N·m applied from now at q; returns M̄⁻¹τ."""
         self.estimate_list = list(estimate)
-        self._normalized_torque = self._inertia_bar_inv.apply(torque)
+        if self._constant_inverse is not None:
+            self._normalized_torque = self._constant_inverse(torque)
+        else:
+            self.configuration = list(q)
+            self._normalized_torque = self.inertia.solve(q, torque)
         return self._normalized_torque

@@ -121,7 +121,7 @@ def test_error_matrix_predicts_simulated_loop():
             dt, velocity=velocity, previous_velocity=previous_velocity
         )
         observer.accept(position, velocity)
-        estimator.accept(w_hat, np.array([u_known]))
+        estimator.accept(w_hat, np.array([u_known]), [q])
         error = matrix @ error
         np.testing.assert_allclose(
             [q - position[0], v - velocity[0], w - w_hat[0]], error, atol=1e-9
