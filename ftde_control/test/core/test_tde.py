@@ -175,7 +175,7 @@ def test_inertia_of_the_model_tracks_the_paper_arm_without_a_hand_chosen_inertia
     constant, _ = _loop(make_controller('ft_tde_ob', 2), plant)  # the paper's constant M̄
     assert np.all(np.isfinite(torques))
     steady, steady_constant = np.abs(errors[-500:]).max(), np.abs(constant[-500:]).max()
-    # measured: 1.4e-7 against 1.8e-6 rad: TDE is left only what the nominal model misses
+    # measured: 1.1e-7 against 1.8e-6 rad: TDE is left only what the nominal model misses
     assert steady < 1e-6 and steady < 0.5 * steady_constant, (steady, steady_constant)
 
 
