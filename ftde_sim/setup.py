@@ -40,6 +40,7 @@ setup(
         ],
         # subcommands of `ftde` (ftde_control's command line) that need the simulator
         'ftde.commands': [
+            'check-mbar = ftde_sim.cli:add_check_mbar',
             'demo = ftde_sim.cli:add_demo',
             'reproduce = ftde_sim.cli:add_reproduce',
         ],
