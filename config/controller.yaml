@@ -31,9 +31,10 @@ controller:
     # one at activation and at every resume; 0, none (the paper's start: for a simulation only)
     # (double, >= 0.0)
     start_blend_time: 0.0
-    # the arm the controller is for, if known: paper_two_link, the paper's Table 1 arm, whose model
-    # checks condition (A5) of M-bar at configure (a warning); not set, none (string, one of
-    # paper_two_link)
+    # the arm's rigid-body model, if known: paper_two_link, the paper's Table 1 arm (its model
+    # checks condition (A5) of M-bar at configure, a warning); urdf, the model of the file urdf, its
+    # joints matched to joints by name; not set, none. fidc needs one (on 2 joints it defaults to
+    # paper_two_link), and so does tde.inertia model (string, one of paper_two_link | urdf)
     nominal_model: paper_two_link
     # TDE uses JointState.effort as the torque that acted (if the driver reports the applied effort
     # in N m), instead of the last command (bool)
@@ -68,6 +69,15 @@ controller:
       h2: 1.0
       # time constant epsilon of ft_tde_ob's high-gain observer, s (double, > 0.0)
       epsilon: 0.001
+    tde:
+      # M-bar of TDE: constant, inertia_bar (the paper's); model, M-bar(q) = tde.inertia_scale M(q)
+      # of the nominal_model at each sample, so that (A5) holds wherever the model is exact (an
+      # extension beyond the paper; docs/design.md); inertia_bar must not be set then (string, one
+      # of constant | model)
+      inertia: constant
+      # s of tde.inertia model's M-bar(q) = s M(q); 0 < s < 2 keeps (A5) on an exact model (double,
+      # > 0.0, < 2.0)
+      inertia_scale: 1.0
     reference:
       # the reference: hold, the pose measured at activation; sine; multisine; or topic, the
       # trajectory_msgs/JointTrajectory messages on ~/reference (holding the pose until one comes)

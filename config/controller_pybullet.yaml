@@ -59,6 +59,15 @@ controller:
       h2: 1.0
       # time constant epsilon of ft_tde_ob's high-gain observer, s (double, > 0.0)
       epsilon: 0.001
+    tde:
+      # M-bar of TDE: constant, inertia_bar (the paper's); model, M-bar(q) = tde.inertia_scale M(q)
+      # of the nominal_model at each sample, so that (A5) holds wherever the model is exact (an
+      # extension beyond the paper; docs/design.md); inertia_bar must not be set then (string, one
+      # of constant | model)
+      inertia: constant
+      # s of tde.inertia model's M-bar(q) = s M(q); 0 < s < 2 keeps (A5) on an exact model (double,
+      # > 0.0, < 2.0)
+      inertia_scale: 1.0
     reference:
       # the reference: hold, the pose measured at activation; sine; multisine; or topic, the
       # trajectory_msgs/JointTrajectory messages on ~/reference (holding the pose until one comes)

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Dict, Iterable, Mapping, Optional, Tuple, Union
 
@@ -54,13 +55,26 @@ REFERENCE_PARAMETERS: Dict[str, Tuple[str, ...]] = {
     'multisine': ('components_amplitude', 'components_frequency_hz', 'offset'),
     'topic': (),
 }
-_COMMON = ('law', 'joints', 'rate_hz', 'effort_limits', 'feedback_timeout', 'use_measured_effort')
+_COMMON = (
+    'law',
+    'joints',
+    'rate_hz',
+    'effort_limits',
+    'feedback_timeout',
+    'use_measured_effort',
+    'nominal_model',
+)
 _FT = ('xi', 'l0', 'l1', 'l2', 'gamma', 'lambda1', 'lambda2', 'zeta', 'delta')
 #: the library's names for what each law parameter group sets (make_controller's keywords and
 #: the parameter dataclasses' fields, as its error messages spell them) -> the ROS parameter
 LIBRARY_NAMES: Dict[str, Dict[str, str]] = {
     'common': {'n_joints': 'joints', 'effort_limits': 'effort_limits'},
-    'inertia_bar': {'inertia_bar': 'inertia_bar'},
+    'inertia_bar': {
+        'inertia_bar': 'inertia_bar',
+        'inertia_model': 'tde.inertia',
+        'inertia_scale': 'tde.inertia_scale',
+        'scale': 'tde.inertia_scale',
+    },
     'tde': {
         'tde_filter_time_constant': 'tde.filter_time_constant',
         'filter_time_constant': 'tde.filter_time_constant',
@@ -187,9 +201,23 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
     if v['effort_limits'] is not None:
         kwargs['effort_limits'] = _per_joint(v['effort_limits'], n)
     groups = LAW_GROUPS[law]
+    model = nominal_model(v, joints)
     if 'tde' in groups:
         m_bar = inertia_bar_parameter(v['inertia_bar'], n)
-        if m_bar is not None:
+        if v['tde.inertia'] == 'model':
+            if m_bar is not None:
+                raise ParameterError(
+                    'inertia_bar, tde.inertia: inertia_bar is the constant M-bar; with '
+                    'tde.inertia model leave it unset'
+                )
+            if model is None:
+                raise ParameterError(
+                    'tde.inertia, nominal_model: tde.inertia model needs a nominal_model '
+                    '(urdf, with the parameter urdf, or paper_two_link)'
+                )
+            kwargs['inertia_model'] = model
+            kwargs['inertia_scale'] = v['tde.inertia_scale']
+        elif m_bar is not None:
             kwargs['inertia_bar'] = m_bar
         if v['tde.filter_time_constant'] is not None:
             kwargs['tde_filter_time_constant'] = v['tde.filter_time_constant']
@@ -203,14 +231,16 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
             kwargs[key] = v[f'observer.{key}']
         kwargs['design_period'] = 1.0 / rate_hz  # the observer/TDE loop, at the rate it runs
     if law == 'fidc':
-        if n != 2:
+        if model is None and n != 2:
             raise ParameterError(
-                'law, joints: the fidc node law has a nominal model only for the two-link arm '
-                f'(2 joints), got {n} joints'
+                'law, nominal_model: fidc is model-based; without nominal_model it takes the '
+                f'paper two-link arm, which has 2 joints, not {n}: set nominal_model urdf'
             )
-        from .models.two_link import TABLE1_NOMINAL, TwoLinkModel
+        if model is None:
+            from .models.two_link import TABLE1_NOMINAL, TwoLinkModel
 
-        kwargs['model'] = TwoLinkModel(TABLE1_NOMINAL)
+            model = TwoLinkModel(TABLE1_NOMINAL)
+        kwargs['model'] = model
         kwargs['kp'], kwargs['kd'] = _per_joint(v['fidc.kp'], n), _per_joint(v['fidc.kd'], n)
         kwargs['beta1'] = v['fidc.beta1']
         if v['fidc.beta2'] is not None:
@@ -235,6 +265,40 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
         }
         raise _naming_parameters(error, names, ('law',)) from error
     return config
+
+
+def nominal_model(v: Mapping[str, Any], joints: Tuple[str, ...]) -> Optional[Any]:
+    """Return the rigid-body model of ``nominal_model`` (validated values); ``None``: not set.
+
+    Raises:
+        ParameterError: ``urdf`` missing or unreadable, a joint the URDF lacks, or the paper's
+            arm for other than 2 joints; the parameters named.
+    """
+    kind = v['nominal_model']
+    if kind is None:
+        return None
+    if kind == 'paper_two_link':
+        if len(joints) != 2:
+            raise ParameterError(
+                f'nominal_model, joints: paper_two_link has 2 joints, not {len(joints)}'
+            )
+        from .models.two_link import TABLE1_NOMINAL, TwoLinkModel
+
+        return TwoLinkModel(TABLE1_NOMINAL)
+    if v['urdf'] is None:
+        raise ParameterError('nominal_model, urdf: nominal_model urdf needs the file urdf')
+    try:
+        return _urdf_model(str(v['urdf']), joints, tuple(v['nominal_gravity']))
+    except ParameterError as error:
+        raise ParameterError(f'urdf, joints: {error}') from error
+
+
+@lru_cache(maxsize=8)
+def _urdf_model(path: str, joints: Tuple[str, ...], gravity: Tuple[float, ...]) -> Any:
+    """Load a URDF model once per (file, joints, gravity): a runtime change rebuilds the law."""
+    from .models.rigid_body import UrdfModel  # pinocchio, only for an arm given by its URDF
+
+    return UrdfModel.from_urdf(path, list(joints), gravity=gravity)
 
 
 def _reference(

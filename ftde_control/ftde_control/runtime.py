@@ -76,7 +76,7 @@ LIMIT_REASON = 'outside position limits'
 REJECT_REASONS: Tuple[str, ...] = (
     tuple(reason.value for reason in RejectReason) + READ_REASONS + (LIMIT_REASON,)
 )
-NOMINAL_MODELS = ('paper_two_link',)
+NOMINAL_MODELS = ('paper_two_link', 'urdf')
 
 
 class Phase(str, Enum):

@@ -115,10 +115,26 @@ controller:
   nominal_model:
     type: string
     description: >-
-      the arm the controller is for, if known: paper_two_link, the paper's Table 1 arm, whose
-      model checks condition (A5) of M-bar at configure (a warning); not set, none
+      the arm's rigid-body model, if known: paper_two_link, the paper's Table 1 arm (its model
+      checks condition (A5) of M-bar at configure, a warning); urdf, the model of the file
+      urdf, its joints matched to joints by name; not set, none. fidc needs one (on 2 joints
+      it defaults to paper_two_link), and so does tde.inertia model
     validation:
-      one_of: [[paper_two_link]]
+      one_of: [[paper_two_link, urdf]]
+  urdf:
+    type: string
+    read_only: true
+    description: the arm's URDF file, for nominal_model urdf; not set, none
+    validation:
+      not_empty: []
+  nominal_gravity:
+    type: double_array
+    default_value: [0.0, 0.0, -9.81]
+    read_only: true
+    description: >-
+      gravity in the URDF's root frame, m/s^2, for nominal_model urdf (fidc's G(q))
+    validation:
+      fixed_size: [3]
   use_measured_effort:
     type: bool
     default_value: false
@@ -218,6 +234,22 @@ controller:
         ft_tde_ob, which needs one to be stable; else 0, no filter)
       validation:
         gt_eq: [0.0]
+    inertia:
+      type: string
+      default_value: constant
+      description: >-
+        M-bar of TDE: constant, inertia_bar (the paper's); model, M-bar(q) = tde.inertia_scale
+        M(q) of the nominal_model at each sample, so that (A5) holds wherever the model is
+        exact (an extension beyond the paper; docs/design.md); inertia_bar must not be set then
+      validation:
+        one_of: [[constant, model]]
+    inertia_scale:
+      type: double
+      default_value: 1.0
+      description: s of tde.inertia model's M-bar(q) = s M(q); 0 < s < 2 keeps (A5) on an exact model
+      validation:
+        gt: [0.0]
+        lt: [2.0]
   fidc:
     kp:
       type: double_array

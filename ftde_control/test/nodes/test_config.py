@@ -174,7 +174,7 @@ SINE = {'reference.type': 'sine'}
         ({'joints': ['a', 'b', 'c']}, 'inertia_bar: inertia_bar (M̄) has a default only'),
         ({'law': 'fidc', 'fidc.kp': [INF]}, 'fidc.kp: kp must be finite'),
         ({'law': 'tdc', 'tdc.kd': [1.0, INF]}, 'tdc.kd: kd must be finite'),
-        ({'law': 'fidc', 'joints': ['a', 'b', 'c']}, 'law, joints: the fidc node law'),
+        ({'law': 'fidc', 'joints': ['a', 'b', 'c']}, 'law, nominal_model: fidc is model-based'),
         # the reference's, by its argument names (amplitudes, frequencies_hz, position, ...)
         (
             {
@@ -227,3 +227,90 @@ def test_an_error_naming_no_known_field_is_led_by_the_fallback():
     assert str(error) == 'law: something else'
     repeated = _naming_parameters(ParameterError('l0 and l0 again'), {'l0': 'ft.l0'}, ['law'])
     assert str(repeated) == 'ft.l0: l0 and l0 again'
+
+
+#: a planar three-joint arm (z axes), for a controller given its model by a URDF
+THREE_JOINT_URDF = (
+    '<?xml version="1.0"?>\n<robot name="three">'
+    + ''.join(
+        f"""
+  <link name="link{i}">
+    <inertial><origin xyz="0.2 0 0"/><mass value="{2.0 - 0.5 * i}"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.02"/></inertial>
+  </link>"""
+        for i in range(4)
+    )
+    + ''.join(
+        f"""
+  <joint name="j{i}" type="revolute">
+    <parent link="link{i - 1}"/><child link="link{i}"/>
+    <origin xyz="{0.0 if i == 1 else 0.4} 0 0"/><axis xyz="0 0 1"/>
+    <limit effort="{100 - 20 * i}" lower="-2.5" upper="2.5" velocity="3"/>
+  </joint>"""
+        for i in (1, 2, 3)
+    )
+    + '\n</robot>\n'
+)
+
+
+@pytest.fixture
+def three_joint_urdf(tmp_path):
+    path = tmp_path / 'three.urdf'
+    path.write_text(THREE_JOINT_URDF)
+    return str(path)
+
+
+def test_a_urdf_nominal_model_gives_fidc_and_m_bar_of_q_on_its_joints(three_joint_urdf):
+    from ftde_control.core.linalg import ConfigurationInertia
+    from ftde_control.models.rigid_body import UrdfModel
+
+    urdf = {'nominal_model': 'urdf', 'urdf': three_joint_urdf, 'joints': ['j3', 'j1', 'j2']}
+    fidc = build_config({**urdf, 'law': 'fidc'})
+    model = fidc.law_kwargs['model']
+    assert isinstance(model, UrdfModel) and model.joint_names == ('j3', 'j1', 'j2')
+    assert fidc.make_controller().n_joints == 3
+    ob = build_config({**urdf, 'tde.inertia': 'model', 'tde.inertia_scale': 0.8})
+    assert ob.law_kwargs['inertia_model'] is model  # loaded once per file, joints and gravity
+    controller = ob.make_controller()
+    assert isinstance(controller.tde.inertia, ConfigurationInertia)
+    q = np.array([0.3, -0.2, 0.5])
+    np.testing.assert_allclose(controller.tde.inertia.at(q), 0.8 * model.mass_matrix(q))
+    # the constant M-bar stays the default, and needs its own value on 3 joints
+    with pytest.raises(ParameterError, match='inertia_bar'):
+        build_config(urdf)
+
+
+@pytest.mark.parametrize(
+    'values, prefix',
+    [
+        ({'nominal_model': 'urdf', 'law': 'fidc'}, 'nominal_model, urdf: nominal_model urdf needs'),
+        (
+            {'nominal_model': 'urdf', 'urdf': '/no/such.urdf', 'law': 'fidc'},
+            'urdf, joints: ',
+        ),
+        (
+            {'tde.inertia': 'model'},
+            'tde.inertia, nominal_model: tde.inertia model needs a nominal_model',
+        ),
+        (
+            {'tde.inertia': 'model', 'nominal_model': 'paper_two_link', 'inertia_bar': [7.5, 6.5]},
+            'inertia_bar, tde.inertia: inertia_bar is the constant M-bar',
+        ),
+        ({'nominal_model': 'paper_two_link', 'joints': ['a']}, 'nominal_model, joints: paper'),
+    ],
+)
+def test_nominal_model_errors_name_their_parameters(values, prefix):
+    with pytest.raises(ParameterError) as raised:
+        build_config(values)
+    assert str(raised.value).startswith(prefix), raised.value
+
+
+def test_a_urdf_lacking_a_joint_is_named(three_joint_urdf):
+    values = {'nominal_model': 'urdf', 'urdf': three_joint_urdf, 'joints': ['j1', 'wrist']}
+    with pytest.raises(ParameterError, match=r'^urdf, joints: .*wrist'):
+        build_config({**values, 'law': 'fidc'})
+
+
+def test_the_paper_arm_with_m_bar_of_its_nominal_model():
+    config = build_config({'nominal_model': 'paper_two_link', 'tde.inertia': 'model'})
+    assert config.make_controller().tde.inertia.scale == 1.0
