@@ -64,13 +64,54 @@ def _reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _print_urdf_summary(summary: dict) -> None:
+    """Print a URDF arm's metrics per joint and its settled figures (``--robot``, ``--urdf``)."""
+    arm, settled, metrics = summary['arm'], summary['settled'], summary['metrics']
+    start = settled['from_s']
+
+    def fmt(values, index, spec='.3g'):
+        return 'n/a' if values is None else format(values[index], spec)
+
+    width = max(len('joint'), *(len(name) for name in arm['joints']))
+    header = (
+        f'{"joint":<{width}} {f"max |e|, t>={start:g}s (rad)":>24} {"RMS e, t>=1s (rad)":>19} '
+        f'{"peak |tau| (N m)":>17} {"limit (N m)":>12}'
+    )
+    print(header)
+    print('-' * len(header))
+    for index, name in enumerate(arm['joints']):
+        print(
+            f'{name:<{width}} {fmt(settled["max_abs_error_rad"], index):>24} '
+            f'{fmt(metrics["rms_error_rad"], index):>19} '
+            f'{fmt(metrics["peak_torque_nm"], index, ".4g"):>17} '
+            f'{arm["effort_limits_nm"][index]:>12.4g}'
+        )
+    response = metrics['response_time_s']
+    within = 'never' if response is None else f'from t = {response:.3f} s'
+    print(f'|e| <= 0.01 rad on every joint {within}; M-bar: {arm["inertia_bar_source"]}')
+    if settled['max_abs_error_rad'] is None:
+        print(f'no samples for t >= {start:g} s')
+        return
+    print(
+        f'for t >= {start:g} s: max |e| {max(settled["max_abs_error_rad"]):.3g} rad over all '
+        f'joints, {100.0 * settled["at_torque_limit_fraction"]:.2f} % of samples at a torque limit'
+    )
+
+
 def _demo(args: argparse.Namespace) -> int:
     from ftde_control.analysis.metrics import metrics_table
     from ftde_control.processes import ProcessError
 
-    from .demo import DemoError, DemoInterrupted, run_demo
+    from .demo import DemoError, DemoInterrupted, robot_arm, run_demo, urdf_arm
 
     try:
+        arm = None
+        if args.robot is not None:
+            arm = robot_arm(args.robot, args.joints)
+        elif args.urdf is not None:
+            arm = urdf_arm(Path(args.urdf), args.joints)
+        elif args.joints is not None:
+            raise DemoError('--joints selects joints of a --robot or --urdf arm')
         summary = run_demo(
             Path(args.out),
             args.backend,
@@ -78,6 +119,7 @@ def _demo(args: argparse.Namespace) -> int:
             args.duration,
             args.mode,
             domain_id=args.domain_id,
+            arm=arm,
         )
     except DemoInterrupted as error:
         print(f'ftde demo: {error}', file=sys.stderr)
@@ -85,12 +127,16 @@ def _demo(args: argparse.Namespace) -> int:
     except (DemoError, ProcessError) as error:
         print(f'ftde demo: {error}', file=sys.stderr)
         return 1
+    arm_label = f'{args.backend} arm' if arm is None else f'{arm.name}, {len(arm.joints)} joints'
     print(
-        f'{args.backend} arm, {args.controller}, {args.mode}, {args.duration:g} s simulated in '
+        f'{arm_label}, {args.controller}, {args.mode}, {args.duration:g} s simulated in '
         f'{summary["wall_s"]:.1f} s over DDS (domain {summary["ros_domain_id"]}), '
         f'{summary["samples"]} samples'
     )
-    print(metrics_table({args.controller: summary['metrics']}))
+    if arm is None:
+        print(metrics_table({args.controller: summary['metrics']}))
+    else:
+        _print_urdf_summary(summary)
     print(f'wrote {args.out}/bag, metrics.json, overview.png, params.yaml and the node logs')
     if not summary['recording_complete']:
         print(
@@ -159,6 +205,26 @@ def add_demo(commands: argparse._SubParsersAction) -> None:
         choices=('lockstep', 'realtime'),
         default='lockstep',
         help='lockstep: the arm steps on each command (reproducible); realtime: on the wall clock',
+    )
+    arm = demo.add_mutually_exclusive_group()
+    arm.add_argument(
+        '--robot',
+        choices=('iiwa',),
+        help="a URDF arm of pybullet_data under gravity instead of the paper's arm: iiwa, the "
+        'KUKA LBR iiwa (7 joints)',
+    )
+    arm.add_argument(
+        '--urdf',
+        metavar='FILE',
+        help="any fixed-base URDF arm under gravity (-9.81 z) instead of the paper's arm, in "
+        'PyBullet, with the effort limits of its <limit effort>',
+    )
+    demo.add_argument(
+        '--joints',
+        nargs='+',
+        metavar='JOINT',
+        help='the joints of --robot or --urdf to actuate, in command order (default: every '
+        "revolute joint); the others are held by PyBullet's default motors at 0",
     )
     demo.add_argument(
         '--domain-id',

@@ -106,18 +106,31 @@ class UrdfArm:
     mbar_source: str
 
 
-def _proposed_mbar(model: Any, q0: np.ndarray) -> Tuple[np.ndarray, str]:
-    """M-bar (n, n) for ``model``, and where it came from.
+def _proposed_mbar(
+    model: Any, q0: np.ndarray, half_width: Optional[float] = None
+) -> Tuple[np.ndarray, str]:
+    """Return M-bar (n, n) for ``model`` and where it came from.
 
-    :func:`ftde_control.analysis.mbar.propose_mbar` over sampled configurations if that module
-    is importable, else the full M(q0): a constant M-bar = M(q0) made FT-TDE-OB converge on the
-    iiwa at 1 kHz (0.13 s, <= 3.5e-5 rad), where a diagonal one diverged (docs/design.md).
+    :func:`ftde_control.analysis.mbar.propose_mbar` over configurations sampled in the box
+    ``q0 ± half_width`` (the region the task moves in; ``None``, the whole joint range) if that
+    module is importable, else the full M(q0): a constant M-bar = M(q0) made FT-TDE-OB converge
+    on the iiwa at 1 kHz (0.13 s, <= 3.5e-5 rad), where a diagonal one diverged
+    (docs/design.md).
     """
     try:
-        from ftde_control.analysis.mbar import propose_mbar, sample_configurations
+        # another change adds the module: until then mypy finds none (hence the ignore)
+        from ftde_control.analysis.mbar import (  # type: ignore[import-untyped,unused-ignore]
+            propose_mbar,
+            sample_configurations,
+        )
     except ImportError:
         return np.asarray(model.mass_matrix(q0), dtype=float), 'M(q0)'
-    samples = sample_configurations(model, MBAR_SAMPLES, 0)
+    if half_width is None:
+        samples = sample_configurations(model, MBAR_SAMPLES, 0)
+    else:
+        samples = sample_configurations(
+            model, MBAR_SAMPLES, 0, center=q0, half_width=float(half_width)
+        )
     proposal = propose_mbar(model, samples, MBAR_MARGIN)
     m_bar = np.asarray(getattr(proposal, 'inertia_bar', proposal), dtype=float)
     n = model.n_joints
@@ -160,11 +173,11 @@ def urdf_arm(urdf: Path, joints: Optional[Sequence[str]] = None, name: str = '')
     bad = [j for j, limit in zip(model.joint_names, effort) if not np.isfinite(limit) or limit <= 0]
     if bad:
         raise DemoError(f'{urdf}: joints {bad} have no <limit effort> (N m); the demo needs one')
-    m_bar, source = _proposed_mbar(model, q0)
+    m_bar, source = _proposed_mbar(model, q0, float(np.max(amplitude + margin)))
     n = model.n_joints
     return UrdfArm(
         name=name or urdf.name,
-        urdf=Path(urdf),
+        urdf=Path(urdf).resolve(),  # the nodes may not share the caller's directory
         joints=tuple(model.joint_names),
         initial_positions=tuple(float(v) for v in q0),
         amplitude=tuple(float(v) for v in amplitude),
@@ -425,13 +438,15 @@ def run_demo(
     from ftde_control.analysis.bags import load_run
     from ftde_control.analysis.metrics import compute_metrics
     from ftde_control.analysis.plots import overview_figure, plt
+    from ftde_control.core.errors import ParameterError
+    from ftde_msgs_py.bag import BagFormatError
 
+    if arm is not None and backend != 'pybullet':
+        raise DemoError(f'a URDF arm runs on the pybullet backend, not {backend}')
     out.mkdir(parents=True, exist_ok=True)
     bag = out / 'bag'
     if bag.exists():
         shutil.rmtree(bag)
-    if arm is not None and backend != 'pybullet':
-        raise DemoError(f'a URDF arm runs on the pybullet backend, not {backend}')
     params = write_params(out, backend, law, duration, mode, bag, arm)
     started = time.monotonic()
     with _stop_signals() as signals:
@@ -447,7 +462,12 @@ def run_demo(
         m_bar = np.array(INERTIA_BAR[backend]).reshape(2, 2)
     else:
         m_bar = np.array(arm.inertia_bar).reshape(len(arm.joints), len(arm.joints))
-    record = load_run(bag, m_bar, law=law)
+    try:
+        record = load_run(bag, m_bar, law=law)
+    except (BagFormatError, ParameterError) as error:  # no or too few samples: a node failed
+        failed = {name: code for name, code in codes.items() if code != 0}
+        logs = ', '.join(str(out / f'{name}.log') for name in failed) or 'the node logs'
+        raise DemoError(f'no run to analyse in {bag} ({error}); exit codes {codes}, see {logs}')
     metrics = compute_metrics(record)
     expected = int(round(duration * 1000.0))
     # in lockstep every step is a sample from t = 0; in realtime the arm starts on its own clock
