@@ -223,8 +223,9 @@ def add_demo(commands: argparse._SubParsersAction) -> None:
         '--joints',
         nargs='+',
         metavar='JOINT',
-        help='the joints of --robot or --urdf to actuate, in command order (default: every '
-        "revolute joint); the others are held by PyBullet's default motors at 0",
+        help='the joints of --robot or --urdf, in command order (default: every movable joint, '
+        "in the URDF's order); arm_sim actuates all of an arm's movable joints, which must be "
+        'revolute, so --joints names them all, in any order',
     )
     demo.add_argument(
         '--domain-id',

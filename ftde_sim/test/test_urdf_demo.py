@@ -26,6 +26,7 @@ from ftde_control.processes import find_executable
 
 PYBULLET_DATA = Path(importlib.util.find_spec('pybullet_data').origin).parent
 XARM6 = PYBULLET_DATA / 'xarm' / 'xarm6_robot.urdf'
+PANDA = PYBULLET_DATA / 'franka_panda' / 'panda.urdf'
 DURATION_S = 1.5
 SETTLED_FROM_S = 0.5
 
@@ -148,7 +149,9 @@ def test_iiwa(tmp_path):
             1,
             "no movable joint 'elbow'",
         ),
-        (['--urdf', str(PYBULLET_DATA / 'franka_panda' / 'panda.urdf')], 1, 'revolute joints only'),
+        (['--urdf', str(PANDA)], 1, 'panda_finger_joint1 (prismatic)'),
+        (['--urdf', str(PANDA), '--joints', *(f'panda_joint{i}' for i in range(1, 8))], 1, 'prism'),
+        (['--robot', 'iiwa', '--joints', 'lbr_iiwa_joint_2'], 1, 'leaves out lbr_iiwa_joint_1'),
         (['--joints', 'joint1'], 1, '--joints selects joints of a --robot or --urdf arm'),
         (['--urdf', 'no/such/arm.urdf'], 1, 'URDF not found'),
         (['--robot', 'iiwa', '--urdf', str(XARM6)], 2, 'not allowed with argument'),
