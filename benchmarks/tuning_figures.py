@@ -36,6 +36,8 @@ from ftde_control.analysis.simulate import simulate
 from ftde_control.core.errors import FtdeError
 from ftde_control.core.laws import make_controller
 from ftde_control.core.references import paper_reference
+from ftde_control.core.stability import configuration_grid, tde_contraction
+from ftde_control.models import TABLE1_ACTUAL, TwoLinkModel
 from ftde_sim.plants import paper_two_link_plant
 
 RATE_HZ = 1000.0
@@ -207,6 +209,14 @@ def main(argv: Sequence[str] = ()) -> int:
                     f'{metrics["peak_torque"]:>10.0f} {metrics["peak_torque_steady"]:>11.0f} '
                     f'{metrics["chatter"]:>9.3g} {metrics["chatter2"]:>8.3g}  {status}{mark}'
                 )
+    # (A5) of the paper's Appendix A, max over the workspace of ||I - M(q)^-1 M-bar||_2, for
+    # the M-bar sweep: the arm's true mass matrix on a 37 x 37 grid of q in [-pi, pi]^2
+    grid = configuration_grid([-math.pi] * 2, [math.pi] * 2, 37)
+    mass_matrix = TwoLinkModel(TABLE1_ACTUAL).mass_matrix
+    print('(A5) max ||I - M(q)^-1 M-bar||_2 (< 1 required) over q in [-pi, pi]^2:')
+    for scale in SWEEPS['mbar_scale'][1]:
+        value = tde_contraction(mass_matrix, MBAR * scale, grid)
+        print(f'  M-bar = {scale:g} x diag(7.5, 6.5): {value:.3f}')
     for group, names in GROUPS.items():
         print(f'wrote {_plot(group, names, results, out_dir)}')
     print(f'(* the default) {time.perf_counter() - start:.0f} s')

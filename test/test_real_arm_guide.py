@@ -1,0 +1,273 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""docs/real_arm.md's bring-up, over real DDS between real processes, and its templates.
+
+driver_arm (the driver-like stand-in, analytic backend) plays the arm; the controller runs
+with config/controller_ros2_control.yaml, its placeholders replaced by ``-p`` overrides as the
+guide says; ``ftde lifecycle`` drives it. Bounds are generous: the machine may be a busy
+2-core box, where a Python loop at 1 kHz misses ticks and a process stalls for a tenth of a
+second.
+"""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rclpy.node
+import yaml
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.executors import SingleThreadedExecutor
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from ftde_control.parameters import (
+    node_schema,
+    read_parameter_file,
+    render_parameter_file,
+    split_header,
+)
+from ftde_control.processes import find_executable
+from ftde_msgs_py import topics
+from ftde_msgs_py.conversions import JointStateReader
+from ftde_msgs_py.qos import DIAGNOSTICS_QOS, RECORDER_QOS
+
+REPO = Path(__file__).resolve().parents[1]
+TEMPLATE = REPO / 'config' / 'controller_ros2_control.yaml'
+ROS2_CONTROL = REPO / 'config' / 'ros2_controllers_effort.yaml'
+GUIDE = REPO / 'docs' / 'real_arm.md'
+#: the rehearsal arm's joints, in command order (its JointState lists them alphabetically,
+#: with a gripper joint that no controller claims)
+JOINTS = ['shoulder', 'elbow']
+#: the arm's torque limit, N m, and the controller's, below it
+ARM_LIMIT = 300.0
+CONTROLLER_LIMIT = 250.0
+#: s a process gets to start (imports, numba, DDS discovery) on a loaded machine
+START_S = 60.0
+
+
+def test_the_template_is_the_rendering_of_its_values():
+    """Regenerate: ``python -m ftde_control.parameters config controller --values F --out F``."""
+    text = TEMPLATE.read_text()
+    header, _ = split_header(text)
+    schema = node_schema('controller')
+    values = read_parameter_file(TEMPLATE, schema.node)
+    assert render_parameter_file(schema, values, header) == text
+    # what the guide promises of it
+    assert values['autostart'] is False and values['reference.type'] == 'hold'
+    assert all(joint.startswith('PLACEHOLDER') for joint in values['joints'])
+    assert values['effort_limits'] and values['position_limits.lower']
+    for name in (topics.JOINT_STATES, '/<controller_name>/commands', 'issue #95'):
+        assert name in header, name
+
+
+def test_the_ros2_control_template_names_a_joint_group_effort_controller():
+    content = yaml.safe_load(ROS2_CONTROL.read_text())
+    manager = content['controller_manager']['ros__parameters']
+    assert manager['update_rate'] == 1000
+    assert (
+        manager['joint_state_broadcaster']['type']
+        == 'joint_state_broadcaster/JointStateBroadcaster'
+    )
+    name = topics.EFFORT_COMMANDS.strip('/').split('/')[0]  # effort_controller: no remap needed
+    assert manager[name]['type'] == 'effort_controllers/JointGroupEffortController'
+    assert content[name]['ros__parameters']['interface_name'] == 'effort'
+    assert all(j.startswith('PLACEHOLDER') for j in content[name]['ros__parameters']['joints'])
+
+
+def test_the_guide_links_its_files_and_the_readme_links_the_guide():
+    guide = GUIDE.read_text()
+    for name in (
+        'config/controller_ros2_control.yaml',
+        'config/ros2_controllers_effort.yaml',
+        'benchmarks/tuning_figures.py',
+        'ftde check-mbar',
+    ):
+        assert name in guide, name
+    for figure in ('xi', 'gains', 'hinf', 'observer', 'mbar'):
+        assert (
+            f'tuning_{figure}.png' in guide and (REPO / 'docs' / f'tuning_{figure}.png').is_file()
+        )
+    assert '(docs/real_arm.md)' in (REPO / 'README.md').read_text()
+
+
+def _env(context):
+    return {**os.environ, 'ROS_DOMAIN_ID': str(context.get_domain_id()), 'PYTHONUNBUFFERED': '1'}
+
+
+def _start(context, log_path, args):
+    log = open(log_path, 'w')
+    try:
+        return subprocess.Popen(
+            args, env=_env(context), stdout=log, stderr=subprocess.STDOUT, text=True
+        )
+    finally:
+        log.close()  # the child has its own descriptor
+
+
+def _lifecycle(context, *args):
+    return subprocess.run(
+        [sys.executable, '-m', 'ftde_control.cli', 'lifecycle', *args],
+        env=_env(context),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def _stop(process):
+    if process.poll() is None:
+        process.send_signal(signal.SIGINT)
+    try:
+        return process.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+        raise
+
+
+class Watcher:
+    """The test's node: JointStates, commands and /diagnostics, each with its arrival time."""
+
+    def __init__(self, context):
+        self.node = rclpy.node.Node('guide_watcher', context=context)
+        self.reader = JointStateReader(JOINTS)  # by name: the arm lists them alphabetically
+        self.positions = []  # (arrival, positions of JOINTS)
+        self.commands = []  # (arrival, values)
+        self.diagnostics = []  # DiagnosticStatus of the controller
+        self.node.create_subscription(JointState, topics.JOINT_STATES, self._on_state, RECORDER_QOS)
+        self.node.create_subscription(
+            Float64MultiArray,
+            topics.EFFORT_COMMANDS,
+            lambda msg: self.commands.append((time.monotonic(), list(msg.data))),
+            RECORDER_QOS,
+        )
+        self.node.create_subscription(
+            DiagnosticArray, topics.DIAGNOSTICS, self._on_diagnostics, DIAGNOSTICS_QOS
+        )
+        self.executor = SingleThreadedExecutor(context=context)
+        self.executor.add_node(self.node)
+
+    def _on_state(self, msg):
+        self.positions.append((time.monotonic(), self.reader.positions(msg)))
+
+    def _on_diagnostics(self, msg):
+        self.diagnostics += [s for s in msg.status if s.name.startswith('controller')]
+
+    def spin(self, seconds):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.005)
+
+    def spin_until(self, condition, timeout):
+        deadline = time.monotonic() + timeout
+        while not condition() and time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.005)
+        return condition()
+
+    def close(self):
+        self.node.destroy_node()
+
+
+@pytest.mark.slow
+def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
+    watcher = Watcher(ros_context)
+    joints = '[' + ', '.join(JOINTS) + ']'
+    controller = _start(
+        ros_context,
+        tmp_path / 'controller.log',
+        [
+            find_executable('ftde_control', 'controller'),
+            '--ros-args',
+            *('--params-file', str(TEMPLATE)),
+            *('-p', f'joints:={joints}'),
+            *('-p', f'effort_limits:=[{CONTROLLER_LIMIT}]'),
+            *('-p', 'inertia_bar:=[7.5, 6.5]'),  # the analytic arm's (docs/design.md)
+        ],
+    )
+    driver = None
+
+    def logs():
+        return '\n'.join(
+            f'--- {name}\n{(tmp_path / name).read_text()}'
+            for name in ('driver_arm.log', 'controller.log')
+            if (tmp_path / name).is_file()
+        )
+
+    try:
+        # 1. the controller is up, unconfigured, and commands nothing
+        status = _lifecycle(ros_context, 'controller', 'status', '--timeout', str(START_S))
+        assert status.returncode == 0 and 'unconfigured' in status.stdout, (status, logs())
+        # 2. configure: validates the parameters and the law
+        configure = _lifecycle(ros_context, 'controller', 'configure')
+        assert configure.returncode == 0, (configure, logs())
+        assert 'unconfigured -> inactive' in configure.stdout, configure
+        # the arm, only now: unpowered, the paper's disturbance makes it drift (about 0.01 t^2
+        # rad on the elbow), so that holding it takes torque
+        driver = _start(
+            ros_context,
+            tmp_path / 'driver_arm.log',
+            [
+                find_executable('ftde_sim', 'driver_arm'),
+                '--ros-args',
+                *('-p', 'backend:=analytic'),
+                *('-p', f'joints:={joints}'),
+                *('-p', 'rate_hz:=1000.0'),  # the controller's rate_hz
+                *('-p', f'effort_limits:=[{ARM_LIMIT}]'),
+            ],
+        )
+        assert watcher.spin_until(lambda: watcher.positions, START_S), logs()
+        watcher.spin(1.0)
+        assert not watcher.commands, watcher.commands[:3]  # inactive: no command
+        # 3. activate: holds the pose measured now
+        activate = _lifecycle(ros_context, 'controller', 'activate')
+        assert activate.returncode == 0 and 'inactive -> active' in activate.stdout, activate
+        activated = time.monotonic()
+        assert watcher.spin_until(lambda: watcher.commands, 30.0), logs()
+        watcher.spin(4.0)  # the start blend (3 s) and some hold after it
+        assert watcher.spin_until(
+            lambda: any(s.message == 'tracking' for s in watcher.diagnostics), 10.0
+        ), [s.message for s in watcher.diagnostics[-3:]]
+        # 4. deactivate: zero torque, then no more commands
+        deactivating = time.monotonic()
+        deactivate = _lifecycle(ros_context, 'controller', 'deactivate')
+        assert deactivate.returncode == 0 and 'active -> inactive' in deactivate.stdout, deactivate
+        watcher.spin(2.0)  # its zero torque (held for stop_hold_time, 0.5 s) arrives
+        commands_at_rest = len(watcher.commands)
+        watcher.spin(1.5)
+        commands_before_sigint = len(watcher.commands)
+        running = driver.poll() is None and controller.poll() is None
+    finally:
+        controller_code = _stop(controller)
+        driver_code = None if driver is None else _stop(driver)
+        watcher.spin(0.5)
+        watcher.close()
+    assert running and controller_code == 0 and driver_code == 0, logs()
+    assert 'Traceback' not in logs(), logs()
+
+    commands = np.array([values for _, values in watcher.commands])
+    assert commands.shape[1] == len(JOINTS)
+    # every command within the controller's limits (so the arm never rejected one)
+    assert np.all(np.isfinite(commands)) and np.max(np.abs(commands)) <= CONTROLLER_LIMIT
+    assert 'command rejected' not in (tmp_path / 'driver_arm.log').read_text()
+    # it commanded (a nonzero torque: the drifting arm needs some to hold still)
+    assert np.any(commands != 0.0)
+    # deactivate: the last command is zero, and none followed it while inactive (at SIGINT
+    # the node may send zero torque once more)
+    assert not np.any(commands[commands_at_rest - 1]), commands[commands_at_rest - 5 :]
+    assert commands_before_sigint == commands_at_rest, commands[commands_at_rest:]
+    assert np.all(commands[commands_at_rest:] == 0.0), commands[commands_at_rest:]
+    # the arm was held near its pose at activation: bounded drift while active
+    times = np.array([t for t, _ in watcher.positions])
+    positions = np.array([q for _, q in watcher.positions])
+    at_activation = positions[np.searchsorted(times, activated) - 1]
+    # (the frictionless arm keeps whatever velocity it has once the torque is zero)
+    active = (times >= activated) & (times <= deactivating)
+    drift = np.max(np.abs(positions[active] - at_activation))
+    # seen unloaded: 0.03 rad (TDE from the last command: the hold chatters); a stalled
+    # controller stops safely and resumes from where it is
+    assert drift < 0.2, drift
