@@ -130,6 +130,8 @@ class ControllerConfig:
     use_measured_effort: bool
     reference_type: str
     reference: Any  # a reference object, or None for 'topic'
+    #: the rigid-body model of ``nominal_model`` (``None``: not set)
+    nominal_model: Optional[Any] = None
 
     def make_controller(self) -> Controller:
         """Build a fresh law with these parameters."""
@@ -253,7 +255,15 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
         names = REFERENCE_LIBRARY_NAMES[reference_type]
         raise _naming_parameters(error, names, sorted(set(names.values()))) from error
     config = ControllerConfig(
-        law, joints, rate_hz, timeout, kwargs, v['use_measured_effort'], reference_type, reference
+        law,
+        joints,
+        rate_hz,
+        timeout,
+        kwargs,
+        v['use_measured_effort'],
+        reference_type,
+        reference,
+        model,
     )
     try:
         config.make_controller()  # surfaces every validation error of the library now

@@ -194,6 +194,10 @@ def start_checks(config: ControllerConfig, supervision: Supervision) -> List[str
                 'a simulation'
             )
         warnings.append('effort_limits not set: the torque is unlimited (allow_unlimited_effort)')
+    if supervision.nominal_model == 'urdf':
+        warning = urdf_arm_tde_check(config, supervision)
+        if warning:
+            warnings.append(warning)
     if supervision.nominal_model == 'paper_two_link' and len(config.joints) == 2:
         contraction = paper_arm_contraction(config, supervision)
         if contraction is not None and contraction >= 1.0:
@@ -202,6 +206,53 @@ def start_checks(config: ControllerConfig, supervision: Supervision) -> List[str
                 f'max ||I - M(q)^-1 M-bar|| = {contraction:.3f} >= 1, so TDE may diverge'
             )
     return warnings
+
+
+#: configurations :func:`urdf_arm_tde_check` samples (about 50 ms at 7 joints)
+URDF_CHECK_SAMPLES = 500
+
+
+def urdf_arm_tde_check(config: ControllerConfig, supervision: Supervision) -> str:
+    """Warn if the constant M̄ makes TDE's error map unstable somewhere on the URDF arm.
+
+    Samples :data:`URDF_CHECK_SAMPLES` configurations within ``position_limits`` (else the
+    URDF's) and takes the worst spectral radius of the TDE error map
+    (:func:`ftde_control.analysis.mbar.worst_case`). A radius ≥ 1 means TDE diverges there
+    whatever the gains; a radius < 1 is necessary, not sufficient (``ftde check-mbar`` runs the
+    closed loop). Nothing to check for fidc or ``tde.inertia: model``.
+
+    Returns:
+        The warning, or ``''``.
+    """
+    model = config.nominal_model
+    if model is None or config.law == 'fidc' or 'inertia_model' in config.law_kwargs:
+        return ''
+    from .analysis.mbar import TdeLoop, sample_configurations, worst_case
+    from .core.params import inertia_matrix
+
+    configurations = sample_configurations(model, URDF_CHECK_SAMPLES, seed=0)
+    lower, upper = supervision.position_lower, supervision.position_upper
+    if lower is not None:
+        configurations = np.maximum(configurations, lower)
+    if upper is not None:
+        configurations = np.minimum(configurations, upper)
+    from .core.params import PAPER_TWO_LINK_INERTIA_BAR  # TdeParams' default at 2 joints
+
+    given = config.law_kwargs.get('inertia_bar', PAPER_TWO_LINK_INERTIA_BAR)
+    m_bar = inertia_matrix('inertia_bar', given, len(config.joints))
+    loop = TdeLoop(
+        config.law, 1.0 / config.rate_hz, config.law_kwargs.get('tde_filter_time_constant')
+    )
+    worst = worst_case(model, m_bar, configurations, loop)
+    if worst.stable:
+        return ''
+    where = ', '.join(f'{q:.2f}' for q in worst.radius_configuration)
+    return (
+        f'inertia_bar makes TDE diverge on the URDF arm: the error map of {config.law} has '
+        f'spectral radius {worst.spectral_radius:.3f} >= 1 at q = [{where}] (worst of '
+        f'{worst.samples} sampled configurations); run ftde check-mbar for an M-bar, or use '
+        'tde.inertia: model'
+    )
 
 
 def paper_arm_contraction(config: ControllerConfig, supervision: Supervision) -> Optional[float]:

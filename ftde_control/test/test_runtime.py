@@ -313,6 +313,37 @@ def test_configure_needs_effort_limits_and_checks_a5_on_the_paper_arm():
         checks(**{'position_limits.lower': [1.0], 'position_limits.upper': [0.0]})
 
 
+def test_configure_warns_when_a_constant_m_bar_makes_tde_diverge_on_a_urdf_arm(three_joint_urdf):
+    def checks(**values):
+        values = {
+            'effort_limits': [50.0],
+            'joints': ['j1', 'j2', 'j3'],
+            'nominal_model': 'urdf',
+            'urdf': three_joint_urdf,
+            **values,
+        }
+        checked = controller_schema().validate(values)
+        return start_checks(build_config(checked), supervision_from(checked, 3))
+
+    (warning,) = checks(inertia_bar=[100.0, 100.0, 100.0])  # 100x and more the arm's inertia
+    assert warning.startswith('inertia_bar makes TDE diverge on the URDF arm: the error map of')
+    assert 'of 500 sampled configurations' in warning and 'ftde check-mbar' in warning
+    assert checks(**{'tde.inertia': 'model'}) == []  # M-bar(q) = M(q): (A5) holds everywhere
+    from ftde_control.analysis.mbar import TdeLoop, propose_mbar, sample_configurations
+
+    urdf = {'joints': ['j1', 'j2', 'j3'], 'nominal_model': 'urdf', 'urdf': three_joint_urdf}
+    model = build_config({**urdf, 'law': 'fidc'}).nominal_model
+    # M(0) is what one would try first: the arm folds, and elsewhere its inertia is 6x smaller
+    q0 = np.zeros(3)
+    (warning,) = checks(inertia_bar=model.mass_matrix(q0).ravel().tolist(), law='ft_tde')
+    assert 'spectral radius' in warning
+    # what check-mbar proposes for the same sample (worst radius 0.78 for ft_tde): no warning
+    samples = sample_configurations(model, 500, seed=0)
+    proposal = propose_mbar(model, samples, loop=TdeLoop('ft_tde'))
+    assert proposal.worst.stable
+    assert checks(inertia_bar=proposal.inertia_bar.ravel().tolist(), law='ft_tde') == []
+
+
 # -- properties --------------------------------------------------------------------------------
 LIMITS = np.array([30.0, 20.0])
 finite = st.floats(-3.0, 3.0, allow_nan=False)

@@ -229,37 +229,6 @@ def test_an_error_naming_no_known_field_is_led_by_the_fallback():
     assert str(repeated) == 'ft.l0: l0 and l0 again'
 
 
-#: a planar three-joint arm (z axes), for a controller given its model by a URDF
-THREE_JOINT_URDF = (
-    '<?xml version="1.0"?>\n<robot name="three">'
-    + ''.join(
-        f"""
-  <link name="link{i}">
-    <inertial><origin xyz="0.2 0 0"/><mass value="{2.0 - 0.5 * i}"/>
-      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.02"/></inertial>
-  </link>"""
-        for i in range(4)
-    )
-    + ''.join(
-        f"""
-  <joint name="j{i}" type="revolute">
-    <parent link="link{i - 1}"/><child link="link{i}"/>
-    <origin xyz="{0.0 if i == 1 else 0.4} 0 0"/><axis xyz="0 0 1"/>
-    <limit effort="{100 - 20 * i}" lower="-2.5" upper="2.5" velocity="3"/>
-  </joint>"""
-        for i in (1, 2, 3)
-    )
-    + '\n</robot>\n'
-)
-
-
-@pytest.fixture
-def three_joint_urdf(tmp_path):
-    path = tmp_path / 'three.urdf'
-    path.write_text(THREE_JOINT_URDF)
-    return str(path)
-
-
 def test_a_urdf_nominal_model_gives_fidc_and_m_bar_of_q_on_its_joints(three_joint_urdf):
     from ftde_control.core.linalg import ConfigurationInertia
     from ftde_control.models.rigid_body import UrdfModel
