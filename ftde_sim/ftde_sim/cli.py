@@ -223,9 +223,8 @@ def add_demo(commands: argparse._SubParsersAction) -> None:
         '--joints',
         nargs='+',
         metavar='JOINT',
-        help='the joints of --robot or --urdf, in command order (default: every movable joint, '
-        "in the URDF's order); arm_sim actuates all of an arm's movable joints, which must be "
-        'revolute, so --joints names them all, in any order',
+        help='the joints of --robot or --urdf to control, in command order (default: every '
+        "revolute joint, in the URDF's order); the URDF's other movable joints are held",
     )
     demo.add_argument(
         '--domain-id',

@@ -140,38 +140,27 @@ def _proposed_mbar(
 
 
 def urdf_arm(urdf: Path, joints: Optional[Sequence[str]] = None, name: str = '') -> UrdfArm:
-    """Build the demo of a URDF arm: ``joints`` (default every movable one) under gravity.
+    """Build the demo of a URDF arm: ``joints`` (default its revolute ones) under gravity.
+
+    The URDF's other movable joints (a gripper's, one left out of ``joints``) are held where
+    they start (:class:`~ftde_sim.plants.PybulletArm`).
 
     q0 is 0 clipped into each joint's range less the sine's amplitude and a margin; the
     amplitude is :data:`URDF_AMPLITUDE_RAD`, or a fifth of a joint's range where that is less.
 
     Raises:
-        DemoError: the file is missing or unreadable, a joint is not the URDF's, the URDF has
-            a movable joint that is not revolute or ``joints`` leaves one out (arm_sim cannot
-            simulate it), or a joint has no effort limit.
+        DemoError: the file is missing or unreadable, a joint is not the URDF's, or a joint
+            has no effort limit.
     """
     from ftde_control.models import UrdfModel, UrdfModelError
 
+    if joints is None:  # an arm's joints: the revolute ones (a gripper's prismatic are held)
+        kinds = _joint_types(urdf) if Path(urdf).is_file() else {}
+        joints = [j for j, kind in kinds.items() if kind in ('revolute', 'continuous')] or None
     try:
         model = UrdfModel.from_urdf(urdf, joints, gravity=URDF_GRAVITY)
     except UrdfModelError as error:
         raise DemoError(str(error)) from None
-    # PybulletArm actuates revolute joints, and its ground truth (PyBullet's inverse dynamics
-    # and mass matrix) takes every degree of freedom of the URDF: an arm with a prismatic joint
-    # (the panda's fingers) or with a movable joint left out fails in arm_sim; say so now
-    kinds = {j: kind for j, kind in _joint_types(urdf).items() if kind not in ('fixed', '')}
-    other = {j: kind for j, kind in kinds.items() if kind not in ('revolute', 'continuous')}
-    if other:
-        raise DemoError(
-            f'{urdf}: arm_sim runs arms whose movable joints are all revolute; this one has '
-            + ', '.join(f'{j} ({kind})' for j, kind in other.items())
-        )
-    left_out = [j for j in kinds if j not in model.joint_names]
-    if left_out:
-        raise DemoError(
-            f'{urdf}: arm_sim actuates every movable joint of the arm (--joints may reorder '
-            f'them); this selection leaves out {" ".join(left_out)}'
-        )
     lower, upper = (np.asarray(limit, dtype=float) for limit in model.position_limits)
     span = upper - lower
     amplitude = np.minimum(URDF_AMPLITUDE_RAD, 0.2 * span)

@@ -141,6 +141,25 @@ def test_iiwa(tmp_path):
     assert summary['arm']['effort_limits_nm'] == [300.0] * 7
 
 
+def test_panda_its_arm_joints_by_default_and_its_fingers_held(tmp_path):
+    """A gripper's prismatic joints are held where they start; the seven arm joints track.
+
+    Its 12 N m wrist limits slow the start: the window opens at 1 s, not 0.5 s.
+    """
+    out = tmp_path / 'out'
+    done = _ftde_demo(['--urdf', str(PANDA), '--duration', '2', '--out', str(out)])
+    assert done.returncode == 0, done.stdout + done.stderr
+    summary = json.loads((out / 'metrics.json').read_text())
+    assert summary['exit_codes'] == {'arm_sim': 0, 'controller': 0, 'recorder': 0}
+    assert summary['recording_complete'] and summary['samples'] == 2000
+    assert summary['arm']['joints'] == [f'panda_joint{i}' for i in range(1, 8)]
+    record = load_run(out / 'bag')
+    late = record.t >= 1.0
+    assert np.abs(record.q[late] - record.q_ref[late]).max() <= 1e-3
+    limits = np.array(summary['arm']['effort_limits_nm'])
+    assert np.all(np.abs(record.torque) <= limits * (1.0 + 1e-12))
+
+
 @pytest.mark.parametrize(
     'arguments, code, message',
     [
@@ -149,9 +168,6 @@ def test_iiwa(tmp_path):
             1,
             "no movable joint 'elbow'",
         ),
-        (['--urdf', str(PANDA)], 1, 'panda_finger_joint1 (prismatic)'),
-        (['--urdf', str(PANDA), '--joints', *(f'panda_joint{i}' for i in range(1, 8))], 1, 'prism'),
-        (['--robot', 'iiwa', '--joints', 'lbr_iiwa_joint_2'], 1, 'leaves out lbr_iiwa_joint_1'),
         (['--joints', 'joint1'], 1, '--joints selects joints of a --robot or --urdf arm'),
         (['--urdf', 'no/such/arm.urdf'], 1, 'URDF not found'),
         (['--robot', 'iiwa', '--urdf', str(XARM6)], 2, 'not allowed with argument'),

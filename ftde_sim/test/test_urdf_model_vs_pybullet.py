@@ -151,3 +151,58 @@ def test_the_iiwa_holds_still_under_gravity_compensation():
         assert _hold(arm, lambda q: np.zeros(7), steps=200) > 0.05
     finally:
         arm.close()
+
+
+PANDA = IIWA.parent.parent / 'franka_panda' / 'panda.urdf'
+
+
+@pytest.mark.parametrize(
+    'urdf, joints',
+    [
+        # a subset, out of order: the other two joints held
+        (
+            IIWA,
+            [
+                'lbr_iiwa_joint_4',
+                'lbr_iiwa_joint_2',
+                'lbr_iiwa_joint_1',
+                'lbr_iiwa_joint_7',
+                'lbr_iiwa_joint_6',
+            ],
+        ),
+        # the arm without its prismatic fingers
+        (PANDA, [f'panda_joint{i}' for i in range(1, 8)]),
+    ],
+    ids=['iiwa_subset_reordered', 'panda_without_fingers'],
+)
+def test_the_plant_simulates_any_selection_of_joints_in_any_order(urdf, joints):
+    """Its M(q) and true q̈ are those of the selected joints with the others locked at rest.
+
+    Pinocchio's reduced model locks the others too: two implementations agree. The plant held
+    every joint it was not given, so it ran; before, it passed only the selected joints to
+    PyBullet's full-model calls, which crashed on a subset and mixed joints up when reordered.
+    """
+    if not urdf.is_file():
+        pytest.skip(f'{urdf.name} is not in this pybullet_data')
+    model = UrdfModel.from_urdf(urdf, joints)
+    plant = PybulletArm(urdf, joint_names=joints)
+    try:
+        lower, upper = model.position_limits
+        rng = np.random.default_rng(5)
+        for _ in range(5):
+            q = rng.uniform(np.maximum(lower, -2.0), np.minimum(upper, 2.0))
+            dq = rng.uniform(-1.0, 1.0, model.n_joints)
+            tau = rng.uniform(-20.0, 20.0, model.n_joints)
+            plant.reset(q, dq)
+            np.testing.assert_allclose(plant.mass_matrix(q), model.mass_matrix(q), atol=1e-9)
+            expected = np.linalg.solve(
+                model.mass_matrix(q),
+                tau - model.coriolis_times_velocity(q, dq) - model.gravity_torque(q),
+            )
+            np.testing.assert_allclose(plant.acceleration(tau), expected, rtol=1e-7, atol=1e-7)
+        plant.reset(q, np.zeros(model.n_joints))
+        for _ in range(100):
+            plant.step(model.gravity_torque(plant.position), 1e-3)  # held up, the rest held
+        np.testing.assert_allclose(plant.position, q, atol=1e-3)
+    finally:
+        plant.close()

@@ -36,8 +36,20 @@ def shipped_urdf(name: str = 'two_link.urdf') -> Path:
     return Path(str(resources.files('ftde_sim') / 'urdf' / name))
 
 
+#: PyBullet's one-degree-of-freedom joints (a continuous URDF joint is a revolute one here)
+MOVABLE_JOINT_TYPES = (pybullet.JOINT_REVOLUTE, pybullet.JOINT_PRISMATIC)
+#: N (N·m) with which a movable joint that is not actuated is held where it was reset
+HOLDING_FORCE = 1e5
+
+
 class PybulletArm:
-    """An arm from a URDF; its revolute/continuous joints are the actuated ones.
+    """An arm from a URDF: the named movable joints are torque-controlled, the others held.
+
+    ``joint_names`` selects the actuated joints, in any order (the arrays follow it); the URDF's
+    other movable joints (a gripper's fingers, a joint left out) are held at their reset
+    positions by stiff position motors, as if locked. The model quantities (M(q), the true q̈)
+    are those of the actuated joints with the others locked: PyBullet's full-model calls are
+    made on every degree of freedom, in its own order, and the actuated rows taken out.
 
     Args:
         urdf: URDF path (the Table 1 two-link arm by default).
@@ -48,7 +60,8 @@ class PybulletArm:
             about z axes: (0, −9.81, 0) hangs it vertically, a z component exerts no torque.
         disturbance: τ_d per joint from that joint's (q, q̇); :data:`NO_DISTURBANCE` disables it.
         max_step: largest physics substep, s.
-        joint_names: the joints to actuate, in array order (default: all movable joints).
+        joint_names: the joints to actuate, in array order (default: all movable joints,
+            revolute, continuous and prismatic, in the URDF's order).
     """
 
     def __init__(
@@ -83,18 +96,26 @@ class PybulletArm:
         movable = {}
         for index in range(pybullet.getNumJoints(self._robot, physicsClientId=self._client)):
             info = pybullet.getJointInfo(self._robot, index, physicsClientId=self._client)
-            if info[2] == pybullet.JOINT_REVOLUTE:
+            if info[2] in MOVABLE_JOINT_TYPES:
                 movable[info[1].decode()] = index
         names = list(movable) if joint_names is None else list(joint_names)
         missing = [n for n in names if n not in movable]
-        if missing or not names:
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        if missing or repeated or not names:
             self.close()
             raise PlantError(
-                f'URDF {urdf} has no revolute joint(s) {missing or names}; it has {list(movable)}'
+                f'URDF {urdf}: joint(s) {missing or repeated or names} '
+                f'{"given twice" if repeated and not missing else "not movable there"}; '
+                f'its movable joints are {list(movable)}'
             )
         self.joint_names = tuple(names)
         self.n_joints = len(names)
         self._indices = [movable[n] for n in names]
+        #: every movable joint, in PyBullet's order (its full-model calls take them all)
+        self._all_indices = sorted(movable.values())
+        self._held_indices = [i for i in self._all_indices if i not in self._indices]
+        # where the actuated joints sit in PyBullet's vectors of every degree of freedom
+        self._slots = [self._all_indices.index(i) for i in self._indices]
         self.disturbance_model = disturbance
         self.max_step = float(max_step)
         #: gravitational acceleration in the root frame, (3,), m/s²
@@ -119,8 +140,25 @@ class PybulletArm:
             forces=[0.0] * self.n_joints,
             physicsClientId=self._client,
         )
+        self._hold_others()
         self._step_size = self.max_step
         self.time = 0.0
+
+    def _hold_others(self) -> None:
+        """Hold the movable joints that are not actuated where they are now."""
+        if not self._held_indices:
+            return
+        states = pybullet.getJointStates(
+            self._robot, self._held_indices, physicsClientId=self._client
+        )
+        pybullet.setJointMotorControlArray(
+            self._robot,
+            self._held_indices,
+            pybullet.POSITION_CONTROL,
+            targetPositions=[state[0] for state in states],
+            forces=[HOLDING_FORCE] * len(self._held_indices),
+            physicsClientId=self._client,
+        )
 
     def close(self) -> None:
         """Disconnect from the physics server."""
@@ -155,6 +193,12 @@ class PybulletArm:
             pybullet.resetJointState(
                 self._robot, index, float(position), float(velocity), physicsClientId=self._client
             )
+        for index in self._held_indices:  # at rest where they are
+            position = pybullet.getJointState(self._robot, index, physicsClientId=self._client)[0]
+            pybullet.resetJointState(
+                self._robot, index, position, 0.0, physicsClientId=self._client
+            )
+        self._hold_others()
         self.time = float(t)
 
     def disturbance(self) -> np.ndarray:
@@ -191,21 +235,45 @@ class PybulletArm:
         self.time += dt
         return start_acceleration
 
-    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        """M(q) (n, n), kg·m², from PyBullet's own model of the URDF."""
-        return np.array(
-            pybullet.calculateMassMatrix(
-                self._robot, np.asarray(q, dtype=float).tolist(), physicsClientId=self._client
-            )
+    def _full(self, q: np.ndarray) -> list:
+        """Return every degree of freedom's position, in PyBullet's order.
+
+        ``q`` (n,) for the actuated joints; the held ones where they are.
+        """
+        states = pybullet.getJointStates(
+            self._robot, self._all_indices, physicsClientId=self._client
         )
+        full = [state[0] for state in states]
+        for slot, value in zip(self._slots, np.asarray(q, dtype=float).tolist()):
+            full[slot] = value
+        return full
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """M(q) (n, n), kg·m², of the actuated joints in their order, from PyBullet's model."""
+        full = np.array(
+            pybullet.calculateMassMatrix(self._robot, self._full(q), physicsClientId=self._client)
+        )
+        return full[np.ix_(self._slots, self._slots)]
 
     def acceleration(self, torque: np.ndarray) -> np.ndarray:
-        """Return the true q̈ (n,) rad/s² under ``torque`` plus the disturbance."""
-        q, dq = self.position.tolist(), self.velocity.tolist()
-        bias = pybullet.calculateInverseDynamics(
-            self._robot, q, dq, [0.0] * self.n_joints, physicsClientId=self._client
+        """Return the true q̈ (n,) rad/s² under ``torque`` plus the disturbance.
+
+        The held joints at rest and locked: ``M_aa q̈_a = τ + τ_d − b_a(q, q̇)``, with ``b`` the
+        bias of PyBullet's inverse dynamics at zero acceleration, on every degree of freedom.
+        """
+        states = pybullet.getJointStates(
+            self._robot, self._all_indices, physicsClientId=self._client
         )
-        return np.linalg.solve(
-            self.mass_matrix(q),
-            np.asarray(torque, dtype=float) + self.disturbance() - np.array(bias),
-        )
+        q_full = [state[0] for state in states]
+        dq_full = [state[1] for state in states]
+        for index in self._held_indices:  # locked: no velocity of their own
+            dq_full[self._all_indices.index(index)] = 0.0
+        bias = np.array(
+            pybullet.calculateInverseDynamics(
+                self._robot, q_full, dq_full, [0.0] * len(q_full), physicsClientId=self._client
+            )
+        )[self._slots]
+        mass = np.array(
+            pybullet.calculateMassMatrix(self._robot, q_full, physicsClientId=self._client)
+        )[np.ix_(self._slots, self._slots)]
+        return np.linalg.solve(mass, np.asarray(torque, dtype=float) + self.disturbance() - bias)
