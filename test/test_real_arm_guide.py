@@ -34,7 +34,8 @@ from ftde_control.parameters import (
 from ftde_control.processes import find_executable
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import JointStateReader
-from ftde_msgs_py.qos import DIAGNOSTICS_QOS, RECORDER_QOS
+from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
+from ftde_msgs_py.qos import CONTROLLER_STATE_QOS, DIAGNOSTICS_QOS, FEEDBACK_QOS, RECORDER_QOS
 
 REPO = Path(__file__).resolve().parents[1]
 TEMPLATE = REPO / 'config' / 'controller_ros2_control.yaml'
@@ -131,15 +132,16 @@ def _stop(process):
 
 
 class Watcher:
-    """The test's node: JointStates, commands and /diagnostics, each with its arrival time."""
+    """The test's node: JointStates, commands, the controller's state and /diagnostics."""
 
     def __init__(self, context):
         self.node = rclpy.node.Node('guide_watcher', context=context)
         self.reader = JointStateReader(JOINTS)  # by name: the arm lists them alphabetically
-        self.positions = []  # (arrival, positions of JOINTS)
+        self.positions = []  # the newest positions of JOINTS (the arm is up)
         self.commands = []  # (arrival, values)
         self.diagnostics = []  # DiagnosticStatus of the controller
-        self.node.create_subscription(JointState, topics.JOINT_STATES, self._on_state, RECORDER_QOS)
+        self.controller_states = []  # its ~/state: reference, error, torque per sample
+        self.node.create_subscription(JointState, topics.JOINT_STATES, self._on_state, FEEDBACK_QOS)
         self.node.create_subscription(
             Float64MultiArray,
             topics.EFFORT_COMMANDS,
@@ -149,11 +151,17 @@ class Watcher:
         self.node.create_subscription(
             DiagnosticArray, topics.DIAGNOSTICS, self._on_diagnostics, DIAGNOSTICS_QOS
         )
+        self.node.create_subscription(
+            Float64MultiArray,
+            topics.CONTROLLER_STATE_RESOLVED,
+            self.controller_states.append,
+            CONTROLLER_STATE_QOS,
+        )
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
 
     def _on_state(self, msg):
-        self.positions.append((time.monotonic(), self.reader.positions(msg)))
+        self.positions[:] = [self.reader.positions(msg)]
 
     def _on_diagnostics(self, msg):
         self.diagnostics += [s for s in msg.status if s.name.startswith('controller')]
@@ -168,6 +176,18 @@ class Watcher:
         while not condition() and time.monotonic() < deadline:
             self.executor.spin_once(timeout_sec=0.005)
         return condition()
+
+    def spin_until_quiet(self, count, quiet, timeout):
+        """Spin until ``count()`` did not change for ``quiet`` s; False after ``timeout`` s."""
+        deadline = time.monotonic() + timeout
+        last, since = count(), time.monotonic()
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.005)
+            if count() != last:
+                last, since = count(), time.monotonic()
+            elif time.monotonic() - since >= quiet:
+                return True
+        return False
 
     def close(self):
         self.node.destroy_node()
@@ -226,17 +246,19 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
         # 3. activate: holds the pose measured now
         activate = _lifecycle(ros_context, 'controller', 'activate')
         assert activate.returncode == 0 and 'inactive -> active' in activate.stdout, activate
-        activated = time.monotonic()
         assert watcher.spin_until(lambda: watcher.commands, 30.0), logs()
         watcher.spin(4.0)  # the start blend (3 s) and some hold after it
         assert watcher.spin_until(
             lambda: any(s.message == 'tracking' for s in watcher.diagnostics), 10.0
         ), [s.message for s in watcher.diagnostics[-3:]]
         # 4. deactivate: zero torque, then no more commands
-        deactivating = time.monotonic()
         deactivate = _lifecycle(ros_context, 'controller', 'deactivate')
         assert deactivate.returncode == 0 and 'active -> inactive' in deactivate.stdout, deactivate
-        watcher.spin(2.0)  # its zero torque (held for stop_hold_time, 0.5 s) arrives
+        # its zero torque (held for stop_hold_time, 0.5 s) arrives, and what the test has not
+        # taken from DDS yet: wait until no command came for a second
+        assert watcher.spin_until_quiet(lambda: len(watcher.commands), 1.0, 60.0), (
+            'commands went on after deactivate'
+        )
         commands_at_rest = len(watcher.commands)
         watcher.spin(1.5)
         commands_before_sigint = len(watcher.commands)
@@ -261,13 +283,20 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
     assert not np.any(commands[commands_at_rest - 1]), commands[commands_at_rest - 5 :]
     assert commands_before_sigint == commands_at_rest, commands[commands_at_rest:]
     assert np.all(commands[commands_at_rest:] == 0.0), commands[commands_at_rest:]
-    # the arm was held near its pose at activation: bounded drift while active
-    times = np.array([t for t, _ in watcher.positions])
-    positions = np.array([q for _, q in watcher.positions])
-    at_activation = positions[np.searchsorted(times, activated) - 1]
-    # (the frictionless arm keeps whatever velocity it has once the torque is zero)
-    active = (times >= activated) & (times <= deactivating)
-    drift = np.max(np.abs(positions[active] - at_activation))
-    # seen unloaded: 0.03 rad (TDE from the last command: the hold chatters); a stalled
-    # controller stops safely and resumes from where it is
-    assert drift < 0.2, drift
+    # the arm was held near its pose at activation: the error from the hold reference (the pose
+    # measured at activation, blended in) stays small. (The test's own arrival times are no
+    # clock for this: while a lifecycle call runs, the test does not spin and messages queue.)
+    rows = CONTROLLER_STATE_LAYOUT.rows(watcher.controller_states)
+    assert rows.joints == tuple(JOINTS)
+    error = rows.field('error')
+    drift = np.max(np.abs(error))
+    held = rows.t >= rows.t[0] + 3.5  # after the start blend (3 s)
+    torque = rows.field('torque')[held]
+    print(
+        f'hold: max |error| {np.max(np.abs(error), axis=0)} rad over {len(error)} samples; '
+        f'after the blend RMS torque {np.sqrt(np.mean(torque**2, axis=0))} N m, '
+        f'RMS change per sample {np.sqrt(np.mean(np.diff(torque, axis=0) ** 2, axis=0))} N m'
+    )
+    # seen: 2-12 mrad (TDE from the last command), 0.7-14 mrad with the measured effort; a
+    # stalled controller stops safely and resumes from where it is
+    assert drift < 0.1, drift
