@@ -297,6 +297,6 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
         f'after the blend RMS torque {np.sqrt(np.mean(torque**2, axis=0))} N m, '
         f'RMS change per sample {np.sqrt(np.mean(np.diff(torque, axis=0) ** 2, axis=0))} N m'
     )
-    # seen: 2-12 mrad (TDE from the last command), 0.7-14 mrad with the measured effort; a
-    # stalled controller stops safely and resumes from where it is
+    # seen: 2-12 mrad (TDE from the last command; 23-36 mrad beside two CPU hogs), 0.7-14 mrad
+    # with the measured effort; a stalled controller stops safely and resumes from where it is
     assert drift < 0.1, drift
