@@ -58,34 +58,17 @@ def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> DomainClaim:
         ProcessError: every one of ``candidates`` claimed domains had a node in it, or no
             domain could be claimed.
     """
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.node import Node
-    from rclpy.signals import SignalHandlerOptions
-
     occupied: list[int] = []
     for _ in range(candidates):
         try:
             claim = claim_domain_id(exclude=occupied)
         except DomainClaimError as error:
             raise ProcessError(str(error)) from None
-        context = Context()
-        # a probe installs no signal handlers: those of the program that asks (ftde demo) stay
-        rclpy.init(
-            context=context,
-            domain_id=claim.domain_id,
-            signal_handler_options=SignalHandlerOptions.NO,
-        )
-        node = Node('ftde_demo_probe', context=context)
         try:
-            deadline = time.monotonic() + listen_s
-            others: list[str] = []
-            while time.monotonic() < deadline and not others:
-                time.sleep(0.05)
-                others = [name for name in node.get_node_names() if name != 'ftde_demo_probe']
-        finally:
-            node.destroy_node()
-            rclpy.try_shutdown(context=context)
+            others = _nodes_seen(claim.domain_id, listen_s)
+        except BaseException:
+            claim.release()
+            raise
         if not others:
             return claim
         occupied.append(claim.domain_id)
@@ -93,3 +76,28 @@ def pick_domain_id(candidates: int = 10, listen_s: float = 0.5) -> DomainClaim:
     raise ProcessError(
         f'no free ROS_DOMAIN_ID found in {candidates} tries: nodes seen on domains {occupied}'
     )
+
+
+def _nodes_seen(domain_id: int, listen_s: float) -> list[str]:
+    """Return the nodes seen on ``domain_id`` within ``listen_s`` s (stops at the first)."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+    from rclpy.signals import SignalHandlerOptions
+
+    context = Context()
+    # a probe installs no signal handlers: those of the program that asks (ftde demo) stay
+    rclpy.init(context=context, domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        node = Node('ftde_demo_probe', context=context)
+        try:
+            deadline = time.monotonic() + listen_s
+            others: list[str] = []
+            while time.monotonic() < deadline and not others:
+                time.sleep(0.05)
+                others = [name for name in node.get_node_names() if name != 'ftde_demo_probe']
+            return others
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)

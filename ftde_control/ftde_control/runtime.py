@@ -43,9 +43,10 @@ torque that was sent. Every torque is rate limited (``max_torque_rate``) and cli
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Deque, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -77,6 +78,10 @@ REJECT_REASONS: Tuple[str, ...] = (
     tuple(reason.value for reason in RejectReason) + READ_REASONS + (LIMIT_REASON,)
 )
 NOMINAL_MODELS = ('paper_two_link', 'urdf')
+#: samples a start velocity is fitted to (:meth:`ControllerRuntime._start_velocity`)
+START_VELOCITY_SAMPLES = 5
+#: rad by which they may leave the fitted line (quantisation, and the curvature of a few ms)
+START_VELOCITY_RESIDUAL = 1e-3
 
 
 class Phase(str, Enum):
@@ -240,8 +245,12 @@ def urdf_arm_tde_check(config: ControllerConfig, supervision: Supervision) -> st
 
     given = config.law_kwargs.get('inertia_bar', PAPER_TWO_LINK_INERTIA_BAR)
     m_bar = inertia_matrix('inertia_bar', given, len(config.joints))
+    from .core.params import ObserverGains
+
+    kwargs = config.law_kwargs
+    observer = ObserverGains(**{k: kwargs[k] for k in ('h1', 'h2', 'epsilon') if k in kwargs})
     loop = TdeLoop(
-        config.law, 1.0 / config.rate_hz, config.law_kwargs.get('tde_filter_time_constant')
+        config.law, 1.0 / config.rate_hz, kwargs.get('tde_filter_time_constant'), observer
     )
     worst = worst_case(model, m_bar, configurations, loop)
     if worst.stable:
@@ -260,8 +269,8 @@ def paper_arm_contraction(config: ControllerConfig, supervision: Supervision) ->
 
     Over the elbow's range (M depends on q2 only): its position limits, else a full turn.
     """
-    if config.law == 'fidc':
-        return None
+    if config.law == 'fidc' or 'inertia_model' in config.law_kwargs:
+        return None  # no M-bar, or M-bar(q) of the model: (A5) holds by construction
     from .core.params import PAPER_TWO_LINK_INERTIA_BAR
     from .core.stability import configuration_grid, tde_contraction
     from .models import TABLE1_ACTUAL, TwoLinkModel
@@ -427,9 +436,10 @@ class ControllerRuntime:
         self._hold_until = -math.inf
         self._last_zero = -math.inf
         self._pending: Optional[_Accepted] = None
-        self._newest: Optional[_Accepted] = None  # the last accepted sample ...
+        self._newest: Optional[_Accepted] = None  # the last accepted sample
         self._resent = False  # the last refused sample was the last accepted one sent again
-        self._previous: Optional[_Accepted] = None  # ... and the one before (a velocity)
+        #: the last accepted samples since the last stop or activation, for a start velocity
+        self._history: Deque[_Accepted] = deque(maxlen=START_VELOCITY_SAMPLES)
         self._last_accepted: Optional[float] = None  # steady time of the last accepted sample
         self._last_refusal = ''
         self._due = True
@@ -451,7 +461,8 @@ class ControllerRuntime:
         self._hold_until = -math.inf
         self._gate.reset()
         self._pending, self._law, self._fading = None, None, None
-        self._newest, self._previous = None, None
+        self._newest = None
+        self._history.clear()
         self._anchor, self._last_stamp, self._last_tau = None, None, 0.0
         self._target = self._configured_target()
         self._reference, self._change_reference = None, None
@@ -655,6 +666,8 @@ class ControllerRuntime:
                 # sample consistent with this one.
                 self._gate.restart_from(stamp, q)
                 self._pending = None
+                # nor may the sample this contradicts give the start velocity
+                self._history.clear()
             return None
         outside = self._outside_limits(q)
         if outside:
@@ -662,7 +675,8 @@ class ControllerRuntime:
             return None
         self.counts.accepted += 1
         accepted = _Accepted(stamp, q, dq, effort, now)
-        self._previous, self._newest = self._newest, accepted
+        self._newest = accepted
+        self._history.append(accepted)
         return accepted
 
     def _outside_limits(self, q: FloatArray) -> str:
@@ -746,14 +760,32 @@ class ControllerRuntime:
         self.report_now = True
 
     def _start_velocity(self, sample: _Accepted) -> Optional[FloatArray]:
-        """Return the velocity at a start: measured, or of the last two samples (or none)."""
+        """Return the velocity at a start: measured, or fitted to the last samples (or none).
+
+        Without a measured velocity (ft_tde_ob), a straight line is fitted to the last
+        :data:`START_VELOCITY_SAMPLES` accepted samples (at least 3, the start sample the
+        newest). If they do not lie on it within ``START_VELOCITY_RESIDUAL`` rad, one of
+        them is not the arm's (a stray sample from another publisher, a glitch within the
+        speed bound): two samples alone gave such a stray's 56 rad/s as the start velocity,
+        and a torque step to the limits. Then, as with too few samples, the arm is taken to
+        be at rest.
+        """
         if sample.dq is not None:
             return sample.dq
-        previous = self._previous
-        if previous is None or self._newest is not sample or not sample.stamp > previous.stamp:
-            return None  # the first sample since activation: the arm is taken to be at rest
-        velocity = (sample.q - previous.q) / (sample.stamp - previous.stamp)
-        return velocity if np.all(np.isfinite(velocity)) else None
+        history = list(self._history)
+        if len(history) < 3 or history[-1] is not sample:
+            return None
+        t = np.array([h.stamp for h in history]) - sample.stamp
+        if not np.all(np.diff(t) > 0.0):
+            return None
+        q = np.array([h.q for h in history])  # (k, n)
+        design = np.column_stack([np.ones_like(t), t])
+        coefficients, *_ = np.linalg.lstsq(design, q, rcond=None)
+        residual = np.abs(design @ coefficients - q).max()
+        velocity = coefficients[1]
+        if not (residual <= START_VELOCITY_RESIDUAL and np.all(np.isfinite(velocity))):
+            return None
+        return np.asarray(velocity, dtype=float)
 
     def _step_law(
         self,
@@ -861,7 +893,8 @@ class ControllerRuntime:
         self._last_zero = now
         self._gate.reset()
         self._pending, self._law, self._fading = None, None, None
-        self._newest, self._previous = None, None
+        self._newest = None
+        self._history.clear()
         self._last_sent = self._zero.copy()
         self.report_now = True
         return [Output(self._zero.copy(), stop=True)]

@@ -198,6 +198,36 @@ def test_a_stray_sample_ahead_of_the_arm_in_a_stop_does_not_block_its_samples():
     np.testing.assert_allclose(commands[0].state['q_ref'], arm.q, atol=0.05)
 
 
+def test_the_start_velocity_is_a_line_through_the_last_samples_or_none():
+    """Fitted over the last samples, so that one stray sample cannot make it up.
+
+    Found in review: from the last two samples, a stray one within the speed bound gave a
+    position-only law a start velocity of 56 rad/s, and a torque step to the limits.
+    """
+    runtime = make(law='ft_tde_ob')
+    runtime.deactivate(0.0)  # samples are judged, nothing is commanded
+
+    def send(t, q):
+        runtime.on_joint_state(T0 + t, list(JOINTS), list(q), [], [], T0 + t, t)
+        return runtime._newest
+
+    velocity = np.array([0.3, -0.2])
+    for k in range(2):
+        newest = send(k * DT, [0.1, 0.2] + velocity * k * DT)
+    assert runtime._start_velocity(newest) is None  # two samples are not enough
+    for k in range(2, 6):
+        newest = send(k * DT, [0.1, 0.2] + velocity * k * DT)
+    np.testing.assert_allclose(runtime._start_velocity(newest), velocity, rtol=1e-6)
+    # a stray 0.03 rad off, within max_joint_speed (100 rad/s: 0.05 rad in 0.5 ms), then the arm
+    stray = send(5.5 * DT, [0.13, 0.17] + velocity * 5.5 * DT)
+    assert stray.stamp == T0 + 5.5 * DT  # accepted
+    newest = send(6 * DT, [0.1, 0.2] + velocity * 6 * DT)
+    assert runtime._start_velocity(newest) is None  # not on a line: the arm taken at rest
+    for k in range(7, 12):  # once the stray has left the window
+        newest = send(k * DT, [0.1, 0.2] + velocity * k * DT)
+    np.testing.assert_allclose(runtime._start_velocity(newest), velocity, rtol=1e-6)
+
+
 def test_the_last_state_sent_again_is_not_used_twice_and_is_no_fault():
     """A lockstep arm (or a driver) re-sends its state while it waits: a heartbeat."""
     runtime = make()

@@ -17,7 +17,8 @@ fixtures, ``ftde demo``, the benchmarks) therefore claims one here first:
 Claims only order ftde's own processes. ROS systems that do not claim (a user's own nodes)
 are found by looking at the graph, which :func:`ftde_control.processes.pick_domain_id` does
 on top of a claim. The lock folder is ``$FTDE_DOMAIN_LOCK_DIR``, or ``ftde-ros-domains`` in
-the temporary folder; it is shared by all users of the machine (mode 1777, like /tmp).
+the temporary folder; it is shared by all users of the machine (mode 1777, like /tmp), its
+files readable by all, and a claim opens them read-only (enough for ``flock``).
 """
 
 from __future__ import annotations
@@ -93,12 +94,35 @@ class DomainClaim:
         return f'DomainClaim({self.domain_id}, held={self.held})'
 
 
+def _open_lock(path: Path) -> Optional[IO[bytes]]:
+    """Open a claim file to lock it (read-only: flock needs no more), creating it if missing.
+
+    A new file is readable by every user (0o644, whatever the umask): flock needs only a
+    read-only descriptor, so other users claim through it; and an existing file is never
+    opened with ``O_CREAT``, which ``fs.protected_regular`` refuses on another user's file in
+    a sticky folder. Returns ``None`` if this user may not open it.
+    """
+    try:
+        descriptor = os.open(path, os.O_RDONLY | os.O_CLOEXEC)
+    except FileNotFoundError:
+        try:
+            descriptor = os.open(path, os.O_RDONLY | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC, 0o644)
+            os.fchmod(descriptor, 0o644)  # whatever the umask: others must be able to read it
+        except FileExistsError:  # another process created it just now
+            return _open_lock(path)
+    except PermissionError:
+        return None
+    return os.fdopen(descriptor, 'rb')
+
+
 def _try_claim(folder: Path, domain_id: int) -> Optional[DomainClaim]:
     path = folder / f'{domain_id}.lock'
     try:
-        lock_file = open(path, 'ab')  # noqa: SIM115 (held open for the claim's lifetime)
+        lock_file = _open_lock(path)
     except OSError as error:
         raise DomainClaimError(f'cannot open the domain lock {path}: {error}') from None
+    if lock_file is None:
+        return None  # another user's file this user cannot read: not this domain
     try:
         fcntl.flock(lock_file.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError as error:
@@ -112,7 +136,7 @@ def _try_claim(folder: Path, domain_id: int) -> Optional[DomainClaim]:
         now = time.time_ns()
         os.utime(path, ns=(now, now))
     except PermissionError:
-        pass  # another user's file: the order only becomes less fair
+        pass  # another user's file: its claims are ordered by its owner's touches only
     return DomainClaim(domain_id, lock_file)
 
 

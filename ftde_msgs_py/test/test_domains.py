@@ -2,9 +2,13 @@
 # SPDX-License-Identifier: Apache-2.0
 """Domain claims: exclusive across processes, released on any exit, least recently used first."""
 
+import os
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
+from pathlib import Path
 
 import pytest
 
@@ -83,3 +87,50 @@ def test_an_unusable_lock_folder_is_a_clear_error(tmp_path, monkeypatch):
     monkeypatch.setenv(domains.LOCK_DIR_VARIABLE, str(blocker / 'locks'))
     with pytest.raises(DomainClaimError, match='cannot create the domain lock folder'):
         claim_domain_id()
+
+
+OTHER_USER = """
+import importlib.util, sys
+spec = importlib.util.spec_from_file_location('domains', sys.argv[1])
+domains = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(domains)
+print(*(domains.claim_domain_id(candidates=[5, 6]).domain_id for _ in range(2)))
+"""
+
+
+def _as_nobody():
+    """Return the command prefix that runs a process as the user nobody, or why it cannot."""
+    setpriv = shutil.which('setpriv')
+    python = shutil.which('python3', path='/usr/bin:/bin')  # the venv's may be root's only
+    if os.geteuid() != 0 or setpriv is None or python is None:
+        return None, 'needs root, setpriv and a system python3 to run as another user'
+    return [setpriv, '--reuid=65534', '--regid=65534', '--clear-groups', python], ''
+
+
+def test_another_user_claims_through_the_lock_files_this_user_made(monkeypatch):
+    """Found in review: a lock file opened for appending was another user's to open only."""
+    prefix, reason = _as_nobody()
+    if prefix is None:
+        pytest.skip(reason)
+    # a folder every user reaches (pytest's own are this user's only), removed afterwards
+    folder = Path(tempfile.mkdtemp(prefix='ftde-test-locks-'))
+    try:
+        folder.chmod(0o1777)
+        monkeypatch.setenv(domains.LOCK_DIR_VARIABLE, str(folder))
+        with claim_domain_id(candidates=[5]):
+            pass  # 5.lock now exists, this user's, mode 0644
+        result = subprocess.run(
+            [*prefix, '-c', OTHER_USER, domains.__file__],
+            env={**os.environ, domains.LOCK_DIR_VARIABLE: str(folder)},
+            capture_output=True,
+            text=True,
+            timeout=30,
+            cwd='/',
+        )
+        assert result.returncode == 0, result.stderr
+        assert sorted(result.stdout.split()) == ['5', '6']  # this user's file, and its own
+        assert (folder / '6.lock').stat().st_uid == 65534
+        with claim_domain_id(candidates=[6]) as claim:  # and back: the other user's file
+            assert claim.domain_id == 6
+    finally:
+        shutil.rmtree(folder)

@@ -50,6 +50,7 @@ from ftde_msgs_py.conversions import (
 from ftde_msgs_py.layouts import GROUND_TRUTH_LAYOUT
 from ftde_msgs_py.qos import (
     CLOCK_QOS,
+    COMMAND_QOS,
     FEEDBACK_QOS,
     LIVE_STATE_QOS,
     STATE_QOS,
@@ -141,11 +142,12 @@ class ArmSimNode(Node):
         realtime = self.mode == 'realtime'
         self._raw_command: Optional[bytes] = None
         self._raw_command_time = -np.inf
+        # lockstep: every command is one step, none may be overwritten unread
         self.create_subscription(
             Float64MultiArray,
             topics.EFFORT_COMMANDS,
             self._keep_raw_command if realtime else self._on_command,
-            FEEDBACK_QOS,
+            FEEDBACK_QOS if realtime else COMMAND_QOS,
             raw=realtime,
         )
         if realtime:

@@ -322,10 +322,14 @@ def _check_mbar(args: argparse.Namespace) -> int:
         f'(TDE filter T_w = {loop.time_constant * 1e3:g} ms)'
     )
     print(f'sample: {args.samples} configurations, {region} (seed {args.seed})')
-    proposal = propose_mbar(model, samples, margin=args.margin, loop=loop)
-    rows = []
-    if given is not None:
-        rows.append(('given', worst_case(model, given, samples, loop)))
+    try:
+        proposal = propose_mbar(model, samples, margin=args.margin, loop=loop)
+        rows = []
+        if given is not None:
+            rows.append(('given', worst_case(model, given, samples, loop)))
+    except ParameterError as error:  # the model's M(q) not positive definite somewhere
+        print(f'ftde check-mbar: {error}', file=sys.stderr)
+        return 2
     rows += [('proposed, full', proposal.worst), ('best diagonal', proposal.diagonal_worst)]
     print(f'{"M-bar":<16} {"worst (A5) norm":>16} {"worst TDE radius":>17}  eig(M^-1 M-bar)')
     for name, worst in rows:

@@ -6,7 +6,10 @@ The (A5) norm and the TDE error map (:mod:`ftde_control.analysis.mbar`) leave th
 out, so a proposed M̄ is run here: the URDF in :class:`~ftde_sim.plants.PybulletArm` (gravity
 (0, 0, −9.81) by default), the law of :func:`ftde_control.core.make_controller` with that M̄
 and the URDF's effort limits, at the control rate, offline (:func:`simulate`), tracking
-``q_d,i = q0,i + a sin(π t + i π/4)`` from q0 at rest.
+``q_d,i = q0,i + a sin(π t + i π/4)``, i = 1..n, from q0 at rest. The reference starts
+with a step (q_d(0) = q0 + a sin(i π/4), up to a from the pose), unlike the demo's blended
+start: the errors are taken after ``settle_time`` and the saturation after 0.5 s, so the
+step tests how the law recovers from a large error, and the figures judge the settled loop.
 """
 
 from __future__ import annotations

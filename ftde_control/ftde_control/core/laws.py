@@ -528,7 +528,7 @@ class _TdeController(Controller):
         self._previous_velocity = [0.0] * n_joints
 
     def _reset(self, q: Floats, dq: Optional[Floats]) -> None:
-        self.tde.reset()
+        self.tde.reset(q)
         self._previous_velocity = [0.0] * self.n_joints if dq is None else dq
 
     def _compute(
@@ -649,7 +649,7 @@ class FtTdeObController(Controller):
 
     def _reset(self, q: Floats, dq: Optional[Floats]) -> None:
         self.observer.reset(q, dq)
-        self.tde.reset()
+        self.tde.reset(q)
         self._observer_input = [0.0] * self.n_joints
 
     def _compute(

@@ -53,12 +53,12 @@ class TimeDelayEstimator:
         self._time_constant = params.filter_time_constant
         self.reset()
 
-    def reset(self) -> None:
-        """Forget the history: ŵ = 0 and no torque applied yet."""
+    def reset(self, q: Optional[Sequence[float]] = None) -> None:
+        """Forget the history: ŵ = 0 and no torque applied yet, at the configuration q (n)."""
         self.estimate_list: Floats = [0.0] * self.params.n_joints
         self._normalized_torque: Floats = [0.0] * self.params.n_joints
         #: the configuration of the last accepted sample, where its torque was computed
-        self.configuration: Floats = [0.0] * self.params.n_joints
+        self.configuration: Floats = [0.0] * self.params.n_joints if q is None else list(q)
 
     @property
     def estimate(self) -> FloatArray:
