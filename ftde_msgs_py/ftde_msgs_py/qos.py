@@ -33,9 +33,10 @@ simulator's KEEP_ALL history bounds at 5000: the controller loses nothing either
 
 Readers: the recorder's (:data:`RECORDER_QOS`) is KEEP_ALL, so that a recorder whose Python
 thread falls behind its DDS threads acknowledges nothing it has not queued, and the writer
-keeps the rest. The controller needs only the newest joint state, and an arm only the newest
-command (:data:`FEEDBACK_QOS`, depth 1): a KEEP_LAST reader acknowledges what it overwrites,
-so it never holds a writer back, and a flood leaves no backlog of stale messages behind it. rclpy's
+keeps the rest. The controller needs only the newest joint state, and an arm on its own clock
+only the newest command (:data:`FEEDBACK_QOS`, depth 1): a KEEP_LAST reader acknowledges what
+it overwrites, so it never holds a writer back, and a flood leaves no backlog of stale
+messages behind it. A lockstep arm takes every command (one per step: :data:`COMMAND_QOS`). rclpy's
 time source subscribes /clock BEST_EFFORT, depth 1, which a RELIABLE writer serves and which
 acknowledges nothing either.
 """
@@ -75,7 +76,7 @@ CLOCK_QOS = _keep_all()
 COMMAND_QOS = _keep_last(REPAIR_DEPTH)
 #: ~/state of the controller: never waits, keeps REPAIR_DEPTH samples
 CONTROLLER_STATE_QOS = _keep_last(REPAIR_DEPTH)
-#: the controller's /joint_states and an arm's command subscription: only the newest matters
+#: the controller's /joint_states and a realtime arm's commands: only the newest matters
 FEEDBACK_QOS = _keep_last(1)
 #: /joint_states, /clock and ground truth of an arm on its own clock: never waits
 LIVE_STATE_QOS = _keep_last(REPAIR_DEPTH)
