@@ -119,8 +119,12 @@ def test_another_user_claims_through_the_lock_files_this_user_made(monkeypatch):
         monkeypatch.setenv(domains.LOCK_DIR_VARIABLE, str(folder))
         with claim_domain_id(candidates=[5]):
             pass  # 5.lock now exists, this user's, mode 0644
+        # the module as the other user can read it (this checkout may be this user's only)
+        module = folder / 'domains.py'
+        shutil.copy(domains.__file__, module)
+        module.chmod(0o644)
         result = subprocess.run(
-            [*prefix, '-c', OTHER_USER, domains.__file__],
+            [*prefix, '-c', OTHER_USER, str(module)],
             env={**os.environ, domains.LOCK_DIR_VARIABLE: str(folder)},
             capture_output=True,
             text=True,
