@@ -13,10 +13,12 @@
 # position limit stop it safely (zero torque, held for stop_hold_time).
 # PLACEHOLDERS, every one to be replaced by your arm's values before use: joints (the names
 # say PLACEHOLDER: until they are the driver's, no joint state is accepted), effort_limits,
-# max_torque_rate, position_limits, max_joint_speed, inertia_bar (identify M-bar so that (A5)
-# holds: ||I - M(q)^-1 M-bar|| < 1 over the workspace, ftde_control.core.tde_contraction) and
+# position_limits, max_joint_speed, inertia_bar (from `ftde check-mbar --urdf FILE`, which
+# verifies it in a simulated closed loop, or tde.inertia: model with nominal_model: urdf) and
 # the gains ft.*, observer.* (the paper's, for its arm). use_measured_effort: true only if the
-# driver reports the applied torque in JointState.effort.
+# driver reports the applied torque in JointState.effort. max_torque_rate is left unset: one
+# that binds on the law's own sample-to-sample variation broke the hold on the driver_arm
+# stand-in (docs/real_arm.md); set it only well above that variation.
 # The comments come from the schema (docs/parameters.md); after editing a value, regenerate with
 #   python -m ftde_control.parameters config controller --values F --out F
 controller:
@@ -39,9 +41,6 @@ controller:
     effort_limits: [20.0, 10.0]
     # let the controller run without effort_limits (a simulation); it warns at configure (bool)
     allow_unlimited_effort: false
-    # limit of the torque's rate of change per joint, N m/s; not set, none (double_array, 1 or
-    # len(joints) values, each > 0.0)
-    max_torque_rate: [2000.0, 1000.0]
     position_limits:
       # lowest joint position, rad; a sample below it stops the controller safely (zero torque); not
       # set, none (double_array, 1 or len(joints) values)

@@ -27,6 +27,7 @@ FILES = {
     'controller.yaml': 'controller',
     'controller_pybullet.yaml': 'controller',
     'controller_real_arm.yaml': 'controller',
+    'controller_ros2_control.yaml': 'controller',
     'recorder.yaml': 'recorder',
 }
 
