@@ -37,15 +37,24 @@ test: $(STAMP)
 # `make test` three times in a row on a busy machine: two CPU-bound processes and a second ROS
 # system (`ftde demo` in a loop, in its own folder; it claims its ROS domain as the tests do,
 # ftde_msgs_py/domains.py) run beside it; all of them are stopped at the end (trap), also on
-# Ctrl-C. Fails if any of the three runs fails. Takes about 20 minutes.
+# Ctrl-C. Fails if any of the three runs fails (the demos' own failures are kept in
+# $(OUT)/load-demo-failed-N for a look, and do not fail it). Takes about 40 minutes.
 test-under-load: $(STAMP)
 	@mkdir -p $(OUT); \
 	python3 -c 'while True: pass' & hog1=$$!; \
 	python3 -c 'while True: pass' & hog2=$$!; \
 	( trap 'kill -TERM $$demo 2>/dev/null; wait $$demo; exit 0' TERM; \
+	  demos=0; \
 	  while :; do \
+	    demos=$$((demos + 1)); \
 	    $(VENV)/bin/ftde demo --out $(OUT)/load-demo \
-	      >>$(OUT)/load-demo.log 2>&1 & demo=$$!; wait $$demo; \
+	      >>$(OUT)/load-demo.log 2>&1 & demo=$$!; \
+	    if ! wait $$demo; then \
+	      rm -rf $(OUT)/load-demo-failed-$$demos; \
+	      cp -r $(OUT)/load-demo $(OUT)/load-demo-failed-$$demos 2>/dev/null; \
+	      echo "== demo $$demos failed: its folder is $(OUT)/load-demo-failed-$$demos" \
+	        >>$(OUT)/load-demo.log; \
+	    fi; \
 	  done ) & loop=$$!; \
 	trap 'kill $$hog1 $$hog2 2>/dev/null; kill -TERM $$loop 2>/dev/null; wait $$loop' EXIT; \
 	trap 'exit 130' INT; trap 'exit 143' TERM; \
