@@ -103,7 +103,8 @@ class Supervision:
         position_lower, position_upper: rad per joint, or ``None``.
         max_joint_speed: rad/s, the gate's bound on position jumps.
         stop_hold_time: s of repeated zero torque after a stop.
-        start_blend_time: s of the blend from the measured pose (0: none).
+        start_blend_time: s of the blend from the measured pose (0: none at activation;
+            a resume then blends over ``change_blend_time``).
         change_blend_time: s of a runtime change's cross-fade (> 0).
         nominal_model: the arm, if known (``'paper_two_link'``), or ``None``.
     """
@@ -738,6 +739,10 @@ class ControllerRuntime:
         velocity = self._start_velocity(sample)
         reference: Reference = self._target
         blend = self.supervision.start_blend_time
+        if resuming and blend == 0.0:
+            # the paper's unblended start is for t = 0 alone: after a stop the reference ran
+            # on (up to 2 rad away on the paper's sine) and an unblended resume steps to it
+            blend = self.supervision.change_blend_time
         if blend > 0.0:  # from the measured pose (and velocity, if the arm moves)
             shifted = _Shifted(self._target, tau)
             reference = _Shifted(BlendedReference(shifted, sample.q, blend, velocity), -tau)

@@ -171,6 +171,40 @@ def test_a_refused_sample_while_commanding_stops_safely_and_the_law_resumes(bad,
     assert runtime.take_events().count(('error', '')) == 0
 
 
+def test_a_resume_blends_from_the_pose_even_when_the_start_does_not():
+    """``start_blend_time`` 0 (the paper's start) on a sine: the resume still blends.
+
+    Found beside the loaded tests: a lockstep demo stalled past its feedback timeout and
+    resumed unblended onto the sine that ran on through the stop (9.6e4 N m).
+    """
+    runtime = make(
+        law='tdc',
+        stop_hold_time=0.05,
+        start_blend_time=0.0,
+        change_blend_time=0.5,
+        **{'reference.type': 'sine', 'reference.amplitude': [0.5, 0.5]},
+    )
+    arm = Arm(q=(0.0, 0.0))
+    outputs, now = feed(runtime, arm, 5, 0.0)
+    assert np.abs(outputs[0].state['error']).max() > 0.0  # unblended: the paper's start
+    arm.torque = np.zeros(2)
+    now += 0.5  # feedback lost: the stop; the arm coasts, the reference runs on
+    stop = runtime.on_tick(now)
+    assert stop and stop[0].stop
+    arm.q, arm.dq, arm.t = np.array([0.4, -0.3]), np.zeros(2), arm.t + 0.5
+    _, now = feed(runtime, arm, 60, now, apply=False)  # the hold
+    outputs, now = feed(runtime, arm, 600, now)
+    commands = [o for o in outputs if not o.stop]
+    assert commands and runtime.phase == Phase.RUNNING
+    # from the pose (the arm falls under its load through the hold: not exactly 0)
+    np.testing.assert_allclose(commands[0].state['error'], 0.0, atol=1e-3)
+    # unblended, the first command would act on the error to the sine
+    assert np.abs(torques(commands[:50])).max() < 150.0
+    # the blend ends on the sine: after 0.5 s the reference is the configured one
+    late = commands[-1].state
+    assert np.abs(late['q_ref'] - 0.5 * np.sin(2 * np.pi * (arm.t - T0 - DT))).max() < 1e-6, late
+
+
 def test_a_stray_sample_ahead_of_the_arm_in_a_stop_does_not_block_its_samples():
     """Another publisher's valid-looking sample, stamped ahead of the arm, during a stop's hold.
 

@@ -100,8 +100,8 @@ controller:
     default_value: 2.0
     description: >-
       s over which the reference is blended (a quintic) from the measured pose into the
-      configured one at activation and at every resume; 0, none (the paper's start: for a
-      simulation only)
+      configured one at activation and at every resume; 0, none at activation (the paper's
+      start: for a simulation only), and a resume then blends over change_blend_time
     validation:
       gt_eq: [0.0]
   change_blend_time:
