@@ -56,7 +56,7 @@ from .observer import HighGainObserver
 from .params import EffortLimits, FidcGains, FtHinfGains, ObserverGains, PdGains, TdeParams
 from .sig import sig_derivative_float, sig_float
 from .stability import observer_tde_spectral_radius
-from .tde import TimeDelayEstimator
+from .tde import CommandSchedule, TimeDelayEstimator
 
 _FLOAT64 = np.dtype(np.float64)
 
@@ -220,10 +220,14 @@ class Controller(ABC):
         self._t_previous: Optional[float] = None
         self._has_history = False
         self._clear_diagnostics(None)
+        #: the delay from a sample's stamp until its torque acts, s (None: lockstep, no schedule)
+        self._command_delay: Optional[float] = None
+        self._schedule: Optional[CommandSchedule] = None
 
     def _clear_diagnostics(self, dq: Optional[Floats]) -> None:
         zeros = [0.0] * self.n_joints
         self._last_uncertainty, self._last_unlimited = zeros, zeros
+        self._last_torque = zeros
         self._last_velocity = zeros if dq is None else dq
 
     @property
@@ -251,8 +255,63 @@ class Controller(ABC):
         """The torque of the last step before limiting, shape (n,), N·m."""
         return np.array(self._last_unlimited)
 
+    @property
+    def command_delay(self) -> Optional[float]:
+        """The delay set by :meth:`set_command_delay`, s, or ``None`` (commands act at once)."""
+        return self._command_delay
+
+    def set_command_delay(self, delay: float) -> None:
+        """Declare that a torque acts on the arm ``delay`` s after the stamp of its sample.
+
+        TDE (eq. 5) needs the torque that acted over the last period. Without this call it
+        assumes the one returned by the previous step, from that step's stamp on: true on a
+        lockstep loop, false when commands arrive late, where it makes FT-TDE and TDC diverge
+        for a fixed delay of about 0.8 period or more (docs/live_loop.md). Once a delay is set,
+        the law keeps a :class:`~.tde.CommandSchedule` of when each returned torque takes
+        effect (stamp + delay; the arm holding the last one to arrive) and gives TDE and the
+        observer the time average of the torque that acted over each period. A measured
+        ``applied_torque`` given to :meth:`step` is taken as the torque acting at the end of the
+        period (what a driver reports when it samples): the schedule then says since when it
+        acted, and the measurement what it was, which also covers a lost or limited command.
+
+        The delay applies to the torque returned by the last step (whose delay may just have
+        been measured) and to every later one, until set again. Call it after each step with
+        the delay measured for that command, or once with a constant. ``delay = 0`` is the
+        lockstep assumption (identical torques).
+
+        Args:
+            delay: seconds from the stamp ``t`` given to :meth:`step` until the torque it
+                returned acts on the arm, ≥ 0 and finite.
+
+        Raises:
+            ParameterError: the delay is negative, not finite or not a number.
+        """
+        try:
+            value = float(delay)
+        except (TypeError, ValueError):
+            raise ParameterError(f'command delay must be a number of s, got {delay!r}') from None
+        if not (math.isfinite(value) and value >= 0.0):
+            raise ParameterError(f'command delay must be finite and >= 0 s, got {delay!r}')
+        if self._schedule is None:
+            self._schedule = CommandSchedule(self.n_joints)
+            # a run already under way: the arm holds the last torque (the lockstep assumption)
+            if self._has_history:
+                self._schedule.reset(self._last_torque)
+                self._schedule.add(self._t_previous_checked() + value, self._last_torque)
+        elif self._has_history:
+            self._schedule.retime_last(self._t_previous_checked() + value)
+        self._command_delay = value
+
+    def _t_previous_checked(self) -> float:
+        assert self._t_previous is not None  # there is history only after a reset
+        return self._t_previous
+
     def reset(self, t: float, q: ArrayLike, dq: Optional[ArrayLike] = None) -> None:
-        """Start a run at time ``t`` (s) from ``q`` (n,) rad (and ``dq`` (n,) rad/s, if known)."""
+        """Start a run at time ``t`` (s) from ``q`` (n,) rad (and ``dq`` (n,) rad/s, if known).
+
+        A command delay (:meth:`set_command_delay`) is kept; its schedule starts afresh, from
+        zero torque, as TDE does.
+        """
         t = float(t)
         if not math.isfinite(t):
             raise InputError(f'reset time must be finite, got {t!r}')
@@ -261,6 +320,8 @@ class Controller(ABC):
         self._t_previous = t
         self._has_history = False
         self._clear_diagnostics(velocity)
+        if self._schedule is not None:
+            self._schedule.reset()
         self._reset(position, velocity)
 
     def step(
@@ -386,6 +447,12 @@ class Controller(ABC):
             raise InputError(
                 f'{self.name} is a state-feedback law: step() needs the measured velocity dq'
             )
+        schedule = self._schedule
+        measured = applied_torque
+        if schedule is not None and dt > 0.0 and self._has_history:
+            # the torque that acted over the period, from when each command took effect (and
+            # what the arm reports it applies now, if it does)
+            applied_torque = schedule.acted(self._t_previous, t, measured)
         torque, pending = self._compute(
             dt,
             q,
@@ -415,6 +482,11 @@ class Controller(ABC):
         )
         self._commit(pending, limited)
         self._last_unlimited = torque
+        self._last_torque = limited
+        if schedule is not None:
+            assert self._command_delay is not None  # set together with the schedule
+            schedule.add(t + self._command_delay, limited)
+            schedule.forget_before(t)
         self._t_previous = float(t)
         self._has_history = True
         return limited

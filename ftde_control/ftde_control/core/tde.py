@@ -18,12 +18,18 @@ observer-based law stable (see :mod:`ftde_control.core.observer`).
 M̄ may depend on the configuration, ``M̄(q) = s·M(q)`` of a model (an extension beyond the
 paper, :class:`~ftde_control.core.linalg.ConfigurationInertia`): ``τ_{k−1}`` is then
 normalised with ``M̄(q_{k−1})``, the matrix it was computed with.
+
+On a live loop ``τ_{k−1}`` may not be what acted: a command reaches the arm a delay after its
+sample. :class:`CommandSchedule` keeps when each command took effect and gives the time average
+of the torque that acted over the period instead (an extension beyond the paper, used by
+:meth:`~ftde_control.core.laws.Controller.set_command_delay`; docs/live_loop.md).
 """
 
 from __future__ import annotations
 
+import bisect
 import math
-from typing import Optional, Sequence
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -119,3 +125,96 @@ class TimeDelayEstimator:
             self.configuration = list(q)
             self._normalized_torque = self.inertia.solve(q, torque)
         return self._normalized_torque
+
+
+class CommandSchedule:
+    """When each command takes effect on the arm, and the torque that acted over a period.
+
+    Eq. (5) needs the torque that acted over ``[t_{k−1}, t_k]``; on a lockstep loop it is
+    ``τ_{k−1}``, the one computed at ``t_{k−1}``. On a live loop a command reaches the arm a
+    delay δ after the stamp of its sample, and the arm holds the previous one until then, so
+    over the period the torque is ``τ_{k−2}`` for min(δ, L) and ``τ_{k−1}`` after (with δ > L,
+    older commands). Assuming ``τ_{k−1}`` then feeds TDE the difference ``τ_{k−1} − τ_{k−2}``
+    as uncertainty, which the law cancels one period later: a loop that diverges for
+    δ ≳ 0.8 L on the paper's arm without the TDE low-pass (docs/live_loop.md).
+
+    The schedule keeps each command with the time it takes effect, ``stamp + δ``, and the arm
+    applies the command that arrived last (as a held topic does): :meth:`acted` is the time
+    average of that piecewise-constant torque over a period. Before any command, the arm holds
+    ``initial_torque`` (zero by default: what :meth:`TimeDelayEstimator.reset` assumes).
+    Torques are kept in N·m; with a configuration-dependent M̄ the average is normalised at
+    the configuration of the period's start, where the newest of them was computed.
+
+    Args:
+        n_joints: n.
+    """
+
+    def __init__(self, n_joints: int) -> None:
+        self.n_joints = n_joints
+        self.reset()
+
+    def reset(self, initial_torque: Optional[Sequence[float]] = None) -> None:
+        """Forget every command: the arm holds ``initial_torque`` (n floats, N·m; zero)."""
+        held = [0.0] * self.n_joints if initial_torque is None else list(initial_torque)
+        #: (effect time s, sequence number, torque n floats), sorted by (effect time, number)
+        self._entries: List[Tuple[float, int, Floats]] = [(-math.inf, 0, held)]
+        self._count = 0
+
+    def add(self, effect_time: float, torque: Sequence[float]) -> None:
+        """Record that ``torque`` (n floats, N·m) acts from ``effect_time`` (s) on."""
+        self._count += 1
+        bisect.insort(self._entries, (float(effect_time), self._count, list(torque)))
+
+    def retime_last(self, effect_time: float) -> None:
+        """Move the last added command to ``effect_time`` (s): its delay has been measured."""
+        if self._count == 0:
+            return
+        index = next(i for i, entry in enumerate(self._entries) if entry[1] == self._count)
+        _, number, torque = self._entries.pop(index)
+        bisect.insort(self._entries, (float(effect_time), number, torque))
+
+    def forget_before(self, t: float) -> None:
+        """Drop the commands overwritten before ``t`` (s): keep the one acting at t and later."""
+        acting = bisect.bisect_right(self._entries, (t, math.inf)) - 1
+        if acting > 0:
+            del self._entries[:acting]
+
+    def acted(
+        self, start: float, end: float, measured: Optional[Sequence[float]] = None
+    ) -> Optional[Floats]:
+        """Return the time average of the torque acting over ``[start, end]`` (s), N·m.
+
+        Args:
+            start, end: the period, s.
+            measured: the torque (n floats, N·m) the arm reports it applies at ``end``, if
+                any: it replaces the schedule's torque on the last piece of the period (the
+                schedule says since when, the arm says what), which also accounts for a lost
+                or limited command in this period (the schedule itself is not changed: a
+                sample and an arrival at the same instant would make it ambiguous which
+                command the report belongs to).
+
+        Returns:
+            n floats; or ``None`` when, without ``measured``, the last command added acted over
+            the whole period, which is what TDE assumes without a schedule (so zero delay
+            changes nothing, to the bit). A single torque acting throughout is returned as it
+            is, unrounded.
+        """
+        entries = self._entries
+        first = bisect.bisect_right(entries, (start, math.inf)) - 1  # acting at start
+        last = bisect.bisect_left(entries, (end, -math.inf))  # the first taking effect at/after end
+        if last - first <= 1:
+            if measured is not None:
+                return list(measured)
+            if entries[first][1] == self._count:
+                return None
+            return list(entries[first][2])
+        total = [0.0] * self.n_joints
+        span = end - start
+        for index in range(first, last):
+            begin = max(entries[index][0], start)
+            finish = entries[index + 1][0] if index + 1 < last else end
+            weight = (finish - begin) / span
+            torque = entries[index][2] if measured is None or index + 1 < last else measured
+            for i in range(self.n_joints):
+                total[i] += weight * torque[i]
+        return total
