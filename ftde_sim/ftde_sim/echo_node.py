@@ -1,0 +1,94 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""``bench_echo``: the floor of the controller's message path, for ``ftde bench``.
+
+It takes what the controller takes and sends what the controller sends, and does nothing in
+between: each sensor_msgs/JointState on :data:`~ftde_msgs_py.topics.JOINT_STATES` (subscribed
+with the controller's :data:`~ftde_msgs_py.qos.FEEDBACK_QOS`) is answered at once, in the
+callback, by a std_msgs/Float64MultiArray on :data:`~ftde_msgs_py.topics.EFFORT_COMMANDS`
+(the controller's :data:`~ftde_msgs_py.qos.COMMAND_QOS`) with one value per joint of the
+state. Every value is the state's header stamp in seconds, so that a probe matches the answer
+to the state it answers; it is no torque, and no arm must read it. Same executor as the
+controller (``EventsExecutor`` driven by ``spin_once``), same process start-up, no law, no
+checks: what the controller's latency exceeds this by is the controller's own.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Optional, Sequence
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+
+from ftde_control.nodes import init_with_stop_signals
+from ftde_msgs_py import topics
+from ftde_msgs_py.qos import COMMAND_QOS, FEEDBACK_QOS
+
+USAGE = f"""\
+usage: ros2 run ftde_sim bench_echo [--ros-args ...]
+
+Answers each JointState on {topics.JOINT_STATES} at once with a Float64MultiArray on
+{topics.EFFORT_COMMANDS}: one value per joint, each the state's stamp in s (not a torque).
+The floor of the controller's latency in `ftde bench`. Exit code 0 after SIGINT/SIGTERM.
+"""
+
+
+class EchoNode(Node):
+    """Subscribe joint states, publish their stamps as commands; see the module docstring."""
+
+    def __init__(self, **node_options) -> None:
+        """Create the subscription and the publisher; ``node_options`` go to :class:`Node`."""
+        super().__init__('echo', **node_options)
+        self.answered = 0
+        self._command_pub = self.create_publisher(
+            Float64MultiArray, topics.EFFORT_COMMANDS, COMMAND_QOS
+        )
+        self.create_subscription(JointState, topics.JOINT_STATES, self._on_state, FEEDBACK_QOS)
+
+    def _on_state(self, msg: JointState) -> None:
+        stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        n = len(msg.name)
+        command = Float64MultiArray()
+        command.layout.dim = [MultiArrayDimension(label='joints', size=n, stride=n)]
+        command.data = [stamp] * n
+        self._command_pub.publish(command)
+        self.answered += 1
+
+
+def _wants_help(argv: Sequence[str]) -> bool:
+    own = list(argv[1:])
+    if '--ros-args' in own:
+        own = own[: own.index('--ros-args')]
+    return '-h' in own or '--help' in own
+
+
+def main(args=None) -> int:
+    """Run the echo node until SIGINT/SIGTERM; returns the exit code."""
+    if _wants_help(sys.argv if args is None else args):
+        print(USAGE, end='')
+        return 0
+    stopped = init_with_stop_signals(args)
+    node: Optional[EchoNode] = None
+    try:
+        node = EchoNode()
+        executor = EventsExecutor()
+        executor.add_node(node)
+        while rclpy.ok() and not stopped():
+            executor.spin_once(timeout_sec=0.1)
+        node.get_logger().info(f'stopped: answered {node.answered} joint states')
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
