@@ -73,9 +73,10 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff format --check .
 	$(VENV)/bin/mypy
 
+# every speed figure side by side in one run (docs/benchmarks.md): a table with each goal met or
+# missed, and the figures in $(OUT)/bench.json. About 4 minutes; benchmarks/*.py add others
 bench: $(STAMP)
-	$(PY) benchmarks/bench_step.py
-	$(PY) benchmarks/bench_bags.py
+	$(VENV)/bin/ftde bench --json $(OUT)/bench.json
 
 clean:
 	rm -rf $(VENV) $(OUT) build install log

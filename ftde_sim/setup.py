@@ -37,9 +37,11 @@ setup(
         'console_scripts': [
             'arm_sim = ftde_sim.arm_sim_node:main',
             'driver_arm = ftde_sim.driver_arm_node:main',
+            'bench_echo = ftde_sim.echo_node:main',
         ],
         # subcommands of `ftde` (ftde_control's command line) that need the simulator
         'ftde.commands': [
+            'bench = ftde_sim.cli:add_bench',
             'check-mbar = ftde_sim.cli:add_check_mbar',
             'demo = ftde_sim.cli:add_demo',
             'reproduce = ftde_sim.cli:add_reproduce',

@@ -1,0 +1,190 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""The recorder's throughput without a drop, and the speed of reading and analysing bags.
+
+For each load (topics × messages/s per topic), a publisher in this process sends 2-joint
+JointState messages to a real ``recorder`` process over FastDDS for a few seconds; the bag is
+read back and its messages counted. The loads rise until one loses a message (or the publisher
+cannot send at the load's rate); the figure is the highest rate sent without a drop.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import statistics
+import subprocess
+import time
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence, Set, Tuple
+
+import numpy as np
+import rclpy.node
+from rclpy.context import Context
+from rclpy.experimental import EventsExecutor
+from rclpy.serialization import deserialize_message
+from sensor_msgs.msg import JointState
+
+from ftde_control.processes import find_executable
+from ftde_msgs_py.bag import read_messages
+from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
+from ftde_msgs_py.qos import RECORDER_QOS
+
+from .processes import BenchError
+
+#: (topics, messages/s per topic), in rising total rate
+LOADS: Tuple[Tuple[int, float], ...] = (
+    (1, 1000),
+    (5, 1000),
+    (5, 2000),
+    (5, 4000),
+    (5, 6000),
+    (5, 8000),
+)
+QUICK_LOADS: Tuple[Tuple[int, float], ...] = ((1, 1000), (5, 2000))
+#: the publisher must send at least this share of a load's rate for the load to count
+SENT_SHARE = 0.9
+#: the goal of the issue, messages/s without a drop
+GOAL_MSGS_PER_S = 20_000.0
+
+
+def record_load(
+    context: Context, domain: int, folder: Path, topics: int, rate: float, seconds: float
+) -> Dict[str, object]:
+    """Send ``topics`` × ``rate`` msg/s for ``seconds`` to a recorder; count what it wrote.
+
+    Returns:
+        ``topics``, ``rate_per_topic``, ``sent``, ``recorded``, ``dropped``, ``sent_per_s``
+        (what the publisher achieved, msg/s) and ``bag`` (its folder, a str).
+    """
+    names = [f'/bench{i}' for i in range(topics)]
+    bag = folder / f'load_{topics}x{int(rate)}'
+    recorder = subprocess.Popen(
+        [
+            find_executable('ftde_control', 'recorder'),
+            '--ros-args',
+            '-p',
+            f'output:={bag}',
+            '-p',
+            'topics:=[' + ','.join(f'"{n}"' for n in names) + ']',
+        ],
+        env={**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'},
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+        start_new_session=True,
+    )
+    node = rclpy.node.Node('bench_publisher', context=context)
+    try:
+        publishers = [node.create_publisher(JointState, name, RECORDER_QOS) for name in names]
+        executor = EventsExecutor(context=context)
+        executor.add_node(node)
+        matched: Set[str] = set()
+        assert recorder.stdout is not None  # stdout=PIPE
+        while len(matched) < topics:  # the recorder announces each topic it has subscribed to
+            line = recorder.stdout.readline()
+            if not line:
+                raise BenchError(f'the recorder exited with code {recorder.wait()}')
+            if line.startswith('recorder matched'):
+                matched.add(line.split()[-1])
+        settle = time.monotonic() + 0.5
+        while time.monotonic() < settle:
+            executor.spin_once(timeout_sec=0.05)
+        sent, period = 0, 1.0 / rate
+        message = joint_state_msg(['joint1', 'joint2'], np.zeros(2), np.zeros(2))
+        start = time.monotonic()
+        tick = 0
+        while True:
+            now = time.monotonic()
+            if now - start >= seconds:
+                break
+            due = start + tick * period
+            if due > now:
+                time.sleep(due - now)
+            message.position = [tick * 1e-3, 0.0]
+            message.header.stamp = seconds_to_time(tick * period)
+            for publisher in publishers:
+                publisher.publish(message)
+                sent += 1
+            tick += 1
+        achieved = sent / (time.monotonic() - start)
+        time.sleep(1.0)
+        executor.shutdown(timeout_sec=1.0)
+    finally:
+        if recorder.poll() is None:
+            recorder.send_signal(signal.SIGINT)
+        try:
+            recorder.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            recorder.kill()
+            recorder.communicate()
+        node.destroy_node()
+    recorded = sum(1 for _ in read_messages(bag))
+    return {
+        'topics': topics,
+        'rate_per_topic': rate,
+        'sent': sent,
+        'recorded': recorded,
+        'dropped': sent - recorded,
+        'sent_per_s': achieved,
+        'bag': str(bag),
+    }
+
+
+def recorder_ramp(
+    context: Context, domain: int, folder: Path, loads: Sequence[Tuple[int, float]], seconds: float
+) -> Tuple[float, List[Dict[str, object]], Optional[Path]]:
+    """Rise through ``loads`` until one drops a message or cannot be sent at its rate.
+
+    Returns:
+        The highest rate sent without a drop (msg/s), every load's figures, and the bag of
+        that load (``None`` if the first dropped).
+    """
+    best, best_bag, results = 0.0, None, []
+    for topics, rate in loads:
+        result = record_load(context, domain, folder, topics, rate, seconds)
+        results.append(result)
+        achieved = float(result['sent_per_s'])  # type: ignore[arg-type]
+        if result['dropped'] != 0:
+            break
+        if achieved > best:
+            best, best_bag = achieved, Path(str(result['bag']))
+        if achieved < SENT_SHARE * topics * rate:
+            break  # the publisher, not the recorder, is the limit now
+    return best, results, best_bag
+
+
+def read_speed(bag: Path, repeats: int = 3) -> Dict[str, float]:
+    """Time reading ``bag``: msg/s as raw CDR and decoded (``rclpy.serialization``), medians."""
+    raw, decoded = [], []
+    count = 0
+    for _ in range(repeats):
+        start = time.perf_counter()
+        count = sum(1 for _ in read_messages(bag))
+        raw.append(count / (time.perf_counter() - start))
+        start = time.perf_counter()
+        for _topic, _type, _time, data in read_messages(bag):
+            deserialize_message(data, JointState)
+        decoded.append(count / (time.perf_counter() - start))
+    return {
+        'messages': count,
+        'raw_msgs_per_s': statistics.median(raw),
+        'decoded_msgs_per_s': statistics.median(decoded),
+    }
+
+
+def analysis_speed(bag: Path, repeats: int = 3) -> Dict[str, float]:
+    """Time ``load_run`` and ``compute_metrics`` of an analytic arm's run: msg/s, median."""
+    from ftde_control.analysis.bags import load_run
+    from ftde_control.analysis.metrics import compute_metrics
+
+    from ..demo import INERTIA_BAR
+
+    m_bar = np.array(INERTIA_BAR['analytic']).reshape(2, 2)
+    count = sum(1 for _ in read_messages(bag))
+    speeds = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        compute_metrics(load_run(bag, m_bar))
+        speeds.append(count / (time.perf_counter() - start))
+    return {'messages': count, 'msgs_per_s': statistics.median(speeds)}

@@ -1,0 +1,412 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""``ftde bench``: every figure of issue 11 measured side by side in one run.
+
+The parts run one after the other in one process, on one claimed ROS domain, and each part
+puts what it compares next to each other (the laws batch by batch, the echo floor and the
+controller in alternating rounds), so that the noise of a shared machine falls on both sides
+of a ratio. Absolute times are quoted as medians of one run, with the machine they ran on.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import shutil
+import tempfile
+import time
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Optional
+
+import numpy as np
+import rclpy
+from rclpy.context import Context
+from rclpy.signals import SignalHandlerOptions
+
+from ftde_control.processes import pick_domain_id
+from ftde_msgs_py.domains import DomainClaim, DomainClaimError, claim_domain_id
+
+from . import core
+from .lockstep import lockstep
+from .probe import Probe, closed_loop, measure_node, percentiles
+from .processes import BenchError
+from .recorder import (
+    GOAL_MSGS_PER_S,
+    LOADS,
+    QUICK_LOADS,
+    analysis_speed,
+    read_speed,
+    recorder_ramp,
+)
+
+#: the controller node's rates, Hz
+NODE_RATES = (500.0, 1000.0, 2000.0)
+#: the realtime closed loop's rates, Hz
+LOOP_RATES = (500.0, 1000.0)
+#: the latency runs: states at this rate, the controller at twice it (every state finds a
+#: sample due, so the figure is the path, not the wait for the controller's next tick)
+LATENCY_STATE_HZ = 500.0
+LATENCY_CONTROLLER_HZ = 1000.0
+
+#: how long each part runs, s (and how often), full and ``--quick``
+SETTINGS: Dict[str, Dict[str, Any]] = {
+    'full': {
+        'core_quick': False,
+        'node_seconds': 3.0,
+        'node_echo': True,
+        'latency_rounds': 3,
+        'latency_seconds': 3.0,
+        'loop_seconds': 4.0,
+        'lockstep_duration': 5.0,
+        'loads': LOADS,
+        'load_seconds': 3.0,
+        'read_repeats': 3,
+    },
+    'quick': {
+        'core_quick': True,
+        'node_seconds': 1.0,
+        'node_echo': False,
+        'latency_rounds': 1,
+        'latency_seconds': 1.0,
+        'loop_seconds': 1.0,
+        'lockstep_duration': 1.5,
+        'loads': QUICK_LOADS,
+        'load_seconds': 1.0,
+        'read_repeats': 1,
+    },
+}
+
+
+def _key(rate: float) -> str:
+    return f'{rate:g}'
+
+
+def machine() -> Dict[str, Any]:
+    """Describe the machine the figures are measured on."""
+    cpu = ''
+    try:
+        for line in Path('/proc/cpuinfo').read_text().splitlines():
+            if line.startswith('model name'):
+                cpu = line.partition(':')[2].strip()
+                break
+    except OSError:
+        pass
+    return {
+        'cpu': cpu or platform.processor(),
+        'cores': os.cpu_count(),
+        'machine': platform.machine(),
+        'system': f'{platform.system()} {platform.release()}',
+        'python': platform.python_version(),
+        'numpy': np.__version__,
+        'rmw': os.environ.get('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp (default)'),
+        'load_average_at_start': list(os.getloadavg()),
+    }
+
+
+def _claim(domain_id: Optional[int]) -> DomainClaim:
+    if domain_id is None:
+        return pick_domain_id()
+    try:
+        return claim_domain_id(candidates=[domain_id])
+    except DomainClaimError:
+        raise BenchError(f'ROS domain {domain_id} is in use by another ftde run') from None
+
+
+def run_bench(
+    quick: bool = False,
+    domain_id: Optional[int] = None,
+    logs: Optional[Path] = None,
+    say: Callable[[str], None] = print,
+) -> Dict[str, Any]:
+    """Run every part; returns the results (the JSON of ``ftde bench --json``).
+
+    Args:
+        quick: shorter parts (seconds, not minutes), for the test.
+        domain_id: the ROS domain to claim; default a free one.
+        logs: where the nodes' logs go (created); default a temporary folder, removed
+            after a run that raised nothing.
+        say: where progress goes, a line at a time.
+
+    Raises:
+        BenchError: a part could not run (a node failed; its log is named).
+        ProcessError: no free ROS domain.
+    """
+    settings = SETTINGS['quick' if quick else 'full']
+    started = time.monotonic()
+    results: Dict[str, Any] = {'quick': quick, 'machine': machine()}
+    folder = Path(tempfile.mkdtemp(prefix='ftde-bench-')) if logs is None else Path(logs)
+    folder.mkdir(parents=True, exist_ok=True)
+    say(f'ftde bench{" --quick" if quick else ""}: node logs in {folder}')
+    say('core step() ...')
+    steps = core.core_step(quick=settings['core_quick'])
+    results['core_step_us'] = steps['median']
+    results['core_step_p99_us'] = steps['p99']
+    with _claim(domain_id) as claim:
+        domain = claim.domain_id
+        results['ros_domain_id'] = domain
+        context = Context()
+        rclpy.init(
+            context=context, domain_id=domain, signal_handler_options=SignalHandlerOptions.NO
+        )
+        try:
+            probe = Probe(context)
+            try:
+                _node_rates(probe, settings, domain, folder, results, say)
+                _latency(probe, settings, domain, folder, results, say)
+                _closed_loops(probe, settings, domain, folder, results, say)
+            finally:
+                probe.close()
+            say('lockstep closed loop (ftde demo, analytic arm, 1 kHz) ...')
+            timed = lockstep(folder / 'lockstep', settings['lockstep_duration'], domain)
+            results['lockstep_realtime_factor'] = timed['realtime_factor']
+            results['lockstep'] = timed
+            say('recorder ramp ...')
+            best, loads, bag = recorder_ramp(
+                context, domain, folder / 'recorder', settings['loads'], settings['load_seconds']
+            )
+        finally:
+            rclpy.try_shutdown(context=context)
+    results['recorder_msgs_per_s'] = best
+    results['recorder_loads'] = [
+        {key: value for key, value in load.items() if key != 'bag'} for load in loads
+    ]
+    say('bag reading and analysis ...')
+    if bag is not None:
+        reading = read_speed(bag, settings['read_repeats'])
+        results['bag_read_msgs_per_s'] = reading['raw_msgs_per_s']
+        results['bag_decode_msgs_per_s'] = reading['decoded_msgs_per_s']
+        results['bag_read_messages'] = reading['messages']
+    analysed = analysis_speed(folder / 'lockstep' / 'bag', settings['read_repeats'])
+    results['bag_analysis_msgs_per_s'] = analysed['msgs_per_s']
+    results['bag_analysis_messages'] = analysed['messages']
+    results['machine']['load_average_at_end'] = list(os.getloadavg())
+    results['wall_s'] = time.monotonic() - started
+    results['goals'] = goals(results)
+    if logs is None:
+        shutil.rmtree(folder, ignore_errors=True)
+    return results
+
+
+def _node_rates(probe, settings, domain, folder, results, say) -> None:
+    """Run the controller at each rate, states at that rate (and the echo floor, full runs)."""
+    kinds = ('echo', 'controller') if settings['node_echo'] else ('controller',)
+    figures: Dict[str, Dict[str, Any]] = {kind: {} for kind in kinds}
+    for rate in NODE_RATES:
+        for kind in kinds:
+            say(f'{kind} at {rate:g} Hz ...')
+            figure = measure_node(probe, kind, rate, rate, settings['node_seconds'], domain, folder)
+            figure.pop('latencies')
+            figures[kind][_key(rate)] = figure
+    controller = figures['controller']
+    results['node_rate_ratio'] = {k: v['rate_ratio'] for k, v in controller.items()}
+    results['node_period_error'] = {k: v['period_error'] for k, v in controller.items()}
+    results['node_period_p99_error'] = {k: v['period_error']['p99'] for k, v in controller.items()}
+    results['node_latency_s'] = {k: v['latency_s'] for k, v in controller.items()}
+    if 'echo' in figures:
+        echo = figures['echo']
+        results['echo_rate_ratio'] = {k: v['rate_ratio'] for k, v in echo.items()}
+        results['echo_period_p99_error'] = {k: v['period_error']['p99'] for k, v in echo.items()}
+
+
+def _latency(probe, settings, domain, folder, results, say) -> None:
+    """Echo and controller in alternating rounds, states at LATENCY_STATE_HZ."""
+    pooled: Dict[str, List[float]] = {'echo': [], 'controller': []}
+    medians: Dict[str, List[float]] = {'echo': [], 'controller': []}
+    for round_ in range(settings['latency_rounds']):
+        for kind in ('echo', 'controller'):
+            say(f'latency, round {round_ + 1}: {kind} ...')
+            figure = measure_node(
+                probe,
+                kind,
+                LATENCY_CONTROLLER_HZ if kind == 'controller' else LATENCY_STATE_HZ,
+                LATENCY_STATE_HZ,
+                settings['latency_seconds'],
+                domain,
+                folder,
+            )
+            latencies = figure['latencies']
+            assert isinstance(latencies, list)
+            if not latencies:
+                raise BenchError(f'no {kind} answer matched in latency round {round_ + 1}')
+            pooled[kind] += latencies
+            medians[kind].append(float(np.median(latencies)))
+    latency = {kind: percentiles(values, 1e3) for kind, values in pooled.items()}
+    results['latency_ms'] = latency
+    results['latency_ratio_to_floor'] = _ratio(latency['controller'], latency['echo'], 'median')
+    results['latency_p99_ratio_to_floor'] = _ratio(latency['controller'], latency['echo'], 'p99')
+    results['latency_round_ratios'] = [
+        c / e for c, e in zip(medians['controller'], medians['echo'])
+    ]
+
+
+def _ratio(top: Dict[str, Optional[float]], bottom: Dict[str, Optional[float]], key: str) -> float:
+    """Return ``top[key] / bottom[key]`` (both figures exist: the latencies are not empty)."""
+    numerator, denominator = top[key], bottom[key]
+    assert numerator is not None and denominator is not None
+    return numerator / denominator
+
+
+def _closed_loops(probe, settings, domain, folder, results, say) -> None:
+    """Run the controller against driver_arm at each of LOOP_RATES."""
+    loops: Dict[str, Any] = {}
+    for rate in LOOP_RATES:
+        say(f'realtime closed loop at {rate:g} Hz ...')
+        figure = closed_loop(probe, rate, settings['loop_seconds'], domain, folder)
+        figure['latency_ms'] = {
+            k: (None if v is None else v * 1e3) for k, v in figure.pop('latency_s').items()
+        }
+        loops[_key(rate)] = figure
+    results['fresh_command_share'] = {k: v['fresh_command_share'] for k, v in loops.items()}
+    results['closed_loop'] = loops
+
+
+# -- the goals ----------------------------------------------------------------------------------
+def goals(results: Dict[str, Any]) -> List[Dict[str, Any]]:
+    """Return each goal of the issue: what, the bound, the figure and whether it is met."""
+    worst_law = max(results['core_step_us'], key=lambda law: results['core_step_us'][law]['7'])
+    rows = [
+        (
+            f'core step() at n = 7, every law (slowest: {worst_law}), µs',
+            '<= 20',
+            results['core_step_us'][worst_law]['7'],
+            lambda v: v <= core.GOAL_STEP_US,
+        ),
+        (
+            'controller at 1 kHz: achieved / requested rate',
+            '>= 0.995',
+            results['node_rate_ratio']['1000'],
+            lambda v: v >= 0.995,
+        ),
+        (
+            'controller at 1 kHz: p99 period error, fraction of the period',
+            '<= 0.25',
+            results['node_period_p99_error']['1000'],
+            lambda v: v is not None and v <= 0.25,
+        ),
+        (
+            'state -> command latency / echo floor (medians)',
+            '<= 1.5',
+            results['latency_ratio_to_floor'],
+            lambda v: v <= 1.5,
+        ),
+        (
+            'driver ticks with a fresh command at 500 Hz',
+            '>= 0.99',
+            results['fresh_command_share']['500'],
+            lambda v: v >= 0.99,
+        ),
+        (
+            'lockstep closed loop at 1 kHz, simulated s per wall s',
+            '>= 1',
+            results['lockstep_realtime_factor'],
+            lambda v: v >= 1.0,
+        ),
+        (
+            'recorder msg/s without a drop',
+            '>= 20000',
+            results['recorder_msgs_per_s'],
+            lambda v: v >= GOAL_MSGS_PER_S,
+        ),
+    ]
+    return [
+        {'goal': name, 'bound': bound, 'value': value, 'met': bool(check(value))}
+        for name, bound, value, check in rows
+    ]
+
+
+def _fmt(value: Any, spec: str = '.3g') -> str:
+    return 'n/a' if value is None else format(value, spec)
+
+
+def format_report(results: Dict[str, Any]) -> str:
+    """Format the results as a readable table, goals last."""
+    lines: List[str] = []
+    m = results['machine']
+    lines.append(
+        f'ftde bench{" --quick" if results["quick"] else ""}: {m["cpu"]}, {m["cores"]} cores, '
+        f'Python {m["python"]}, numpy {m["numpy"]}, {m["rmw"]}; load average '
+        f'{m["load_average_at_start"][0]:.1f} at start, {m["load_average_at_end"][0]:.1f} at '
+        f'end; {results["wall_s"]:.0f} s'
+    )
+    lines.append('')
+    lines.append(
+        f'{"core step(), µs":<16} {"n=2 median":>10} {"p99":>7} {"n=7 median":>11} {"p99":>7}'
+    )
+    for law, sizes in results['core_step_us'].items():
+        p99 = results['core_step_p99_us'][law]
+        lines.append(
+            f'{law:<16} {sizes["2"]:>10.2f} {p99["2"]:>7.2f} {sizes["7"]:>11.2f} {p99["7"]:>7.2f}'
+        )
+    lines.append('')
+    lines.append(
+        f'{"controller node":<16} {"rate ratio":>10} {"period err p50":>15} {"p99":>6} '
+        f'{"max":>6} {"latency ms p50":>15} {"p99":>6}'
+        + ('   echo: rate ratio, p99 err' if 'echo_rate_ratio' in results else '')
+    )
+    for rate, ratio in results['node_rate_ratio'].items():
+        error = results['node_period_error'][rate]
+        latency = results['node_latency_s'][rate]
+        echo = (
+            f'   {results["echo_rate_ratio"][rate]:.3f}, '
+            f'{_fmt(results["echo_period_p99_error"][rate], ".2f")}'
+            if 'echo_rate_ratio' in results
+            else ''
+        )
+        lines.append(
+            f'{rate + " Hz":<16} {ratio:>10.3f} {_fmt(error["p50"], ".3f"):>15} '
+            f'{_fmt(error["p99"], ".2f"):>6} {_fmt(error["max"], ".2f"):>6} '
+            f'{_fmt(latency["median"] and latency["median"] * 1e3, ".3f"):>15} '
+            f'{_fmt(latency["p99"] and latency["p99"] * 1e3, ".2f"):>6}{echo}'
+        )
+    lines.append('')
+    latency = results['latency_ms']
+    lines.append(
+        f'latency, states at {LATENCY_STATE_HZ:g} Hz (controller at {LATENCY_CONTROLLER_HZ:g} Hz),'
+        f' ms: echo floor median {latency["echo"]["median"]:.3f} p99 '
+        f'{latency["echo"]["p99"]:.3f}; controller median {latency["controller"]["median"]:.3f}'
+        f' p99 {latency["controller"]["p99"]:.3f}; ratio median '
+        f'{results["latency_ratio_to_floor"]:.2f}, p99 {results["latency_p99_ratio_to_floor"]:.2f}'
+        f' (per round: {", ".join(f"{r:.2f}" for r in results["latency_round_ratios"])})'
+    )
+    lines.append('')
+    lines.append(
+        f'{"driver_arm loop":<16} {"fresh":>7} {"late ticks":>10} {"latency ms p50":>15} '
+        f'{"p99":>6} {"RMS e (rad)":>12} {"median |dtau| (N m)":>20}'
+    )
+    for rate, loop in results['closed_loop'].items():
+        lines.append(
+            f'{rate + " Hz":<16} {loop["fresh_command_share"]:>7.1%} {loop["late_ticks"]:>10.0f} '
+            f'{_fmt(loop["latency_ms"]["median"], ".3f"):>15} '
+            f'{_fmt(loop["latency_ms"]["p99"], ".2f"):>6} {loop["tracking_rms_rad"]:>12.2e} '
+            f'{_fmt(loop["torque_step_nm"], ".3g"):>20}'
+        )
+    lines.append('')
+    lock = results['lockstep']
+    lines.append(
+        'lockstep (arm_sim, controller, recorder; analytic, 1 kHz): '
+        f'{lock["realtime_factor"]:.2f}x '
+        f'real time ({lock["simulated_s"]:g} simulated s in {lock["wall_s"]:.2f} s)'
+    )
+    lines.append(
+        'recorder: '
+        + ', '.join(
+            f'{load["topics"]}x{load["rate_per_topic"]:g}: {load["sent_per_s"]:.0f}/s sent, '
+            f'{load["dropped"]} dropped'
+            for load in results['recorder_loads']
+        )
+    )
+    if 'bag_read_msgs_per_s' in results:
+        lines.append(
+            f'bags: read {results["bag_read_msgs_per_s"]:,.0f} msg/s raw, '
+            f'{results["bag_decode_msgs_per_s"]:,.0f} decoded; analysis (load_run + metrics) '
+            f'{results["bag_analysis_msgs_per_s"]:,.0f} msg/s'
+        )
+    lines.append('')
+    width = max(len(goal['goal']) for goal in results['goals'])
+    lines.append(f'{"goal":<{width}} {"bound":>9} {"figure":>10}')
+    for goal in results['goals']:
+        lines.append(
+            f'{goal["goal"]:<{width}} {goal["bound"]:>9} {_fmt(goal["value"], ".4g"):>10}  '
+            + ('met' if goal['met'] else 'MISSED')
+        )
+    return '\n'.join(lines)
