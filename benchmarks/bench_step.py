@@ -1,9 +1,11 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""Benchmark: median µs per controller step (n = 2 and n = 7) and reproduction speed.
+"""Benchmark: µs per controller step (``step()`` and ``step_floats()``) and reproduction speed.
 
-Run with ``make bench`` (or ``.venv/bin/python benchmarks/bench_step.py``). Timings are
-medians over repeated batches, measured side by side in one process; quote them as such.
+``ftde bench`` (``make bench``) measures ``step()`` as part of its run (:mod:`ftde_sim.bench.core`,
+which this script uses); this script adds ``step_floats()``, the paper runs' speed and the
+import cost. Run with ``.venv/bin/python benchmarks/bench_step.py``. Timings are medians over
+repeated batches, measured side by side in one process; quote them as such.
 """
 
 from __future__ import annotations
@@ -12,71 +14,19 @@ import platform
 import statistics
 import subprocess
 import sys
-import time
 
 import numpy as np
 
-from ftde_control.core import make_controller
-from ftde_control.models import TABLE1_NOMINAL, TwoLinkModel
+from ftde_sim.bench.core import GOAL_STEP_US, LAWS, step_times_us
 from ftde_sim.cli import freeze_loaded_objects
 from ftde_sim.reproduce import run_paper_scenario
 
-LAWS = ('ft_tde', 'ft_tde_ob', 'fidc', 'tdc')
-GOAL_STEP_US = 20.0
 GOAL_SPEEDUP = 100.0
 
 
-class SevenJointModel:
-    """A stand-in nominal model for FIDC at n = 7: configuration-dependent M, C q̇ and G."""
-
-    n_joints = 7
-
-    def __init__(self) -> None:
-        self._base = np.diag([4.0, 3.5, 3.0, 2.0, 1.0, 0.5, 0.2])
-
-    def mass_matrix(self, q):
-        return self._base + 0.1 * np.diag(np.cos(q))
-
-    def coriolis_vector(self, q, dq):
-        return 0.05 * np.sin(q) * dq * dq
-
-    def gravity_vector(self, q):
-        return 2.0 * np.cos(q)
-
-
-def _controller(law: str, n: int):
-    params = {}
-    if law == 'fidc':
-        params['model'] = TwoLinkModel(TABLE1_NOMINAL) if n == 2 else SevenJointModel()
-    elif n != 2:
-        # a full (non-diagonal) M̄: the worst case of the M̄ and M̄⁻¹ products
-        coupling = np.full((n, n), 0.05) + np.diag(np.linspace(4.0, 0.2, n))
-        params['inertia_bar'] = coupling
-    return make_controller(law, n, **params)
-
-
-def step_time_us(
-    law: str, n: int, floats: bool = False, batch: int = 2000, repeats: int = 15
-) -> float:
-    """Median over ``repeats`` batches of the mean time of one ``step`` (or ``step_floats``), µs."""
-    controller = _controller(law, n)
-    rng = np.random.default_rng(0)
-    q = rng.uniform(-0.5, 0.5, n)
-    dq = rng.uniform(-1.0, 1.0, n)
-    q_ref, dq_ref, ddq_ref = q + 0.01, dq - 0.02, np.zeros(n)
-    if floats:
-        q, dq, q_ref, dq_ref, ddq_ref = (a.tolist() for a in (q, dq, q_ref, dq_ref, ddq_ref))
-    step = controller.step_floats if floats else controller.step
-    controller.reset(0.0, q)
-    t = 0.0
-    samples = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        for _ in range(batch):
-            t += 1e-3
-            step(t, q, q_ref=q_ref, dq_ref=dq_ref, ddq_ref=ddq_ref, dq=dq)
-        samples.append((time.perf_counter() - start) / batch * 1e6)
-    return statistics.median(samples)
+def step_time_us(law: str, n: int, floats: bool = False) -> float:
+    """Median over 15 batches of 2000 calls of a batch's mean ``step`` (or ``step_floats``), µs."""
+    return step_times_us(law, n, floats=floats)[2]
 
 
 def reproduction_speed(repeats: int = 7, duration: float = 5.0):
