@@ -58,8 +58,8 @@ controller:
     # (from a fresh sample) only after it (double, >= 0.0)
     stop_hold_time: 0.5
     # s over which the reference is blended (a quintic) from the measured pose into the configured
-    # one at activation and at every resume; 0, none (the paper's start: for a simulation only)
-    # (double, >= 0.0)
+    # one at activation and at every resume; 0, none at activation (the paper's start: for a
+    # simulation only), and a resume then blends over change_blend_time (double, >= 0.0)
     start_blend_time: 3.0
     # s over which a runtime change of the law's or the reference's parameters is blended in (torque
     # and reference cross-fade from the old to the new; the reference clock runs on) (double, > 0.0)
