@@ -17,8 +17,10 @@ repeated, backwards or in the future, position jumps beyond ``max_joint_speed``)
 ``position_limits``. A refused sample is counted per reason (:meth:`ControllerRuntime.status`)
 and never reaches the estimators. A commanding controller stops safely on a refused sample,
 on ``feedback_timeout`` without an accepted one (measured on the steady clock the caller
-passes, so that it fires when a simulation's clock stops too), on any error of the law, or on
-a non-finite torque: it sends zero torque at once and repeats it at every tick for
+passes, so that it fires when a simulation's clock stops too), on any error of the law, on
+a non-finite torque, or when the arm's reported effort (``use_measured_effort``) matches none
+of the torques sent for ``effort_mismatch_timeout`` (the commands do not reach the arm:
+:class:`~ftde_control.core.supervision.AppliedEffortMonitor`): it sends zero torque at once and repeats it at every tick for
 ``stop_hold_time``, reports ERROR once (with the reason), forgets the old samples
 (``SampleGate.reset``), and resumes only after the hold, from a fresh accepted sample, with a
 new law (observer and TDE reset at that sample) and the reference blended from the measured
@@ -59,6 +61,7 @@ from .core.linalg import FloatArray
 from .core.references import HoldReference, TrajectoryReference
 from .core.supervision import (
     RELATIVE_REASONS,
+    AppliedEffortMonitor,
     BlendedReference,
     Reference,
     RejectReason,
@@ -106,6 +109,9 @@ class Supervision:
         start_blend_time: s of the blend from the measured pose (0: none at activation;
             a resume then blends over ``change_blend_time``).
         change_blend_time: s of a runtime change's cross-fade (> 0).
+        effort_mismatch_timeout: s of reported efforts away from every torque sent before a
+            safe stop (use_measured_effort, with effort limits); 0: no such check.
+        effort_mismatch_tolerance: the check's tolerance, a fraction of each effort limit.
         nominal_model: the arm, if known (``'paper_two_link'``), or ``None``.
     """
 
@@ -117,6 +123,8 @@ class Supervision:
     stop_hold_time: float = 0.5
     start_blend_time: float = 2.0
     change_blend_time: float = 0.5
+    effort_mismatch_timeout: float = 0.05
+    effort_mismatch_tolerance: float = 0.05
     nominal_model: Optional[str] = None
 
 
@@ -170,6 +178,12 @@ def supervision_from(values: Mapping[str, Any], n: int) -> Supervision:
         ),
         change_blend_time=_finite_positive(
             'change_blend_time', values.get('change_blend_time', 0.5)
+        ),
+        effort_mismatch_timeout=_finite_positive(
+            'effort_mismatch_timeout', values.get('effort_mismatch_timeout', 0.05), True
+        ),
+        effort_mismatch_tolerance=_finite_positive(
+            'effort_mismatch_tolerance', values.get('effort_mismatch_tolerance', 0.05)
         ),
         nominal_model=model,
     )
@@ -454,6 +468,7 @@ class ControllerRuntime:
         self._last_tau = 0.0
         self._last_sent = self._zero.copy()
         self._last_command: Optional[Tuple[FloatArray, FloatArray]] = None  # q_ref, q
+        self._effort_monitor: Optional[AppliedEffortMonitor] = None  # built at each start
 
     # -- lifecycle -----------------------------------------------------------------------------
     def activate(self, now: float) -> None:
@@ -717,8 +732,13 @@ class ControllerRuntime:
                 return self._stop(f'law failed to start: {type(error).__name__}: {error}', now)
         self._pending = None
         self._due = False
+        monitor = self._effort_monitor
+        if monitor is not None and sample.effort is not None:
+            fault = monitor.check(sample.effort, now)
+            if fault is not None:
+                return self._stop(fault, now)
         try:
-            output = self._command(sample)
+            output = self._command(sample, now)
         except Exception as error:  # noqa: BLE001 - any error of the law stops it safely
             return self._stop(f'law error: {type(error).__name__}: {error}', now)
         if output is None:
@@ -752,6 +772,7 @@ class ControllerRuntime:
         law.started = True
         self._law, self._fading = law, None
         self._last_sent = self._zero.copy()
+        self._effort_monitor = self._make_effort_monitor(sample.received)
         self._last_stamp = None
         self.phase = Phase.RUNNING
         what = 'resumed' if resuming else 'started'
@@ -763,6 +784,20 @@ class ControllerRuntime:
             )
         )
         self.report_now = True
+
+    def _make_effort_monitor(self, now: float) -> Optional[AppliedEffortMonitor]:
+        """Return the check that the arm applies the commands (or ``None``: not checked)."""
+        limits = effort_limits_of(self.config)
+        timeout = self.supervision.effort_mismatch_timeout
+        if not self.config.use_measured_effort or limits is None or timeout <= 0.0:
+            return None
+        monitor = AppliedEffortMonitor(
+            self.supervision.effort_mismatch_tolerance * limits,
+            timeout,
+            joint_names=self.config.joints,
+        )
+        monitor.reset(self._zero, now)  # a stopped or new arm: zero (or nothing) in force
+        return monitor
 
     def _start_velocity(self, sample: _Accepted) -> Optional[FloatArray]:
         """Return the velocity at a start: measured, or fitted to the last samples (or none).
@@ -821,7 +856,7 @@ class ControllerRuntime:
         law.last_output = torque
         return torque
 
-    def _command(self, sample: _Accepted) -> Optional[Output]:
+    def _command(self, sample: _Accepted, now: float) -> Optional[Output]:
         assert self._law is not None and self._reference is not None and self._anchor is not None
         t = sample.stamp
         tau = t - self._anchor
@@ -849,6 +884,8 @@ class ControllerRuntime:
         if not np.all(np.isfinite(torque)):
             return None
         self._last_sent = torque
+        if self._effort_monitor is not None:
+            self._effort_monitor.sent(torque, now)
         self._last_stamp, self._last_tau = t, tau
         self._last_command = (q_ref, sample.q)
         self.counts.commands_sent += 1

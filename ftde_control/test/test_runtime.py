@@ -523,3 +523,76 @@ def test_any_sequence_of_inputs_keeps_torques_bounded_stops_zero_and_recovers(ev
     assert runtime.phase == Phase.RUNNING, runtime.status()
     assert runtime.counts.commands_sent > before + 200
     assert set(dict(runtime.status()[2])) >= {f'rejected: {r}' for r in REJECT_REASONS}
+
+
+class ReportingArm(Arm):
+    """The test arm, reporting the effort it applies (as ``use_measured_effort`` expects)."""
+
+    def __init__(self, q=(0.3, -0.2), applies=True):
+        super().__init__(q)
+        self.applies = applies
+
+    def state(self):
+        return {**super().state(), 'efforts': self.torque.tolist()}
+
+
+def feed_reporting(runtime, arm, steps, now):
+    """As :func:`feed`, but an arm that does not apply the commands keeps zero torque."""
+    outputs = []
+    for _ in range(steps):
+        arm.step()
+        now += DT
+        out = runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now)
+        out += runtime.on_tick(now)
+        for output in out:
+            if arm.applies:
+                arm.torque = output.torque
+        outputs += out
+    return outputs, now
+
+
+def test_an_arm_that_applies_and_reports_the_commands_runs_without_a_stop():
+    runtime = make(use_measured_effort=True, **{'reference.type': 'sine'})
+    arm = ReportingArm()
+    outputs, _ = feed_reporting(runtime, arm, 3000, 0.0)
+    assert len(outputs) == 3000 and not any(o.stop for o in outputs)
+    assert np.abs(torques(outputs)).max() > 0.05 * 300.0  # beyond the tolerance: checked
+
+
+def test_commands_that_do_not_reach_the_arm_stop_it_safely_and_say_why():
+    """The arm reports zero effort while the controller commands: a command path down.
+
+    Seen over DDS: a restarted arm_sim that never received the commands while the controller's
+    torque sat at its 1500 N m limit, with diagnostics "OK tracking".
+    """
+    runtime = make(
+        use_measured_effort=True,
+        stop_hold_time=0.05,
+        start_blend_time=0.2,
+        **{'reference.type': 'sine'},
+    )
+    arm = ReportingArm(applies=False)
+    outputs, now = feed_reporting(runtime, arm, 2000, 0.0)
+    stopped = [o.stop for o in outputs]
+    starts = [i for i in range(1, len(outputs)) if stopped[i - 1] and not stopped[i]]
+    stops = [i for i in range(1, len(outputs)) if stopped[i] and not stopped[i - 1]]
+    errors = [text for level, text in runtime.take_events() if level == 'error']
+    assert errors and all('the arm does not apply the commands' in text for text in errors)
+    assert len(errors) == len(stops) >= 5, (len(errors), len(stops))
+    # each try commands until its torque leaves the 15 N m tolerance, then 0.05 s more (at
+    # 1 kHz); then zero torque for the hold, and a fresh start from the pose
+    tries = [stop - start for start, stop in zip([0] + starts, stops)]
+    assert max(tries) <= 200, tries
+    assert all(np.all(o.torque == 0.0) for o in outputs if o.stop)
+
+
+def test_without_the_check_such_commands_wind_up_to_the_limits():
+    runtime = make(
+        use_measured_effort=True, effort_mismatch_timeout=0.0, **{'reference.type': 'sine'}
+    )
+    arm = ReportingArm(applies=False)
+    outputs, _ = feed_reporting(runtime, arm, 2000, 0.0)
+    assert not any(o.stop for o in outputs)
+    at_limit = np.abs(torques(outputs)).max(axis=1) >= 300.0
+    assert at_limit[-1000:].all()  # for ever at the limit, "OK tracking"
+    assert runtime.status()[:2] == (OK, 'tracking')

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import Enum
-from typing import Dict, Optional, Protocol, Tuple
+from typing import Dict, List, Optional, Protocol, Sequence, Tuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -226,4 +226,93 @@ class BlendedReference:
             self.q0 + s * gap,
             ds * gap + s * np.asarray(dq, dtype=float),
             dds * gap + 2.0 * ds * np.asarray(dq, dtype=float) + s * np.asarray(ddq, dtype=float),
+        )
+
+
+class AppliedEffortMonitor:
+    """Whether the arm applies the torques sent to it, judged on the effort it reports.
+
+    A controller whose commands do not reach the arm (a driver's effort controller not active,
+    a command path down, a middleware that matched but delivers nothing) sees the arm not follow
+    and raises its torque, up to the limits, which the arm then gets at once when the path comes
+    back. An arm that reports the effort it applies (``use_measured_effort``) shows this: its
+    effort stays away from every torque sent lately. A sample *mismatches* when, on some joint,
+    its effort differs by more than ``tolerance`` from each torque sent in the last ``window``
+    seconds (and the one in force at the window's start: a driver reports a command one or two
+    of its periods after it was sent). The arm is judged not to apply the commands when every
+    sample has mismatched for ``timeout`` s and at least :attr:`MIN_SAMPLES` samples, so that
+    one late sample after a stall (the driver's own command timeout applied zero) is no fault.
+
+    Args:
+        tolerance: (n,) N·m per joint, > 0.
+        timeout: s of mismatch before :meth:`check` reports it (> 0).
+        window: s of sent torques a reported effort is compared with (> 0); default ``timeout``.
+        joint_names: the n joints' names, for the report; default their indices.
+    """
+
+    #: the fewest mismatching samples in a row that make a fault (besides ``timeout`` s)
+    MIN_SAMPLES = 5
+
+    def __init__(
+        self,
+        tolerance: ArrayLike,
+        timeout: float,
+        window: Optional[float] = None,
+        joint_names: Optional[Sequence[str]] = None,
+    ):
+        self.tolerance = np.asarray(tolerance, dtype=float).ravel()
+        self.joint_names = (
+            list(joint_names)
+            if joint_names is not None
+            else [str(i) for i in range(self.tolerance.size)]
+        )
+        if not (np.all(np.isfinite(self.tolerance)) and np.all(self.tolerance > 0.0)):
+            raise ParameterError(f'tolerance must be finite and > 0, got {self.tolerance}')
+        if not (math.isfinite(timeout) and timeout > 0.0):
+            raise ParameterError(f'timeout must be finite and > 0 s, got {timeout!r}')
+        self.timeout = float(timeout)
+        self.window = self.timeout if window is None else float(window)
+        if not (math.isfinite(self.window) and self.window > 0.0):
+            raise ParameterError(f'window must be finite and > 0 s, got {window!r}')
+        self._sent: List[
+            Tuple[float, FloatArray]
+        ] = []  # (steady time s, torque (n,)), oldest first
+        self._since: Optional[float] = None
+        self._count = 0
+
+    def reset(self, torque_in_force: ArrayLike, now: float) -> None:
+        """Start afresh (a start or resume): ``torque_in_force`` (n,) N·m is acting at ``now``."""
+        self._sent = [(float(now), np.asarray(torque_in_force, dtype=float).copy())]
+        self._since, self._count = None, 0
+
+    def sent(self, torque: ArrayLike, now: float) -> None:
+        """Record a torque (n,) N·m sent at ``now`` (steady clock, s)."""
+        self._sent.append((float(now), np.asarray(torque, dtype=float).copy()))
+        cutoff = now - self.window
+        while len(self._sent) > 1 and self._sent[1][0] <= cutoff:
+            self._sent.pop(0)  # the newest send at or before the window's start stays
+
+    def check(self, effort: ArrayLike, now: float) -> Optional[str]:
+        """Judge a sample's reported effort (n,) N·m at ``now``; returns the fault, or ``None``."""
+        if not self._sent:
+            return None
+        effort = np.asarray(effort, dtype=float)
+        sent = np.array([torque for _, torque in self._sent])  # (k, n)
+        off = np.abs(sent - effort) > self.tolerance  # (k, n)
+        mismatched = np.any(np.all(off, axis=0))  # a joint whose effort matches no torque
+        if not mismatched:
+            self._since, self._count = None, 0
+            return None
+        if self._since is None:
+            self._since = now
+        self._count += 1
+        lasted = now - self._since
+        if lasted < self.timeout or self._count < self.MIN_SAMPLES:
+            return None
+        joint = int(np.argmax(np.all(off, axis=0) * np.min(np.abs(sent - effort), axis=0)))
+        return (
+            f'the arm does not apply the commands: {self.joint_names[joint]} reports '
+            f'{effort[joint]:.4g} N m while {sent[-1][joint]:.4g} N m was sent (no torque '
+            f'sent in the last {self.window:g} s within {self.tolerance[joint]:g} N m of it) '
+            f'for {lasted:.3f} s'
         )

@@ -112,6 +112,25 @@ controller:
       (torque and reference cross-fade from the old to the new; the reference clock runs on)
     validation:
       gt: [0.0]
+  effort_mismatch_timeout:
+    type: double
+    default_value: 0.05
+    description: >-
+      s; with use_measured_effort and effort limits, a controller whose arm reports for this
+      long (and at least 5 samples) an effort that matches no torque sent in the last as many
+      seconds stops safely: the commands do not reach the arm (its effort controller not
+      active, a command path down), and its torque would otherwise rise to the limits, which
+      the arm would get at once when the path comes back; 0, no such check
+    validation:
+      gt_eq: [0.0]
+  effort_mismatch_tolerance:
+    type: double
+    default_value: 0.05
+    description: >-
+      how far a reported effort may be from a torque sent and still match it, as a fraction of
+      each joint's effort limit (for effort_mismatch_timeout)
+    validation:
+      gt: [0.0]
   nominal_model:
     type: string
     description: >-

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from ftde_control.core import ParameterError, SineReference
 from ftde_control.core.supervision import (
     RELATIVE_REASONS,
+    AppliedEffortMonitor,
     BlendedReference,
     RejectReason,
     SampleChecks,
@@ -170,3 +171,61 @@ def test_a_blend_from_a_moving_arm_starts_at_its_velocity_and_joins_the_target()
     for t in (0.0, 0.1, 0.3):
         for mine, theirs in zip(at_rest.sample(t), BlendedReference(target, q0, 0.5).sample(t)):
             np.testing.assert_allclose(mine, theirs, atol=1e-12)
+
+
+def test_the_effort_monitor_accepts_an_arm_that_applies_the_commands_late():
+    monitor = AppliedEffortMonitor([1.0, 1.0], timeout=0.05)
+    monitor.reset(np.zeros(2), 0.0)
+    sent = []
+    for k in range(1, 400):  # 1 kHz, a torque ramp; the arm reports the torque of 2 ms ago
+        now = k * 1e-3
+        torque = np.array([0.5 * k, -0.2 * k])
+        reported = sent[-2] if len(sent) >= 2 else np.zeros(2)
+        assert monitor.check(reported, now) is None, k
+        monitor.sent(torque, now)
+        sent.append(torque)
+
+
+def test_the_effort_monitor_reports_an_arm_that_does_not_apply_them():
+    monitor = AppliedEffortMonitor([1.0, 1.0], timeout=0.05, joint_names=['shoulder', 'elbow'])
+    monitor.reset(np.zeros(2), 0.0)
+    faults = []
+    for k in range(1, 200):
+        now = k * 1e-3
+        faults.append(monitor.check([0.0, 0.0], now))  # the arm applies nothing
+        monitor.sent([0.0, 2.0 + 0.1 * k], now)  # the elbow's torque rises past the tolerance
+    first = next(k for k, fault in enumerate(faults, 1) if fault is not None)
+    # mismatched once the zero in force left the 50 ms window (k = 51), then 50 ms more
+    assert 95 <= first <= 105, first
+    assert 'elbow reports 0 N m' in faults[first - 1], faults[first - 1]
+
+
+def test_one_late_sample_after_a_stall_is_no_fault_but_a_lasting_mismatch_is():
+    monitor = AppliedEffortMonitor([1.0], timeout=0.05)
+    monitor.reset([10.0], 0.0)
+    for k in range(1, 100):
+        assert monitor.check([10.0], k * 1e-3) is None
+        monitor.sent([10.0], k * 1e-3)
+    # a 0.2 s stall: the driver's command timeout applied zero, which the first sample shows
+    assert monitor.check([0.0], 0.3) is None
+    monitor.sent([10.0], 0.3)
+    assert monitor.check([10.0], 0.301) is None  # applied again: the count starts afresh
+    # a mismatch over 0.05 s but fewer than MIN_SAMPLES samples is no fault either
+    assert monitor.check([0.0], 0.40) is None
+    assert monitor.check([0.0], 0.46) is None
+    results = [monitor.check([0.0], 0.46 + k * 1e-3) for k in range(1, 5)]
+    assert results[:2] == [None, None] and results[2] is not None  # the 5th sample in a row
+
+
+@pytest.mark.parametrize(
+    'arguments',
+    [
+        dict(tolerance=[0.0], timeout=0.1),
+        dict(tolerance=[1.0], timeout=0.0),
+        dict(tolerance=[math.nan], timeout=0.1),
+        dict(tolerance=[1.0], timeout=0.1, window=-1.0),
+    ],
+)
+def test_the_effort_monitor_refuses_bad_parameters(arguments):
+    with pytest.raises(ParameterError):
+        AppliedEffortMonitor(**arguments)
