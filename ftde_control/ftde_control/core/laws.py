@@ -266,7 +266,7 @@ class Controller(ABC):
         TDE (eq. 5) needs the torque that acted over the last period. Without this call it
         assumes the one returned by the previous step, from that step's stamp on: true on a
         lockstep loop, false when commands arrive late, where it makes FT-TDE and TDC diverge
-        for a fixed delay of about 0.8 period or more (docs/live_loop.md). Once a delay is set,
+        for a fixed delay from about 0.7 period (docs/live_loop.md). Once a delay is set,
         the law keeps a :class:`~.tde.CommandSchedule` of when each returned torque takes
         effect (stamp + delay; the arm holding the last one to arrive) and gives TDE and the
         observer the time average of the torque that acted over each period. A measured
@@ -277,7 +277,8 @@ class Controller(ABC):
         The delay applies to the torque returned by the last step (whose delay may just have
         been measured) and to every later one, until set again. Call it after each step with
         the delay measured for that command, or once with a constant. ``delay = 0`` is the
-        lockstep assumption (identical torques).
+        lockstep assumption (identical torques). Do not pad it: on the paper's arm at a one-period
+        delay, telling 1.5× the true delay diverges, while 0.5× to 1.25× of it stays stable.
 
         Args:
             delay: seconds from the stamp ``t`` given to :meth:`step` until the torque it

@@ -136,7 +136,7 @@ class CommandSchedule:
     over the period the torque is ``τ_{k−2}`` for min(δ, L) and ``τ_{k−1}`` after (with δ > L,
     older commands). Assuming ``τ_{k−1}`` then feeds TDE the difference ``τ_{k−1} − τ_{k−2}``
     as uncertainty, which the law cancels one period later: a loop that diverges for
-    δ ≳ 0.8 L on the paper's arm without the TDE low-pass (docs/live_loop.md).
+    δ ≳ 0.7 L on the paper's arm without the TDE low-pass (docs/live_loop.md).
 
     The schedule keeps each command with the time it takes effect, ``stamp + δ``, and the arm
     applies the command that arrived last (as a held topic does): :meth:`acted` is the time
