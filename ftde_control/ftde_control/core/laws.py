@@ -260,7 +260,7 @@ class Controller(ABC):
         """The delay set by :meth:`set_command_delay`, s, or ``None`` (commands act at once)."""
         return self._command_delay
 
-    def set_command_delay(self, delay: float) -> None:
+    def set_command_delay(self, delay: float, sent_torque: Optional[ArrayLike] = None) -> None:
         """Declare that a torque acts on the arm ``delay`` s after the stamp of its sample.
 
         TDE (eq. 5) needs the torque that acted over the last period. Without this call it
@@ -283,9 +283,13 @@ class Controller(ABC):
         Args:
             delay: seconds from the stamp ``t`` given to :meth:`step` until the torque it
                 returned acts on the arm, ≥ 0 and finite.
+            sent_torque: the torque (n,) N·m actually sent for the last step, when the caller
+                changed the one returned (a limit, a rate limit, a blend of two laws); by
+                default the returned one. Ignored before the first step.
 
         Raises:
             ParameterError: the delay is negative, not finite or not a number.
+            InputError: ``sent_torque`` has the wrong shape or is not finite.
         """
         try:
             value = float(delay)
@@ -293,14 +297,18 @@ class Controller(ABC):
             raise ParameterError(f'command delay must be a number of s, got {delay!r}') from None
         if not (math.isfinite(value) and value >= 0.0):
             raise ParameterError(f'command delay must be finite and >= 0 s, got {delay!r}')
+        sent = None if sent_torque is None else self._vector('sent_torque', sent_torque)
+        if sent is not None and not all(map(math.isfinite, sent)):
+            raise InputError(f'{self.name}: sent_torque must be finite, got {sent}')
         if self._schedule is None:
             self._schedule = CommandSchedule(self.n_joints)
             # a run already under way: the arm holds the last torque (the lockstep assumption)
             if self._has_history:
-                self._schedule.reset(self._last_torque)
-                self._schedule.add(self._t_previous_checked() + value, self._last_torque)
+                last = self._last_torque if sent is None else sent
+                self._schedule.reset(last)
+                self._schedule.add(self._t_previous_checked() + value, last)
         elif self._has_history:
-            self._schedule.retime_last(self._t_previous_checked() + value)
+            self._schedule.retime_last(self._t_previous_checked() + value, sent)
         self._command_delay = value
 
     def _t_previous_checked(self) -> float:

@@ -165,13 +165,17 @@ class CommandSchedule:
         self._count += 1
         bisect.insort(self._entries, (float(effect_time), self._count, list(torque)))
 
-    def retime_last(self, effect_time: float) -> None:
-        """Move the last added command to ``effect_time`` (s): its delay has been measured."""
+    def retime_last(self, effect_time: float, torque: Optional[Sequence[float]] = None) -> None:
+        """Move the last added command to ``effect_time`` (s): its delay has been measured.
+
+        ``torque`` (n floats, N·m), if given, replaces its torque: what was actually sent.
+        """
         if self._count == 0:
             return
         index = next(i for i, entry in enumerate(self._entries) if entry[1] == self._count)
-        _, number, torque = self._entries.pop(index)
-        bisect.insort(self._entries, (float(effect_time), number, torque))
+        _, number, kept = self._entries.pop(index)
+        held = kept if torque is None else list(torque)
+        bisect.insort(self._entries, (float(effect_time), number, held))
 
     def forget_before(self, t: float) -> None:
         """Drop the commands overwritten before ``t`` (s): keep the one acting at t and later."""

@@ -244,3 +244,21 @@ def test_reset_starts_the_schedule_afresh_and_keeps_the_delay():
     law._schedule.add(1.0 + 0.5 * PERIOD, [4.0, 4.0])
     # the old run's commands are gone: zero torque, then the new one from half the period
     np.testing.assert_allclose(law._schedule.acted(1.0, 1.0 + PERIOD), [2.0, 2.0])
+
+
+def test_the_torque_actually_sent_replaces_the_one_returned():
+    law = _controller('tdc')
+    law.set_command_delay(0.0)
+    law.reset(0.0, [0.0, 0.0])
+    zeros = np.zeros(2)
+    law.step(0.0, [0.01, 0.0], q_ref=zeros, dq_ref=zeros, ddq_ref=zeros, dq=zeros)
+    law.set_command_delay(0.5 * PERIOD, sent_torque=[3.0, -1.0])  # e.g. rate-limited
+    np.testing.assert_allclose(law._schedule.acted(0.0, PERIOD), [1.5, -0.5])
+
+
+@pytest.mark.parametrize('sent', ([1.0], [math.nan, 0.0]))
+def test_a_malformed_sent_torque_is_an_input_error_and_changes_nothing(sent):
+    law = _controller('tdc')
+    with pytest.raises(InputError):
+        law.set_command_delay(1e-4, sent_torque=sent)
+    assert law.command_delay is None
