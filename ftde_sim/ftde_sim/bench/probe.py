@@ -29,6 +29,7 @@ import numpy as np
 import rclpy.node
 from rclpy.context import Context
 from rclpy.experimental import EventsExecutor
+from rclpy.subscription import Subscription
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
@@ -70,7 +71,7 @@ class Received:
     states: List[Tuple[float, Optional[float]]] = field(default_factory=list)
     #: the ``~/state`` messages, in the order of :attr:`states` (decoded afterwards)
     state_messages: List[Float64MultiArray] = field(default_factory=list)
-    #: (arrival, counters) of each driver ``~/stats``
+    #: (the driver's time, its wall clock, s; counters) of each driver ``~/stats``
     stats: List[Tuple[float, Dict[str, float]]] = field(default_factory=list)
 
 
@@ -83,9 +84,8 @@ class Probe:
         self._state_pub = self.node.create_publisher(
             JointState, topics.JOINT_STATES, LIVE_STATE_QOS
         )
-        self.node.create_subscription(
-            Float64MultiArray, topics.EFFORT_COMMANDS, self._on_command, COMMAND_QOS
-        )
+        self._command_sub: Optional[Subscription] = None
+        self.watch_commands(True)
         self.node.create_subscription(
             Float64MultiArray,
             topics.CONTROLLER_STATE_RESOLVED,
@@ -101,6 +101,20 @@ class Probe:
         self._message = joint_state_msg(list(joints), np.full(n, 0.2), np.zeros(n))
         self.received = Received()
         self._unpaired: Optional[float] = None
+
+    def watch_commands(self, on: bool) -> None:
+        """Take the commands (or not: a controller's ``~/state`` holds its torques too).
+
+        Every message costs this Python process time; where the probe only watches a closed
+        loop, leaving the commands out halves its load, so that it lags less behind the loop.
+        """
+        if on and self._command_sub is None:
+            self._command_sub = self.node.create_subscription(
+                Float64MultiArray, topics.EFFORT_COMMANDS, self._on_command, COMMAND_QOS
+            )
+        elif not on and self._command_sub is not None:
+            self.node.destroy_subscription(self._command_sub)
+            self._command_sub = None
 
     def close(self) -> None:
         """Destroy the node."""
@@ -125,10 +139,10 @@ class Probe:
 
     def _on_stats(self, msg: Float64MultiArray) -> None:
         try:
-            _t, counts = DRIVER_STATS_LAYOUT.read(msg)
+            t, counts = DRIVER_STATS_LAYOUT.read(msg)
         except ConversionError:
             return
-        self.received.stats.append((time.time(), counts))
+        self.received.stats.append((t, counts))
 
     def answered_since(self, since: float) -> bool:
         """Tell whether a node answered a state stamped at or after ``since`` (wall clock, s).
@@ -244,7 +258,7 @@ def controller_rows(received: Received, start: float, end: float):
 
 def controller_latencies(received: Received, start: float, end: float) -> List[float]:
     """Return each controller command's latency in the window: arrival − the state's stamp, s."""
-    found = controller_rows(received, start, end)
+    found = controller_rows(received, start - 5.0, end + 5.0)
     if found is None:
         return []
     _arrivals, command_arrivals, rows = found
@@ -347,16 +361,21 @@ def closed_loop(
     """Run the controller against ``driver_arm`` (analytic backend), both at ``rate_hz``.
 
     The paper's sine, FT-TDE-OB, the torque that acted read from JointState.effort; the window
-    of ``seconds`` starts 0.5 s after the start blend (0.5 s). The probe only watches.
+    of ``seconds`` starts 0.5 s after the start blend (0.5 s). The probe only watches, and
+    only the controller's ``~/state`` (which holds its torques) and the driver's ``~/stats``:
+    the window is taken on their own clocks (the driver's sample stamps and its counters' time,
+    the wall clock), so that a probe lagging behind the loop does not move it.
 
     Returns:
         ``fresh_command_share``: the driver's ticks in the window that applied a command that
         arrived since the tick before (its ``~/stats``); ``late_ticks`` in the window;
-        ``latency_s``: median, p99, max of the driver's sample stamp → the command's arrival
-        at the probe; ``tracking_rms_rad``: the worst joint's RMS error (``~/state``);
-        ``torque_step_nm``: median over consecutive commands of the largest joint's |Δτ|.
+        ``latency_s``: median, p99, max of the driver's sample stamp → the arrival at the probe
+        of the ``~/state`` the controller sent right after its command; ``tracking_rms_rad``:
+        the worst joint's RMS error; ``torque_step_nm``: median over consecutive samples of the
+        largest joint's |Δτ| (both from ``~/state``).
     """
     tag = f'{rate_hz:g}'
+    probe.watch_commands(False)
     probe.clear()
     since = time.time()
     controller = NodeProcess(
@@ -398,27 +417,33 @@ def closed_loop(
             probe.spin(0.3, nodes=nodes)  # the stats after the window
             received = probe.received
     probe.drain()
-    before = [counts for a, counts in received.stats if a <= start]
-    after = [counts for a, counts in received.stats if a <= end]
-    if not before or len(after) <= len(before):
+    probe.watch_commands(True)
+    # the counters at the window's ends: the last ones of the driver's time <= start (else its
+    # first) and <= end (else its last); a stalled machine may have held some back
+    stats = sorted(received.stats, key=lambda item: item[0])
+    before = [item for item in stats if item[0] <= start] or stats[:1]
+    after = [item for item in stats if item[0] <= end] or stats[-1:]
+    if not stats or after[-1][1]['ticks'] <= before[-1][1]['ticks']:
         raise BenchError(
             f'driver_arm sent too few {topics.DRIVER_STATS_RESOLVED} ({len(received.stats)})'
         )
-    first, last = before[-1], after[-1]
+    (first_t, first), (last_t, last) = before[-1], after[-1]
     ticks = last['ticks'] - first['ticks']
     fresh = last['fresh_command_ticks'] - first['fresh_command_ticks']
-    found = controller_rows(received, start, end)
+    found = controller_rows(received, start - 5.0, end + 5.0)
     if found is None:
         raise BenchError(f'no {topics.CONTROLLER_STATE_RESOLVED} in the closed loop window')
-    _arrivals, command_arrivals, rows = found
-    errors = rows.values['error']
-    torques = np.array([values for _a, values in commands_in(received, start, end)], dtype=float)
+    arrivals, _command_arrivals, rows = found
+    window = (rows.t >= start) & (rows.t <= end)
+    errors = rows.values['error'][window]
+    torques = rows.values['torque'][window]
     steps = np.max(np.abs(np.diff(torques, axis=0)), axis=1) if len(torques) > 1 else []
     return {
         'fresh_command_share': fresh / ticks if ticks else 0.0,
         'ticks': ticks,
+        'counted_s': last_t - first_t,
         'late_ticks': last['late_ticks'] - first['late_ticks'],
-        'latency_s': percentiles((command_arrivals - rows.t).tolist()),
+        'latency_s': percentiles((arrivals - rows.t)[window]),
         'tracking_rms_rad': float(np.max(np.sqrt(np.mean(errors**2, axis=0)))),
         'torque_step_nm': float(np.median(steps)) if len(steps) else None,
     }

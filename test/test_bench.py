@@ -1,0 +1,81 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""`ftde bench --quick --json`: the figures' schema, and a guard against gross slowdowns only.
+
+The bench claims its own ROS domain (as `ftde demo` does) and runs real processes over DDS.
+Every bound is a ratio with generous slack, never an absolute time: the goals themselves are
+benchmarks (docs/benchmarks.md), not tests, and this must hold on a busy 2-core machine.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+
+import pytest
+
+from ftde_control.processes import find_executable
+
+pytestmark = pytest.mark.slow
+
+LAWS = ('ft_tde', 'ft_tde_ob', 'fidc', 'tdc')
+NODE_RATES = ('500', '1000', '2000')
+LOOP_RATES = ('500', '1000')
+
+
+def _number(value) -> bool:
+    return isinstance(value, (int, float)) and math.isfinite(value)
+
+
+@pytest.fixture(scope='module')
+def figures(tmp_path_factory):
+    folder = tmp_path_factory.mktemp('bench')
+    out = folder / 'bench.json'
+    run = subprocess.run(
+        [find_executable('ftde_control', 'ftde'), 'bench', '--quick', '--json', str(out)]
+        + ['--logs', str(folder / 'logs')],
+        env={**os.environ, 'PYTHONUNBUFFERED': '1'},
+        capture_output=True,
+        text=True,
+        timeout=240,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert 'MISSED' in run.stdout or 'met' in run.stdout, run.stdout  # the goals' table
+    return json.loads(out.read_text())
+
+
+def test_the_json_holds_every_figure_of_the_issue(figures):
+    assert figures['quick'] is True
+    assert set(figures['core_step_us']) == set(LAWS)
+    for law in LAWS:
+        assert set(figures['core_step_us'][law]) == {'2', '7'}
+        assert all(_number(v) and v > 0 for v in figures['core_step_us'][law].values())
+    for key in ('node_rate_ratio', 'node_period_p99_error'):
+        assert set(figures[key]) == set(NODE_RATES), key
+        assert all(_number(v) for v in figures[key].values()), figures[key]
+    assert set(figures['fresh_command_share']) == set(LOOP_RATES)
+    for key in ('latency_ratio_to_floor', 'lockstep_realtime_factor', 'recorder_msgs_per_s'):
+        assert _number(figures[key]), (key, figures[key])
+    assert figures['machine']['cores'] >= 1
+    goals = figures['goals']
+    assert len(goals) == 7 and all(isinstance(goal['met'], bool) for goal in goals)
+
+
+def test_no_gross_slowdown(figures):
+    # a law at n = 7 costs a few times its n = 2 step (matrix products), not tens of times
+    for law, sizes in figures['core_step_us'].items():
+        assert sizes['7'] / sizes['2'] < 20.0, (law, sizes)
+    # the controller keeps at least half its rate up to 1 kHz, and sends something at 2 kHz
+    for rate in ('500', '1000'):
+        assert figures['node_rate_ratio'][rate] > 0.5, figures['node_rate_ratio']
+    assert figures['node_rate_ratio']['2000'] > 0.1, figures['node_rate_ratio']
+    # its latency within ten times that of a bare echo node on the same path
+    assert 0.0 < figures['latency_ratio_to_floor'] < 10.0, figures['latency_ms']
+    # the driver stand-in gets a fresh command on most ticks at 500 Hz
+    assert figures['fresh_command_share']['500'] > 0.5, figures['closed_loop']
+    assert 0.0 <= figures['fresh_command_share']['1000'] <= 1.0
+    assert figures['lockstep_realtime_factor'] > 0.1, figures['lockstep']
+    # the recorder keeps up with at least the smallest load (1 topic at 1 kHz)
+    assert figures['recorder_msgs_per_s'] > 500.0, figures['recorder_loads']
