@@ -24,7 +24,9 @@
 # or below the hardware's), position_limits, max_joint_speed, inertia_bar (a
 # full constant M-bar for a coupled arm, checked in closed loop; see docs/real_arm.md) and the
 # gains ft.*, observer.*, tde.* (the paper's, for its arm at 1 kHz). use_measured_effort: true
-# if the hardware's effort state interface reports the applied torque in N m. max_torque_rate
+# if the hardware's effort state interface reports the applied torque in N m. command_delay: one
+# controller_manager period (update_rate 1000: 1 ms): JointGroupEffortController writes a command
+# at its next cycle, and TDE must know it (docs/live_loop.md). max_torque_rate
 # is not set: a rate limit below the law's own sample-to-sample torque change (tens of N m per
 # period when TDE works from the last command) made the hold diverge (docs/real_arm.md).
 # The comments come from the schema (docs/parameters.md); after editing a value, regenerate with
@@ -75,6 +77,13 @@ controller:
     # TDE uses JointState.effort as the torque that acted (if the driver reports the applied effort
     # in N m), instead of the last command (bool)
     use_measured_effort: false
+    # s from a joint state's stamp until the torque that answers it acts on the arm, for TDE to take
+    # the torque that did act (docs/live_loop.md: FT-TDE and TDC diverge from a delay of about 0.7
+    # period without it, or without use_measured_effort); a ros2_control arm, the controller outside
+    # the controller_manager: one controller_manager period (the command is written at its next
+    # cycle); do not pad it (1.5 times the true delay diverges); not set, at once (lockstep, a
+    # simulation) (double, >= 0.0)
+    command_delay: 0.001
     # M-bar of TDE, kg m^2: n values, a diagonal, or n*n, row-major; not set, the paper's two-link
     # M-bar (other joint counts must give one); fidc does not read it (double_array, len(joints) or
     # len(joints)^2 values)

@@ -62,6 +62,7 @@ _COMMON = (
     'effort_limits',
     'feedback_timeout',
     'use_measured_effort',
+    'command_delay',
     'nominal_model',
 )
 _FT = ('xi', 'l0', 'l1', 'l2', 'gamma', 'lambda1', 'lambda2', 'zeta', 'delta')
@@ -132,10 +133,15 @@ class ControllerConfig:
     reference: Any  # a reference object, or None for 'topic'
     #: the rigid-body model of ``nominal_model`` (``None``: not set)
     nominal_model: Optional[Any] = None
+    #: s from a sample's stamp until its torque acts on the arm (``None``: at once, lockstep)
+    command_delay: Optional[float] = None
 
     def make_controller(self) -> Controller:
-        """Build a fresh law with these parameters."""
-        return make_controller(self.law, len(self.joints), **self.law_kwargs)
+        """Build a fresh law with these parameters (and its ``command_delay``, if set)."""
+        controller = make_controller(self.law, len(self.joints), **self.law_kwargs)
+        if self.command_delay is not None:
+            controller.set_command_delay(self.command_delay)
+        return controller
 
 
 def _per_joint(values, n: int) -> np.ndarray:
@@ -264,6 +270,7 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
         reference_type,
         reference,
         model,
+        v.get('command_delay'),
     )
     try:
         config.make_controller()  # surfaces every validation error of the library now

@@ -839,10 +839,14 @@ class ControllerRuntime:
             controller.reset(sample.stamp, sample.q, law.initial_velocity)
             law.started = True
             applied = None
-        elif applied is None and (
-            law.last_output is None or not np.array_equal(law.last_output, self._last_sent)
+        elif (
+            applied is None
+            and self.config.command_delay is None
+            and (law.last_output is None or not np.array_equal(law.last_output, self._last_sent))
         ):
-            applied = self._last_sent  # what acted is not what this law returned
+            # what acted is not what this law returned (with a command_delay, the law was told
+            # what was sent, and when it acts: set_command_delay in _command)
+            applied = self._last_sent
         q_ref, dq_ref, ddq_ref = references
         torque = controller.step(
             sample.stamp,
@@ -884,6 +888,11 @@ class ControllerRuntime:
         if not np.all(np.isfinite(torque)):
             return None
         self._last_sent = torque
+        delay = self.config.command_delay
+        if delay is not None:  # TDE's torque that acted: this one, from stamp + delay on
+            self._law.controller.set_command_delay(delay, sent_torque=torque)
+            if self._fading is not None:
+                self._fading[0].controller.set_command_delay(delay, sent_torque=torque)
         if self._effort_monitor is not None:
             self._effort_monitor.sent(torque, now)
         self._last_stamp, self._last_tau = t, tau

@@ -596,3 +596,42 @@ def test_without_the_check_such_commands_wind_up_to_the_limits():
     at_limit = np.abs(torques(outputs)).max(axis=1) >= 300.0
     assert at_limit[-1000:].all()  # for ever at the limit, "OK tracking"
     assert runtime.status()[:2] == (OK, 'tracking')
+
+
+class LateArm(Arm):
+    """The test arm with inertia 1 kg m^2 (M-bar 1.5: (A5) holds in lockstep), commanded late.
+
+    The torque that answers a sample acts from the next sample on, one period late: a driver
+    that writes each command at its next cycle (ros2_control's read, update, write).
+    """
+
+    def step(self):
+        ddq = self.torque / 1.0 - np.array([3.0, 1.0])
+        self.dq = self.dq + DT * ddq
+        self.q = self.q + DT * self.dq
+        self.t += DT
+
+
+def run_late(runtime, steps):
+    arm, now, answers, outputs = LateArm(), 0.0, [np.zeros(2), np.zeros(2)], []
+    for _ in range(steps):
+        arm.torque = answers[-2]  # the answer to the sample before the last
+        arm.step()
+        now += DT
+        out = runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now)
+        out += runtime.on_tick(now)
+        answers.append(out[-1].torque if out else answers[-1])
+        outputs += out
+    errors = np.array([o.state['error'] for o in outputs if o.state is not None])
+    return outputs, float(np.sqrt(np.mean(errors[-1000:] ** 2)))
+
+
+@pytest.mark.parametrize('law', ['tdc', 'ft_tde'])
+def test_command_delay_gives_tde_the_torque_that_acted_on_a_late_arm(law):
+    """docs/live_loop.md: without it FT-TDE and TDC diverge on commands one period late."""
+    sine = {'reference.type': 'sine', 'reference.amplitude': [0.3, 0.3]}
+    told, rms_told = run_late(make(law=law, command_delay=DT, **sine), 3000)
+    untold, rms_untold = run_late(make(law=law, **sine), 3000)
+    assert not any(o.stop for o in told) and rms_told < 1e-3, rms_told
+    assert np.abs(torques(told)).max() < 50.0
+    assert rms_untold > 10 * rms_told and np.abs(torques(untold)).max() == 300.0

@@ -160,6 +160,17 @@ controller:
     description: >-
       TDE uses JointState.effort as the torque that acted (if the driver reports the applied
       effort in N m), instead of the last command
+  command_delay:
+    type: double
+    description: >-
+      s from a joint state's stamp until the torque that answers it acts on the arm, for TDE to
+      take the torque that did act (docs/live_loop.md: FT-TDE and TDC diverge from a delay of
+      about 0.7 period without it, or without use_measured_effort); a ros2_control arm, the
+      controller outside the controller_manager: one controller_manager period (the command
+      is written at its next cycle); do not pad it (1.5 times the true delay diverges); not
+      set, at once (lockstep, a simulation)
+    validation:
+      gt_eq: [0.0]
   inertia_bar:
     type: double_array
     description: >-

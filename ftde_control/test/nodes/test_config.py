@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The controller node's configuration, without ROS: defaults, files in config/, errors."""
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -96,6 +97,8 @@ def test_paper_file_states_the_defaults():
         ({'no_such': 1}, 'unknown parameter'),
         ({'ft.lambda1': 2.0}, 'lambda1'),  # the library's theorem condition, min(l0) >= 2
         ({'law': 'fidc', 'joints': ['a', 'b', 'c']}, 'two-link'),
+        ({'command_delay': -0.001}, 'command_delay'),
+        ({'command_delay': math.inf}, 'command delay must be finite'),
     ],
 )
 def test_invalid_values_are_named(values, words):
