@@ -207,9 +207,17 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             gap = after_kill[first_zero][0] - last_answer
             assert gap <= FEEDBACK_TIMEOUT_S + 1.0 / ARM_RATE_HZ + SCHEDULING_SLACK_S, (phase, gap)
             held = after_kill[-1][0] - after_kill[first_zero][0]
-            # stop_hold_time 0.3 s, as the watcher saw its first and last zero
-            assert 0.2 <= held <= 0.3 + SCHEDULING_SLACK_S, (phase, held)
-            print(f'{phase}: zero {gap * 1e3:.1f} ms after the last torque, held {held:.3f} s')
+            zeros = len(after_kill) - first_zero
+            # stop_hold_time 0.3 s, as the watcher saw its first and last zero; beside two CPU
+            # hogs the watcher (this process) once received the first zeros 0.15 s late, so
+            # the hold is also judged by its repetitions: at every tick, at least at every
+            # 10 ms watchdog tick (30 in 0.3 s)
+            assert 0.1 <= held <= 0.3 + SCHEDULING_SLACK_S, (phase, held)
+            assert zeros >= 30, (phase, zeros)
+            print(
+                f'{phase}: zero {gap * 1e3:.1f} ms after the last torque, held {held:.3f} s '
+                f'({zeros} zeros)'
+            )
             silent_from = time.monotonic()
             watcher.spin(0.3)
             assert not watcher.commands_since(silent_from), 'commands after the hold time'
@@ -229,22 +237,14 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
         # 7.8e5 N m). Each phase's peak over its 2 s depends on where on the sine they fall
         # (the reference clock runs on through the stop): 429 to 1215 N m beside two CPU hogs,
         # so only the start windows are compared; and no torque may reach the limit
-        resumed_well = (
-            restart['start'] <= 1.5 * first['start'] + 50.0
-            and restart['peak'] < EFFORT_LIMIT
-            and worst[1] < 0.05
-        )
-        if not resumed_well:
-            # A KNOWN DEFECT, issue 9 left open: in about 1 run in 5, also on an idle machine,
-            # the restarted arm does not track (equal errors on both joints, of the reference
-            # alone) while the controller's torque winds up to the limit within 0.1 s: as if
-            # the new arm_sim never got the commands. The checks above (zero torque in time,
-            # held, then silence; a clean exit) hold in every run.
-            pytest.xfail(
-                f'the restarted arm did not track: peak {restart["peak"]:.0f} N m, '
-                f'{restart["start"]:.0f} in the first {START_WINDOW_S:g} s, '
-                f'error {worst[1]:.3f} rad'
-            )
+        # (the start's blend asks more where the sine it blends into moves faster: 245 to
+        # 585 N m were seen; a spike or a wind-up reaches the 1500 N m limit)
+        assert restart['start'] <= 2.5 * first['start'] + 100.0, (first, restart)
+        assert restart['peak'] < EFFORT_LIMIT, (first, restart)
+        # a restarted arm tracks as the first did. It did not, in 1 restart in 8 (error 1.2 rad
+        # and the torque at the limits), while the arm's command reader and the controller's
+        # joint-state reader were RELIABLE: they were repaired old samples (ftde_msgs_py.qos)
+        assert worst[1] < 0.05, ('tracking 2 s after the restart', worst)
     finally:
         if arm is not None:
             arm.stop(signal.SIGKILL)
