@@ -15,18 +15,19 @@ Every joint state is judged when it arrives: read by name (:class:`JointStateRea
 or duplicated joints, wrong lengths, non-finite values), then :class:`SampleGate` (stamps zero,
 repeated, backwards or in the future, position jumps beyond ``max_joint_speed``) and
 ``position_limits``. A refused sample is counted per reason (:meth:`ControllerRuntime.status`)
-and never reaches the estimators. A commanding controller stops safely on a refused sample,
-on ``feedback_timeout`` without an accepted one (measured on the steady clock the caller
-passes, so that it fires when a simulation's clock stops too), on any error of the law, on
-a non-finite torque, or when the arm's reported effort (``use_measured_effort``) matches none
-of the torques sent for ``effort_mismatch_timeout`` (the commands do not reach the arm:
-:class:`~ftde_control.core.supervision.AppliedEffortMonitor`): it sends zero torque at once and repeats it at every tick for
-``stop_hold_time``, reports ERROR once (with the reason), forgets the old samples
-(``SampleGate.reset``), and resumes only after the hold, from a fresh accepted sample, with a
-new law (observer and TDE reset at that sample) and the reference blended from the measured
-pose over ``start_blend_time`` (:class:`~ftde_control.core.supervision.BlendedReference`): no
-torque step on resume. Deactivation sends zero torque too (as ros2_control's
-JointGroupEffortController writes zero when it is deactivated) and holds it the same way.
+and never reaches the estimators. A commanding controller stops safely on a refused sample, on
+``feedback_timeout`` without an accepted one (measured on the steady clock the caller passes,
+so that it fires when a simulation's clock stops too), on any error of the law, on a non-finite
+torque, or when the arm's reported effort (``use_measured_effort``) matches none of the torques
+sent for ``effort_mismatch_timeout`` (the commands do not reach the arm:
+:class:`~ftde_control.core.supervision.AppliedEffortMonitor`): it sends zero torque at once and
+repeats it at every tick for ``stop_hold_time``, reports ERROR once (with the reason), forgets
+the old samples (``SampleGate.reset``), and resumes only after the hold, from a fresh accepted
+sample, with a new law (observer and TDE reset at that sample) and the reference blended from
+the measured pose over ``start_blend_time``
+(:class:`~ftde_control.core.supervision.BlendedReference`): no torque step on resume.
+Deactivation sends zero torque too (as ros2_control's JointGroupEffortController writes zero
+when it is deactivated) and holds it the same way.
 
 The reference clock is the samples' stamps, from the first sample after activation: a resume
 continues it (the sine is where it would have been), and a clock that jumped back (a bag that
