@@ -91,18 +91,28 @@ class LabelledLayout:
         Raises:
             ConversionError: a field missing or unknown, or values not one per joint.
         """
-        if set(values) != set(self.fields):
+        return labelled_array_msg(self.labels(joints), self.data(joints, t, values))
+
+    def data(self, joints: Sequence[str], t: float, values: Mapping[str, np.ndarray]) -> np.ndarray:
+        """Return the values of :meth:`message`, shape (1 + fields·n,), in its label order.
+
+        To refill a message already made for ``joints`` (its layout is the same), as a node
+        publishing at the control rate does: ``msg.data = layout.data(...).tolist()``.
+
+        Raises:
+            ConversionError: a field missing or unknown, or values not one per joint.
+        """
+        if values.keys() != set(self.fields):
             raise ConversionError(
                 f'values for fields {sorted(values)}, the layout has {list(self.fields)}'
             )
-        joints = tuple(joints)
         parts = [np.asarray(values[field], dtype=float) for field in self.fields]
         for field, part in zip(self.fields, parts):
             if part.shape != (len(joints),):
                 raise ConversionError(
                     f'{field} has shape {part.shape}, expected one value per joint {list(joints)}'
                 )
-        return labelled_array_msg(self.labels(joints), np.concatenate([[t], *parts]))
+        return np.concatenate([[t], *parts])
 
     def joints_of(self, labels: Sequence[str]) -> Tuple[str, ...]:
         """Return the joints of a message's labels, in their order.

@@ -43,6 +43,7 @@ import sys
 import time
 from typing import List, Optional, Sequence
 
+import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
@@ -114,6 +115,8 @@ class ControllerNode(LifecycleNode):
         # a driver's QoS may differ from ours: qos_overrides.<topic>.<publisher|subscription>.*
         # parameters (reliability, depth, ...) adapt the feedback and command endpoints
         overridable = QoSOverridingOptions.with_default_policies()
+        self._command_msg: Float64MultiArray = torque_msg(np.zeros(len(self.config.joints)))
+        self._state_msg: Optional[Float64MultiArray] = None
         # plain publishers, not lifecycle ones: the zero torque of a stop goes out in any state
         self._command_pub: Publisher = self.create_publisher(
             Float64MultiArray,
@@ -290,11 +293,20 @@ class ControllerNode(LifecycleNode):
     def _emit(self, outputs: Sequence[Output]) -> None:
         runtime = self.runtime
         for output in outputs:
-            self._command_pub.publish(torque_msg(output.torque))
+            # one message of each kind, refilled (its layout never changes: joints are
+            # read-only), publishing the command first: the arm waits for it
+            command = self._command_msg
+            command.data = output.torque.tolist()
+            self._command_pub.publish(command)
             if output.state is not None:
-                self._state_pub.publish(
-                    CONTROLLER_STATE_LAYOUT.message(self.config.joints, output.stamp, output.state)
-                )
+                joints = self.config.joints
+                data = CONTROLLER_STATE_LAYOUT.data(joints, output.stamp, output.state).tolist()
+                if self._state_msg is None:
+                    self._state_msg = CONTROLLER_STATE_LAYOUT.message(
+                        joints, output.stamp, output.state
+                    )
+                self._state_msg.data = data
+                self._state_pub.publish(self._state_msg)
         if runtime is None:
             return
         log = self.get_logger()
