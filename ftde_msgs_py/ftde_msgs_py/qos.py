@@ -34,19 +34,15 @@ simulator's KEEP_ALL history bounds at 5000: the controller loses nothing either
 Readers: the recorder's (:data:`RECORDER_QOS`) is KEEP_ALL, so that a recorder whose Python
 thread falls behind its DDS threads acknowledges nothing it has not queued, and the writer
 keeps the rest. The controller needs only the newest joint state, and an arm on its own clock
-only the newest command (:data:`FEEDBACK_QOS`): BEST_EFFORT, depth 1. Such a reader never
-holds a writer back, a flood leaves no backlog behind it, and, above all, it is never sent
-old samples. A RELIABLE depth-1 reader was, measured: it asks the writer for every sample it
-missed, and a writer that keeps :data:`REPAIR_DEPTH` samples (for a recorder) sends them,
-seconds old, ahead of the new ones. After an arm_sim was SIGKILLed and restarted under a
-live controller, the restarted arm then, in about 1 restart in 8, never tracked: its
-commands arrived late or not at all while the controller's torque rose to its limits; and
-the controller's joint states arrived with their age spread over 300 ms. With BEST_EFFORT
-readers, 12 restarts in 12 tracked within 1 s (and the ages spread over < 5 ms). In lockstep
-a joint state lost on the way (BEST_EFFORT does not repair) costs no step: the simulator,
-waiting for its command, sends its state again after ``command_timeout``. A lockstep arm
-takes every command (one per step: :data:`COMMAND_QOS`). rclpy's time source subscribes
-/clock BEST_EFFORT, depth 1, too.
+only the newest command (:data:`FEEDBACK_QOS`, depth 1): a KEEP_LAST reader acknowledges what
+it overwrites, so it never holds a writer back, and a flood leaves no backlog of stale
+messages behind it. (BEST_EFFORT was tried for both, to keep a RELIABLE reader from being
+repaired old samples: a restarted arm_sim then tracked in 12 restarts of 12, where 1 in 8 had
+not; but under a 20 kHz flood the BEST_EFFORT reader's process grew by 2 MB/s, the
+controller's under a BEST_EFFORT flood, arm_sim's under a RELIABLE one, against < 1 MB in 30 s
+with RELIABLE readers. An open defect: see the README's Safety section.) A lockstep arm takes
+every command (one per step: :data:`COMMAND_QOS`). rclpy's time source subscribes /clock
+BEST_EFFORT, depth 1, which a RELIABLE writer serves and which acknowledges nothing either.
 """
 
 from typing import Any, Callable
@@ -84,14 +80,8 @@ CLOCK_QOS = _keep_all()
 COMMAND_QOS = _keep_last(REPAIR_DEPTH)
 #: ~/state of the controller: never waits, keeps REPAIR_DEPTH samples
 CONTROLLER_STATE_QOS = _keep_last(REPAIR_DEPTH)
-#: the controller's /joint_states and a realtime arm's commands: only the newest matters, and
-#: nothing old may be repaired into them (BEST_EFFORT; see above)
-FEEDBACK_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=1,
-    reliability=ReliabilityPolicy.BEST_EFFORT,
-    durability=DurabilityPolicy.VOLATILE,
-)
+#: the controller's /joint_states and a realtime arm's commands: only the newest matters
+FEEDBACK_QOS = _keep_last(1)
 #: /joint_states, /clock and ground truth of an arm on its own clock: never waits
 LIVE_STATE_QOS = _keep_last(REPAIR_DEPTH)
 #: what the recorder subscribes with: acknowledges only what it has queued
