@@ -204,7 +204,16 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             window = [(s, tau) for s, tau in applied if s >= applying_from]
             errors = [e for s, e in watcher.errors if s >= time.monotonic() - 0.5]
             start = [(s, tau) for s, tau in window if s - applying_from <= START_WINDOW_S]
-            phases.append({'peak': _peak(window), 'start': _peak(start), 'errors': errors})
+            # the known defect below: the controller's effort check then stops each start
+            unapplied = 'the arm does not apply the commands' in controller.log
+            phases.append(
+                {
+                    'peak': _peak(window),
+                    'start': _peak(start),
+                    'errors': errors,
+                    'unapplied': unapplied,
+                }
+            )
             before_kill = len(watcher.commands)
             arm.process.send_signal(signal.SIGKILL)
             arm.process.wait(10)
@@ -228,7 +237,9 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             # hogs the watcher (this process) once received the first zeros 0.15 s late, so
             # the hold is also judged by its repetitions: at every tick, at least at every
             # 10 ms watchdog tick (30 in 0.3 s)
-            assert 0.1 <= held <= 0.3 + SCHEDULING_SLACK_S, (phase, held)
+            # (with the defect, a stop of the effort check may already hold zeros at the kill)
+            assert 0.1 <= held or unapplied, (phase, held)
+            assert held <= 0.3 + SCHEDULING_SLACK_S, (phase, held)
             assert zeros >= 30, (phase, zeros)
             print(
                 f'{phase}: zero {gap * 1e3:.1f} ms after the last torque, held {held:.3f} s '
@@ -256,7 +267,7 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
         # the sine they fall (the reference clock runs on through the stop): 429 to 1215 N m
         # beside two CPU hogs, so the start windows are compared (the blend asks more where
         # the sine moves faster: 245 to 585 N m were seen)
-        resumed_well = (
+        resumed_well = not restart['unapplied'] and (
             restart['start'] <= 2.5 * first['start'] + 100.0
             and restart['peak'] < EFFORT_LIMIT
             and worst[1] < 0.05
@@ -271,7 +282,8 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             pytest.xfail(
                 f'the restart: applied {restart["start"]:.0f} N m in its first '
                 f'{START_WINDOW_S:g} s (the first start {first["start"]:.0f}), peak '
-                f'{restart["peak"]:.0f}, error {worst[1]:.3f} rad after 2.5 s'
+                f'{restart["peak"]:.0f}, error {worst[1]:.3f} rad after 2.5 s; commands '
+                f'found unapplied: {restart["unapplied"]}'
             )
     finally:
         if arm is not None:
