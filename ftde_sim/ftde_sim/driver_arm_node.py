@@ -45,7 +45,7 @@ from __future__ import annotations
 import math
 import sys
 import time
-from typing import Dict, List, Optional, Sequence
+from typing import Dict, List, Optional
 
 import numpy as np
 import rclpy
@@ -58,7 +58,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.models.two_link import TABLE1_ACTUAL
-from ftde_control.nodes import init_with_stop_signals
+from ftde_control.nodes import init_with_stop_signals, wants_help
 from ftde_control.nodes.parameters import DeclaredParameters
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import joint_state_msg
@@ -235,16 +235,9 @@ class DriverArmNode(Node):
             close()
 
 
-def _wants_help(argv: Sequence[str]) -> bool:
-    own = list(argv[1:])
-    if '--ros-args' in own:
-        own = own[: own.index('--ros-args')]
-    return '-h' in own or '--help' in own
-
-
 def main(args=None) -> int:
     """Run the driver stand-in until SIGINT/SIGTERM; returns the exit code."""
-    if _wants_help(sys.argv if args is None else args):
+    if wants_help(sys.argv if args is None else args):
         print(USAGE, end='')
         return 0
     stopped = init_with_stop_signals(args)  # the loop ends on a signal, then the counters go

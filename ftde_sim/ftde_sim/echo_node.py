@@ -16,7 +16,7 @@ checks: what the controller's latency exceeds this by is the controller's own.
 from __future__ import annotations
 
 import sys
-from typing import Optional, Sequence
+from typing import Optional
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -25,7 +25,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
-from ftde_control.nodes import init_with_stop_signals
+from ftde_control.nodes import init_with_stop_signals, wants_help
 from ftde_msgs_py import topics
 from ftde_msgs_py.qos import COMMAND_QOS, FEEDBACK_QOS
 
@@ -60,16 +60,9 @@ class EchoNode(Node):
         self.answered += 1
 
 
-def _wants_help(argv: Sequence[str]) -> bool:
-    own = list(argv[1:])
-    if '--ros-args' in own:
-        own = own[: own.index('--ros-args')]
-    return '-h' in own or '--help' in own
-
-
 def main(args=None) -> int:
     """Run the echo node until SIGINT/SIGTERM; returns the exit code."""
-    if _wants_help(sys.argv if args is None else args):
+    if wants_help(sys.argv if args is None else args):
         print(USAGE, end='')
         return 0
     stopped = init_with_stop_signals(args)

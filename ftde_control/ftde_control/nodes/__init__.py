@@ -3,7 +3,7 @@
 """The ROS 2 nodes of ftde_control: thin glue over ``ftde_control.core`` and ``ftde_msgs_py``."""
 
 import signal
-from typing import Callable, List
+from typing import Callable, List, Sequence
 
 import rclpy
 
@@ -19,3 +19,11 @@ def init_with_stop_signals(args=None) -> Callable[[], bool]:
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, lambda number, _frame: signalled.append(number))
     return lambda: bool(signalled)
+
+
+def wants_help(argv: Sequence[str]) -> bool:
+    """Whether a node's own arguments (those before ``--ros-args``) ask for its usage."""
+    own = list(argv[1:])
+    if '--ros-args' in own:
+        own = own[: own.index('--ros-args')]
+    return '-h' in own or '--help' in own

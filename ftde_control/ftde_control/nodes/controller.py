@@ -71,7 +71,7 @@ from ftde_msgs_py.qos import (
 from ..config import ControllerConfig, build_config, controller_schema
 from ..core.errors import FtdeError
 from ..runtime import ControllerRuntime, Output, Supervision, start_checks, supervision_from
-from . import init_with_stop_signals
+from . import init_with_stop_signals, wants_help
 from .parameters import DeclaredParameters
 
 #: s between the steady-clock watchdog's checks (feedback loss, a stop's repeated zeros)
@@ -341,16 +341,9 @@ class ControllerNode(LifecycleNode):
         self._diagnostics_pub.publish(array)
 
 
-def _wants_help(argv: Sequence[str]) -> bool:
-    own = list(argv[1:])
-    if '--ros-args' in own:
-        own = own[: own.index('--ros-args')]
-    return '-h' in own or '--help' in own
-
-
 def main(args=None) -> int:
     """Run the controller node until SIGINT/SIGTERM; returns the exit code (2: bad parameters)."""
-    if _wants_help(sys.argv if args is None else args):
+    if wants_help(sys.argv if args is None else args):
         print(USAGE, end='')
         return 0
     stopped = init_with_stop_signals(args)  # the node sends its zero torque before it goes
