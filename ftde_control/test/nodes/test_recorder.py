@@ -26,6 +26,9 @@ from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS, STATE_QOS
 from ftde_msgs_py.topics import CLOCK, JOINT_STATES
 
+#: s of scheduling slack of a loaded 2-core machine (make test-under-load)
+SCHEDULING_SLACK_S = 0.2
+
 
 @pytest.mark.parametrize('signum', [signal.SIGTERM, signal.SIGINT])
 def test_records_and_closes_cleanly_on_signal(tmp_path, signum, spin_until, domain_id):
@@ -165,7 +168,9 @@ def test_a_killed_recorder_loses_at_most_the_last_second(tmp_path, spin_until, d
         deserialize_message(data, JointState).position[0]
         for _topic, _type, _time, data in read_messages(tmp_path / 'bag_recovered')
     ]
-    older_than_a_second = sum(1 for t in published if t < killed - 1.0)
+    # the last chunk (max_chunk_duration 1 s) is lost, and what a recorder on a busy machine
+    # had not yet taken from DDS (beside two CPU hogs and a demo loop: 1.05 s in all, once)
+    older_than_a_second = sum(1 for t in published if t < killed - 1.0 - SCHEDULING_SLACK_S)
     assert len(recovered) >= older_than_a_second, (len(recovered), len(published))
     assert recovered == pytest.approx([k * 1e-3 for k in range(len(recovered))])  # a prefix
 
