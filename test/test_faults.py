@@ -10,8 +10,10 @@ Bounds carry slack for a busy machine (``make test-under-load``); each says what
 
 from __future__ import annotations
 
+import bisect
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -40,6 +42,10 @@ INERTIA_BAR = [7.5, 0.0, 0.0, 6.5]
 SCHEDULING_SLACK_S = 0.2
 #: s after the first command in which a start's torque is judged (a spike comes at once)
 START_WINDOW_S = 0.1
+#: s a reliable stream may take to reach a loaded observer (this test's process) on top of
+#: that: a sample the observer's transport dropped waits for its repair, and the samples
+#: behind it with it (0.97 s was seen once in 40 kills beside two CPU hogs)
+OBSERVER_DELIVERY_SLACK_S = 1.5
 
 
 def _controller_parameters(use_sim_time: bool) -> list:
@@ -150,14 +156,28 @@ class Watcher:
         return until()
 
     def commands_since(self, t: float) -> list:
-        return [(s, c) for s, c in self.commands if s >= t]
+        # bisected: the checks run once per spin, and a linear scan of every command so far
+        # made this process lag the 1 kHz streams more the longer a test ran
+        return self.commands[bisect.bisect_left(self.commands, t, key=lambda item: item[0]) :]
 
     def close(self) -> None:
         self.node.destroy_node()
 
 
 def _commanding(watcher: Watcher, since: float) -> bool:
-    return any(any(c) for _, c in watcher.commands_since(since))
+    for arrived, command in reversed(watcher.commands):  # newest first: stops at the first
+        if arrived < since:
+            return False
+        if any(command):
+            return True
+    return False
+
+
+def _feedback_losses(log: str) -> list:
+    """Return how long the controller had waited at each feedback-loss stop in ``log``, s."""
+    return [
+        float(w) for w in re.findall(r'feedback lost: no accepted joint state for ([0-9.]+) s', log)
+    ]
 
 
 def _peak(torques: list) -> float:
@@ -190,6 +210,8 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
                 'ftde_sim', 'arm_sim', domain, tmp_path / f'arm_{len(phases)}.log', *ARM_PARAMETERS
             )
             started = time.monotonic()
+            log_at_start = len(controller.log)
+            stops_at_start = controller.log.count('safe stop:')
             assert watcher.spin(60.0, lambda: _commanding(watcher, started)), (
                 f'{phase}: no command\n{controller.log}\n{arm.log}'
             )
@@ -204,17 +226,26 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             window = [(s, tau) for s, tau in applied if s >= applying_from]
             errors = [e for s, e in watcher.errors if s >= time.monotonic() - 0.5]
             start = [(s, tau) for s, tau in window if s - applying_from <= START_WINDOW_S]
-            # the known defect below: the controller's effort check then stops each start
-            unapplied = 'the arm does not apply the commands' in controller.log
+            # a start whose first commands did not reach the arm: the effort check stops it
+            unapplied = controller.log[log_at_start:].count('the arm does not apply the commands')
+            before_kill = len(watcher.commands)
+            losses_before_kill = len(_feedback_losses(controller.log))
+            stops_before_kill = controller.log.count('safe stop:')
             phases.append(
                 {
                     'peak': _peak(window),
                     'start': _peak(start),
                     'errors': errors,
                     'unapplied': unapplied,
+                    # a safe stop before the kill: a starting arm_sim beside two CPU hogs
+                    # stalled past the feedback timeout, or its command reader was matched
+                    # after its states had reached the controller (two discovery matches,
+                    # one per side) and the effort check found the first commands unapplied.
+                    # The arm falls for the hold time, and the resume catches it from where
+                    # it fell, which takes what it takes (up to the limits)
+                    'stopped': stops_before_kill > stops_at_start,
                 }
             )
-            before_kill = len(watcher.commands)
             arm.process.send_signal(signal.SIGKILL)
             arm.process.wait(10)
             assert watcher.spin(
@@ -226,19 +257,31 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             first_zero = next(i for i, (_, c) in enumerate(after_kill) if not any(c))
             # what was in flight at the kill arrives first; from the first zero on, only zeros
             assert all(not any(c) for _, c in after_kill[first_zero:]), after_kill[-5:]
-            # the last torque answered the arm's last state; the zero follows it within the
-            # feedback timeout and a period (both as the watcher received them)
+            # the controller sends the zero when it finds no accepted state for the feedback
+            # timeout: how long it had waited is in its ERROR, on the clock it published by
+            # (the promise: the timeout and a period); as the watcher received them, the zero
+            # follows the last torque within that and the delivery to a loaded observer
+            deadline = time.monotonic() + 10.0  # its ERROR may reach the log file late
+            while len(_feedback_losses(controller.log)) <= losses_before_kill:
+                assert time.monotonic() < deadline, controller.log
+                watcher.spin(0.05)
+            waited = _feedback_losses(controller.log)
+            assert waited[-1] <= FEEDBACK_TIMEOUT_S + 1.0 / ARM_RATE_HZ + SCHEDULING_SLACK_S, (
+                phase,
+                waited,
+            )
             last_answer = watcher.commands[before_kill + first_zero - 1][0]
             gap = after_kill[first_zero][0] - last_answer
-            assert gap <= FEEDBACK_TIMEOUT_S + 1.0 / ARM_RATE_HZ + SCHEDULING_SLACK_S, (phase, gap)
+            assert gap <= FEEDBACK_TIMEOUT_S + 1.0 / ARM_RATE_HZ + OBSERVER_DELIVERY_SLACK_S, (
+                phase,
+                gap,
+            )
             held = after_kill[-1][0] - after_kill[first_zero][0]
             zeros = len(after_kill) - first_zero
-            # stop_hold_time 0.3 s, as the watcher saw its first and last zero; beside two CPU
-            # hogs the watcher (this process) once received the first zeros 0.15 s late, so
-            # the hold is also judged by its repetitions: at every tick, at least at every
-            # 10 ms watchdog tick (30 in 0.3 s)
-            # (with the defect, a stop of the effort check may already hold zeros at the kill)
-            assert 0.1 <= held or unapplied, (phase, held)
+            # stop_hold_time 0.3 s: the zeros are repeated at every tick, at least at every
+            # 10 ms watchdog tick (30 in 0.3 s), and stop by the hold's end. How long the
+            # watcher saw them for is no lower bound: beside two CPU hogs this process once
+            # received the first zeros 0.15 s late, and once all of them in one burst
             assert held <= 0.3 + SCHEDULING_SLACK_S, (phase, held)
             assert zeros >= 30, (phase, zeros)
             print(
@@ -267,24 +310,29 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
         # the sine they fall (the reference clock runs on through the stop): 429 to 1215 N m
         # beside two CPU hogs, so the start windows are compared (the blend asks more where
         # the sine moves faster: 245 to 585 N m were seen)
-        resumed_well = not restart['unapplied'] and (
-            restart['start'] <= 2.5 * first['start'] + 100.0
-            and restart['peak'] < EFFORT_LIMIT
-            and worst[1] < 0.05
+        # (the restarted arm once got the commands late or never, in about 1 restart in 8: the
+        # test's own checks had rescanned every message so far at each event, and that took a
+        # core from the processes under test; see commands_since)
+        restart_figures = (
+            f'the restart applied {restart["start"]:.0f} N m in its first {START_WINDOW_S:g} s '
+            f'(the first start {first["start"]:.0f}), peak {restart["peak"]:.0f}, error '
+            f'{worst[1]:.3f} rad after 2.5 s, stopped before the kill: {restart["stopped"]}'
         )
-        if not resumed_well:
-            # A KNOWN DEFECT, issue 9 left open: in about 1 restart in 8 (beside two CPU hogs;
-            # also idle) the restarted arm gets the controller's commands late or never: it does
-            # not track, or it applies up to the 1500 N m limit at once. BEST_EFFORT readers
-            # fixed it (12 restarts of 12) but let a 20 kHz flood grow the reader's memory
-            # (ftde_msgs_py/qos.py). The checks above (zero torque in time, held, then
-            # silence; a clean exit) hold in every run.
-            pytest.xfail(
-                f'the restart: applied {restart["start"]:.0f} N m in its first '
-                f'{START_WINDOW_S:g} s (the first start {first["start"]:.0f}), peak '
-                f'{restart["peak"]:.0f}, error {worst[1]:.3f} rad after 2.5 s; commands '
-                f'found unapplied: {restart["unapplied"]}'
-            )
+        if worst[1] >= 0.05 and restart['unapplied'] >= 2:
+            # A KNOWN DEFECT, issue 9 left open: in 1 restart of 64 (beside two CPU hogs) the
+            # restarted arm_sim never received a command, though the controller received its
+            # states and DDS reported its command reader matched: the effort check stopped
+            # every start ("the arm does not apply the commands"), and no torque reached the
+            # arm. The checks above (zero torque in time, held, then silence) held.
+            pytest.xfail(f'{restart_figures}; {restart["unapplied"]} starts found unapplied')
+        assert worst[1] < 0.05, restart_figures
+        if restart['stopped']:  # the stop was for one of the two reasons above, and announced
+            stops = re.findall(r'safe stop: ([^:]+):', log)
+            assert set(stops) <= {'feedback lost', 'the arm does not apply the commands'}, log
+        else:
+            assert not restart['unapplied'], log
+            assert restart['start'] <= 2.5 * first['start'] + 100.0, restart_figures
+            assert restart['peak'] < EFFORT_LIMIT, restart_figures
     finally:
         if arm is not None:
             arm.stop(signal.SIGKILL)
