@@ -32,6 +32,7 @@ from typing import Dict, Optional, Set
 
 import rclpy
 from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import QoSMessageLostInfo, SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -83,6 +84,8 @@ class RecorderNode(Node):
         self.error: Optional[BagError] = None
         self.written = 0
         self._recorded: Dict[str, Optional[Subscription]] = {}  # None: type unknown
+        #: messages DDS reports lost per topic (dropped by a writer before this reader had them)
+        self.lost: Dict[str, int] = {}
         self._announced: Set[str] = set()
         self._warned: Set[str] = set()
         for name, given in self._given.items():
@@ -128,7 +131,20 @@ class RecorderNode(Node):
             return
         self.writer.add_topic(name, type_name, qos_profiles_yaml(history='keep_all', depth=0))
         self._recorded[name] = self.create_subscription(  # rclpy remaps the given name
-            cls, self._given[name], partial(self._write, name), RECORDER_QOS, raw=True
+            cls,
+            self._given[name],
+            partial(self._write, name),
+            RECORDER_QOS,
+            raw=True,
+            event_callbacks=SubscriptionEventCallbacks(message_lost=partial(self._on_lost, name)),
+        )
+
+    def _on_lost(self, topic: str, info: QoSMessageLostInfo) -> None:
+        self.lost[topic] = info.total_count
+        self.get_logger().warn(
+            f'messages on {topic} were lost before the recorder had them ({info.total_count} '
+            'so far): the bag misses them',
+            throttle_duration_sec=1.0,
         )
 
     def _write(self, topic: str, data: bytes) -> None:
@@ -183,6 +199,8 @@ def main(args=None) -> int:
         while not stopped() and rclpy.ok() and node.error is None:
             executor.spin_once(timeout_sec=0.05)
         node.drain(executor, DRAIN_S)
+        if node.lost:
+            print(f'recorder: lost before they were recorded: {node.lost}', file=sys.stderr)
         if node.error is not None:
             print(f'recorder: {node.error}', file=sys.stderr)
             code = 1

@@ -2,10 +2,13 @@
 # SPDX-License-Identifier: Apache-2.0
 """The recorder as a process: records what is published, closes the bag on SIGTERM and SIGINT.
 
-Also: a SIGKILL loses at most the last second, remapped topics keep their remapped names.
+Also: a SIGKILL loses at most the last second, remapped topics keep their remapped names,
+messages DDS reports lost are reported.
 """
 
+import ast
 import os
+import re
 import signal
 import subprocess
 import time
@@ -15,6 +18,7 @@ import rclpy.executors
 import rclpy.node
 import yaml
 from rclpy.context import Context
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from rosbags.highlevel import AnyReader
 from sensor_msgs.msg import JointState
@@ -220,3 +224,52 @@ def test_remapped_topics_are_recorded_by_their_remapped_names(tmp_path, spin_unt
     assert len(list(read_messages(bag, [remapped]))) == 100
     warnings = [line for line in stderr.splitlines() if 'no publisher of' in line]
     assert len(warnings) == 1 and f'no publisher of {CLOCK} after' in warnings[0], stderr
+
+
+def test_messages_lost_before_they_reach_the_recorder_are_reported(tmp_path, spin_until, domain_id):
+    """A writer that keeps only its newest sample, and a stalled recorder: the loss is told.
+
+    DDS reports each sample the writer dropped before the reader had it (a message-lost
+    event); the recorder warns by topic and sums them up on exit, so that a bag with a hole
+    says so. What it recorded and what it reports lost add up to what was published.
+    """
+    bag = tmp_path / 'bag'
+    recorder = _start_recorder(bag, domain_id, '-p', f'topics:=["{JOINT_STATES}"]')
+    context = Context()
+    rclpy.init(context=context, domain_id=domain_id)
+    node = rclpy.node.Node('newest_only', context=context)
+    newest_only = QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE
+    )
+    publisher = node.create_publisher(JointState, JOINT_STATES, newest_only)
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    published = 5000  # more than any transport's queue toward a reader that takes nothing
+    try:
+        assert spin_until(executor, lambda: publisher.get_subscription_count() >= 1, 15.0)
+        spin_until(executor, lambda: False, 0.5)  # the reader's side matches a little later
+        recorder.send_signal(signal.SIGSTOP)
+        for k in range(published):
+            publisher.publish(joint_state_msg(['j1'], [k * 1e-3], stamp=seconds_to_time(k * 1e-3)))
+        recorder.send_signal(signal.SIGCONT)
+        spin_until(executor, lambda: False, 0.5)
+        # one more: the reader, seeing its sequence number, asks at once for those between,
+        # and the writer answers that they are gone (else it tells at its next heartbeat)
+        publisher.publish(joint_state_msg(['j1'], [0.0], stamp=seconds_to_time(published * 1e-3)))
+        published += 1
+        spin_until(executor, lambda: False, 2.0)
+        recorder.send_signal(signal.SIGINT)
+        _, stderr = recorder.communicate(timeout=30)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+        if recorder.poll() is None:
+            recorder.kill()
+    assert recorder.returncode == 0, stderr
+    summary = re.search(r'recorder: lost before they were recorded: (\{.*\})', stderr)
+    assert summary is not None, stderr
+    lost = ast.literal_eval(summary.group(1))
+    recorded = sum(1 for _ in read_messages(bag))
+    assert set(lost) == {JOINT_STATES} and lost[JOINT_STATES] > 0, stderr
+    assert recorded + lost[JOINT_STATES] == published, (recorded, lost)
+    assert f'messages on {JOINT_STATES} were lost before the recorder had them' in stderr
