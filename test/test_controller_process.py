@@ -1,6 +1,6 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""The controller as a process: --help, SIGINT under live traffic, and ftde lifecycle."""
+"""The controller as a process: --help, SIGINT under live traffic, ftde lifecycle, its exit."""
 
 import os
 import signal
@@ -16,7 +16,7 @@ from std_msgs.msg import Float64MultiArray
 from ftde_control.processes import find_executable
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
-from ftde_msgs_py.topics import EFFORT_COMMANDS, JOINT_STATES
+from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, EFFORT_COMMANDS, JOINT_STATES
 
 
 def _env(context):
@@ -139,3 +139,62 @@ def test_ftde_lifecycle_drives_the_controller_through_its_states(ros_context):
     missing = _lifecycle(ros_context, 'no_such_node', 'status', '--timeout', '1')
     assert missing.returncode == 1
     assert "no lifecycle node 'no_such_node'" in missing.stderr, missing.stderr
+
+
+#: a subscriber of the controller's ~/state in its own process, as a recorder subscribes it
+STATE_READER = """
+import sys, rclpy
+from std_msgs.msg import Float64MultiArray
+from ftde_msgs_py.qos import RECORDER_QOS
+from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED
+rclpy.init()
+node = rclpy.create_node('stalled_recorder')
+node.create_subscription(Float64MultiArray, CONTROLLER_STATE_RESOLVED, lambda m: None, RECORDER_QOS)
+print('subscribed', flush=True)
+rclpy.spin(node)
+"""
+
+
+def test_a_stalled_recorder_of_its_state_is_warned_about_at_exit(ros_context, spin_until):
+    """A ~/state subscriber that never acknowledges (SIGSTOP): the exit says so, and exits 0."""
+    arm = rclpy.node.Node('arm', context=ros_context)
+    states = arm.create_publisher(JointState, JOINT_STATES, STATE_QOS)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(arm)
+    reader = subprocess.Popen(
+        [sys.executable, '-c', STATE_READER],
+        env=_env(ros_context),
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    process = _controller(ros_context, 'effort_limits:=[50.0, 50.0]', 'stop_hold_time:=0.0')
+    try:
+        assert reader.stdout is not None and reader.stdout.readline().strip() == 'subscribed'
+        assert spin_until(executor, lambda: states.get_subscription_count() >= 1, 20.0)
+        t0 = time.time()
+        for k in range(1500):  # 1.5 s of live traffic: the controller commands and reports
+            states.publish(
+                joint_state_msg(
+                    ['joint1', 'joint2'], [0.2, 0.2], stamp=seconds_to_time(t0 + 1e-3 * k)
+                )
+            )
+            executor.spin_once(timeout_sec=0.001)
+        reader.send_signal(signal.SIGSTOP)  # what it has not acknowledged, it never will
+        for k in range(1500, 1700):
+            states.publish(
+                joint_state_msg(
+                    ['joint1', 'joint2'], [0.2, 0.2], stamp=seconds_to_time(t0 + 1e-3 * k)
+                )
+            )
+            executor.spin_once(timeout_sec=0.001)
+        process.send_signal(signal.SIGINT)
+        output, _ = process.communicate(timeout=20)
+    finally:
+        for child in (process, reader):
+            if child.poll() is None:
+                child.kill()
+                child.wait()
+        arm.destroy_node()
+    assert process.returncode == 0, output
+    assert 'did not acknowledge the last messages within 1 s' in output, output
+    assert CONTROLLER_STATE_RESOLVED in output, output

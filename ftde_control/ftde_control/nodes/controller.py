@@ -215,7 +215,7 @@ class ControllerNode(LifecycleNode):
             self._emit(self.runtime.shutdown(time.monotonic(), reason))
 
     def finish(self, executor, reason: str) -> None:
-        """Stop before the process exits: zero torque, held, and acknowledged (at most 1 s).
+        """Stop before the process exits: zero torque, held, and acknowledged (:data:`ACK_TIMEOUT`).
 
         What it published last (the zero torque, ``~/state``) is acknowledged by its reliable
         subscribers (a recorder), or the wait times out, before the process goes.
@@ -227,9 +227,17 @@ class ControllerNode(LifecycleNode):
             if time.monotonic() > deadline:
                 break
             executor.spin_once(timeout_sec=WATCHDOG_PERIOD)
+        # ~/state first: what a recorder misses if it is not acknowledged; then the commands,
+        # whose main reader, the arm, may be gone already (a dead reader never acknowledges)
         deadline = time.monotonic() + ACK_TIMEOUT
-        for publisher in (self._command_pub, self._state_pub):  # a recorder's last samples
-            publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
+        if not self._state_pub.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT)):
+            self.get_logger().warn(
+                f'a subscriber of {self._state_pub.topic_name} did not acknowledge the last '
+                f'messages within {ACK_TIMEOUT:g} s: it died, or it fell behind (a recorder) '
+                'and misses them'
+            )
+        left = Duration(seconds=max(0.0, deadline - time.monotonic()))
+        self._command_pub.wait_for_all_acked(left)
 
     # -- configuration -------------------------------------------------------------------------
     def _check_config(self, values: dict) -> None:
