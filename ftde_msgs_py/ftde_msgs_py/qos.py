@@ -36,12 +36,15 @@ thread falls behind its DDS threads acknowledges nothing it has not queued, and 
 keeps the rest. The controller needs only the newest joint state, and an arm on its own clock
 only the newest command (:data:`FEEDBACK_QOS`, depth 1): a KEEP_LAST reader acknowledges what
 it overwrites, so it never holds a writer back, and a flood leaves no backlog of stale
-messages behind it. (BEST_EFFORT was tried for both, to keep a RELIABLE reader from being
-repaired old samples: a restarted arm_sim then tracked in 12 restarts of 12, where 1 in 8 had
-not; but under a 20 kHz flood the BEST_EFFORT reader's process grew by 2 MB/s, the
-controller's under a BEST_EFFORT flood, arm_sim's under a RELIABLE one, against < 1 MB in 30 s
-with RELIABLE readers. An open defect: see the README's Safety section.) A lockstep arm takes
-every command (one per step: :data:`COMMAND_QOS`). rclpy's time source subscribes /clock
+messages behind it. (BEST_EFFORT was tried for both, when a restarted arm_sim got the
+commands late or never in 1 restart in 8; but under a 20 kHz flood the BEST_EFFORT reader's
+process grew by 2 MB/s, the controller's under a BEST_EFFORT flood, arm_sim's under a RELIABLE
+one, against < 1 MB in 30 s with RELIABLE readers. That restart failure was mostly the
+test's own observer, which rescanned all it had received at every message and took a core
+from the processes under test; with it fixed, RELIABLE readers tracked in 14 restarts of 14
+under one controller (UDPv4 alone, beside two CPU hogs) and in 63 test restarts of 64; the
+one left is an open defect, in the README's Safety section.) A lockstep arm takes every
+command (one per step: :data:`COMMAND_QOS`). rclpy's time source subscribes /clock
 BEST_EFFORT, depth 1, which a RELIABLE writer serves and which acknowledges nothing either.
 """
 
