@@ -64,10 +64,7 @@ def test_records_and_closes_cleanly_on_signal(tmp_path, signum, spin_until, doma
         recorder.send_signal(signum)
         _, stderr = recorder.communicate(timeout=15)
     finally:
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
-        if recorder.poll() is None:
-            recorder.kill()
+        _clean_up(recorder, node, context)
     assert recorder.returncode == 0, stderr
     metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert metadata['topics_with_message_count'][0]['message_count'] == 200
@@ -115,6 +112,14 @@ def test_a_parameter_of_the_wrong_type_is_a_clear_error(tmp_path):
     assert 'Traceback' not in result.stderr and not (tmp_path / 'bag').exists()
 
 
+def _clean_up(recorder, node, context) -> None:
+    """Destroy the test's node and context; kill the recorder if it still runs."""
+    node.destroy_node()
+    rclpy.try_shutdown(context=context)
+    if recorder.poll() is None:
+        recorder.kill()
+
+
 def _start_recorder(bag, domain_id, *ros_args):
     recorder = subprocess.Popen(
         [
@@ -157,10 +162,7 @@ def test_a_killed_recorder_loses_at_most_the_last_second(tmp_path, spin_until, d
         killed = time.monotonic()
         recorder.communicate(timeout=15)
     finally:
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
-        if recorder.poll() is None:
-            recorder.kill()
+        _clean_up(recorder, node, context)
     result = subprocess.run(
         [find_executable('ftde_control', 'ftde'), 'bag', 'recover', str(bag)],
         capture_output=True,
@@ -209,10 +211,7 @@ def test_remapped_topics_are_recorded_by_their_remapped_names(tmp_path, spin_unt
         recorder.send_signal(signal.SIGINT)
         stdout, stderr = recorder.communicate(timeout=15)
     finally:
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
-        if recorder.poll() is None:
-            recorder.kill()
+        _clean_up(recorder, node, context)
     assert recorder.returncode == 0, stderr
     assert f'recorder matched {remapped}' in stdout
     metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
@@ -261,10 +260,7 @@ def test_messages_lost_before_they_reach_the_recorder_are_reported(tmp_path, spi
         recorder.send_signal(signal.SIGINT)
         _, stderr = recorder.communicate(timeout=30)
     finally:
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
-        if recorder.poll() is None:
-            recorder.kill()
+        _clean_up(recorder, node, context)
     assert recorder.returncode == 0, stderr
     summary = re.search(r'recorder: lost before they were recorded: (\{.*\})', stderr)
     assert summary is not None, stderr
