@@ -11,8 +11,11 @@ Phases: ``inactive`` (the lifecycle node is not active: nothing is commanded), `
 (active, no accepted sample yet), ``running`` (commanding), ``stopped`` (active, after a safe
 stop; it resumes by itself). The law starts at the first accepted sample after activation.
 
-Every joint state is judged when it arrives: read by name (:class:`JointStateReader`: missing
-or duplicated joints, wrong lengths, non-finite values), then :class:`SampleGate` (stamps zero,
+Every joint state is judged when it arrives (and answered then if a tick of ``rate_hz`` came
+since the last command, or if the arm samples no faster than ``rate_hz``:
+:data:`ARRIVAL_SPACING`; else at the next tick): read by name (:class:`JointStateReader`:
+missing or duplicated joints, wrong lengths, non-finite values), then :class:`SampleGate`
+(stamps zero,
 repeated, backwards or in the future, position jumps beyond ``max_joint_speed``) and
 ``position_limits``. A refused sample is counted per reason (:meth:`ControllerRuntime.status`)
 and never reaches the estimators. A commanding controller stops safely on a refused sample, on
@@ -84,6 +87,11 @@ REJECT_REASONS: Tuple[str, ...] = (
 NOMINAL_MODELS = ('paper_two_link', 'urdf')
 #: samples a start velocity is fitted to (:meth:`ControllerRuntime._start_velocity`)
 START_VELOCITY_SAMPLES = 5
+#: a sample is answered when it arrives, without waiting for a tick, if it was sampled at
+#: least this many control periods (``1 / rate_hz``) after the one before it and after the
+#: last one the law ran on: an arm no faster than ``rate_hz`` is answered at once, and a
+#: faster one is still decimated by the ticks
+ARRIVAL_SPACING = 0.9
 #: rad by which they may leave the fitted line (quantisation, and the curvature of a few ms)
 START_VELOCITY_RESIDUAL = 1e-3
 
@@ -441,6 +449,7 @@ class ControllerRuntime:
     def __init__(self, config: ControllerConfig, supervision: Supervision) -> None:
         self.n = len(config.joints)
         self.config, self.supervision = config, supervision
+        self._effort_limits = effort_limits_of(config)  # (n,) N m, or None: read per command
         self._reader = JointStateReader(config.joints)
         self._gate = SampleGate(SampleChecks(max_joint_speed=supervision.max_joint_speed), self.n)
         self.counts = _Counts()
@@ -459,6 +468,7 @@ class ControllerRuntime:
         self._last_accepted: Optional[float] = None  # steady time of the last accepted sample
         self._last_refusal = ''
         self._due = True
+        self._commanded_stamp = -math.inf  # of the last sample the law was run on
         self._law: Optional[_Law] = None
         self._fading: Optional[Tuple[_Law, Optional[float]]] = None  # old law, fade start τ
         self._target: Optional[Reference] = None  # the configured reference, on the ref clock
@@ -516,6 +526,7 @@ class ControllerRuntime:
         """
         old = self.config
         self.config, self.supervision = config, supervision
+        self._effort_limits = effort_limits_of(config)
         self._gate.checks = SampleChecks(max_joint_speed=supervision.max_joint_speed)
         reference_changed = _reference_signature(old) != _reference_signature(config)
         if self.phase != Phase.RUNNING:
@@ -560,6 +571,7 @@ class ControllerRuntime:
             now_ros: the node's ROS clock (the stamps' time base), s.
             now: the steady clock, s.
         """
+        previous = self._newest
         try:
             sample = self._judge(stamp, names, positions, velocities, efforts, now_ros, now)
         except Exception as error:  # noqa: BLE001 - nothing that arrives may stop the node
@@ -571,7 +583,17 @@ class ControllerRuntime:
             return []
         self._last_accepted = now
         self._pending = sample
-        return self._process(now) if self._due else []
+        # at once if a tick came since the last command, or if the arm samples no faster than
+        # rate_hz: waiting for the next tick cost up to a period, for a third of the samples
+        # against a probe at half the rate and two in three against an arm on its own clock
+        # at the rate (py-spy: the tick's phase drifts against the arm's)
+        spacing = ARRIVAL_SPACING / self.config.rate_hz
+        spaced = (
+            previous is not None
+            and sample.stamp - previous.stamp >= spacing
+            and sample.stamp - self._commanded_stamp >= spacing
+        )
+        return self._process(now) if self._due or spaced else []
 
     def on_tick(self, now: float) -> List[Output]:
         """Handle a tick of the control timer (``rate_hz``, ROS clock): a sample is due."""
@@ -733,6 +755,7 @@ class ControllerRuntime:
                 return self._stop(f'law failed to start: {type(error).__name__}: {error}', now)
         self._pending = None
         self._due = False
+        self._commanded_stamp = sample.stamp
         monitor = self._effort_monitor
         if monitor is not None and sample.effort is not None:
             fault = monitor.check(sample.effort, now)
@@ -886,7 +909,7 @@ class ControllerRuntime:
             if weight >= 1.0:
                 self._fading = None
         torque = self._limit(torque, t)
-        if not np.all(np.isfinite(torque)):
+        if not np.isfinite(torque).all():
             return None
         self._last_sent = torque
         delay = self.config.command_delay
@@ -924,9 +947,9 @@ class ControllerRuntime:
             )
             step = rate * dt
             torque = self._last_sent + np.clip(torque - self._last_sent, -step, step)
-        limits = effort_limits_of(self.config)
+        limits = self._effort_limits
         if limits is not None:
-            torque = np.clip(torque, -limits, limits)
+            torque = np.minimum(np.maximum(torque, -limits), limits)  # np.clip, at a third
         return np.asarray(torque, dtype=float)
 
     # -- stops ---------------------------------------------------------------------------------

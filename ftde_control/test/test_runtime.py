@@ -635,3 +635,39 @@ def test_command_delay_gives_tde_the_torque_that_acted_on_a_late_arm(law):
     assert not any(o.stop for o in told) and rms_told < 1e-3, rms_told
     assert np.abs(torques(told)).max() < 50.0
     assert rms_untold > 10 * rms_told and np.abs(torques(untold)).max() == 300.0
+
+
+def _answered(runtime, arm, period, seconds, tick_period=None):
+    """Feed ``arm``'s states every ``period`` s (ticks every ``tick_period`` s, or none).
+
+    Returns how many states were answered on arrival, and how many commands there were.
+    """
+    now, next_tick = 0.0, 0.0
+    on_arrival = commands = 0
+    for _ in range(int(round(seconds / period))):
+        now += period
+        arm.t += period
+        out = runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now)
+        on_arrival += bool(out)
+        commands += len(out)
+        while tick_period is not None and next_tick <= now:
+            commands += len(runtime.on_tick(next_tick))
+            next_tick += tick_period
+    return on_arrival, commands
+
+
+def test_an_arm_no_faster_than_the_rate_is_answered_on_arrival_without_ticks():
+    """States at 500 Hz, the controller at 1 kHz, its ticks late or drifting (here: none).
+
+    Each state is answered when it arrives: waiting for the next tick cost up to a period.
+    """
+    runtime = make(**{'rate_hz': 1000.0, 'reference.type': 'hold'})
+    on_arrival, _ = _answered(runtime, Arm(), 2e-3, 0.2)
+    assert on_arrival == 100
+
+
+def test_an_arm_faster_than_the_rate_is_still_decimated_to_it():
+    """States at 4 kHz: the law runs at ``rate_hz`` (1 kHz), at the ticks."""
+    runtime = make(**{'rate_hz': 1000.0, 'reference.type': 'hold'})
+    _, commands = _answered(runtime, Arm(), 2.5e-4, 0.2, tick_period=1e-3)
+    assert abs(commands - 200) <= 2  # a tick every ms, and the first state at once

@@ -137,7 +137,7 @@ class JointStateReader:
                 'wrong length',
             )
         array = np.asarray(values, dtype=float)[self._indices(msg.name)]
-        if not np.all(np.isfinite(array)):
+        if not np.isfinite(array).all():  # the method: np.all costs twice as much, per sample
             raise ConversionError(
                 f'JointState {field} is not finite for {list(self.joint_names)}: {array.tolist()}',
                 'not finite',

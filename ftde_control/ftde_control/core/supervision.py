@@ -132,9 +132,9 @@ class SampleGate:
         self, stamp: float, q: ArrayLike, now: float, dq: Optional[ArrayLike]
     ) -> Optional[RejectReason]:
         positions = np.asarray(q, dtype=float)
-        if not (math.isfinite(stamp) and np.all(np.isfinite(positions))):
+        if not (math.isfinite(stamp) and np.isfinite(positions).all()):
             return RejectReason.NOT_FINITE
-        if dq is not None and not np.all(np.isfinite(np.asarray(dq, dtype=float))):
+        if dq is not None and not np.isfinite(np.asarray(dq, dtype=float)).all():
             return RejectReason.NOT_FINITE
         if stamp == 0.0 and not (math.isfinite(now) and abs(now) <= self.checks.max_future):
             # an unset stamp; but at a simulation's start (sim time 0) 0 is the true time
@@ -148,7 +148,7 @@ class SampleGate:
         if stamp < self._last_stamp:
             return RejectReason.STAMP_BACKWARDS
         reach = self.checks.max_joint_speed * (stamp - self._last_stamp)
-        if np.any(np.abs(positions - self._last_q) > reach + self.checks.jump_tolerance):
+        if (np.abs(positions - self._last_q) > reach + self.checks.jump_tolerance).any():
             return RejectReason.POSITION_JUMP
         return None
 

@@ -19,11 +19,13 @@ so that ``ros2 run ftde_control controller`` drives a simulator at once; a real 
 (config/controller_real_arm.yaml) starts inactive: ``ftde lifecycle controller configure``,
 then ``activate`` (or ``ros2 lifecycle set``).
 
-Sampling: a timer tick at ``rate_hz`` (ROS clock) marks a sample as due; it is taken with the
-newest accepted JointState, at the tick or when one arrives after it, so that in a lockstep
-simulation (which waits for each command) the node sends one command per step. The law's
-time is the JointState's stamp. A steady-clock watchdog (every 10 ms) detects feedback loss
-also when a simulation's /clock stops (use_sim_time).
+Sampling: a JointState sampled (by its stamp) at least 0.9 periods of ``rate_hz`` after the
+one before it and after the last one used is answered when it arrives; for an arm faster than
+that, a timer tick at ``rate_hz`` (ROS clock) marks a sample as due, taken with the newest
+accepted JointState, at the tick or when one arrives after it. So a lockstep simulation (which
+waits for each command) gets one command per step. The law's time is the JointState's stamp.
+A steady-clock watchdog (every 10 ms) detects feedback loss also when a simulation's /clock
+stops (use_sim_time).
 
 Safe stop (feedback loss, a refused sample while commanding, position limits, an error of the
 law): zero torque on the (reliable) command topic at once and at every tick for
