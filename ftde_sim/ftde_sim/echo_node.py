@@ -8,9 +8,13 @@ with the controller's :data:`~ftde_msgs_py.qos.FEEDBACK_QOS`) is answered at onc
 callback, by a std_msgs/Float64MultiArray on :data:`~ftde_msgs_py.topics.EFFORT_COMMANDS`
 (the controller's :data:`~ftde_msgs_py.qos.COMMAND_QOS`) with one value per joint of the
 state. Every value is the state's header stamp in seconds, so that a probe matches the answer
-to the state it answers; it is no torque, and no arm must read it. Same executor as the
-controller (``EventsExecutor`` driven by ``spin_once``), same process start-up, no law, no
-checks: what the controller's latency exceeds this by is the controller's own.
+to the state it answers; it is no torque, and no arm must read it. Then, as the controller
+does after each command, it sends a ``~/state`` of the controller's layout
+(:data:`~ftde_msgs_py.layouts.CONTROLLER_STATE_LAYOUT`, zeros but its stamp) on the
+controller's ``~/state`` topic, so that a probe takes the same traffic from both. Same
+executor as the controller (``EventsExecutor`` driven by ``spin_once``), same process
+start-up, no law, no checks: what the controller's latency exceeds this by is the
+controller's own.
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ from __future__ import annotations
 import sys
 from typing import Optional
 
+import numpy as np
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
@@ -27,13 +32,16 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 from ftde_control.nodes import init_with_stop_signals, wants_help
 from ftde_msgs_py import topics
-from ftde_msgs_py.qos import COMMAND_QOS, FEEDBACK_QOS
+from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
+from ftde_msgs_py.qos import COMMAND_QOS, CONTROLLER_STATE_QOS, FEEDBACK_QOS
 
 USAGE = f"""\
 usage: ros2 run ftde_sim bench_echo [--ros-args ...]
 
 Answers each JointState on {topics.JOINT_STATES} at once with a Float64MultiArray on
 {topics.EFFORT_COMMANDS}: one value per joint, each the state's stamp in s (not a torque).
+Then, as the controller does, a state of its layout (zeros but the stamp) on
+{topics.CONTROLLER_STATE_RESOLVED}.
 The floor of the controller's latency in `ftde bench`. Exit code 0 after SIGINT/SIGTERM.
 """
 
@@ -48,6 +56,11 @@ class EchoNode(Node):
         self._command_pub = self.create_publisher(
             Float64MultiArray, topics.EFFORT_COMMANDS, COMMAND_QOS
         )
+        self._state_pub = self.create_publisher(
+            Float64MultiArray, topics.CONTROLLER_STATE_RESOLVED, CONTROLLER_STATE_QOS
+        )
+        self._state_msg: Optional[Float64MultiArray] = None
+        self._zeros: dict = {}
         self.create_subscription(JointState, topics.JOINT_STATES, self._on_state, FEEDBACK_QOS)
 
     def _on_state(self, msg: JointState) -> None:
@@ -58,6 +71,13 @@ class EchoNode(Node):
         command.data = [stamp] * n
         self._command_pub.publish(command)
         self.answered += 1
+        names = list(msg.name)
+        if len(self._zeros.get('torque', ())) != n:
+            self._zeros = {field: np.zeros(n) for field in CONTROLLER_STATE_LAYOUT.fields}
+            self._state_msg = CONTROLLER_STATE_LAYOUT.message(names, stamp, self._zeros)
+        assert self._state_msg is not None
+        self._state_msg.data = CONTROLLER_STATE_LAYOUT.data(names, stamp, self._zeros).tolist()
+        self._state_pub.publish(self._state_msg)
 
 
 def main(args=None) -> int:
