@@ -22,6 +22,7 @@ import numpy as np
 import rclpy.node
 from rclpy.context import Context
 from rclpy.experimental import EventsExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
@@ -55,7 +56,9 @@ def record_load(
 
     Returns:
         ``topics``, ``rate_per_topic``, ``sent``, ``recorded``, ``dropped``, ``sent_per_s``
-        (what the publisher achieved, msg/s) and ``bag`` (its folder, a str).
+        (what the publisher achieved, msg/s), ``blocked`` (the recorder fell so far behind
+        that a KEEP_ALL history stayed full for Fast DDS's 100 ms blocking time: the load
+        ends there, a limit as a drop is) and ``bag`` (its folder, a str).
     """
     names = [f'/bench{i}' for i in range(topics)]
     bag = folder / f'load_{topics}x{int(rate)}'
@@ -94,7 +97,8 @@ def record_load(
         message = joint_state_msg(['joint1', 'joint2'], np.zeros(2), np.zeros(2))
         start = time.monotonic()
         tick = 0
-        while True:
+        blocked = False
+        while not blocked:
             now = time.monotonic()
             if now - start >= seconds:
                 break
@@ -104,7 +108,11 @@ def record_load(
             message.position = [tick * 1e-3, 0.0]
             message.header.stamp = seconds_to_time(tick * period)
             for publisher in publishers:
-                publisher.publish(message)
+                try:
+                    publisher.publish(message)
+                except _rclpy.RCLError:  # the recorder held the whole history 100 ms: behind
+                    blocked = True
+                    break
                 sent += 1
             tick += 1
         achieved = sent / (time.monotonic() - start)
@@ -126,6 +134,7 @@ def record_load(
         'sent': sent,
         'recorded': recorded,
         'dropped': sent - recorded,
+        'blocked': blocked,
         'sent_per_s': achieved,
         'bag': str(bag),
     }
@@ -134,7 +143,7 @@ def record_load(
 def recorder_ramp(
     context: Context, domain: int, folder: Path, loads: Sequence[Tuple[int, float]], seconds: float
 ) -> Tuple[float, List[Dict[str, object]], Optional[Path]]:
-    """Rise through ``loads`` until one drops a message or cannot be sent at its rate.
+    """Rise through ``loads`` until one drops a message, blocks, or cannot be sent at its rate.
 
     Returns:
         The highest rate sent without a drop (msg/s), every load's figures, and the bag of
@@ -145,7 +154,7 @@ def recorder_ramp(
         result = record_load(context, domain, folder, topics, rate, seconds)
         results.append(result)
         achieved = float(result['sent_per_s'])  # type: ignore[arg-type]
-        if result['dropped'] != 0:
+        if result['dropped'] != 0 or result['blocked']:
             break
         if achieved > best:
             best, best_bag = achieved, Path(str(result['bag']))

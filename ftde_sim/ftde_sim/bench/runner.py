@@ -391,7 +391,7 @@ def format_report(results: Dict[str, Any]) -> str:
         'recorder: '
         + ', '.join(
             f'{load["topics"]}x{load["rate_per_topic"]:g}: {load["sent_per_s"]:.0f}/s sent, '
-            f'{load["dropped"]} dropped'
+            f'{load["dropped"]} dropped' + (', blocked' if load.get('blocked') else '')
             for load in results['recorder_loads']
         )
     )
