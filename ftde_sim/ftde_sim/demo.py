@@ -46,6 +46,11 @@ INERTIA_BAR = {'analytic': [7.5, 0.0, 0.0, 6.5], 'pybullet': [12.0, 5.5, 5.5, 5.
 
 #: seconds the nodes get to exit after SIGINT when the demo is stopped, before SIGKILL
 STOP_TIMEOUT_S = 5.0
+#: s without a joint state after which the controller stops, in lockstep. The loop waits for
+#: its slowest subscriber: beside make test-under-load's load a recorder held it up for more
+#: than 2 s, twice in 54 demos (the controller stopped safely, and the bag missed its ~/state
+#: from there: "the bag misses samples"). A dead arm is still found, 10 s later.
+LOCKSTEP_FEEDBACK_TIMEOUT_S = 10.0
 
 #: the URDF arms' task: q_d = q0 + a sin(pi t + i pi/4) per joint i (0-based), a = 0.3 rad where
 #: the joint's range allows it (:func:`urdf_arm`), reached from the measured pose over the
@@ -339,11 +344,11 @@ def _paper_params(backend: str, law: str, duration: float, mode: str, bag: Path)
         # limits (its first-sample torques are ~3.3 kN m), which a simulation may allow. In
         # lockstep the arm waits for every command and every subscriber (a stalled recorder
         # stalls the loop, losing nothing), so a pause of the whole loop on a busy machine is not
-        # feedback loss: the steady-clock feedback timeout is 2 s there, not 0.1 s
+        # feedback loss: the steady-clock feedback timeout is LOCKSTEP_FEEDBACK_TIMEOUT_S there
         'controller': {
             'ros__parameters': {
                 'law': law,
-                'feedback_timeout': 2.0 if mode == 'lockstep' else 0.1,
+                'feedback_timeout': LOCKSTEP_FEEDBACK_TIMEOUT_S if mode == 'lockstep' else 0.1,
                 'rate_hz': 1000.0,
                 'inertia_bar': INERTIA_BAR[backend],
                 'use_measured_effort': True,
