@@ -13,6 +13,7 @@ from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
+from ftde_control.nodes.controller import ACK_TIMEOUT
 from ftde_control.processes import find_executable
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
@@ -196,5 +197,5 @@ def test_a_stalled_recorder_of_its_state_is_warned_about_at_exit(ros_context, sp
                 child.wait()
         arm.destroy_node()
     assert process.returncode == 0, output
-    assert 'did not acknowledge the last messages within 1 s' in output, output
+    assert f'did not acknowledge the last messages within {ACK_TIMEOUT:g} s' in output, output
     assert CONTROLLER_STATE_RESOLVED in output, output

@@ -32,7 +32,7 @@ law): zero torque on the (reliable) command topic at once and at every tick for
 ``stop_hold_time``, ERROR once in the log and on /diagnostics (with the reason; the key/values
 count the refused samples per reason), and a resume from a fresh sample with a new law and a
 blended reference. SIGINT/SIGTERM: the node sends its zero torque (held for
-``stop_hold_time`` and acknowledged by the subscribers, at most 1 s) before it exits 0.
+``stop_hold_time`` and acknowledged by the subscribers, at most 3.5 s) before it exits 0.
 
 Executor: ``EventsExecutor`` driven by ``spin_once``. Against rclpy's default executor it
 raised the share of 1 kHz realtime steps answered from 74 % to 93 % on 2 cores
@@ -78,8 +78,11 @@ from .parameters import DeclaredParameters
 
 #: s between the steady-clock watchdog's checks (feedback loss, a stop's repeated zeros)
 WATCHDOG_PERIOD = 0.01
-#: s that shutdown waits at most for the subscribers to acknowledge the zero torque
-ACK_TIMEOUT = 1.0
+#: s that shutdown waits at most for the subscribers of ``~/state`` to acknowledge the last
+#: ones (a recorder behind by more than 1 s lost the end of a demo's bag), then for those of
+#: the commands (their arm may be gone: a dead reader never acknowledges)
+ACK_TIMEOUT = 3.0
+COMMAND_ACK_TIMEOUT = 0.5
 
 USAGE = f"""\
 usage: ros2 run ftde_control controller [--ros-args -p NAME:=VALUE | --params-file FILE ...]
@@ -231,15 +234,13 @@ class ControllerNode(LifecycleNode):
             executor.spin_once(timeout_sec=WATCHDOG_PERIOD)
         # ~/state first: what a recorder misses if it is not acknowledged; then the commands,
         # whose main reader, the arm, may be gone already (a dead reader never acknowledges)
-        deadline = time.monotonic() + ACK_TIMEOUT
         if not self._state_pub.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT)):
             self.get_logger().warn(
                 f'a subscriber of {self._state_pub.topic_name} did not acknowledge the last '
                 f'messages within {ACK_TIMEOUT:g} s: it died, or it fell behind (a recorder) '
                 'and misses them'
             )
-        left = Duration(seconds=max(0.0, deadline - time.monotonic()))
-        self._command_pub.wait_for_all_acked(left)
+        self._command_pub.wait_for_all_acked(Duration(seconds=COMMAND_ACK_TIMEOUT))
 
     # -- configuration -------------------------------------------------------------------------
     def _check_config(self, values: dict) -> None:
