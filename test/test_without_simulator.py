@@ -16,7 +16,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 
@@ -228,7 +227,6 @@ def test_player_feeds_the_controller_and_the_recorder_records_it(
         '--params-file',  # as installed from config/ by ftde_control's setup.py
         str(controller_venv / 'share' / 'ftde_control' / 'config' / 'controller_pybullet.yaml'),
     )
-    time.sleep(3.0)  # discovery, on a busy machine too
     player = _start(
         controller_venv,
         'player',
@@ -239,6 +237,10 @@ def test_player_feeds_the_controller_and_the_recorder_records_it(
         f'topics:=[{topics.JOINT_STATES}]',
         '-p',
         'rate:=0.5',  # 2 s of wall time for the 1 s bag: a busy machine keeps up
+        '-p',
+        # the controller subscribed: a fixed 3 s of discovery was once not enough beside
+        # make test-under-load's load (the controller got none of the states)
+        'wait_for_subscribers:=1',
     )
     try:
         player_out, player_err = player.communicate(timeout=120)

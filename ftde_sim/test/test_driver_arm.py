@@ -161,9 +161,10 @@ def test_publishes_on_the_wall_clock_at_its_rate_as_a_driver_does(
         assert msg.position[0] == 0.0 and msg.velocity[0] == 0.0
     stamps = _stamps(states)
     assert np.all(np.diff(stamps) > 0.0)
-    # the stamp is the wall clock (ROS time, not simulated time from 0), within the delivery
-    # delay of a loaded machine
-    assert np.all(np.abs(np.array(probe.received[first:]) - stamps) < 2.0)
+    # the stamp is the wall clock (ROS time, not simulated time from 0: that would be 1.8e9 s
+    # off), within the delivery delay of a loaded machine (2.8 s was seen beside make
+    # test-under-load's load)
+    assert np.all(np.abs(np.array(probe.received[first:]) - stamps) < 10.0)
     rate = (len(stamps) - 1) / (stamps[-1] - stamps[0])
     # 500 Hz nominal; a timer skips the ticks it missed, so it never runs fast on average
     assert 100.0 < rate < 550.0, rate
