@@ -55,6 +55,14 @@ def test_the_json_holds_every_figure_of_the_issue(figures):
     for key in ('node_rate_ratio', 'node_period_p99_error'):
         assert set(figures[key]) == set(NODE_RATES), key
         assert all(_number(v) for v in figures[key].values()), figures[key]
+    # the node's periods by its DDS source timestamps, and beside them what the reader saw
+    # and what the pulse itself sent (its own jitter, so that a reader can judge the figure)
+    for key in ('node_period_error', 'node_period_error_received', 'node_input_period_error'):
+        assert set(figures[key]) == set(NODE_RATES), key
+        for rate, errors in figures[key].items():
+            assert all(_number(errors[k]) and errors[k] >= 0 for k in ('p50', 'p99', 'max'))
+            assert errors['p50'] <= errors['p99'] <= errors['max'], (key, rate, errors)
+    assert all(isinstance(n, int) and n >= 0 for n in figures['node_missed_by_reader'].values())
     assert set(figures['fresh_command_share']) == set(LOOP_RATES)
     for key in ('latency_ratio_to_floor', 'lockstep_realtime_factor', 'recorder_msgs_per_s'):
         assert _number(figures[key]), (key, figures[key])

@@ -265,14 +265,6 @@ def controller_latencies(received: Received, start: float, end: float) -> List[f
     return (command_arrivals - rows.t).tolist()
 
 
-def period_errors(arrivals: Sequence[float], rate_hz: float) -> Dict[str, Optional[float]]:
-    """|interval − period| / period of consecutive arrivals: median (p50), p99 and max."""
-    intervals = np.diff(np.sort(np.asarray(arrivals, dtype=float)))
-    errors = np.abs(intervals * rate_hz - 1.0)
-    figures = percentiles(errors)
-    return {'p50': figures['median'], 'p99': figures['p99'], 'max': figures['max']}
-
-
 # -- the node under test ------------------------------------------------------------------------
 def controller_parameters(rate_hz: float) -> List[str]:
     """Return the controller's parameters against the probe: FT-TDE-OB holding, ``rate_hz``.
@@ -325,9 +317,9 @@ def measure_node(
     """Run one node (controller at ``rate_hz``, or echo) with states at ``state_hz``.
 
     Returns:
-        ``rate_ratio``: commands per second over ``rate_hz``; ``period_error``: p50, p99 and
-        max of the command intervals' error as a fraction of the period, at the probe;
-        ``latency_s``: median, p99, max of state → command; ``latencies``: each, s.
+        ``rate_ratio``: commands per second at the probe over ``rate_hz``; ``latency_s``:
+        median, p99, max of state → command; ``latencies``: each, s. (The node's periods are
+        :mod:`~ftde_sim.bench.pulse`'s, whose timing is not the probe's.)
     """
     probe.clear()
     since = time.time()
@@ -348,7 +340,6 @@ def measure_node(
     )
     return {
         'rate_ratio': len(arrivals) / (end - start) / rate_hz,
-        'period_error': period_errors(arrivals, rate_hz),
         'latency_s': percentiles(latencies),
         'latencies': latencies,
     }

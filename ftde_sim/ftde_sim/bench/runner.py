@@ -28,8 +28,17 @@ from ftde_msgs_py.domains import DomainClaim, DomainClaimError, claim_domain_id
 
 from . import core
 from .lockstep import lockstep
-from .probe import Probe, closed_loop, measure_node, percentiles
+from .probe import (
+    JOINTS,
+    Probe,
+    await_answers,
+    closed_loop,
+    measure_node,
+    percentiles,
+    start_node,
+)
 from .processes import BenchError
+from .pulse import Pulse, node_rate_figures
 from .recorder import (
     GOAL_MSGS_PER_S,
     LOADS,
@@ -188,23 +197,49 @@ def run_bench(
 
 
 def _node_rates(probe, settings, domain, folder, results, say) -> None:
-    """Run the controller at each rate, states at that rate (and the echo floor, full runs)."""
+    """Run the controller at each rate against the pulse at that rate (and the echo floor).
+
+    The probe brings each node up (its first answer and half a second); then the
+    :class:`~ftde_sim.bench.pulse.Pulse` drives it alone for the part's seconds, with the
+    probe's command subscription removed so that the bench's process does nothing else.
+    """
     kinds = ('echo', 'controller') if settings['node_echo'] else ('controller',)
     figures: Dict[str, Dict[str, Any]] = {kind: {} for kind in kinds}
-    for rate in NODE_RATES:
-        for kind in kinds:
-            say(f'{kind} at {rate:g} Hz ...')
-            figure = measure_node(probe, kind, rate, rate, settings['node_seconds'], domain, folder)
-            figure.pop('latencies')
-            figures[kind][_key(rate)] = figure
+    pulse = Pulse(probe.node.context, JOINTS)
+    try:
+        for rate in NODE_RATES:
+            for kind in kinds:
+                say(f'{kind} at {rate:g} Hz ...')
+                probe.clear()
+                since = time.time()
+                with start_node(kind, rate, domain, folder, f'{rate:g}') as node:
+                    await_answers(probe, node, rate, 0.5, since)
+                    probe.watch_commands(False)
+                    pulse.discard()
+                    run = pulse.run(rate, settings['node_seconds'] + 0.2, node)
+                    start = float(run.published[0]) + 0.1  # past the node's first answers
+                    figures[kind][_key(rate)] = node_rate_figures(
+                        run.window(start, start + settings['node_seconds']),
+                        rate,
+                        settings['node_seconds'],
+                    )
+                probe.watch_commands(True)
+                probe.drain()
+    finally:
+        pulse.close()
     controller = figures['controller']
     results['node_rate_ratio'] = {k: v['rate_ratio'] for k, v in controller.items()}
     results['node_period_error'] = {k: v['period_error'] for k, v in controller.items()}
     results['node_period_p99_error'] = {k: v['period_error']['p99'] for k, v in controller.items()}
-    results['node_latency_s'] = {k: v['latency_s'] for k, v in controller.items()}
+    results['node_period_error_received'] = {
+        k: v['period_error_received'] for k, v in controller.items()
+    }
+    results['node_input_period_error'] = {k: v['input_period_error'] for k, v in controller.items()}
+    results['node_missed_by_reader'] = {k: v['missed_by_reader'] for k, v in controller.items()}
     if 'echo' in figures:
         echo = figures['echo']
         results['echo_rate_ratio'] = {k: v['rate_ratio'] for k, v in echo.items()}
+        results['echo_period_error'] = {k: v['period_error'] for k, v in echo.items()}
         results['echo_period_p99_error'] = {k: v['period_error']['p99'] for k, v in echo.items()}
 
 
@@ -261,6 +296,11 @@ def _closed_loops(probe, settings, domain, folder, results, say) -> None:
 
 
 # -- the goals ----------------------------------------------------------------------------------
+def _floor(echo: Optional[float]) -> str:
+    """Return the echo floor's figure for a goal's label ('' in a run without it)."""
+    return '' if echo is None else f' (echo floor {echo:.2f})'
+
+
 def goals(results: Dict[str, Any]) -> List[Dict[str, Any]]:
     """Return each goal of the issue: what, the bound, the figure and whether it is met."""
     worst_law = max(results['core_step_us'], key=lambda law: results['core_step_us'][law]['7'])
@@ -278,7 +318,8 @@ def goals(results: Dict[str, Any]) -> List[Dict[str, Any]]:
             lambda v: v >= 0.995,
         ),
         (
-            'controller at 1 kHz: p99 period error, fraction of the period',
+            'controller at 1 kHz: p99 period error, fraction of the period'
+            + _floor(results.get('echo_period_p99_error', {}).get('1000')),
             '<= 0.25',
             results['node_period_p99_error']['1000'],
             lambda v: v is not None and v <= 0.25,
@@ -340,12 +381,11 @@ def format_report(results: Dict[str, Any]) -> str:
     lines.append('')
     lines.append(
         f'{"controller node":<16} {"rate ratio":>10} {"period err p50":>15} {"p99":>6} '
-        f'{"max":>6} {"latency ms p50":>15} {"p99":>6}'
+        f'{"max":>6} {"at reader p99":>14} {"input p99":>10}'
         + ('   echo: rate ratio, p99 err' if 'echo_rate_ratio' in results else '')
     )
     for rate, ratio in results['node_rate_ratio'].items():
         error = results['node_period_error'][rate]
-        latency = results['node_latency_s'][rate]
         echo = (
             f'   {results["echo_rate_ratio"][rate]:.3f}, '
             f'{_fmt(results["echo_period_p99_error"][rate], ".2f")}'
@@ -355,9 +395,13 @@ def format_report(results: Dict[str, Any]) -> str:
         lines.append(
             f'{rate + " Hz":<16} {ratio:>10.3f} {_fmt(error["p50"], ".3f"):>15} '
             f'{_fmt(error["p99"], ".2f"):>6} {_fmt(error["max"], ".2f"):>6} '
-            f'{_fmt(latency["median"] and latency["median"] * 1e3, ".3f"):>15} '
-            f'{_fmt(latency["p99"] and latency["p99"] * 1e3, ".2f"):>6}{echo}'
+            f'{_fmt(results["node_period_error_received"][rate]["p99"], ".2f"):>14} '
+            f'{_fmt(results["node_input_period_error"][rate]["p99"], ".3f"):>10}{echo}'
         )
+    lines.append(
+        "(period error: of the node's publication times, DDS source timestamps; at reader: "
+        "the reception timestamps; input: the pulse's own states)"
+    )
     lines.append('')
     latency = results['latency_ms']
     lines.append(
