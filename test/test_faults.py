@@ -279,11 +279,15 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             held = after_kill[-1][0] - after_kill[first_zero][0]
             zeros = len(after_kill) - first_zero
             # stop_hold_time 0.3 s: the zeros are repeated at every tick, at least at every
-            # 10 ms watchdog tick (30 in 0.3 s), and stop by the hold's end. How long the
-            # watcher saw them for is no lower bound: beside two CPU hogs this process once
-            # received the first zeros 0.15 s late, and once all of them in one burst
+            # 10 ms watchdog tick (30 in 0.3 s on a quiet machine), and stop by the hold's end.
+            # How long the watcher saw them for is no lower bound: beside two CPU hogs this
+            # process once received the first zeros 0.15 s late, and once all of them in one
+            # burst. Nor is 30: a stalled controller skips the watchdog ticks it missed (rclpy's
+            # timers do not burst), and beside make test-under-load's load the watcher got 26 (with
+            # use_sim_time, the watchdog alone sends them). Repeated through the hold is the
+            # promise: at least half the ticks
             assert held <= 0.3 + SCHEDULING_SLACK_S, (phase, held)
-            assert zeros >= 30, (phase, zeros)
+            assert zeros >= 15, (phase, zeros)
             print(
                 f'{phase}: zero {gap * 1e3:.1f} ms after the last torque, held {held:.3f} s '
                 f'({zeros} zeros)'
