@@ -7,15 +7,16 @@ The layout follows rosbag2 (Jazzy, metadata version 9): MCAP profile ``ros2``, s
 ``cdr`` with ``offered_qos_profiles`` metadata, and a ``rosbag2`` metadata record with
 the serialized ``metadata.yaml``. Messages are the CDR bytes as they came off the wire.
 
-Durability: chunks go to the file unbuffered and are fsync'ed when written, so after a
-SIGKILL or a power cut every completed chunk is on disk; :func:`recover` rewrites such a
-bag (no summary, no ``metadata.yaml``) into a clean one. A chunk closes when it holds
-``chunk_size`` bytes or when it has been open ``max_chunk_duration_s`` seconds of *wall* time
-(steady clock), whichever comes first: on the next :meth:`BagWriter.write`, or when the owner
-calls :meth:`BagWriter.close_chunk_if_due` (the recorder does from a timer, so a quiet topic
-does not hold data back). Wall time, not the messages' log time: what a crash loses is what
-the process held in memory for so long, and log times may be simulated ones that run faster
-than the wall clock, or stop.
+Durability: chunks go to the file unbuffered (so after a SIGKILL every completed chunk is in
+the file) and a thread of the writer's fsyncs each right after it is written, without holding
+the writer up (so after a power cut too, but for the last fsync's time); :func:`recover`
+rewrites such a bag (no summary, no ``metadata.yaml``) into a clean one. A chunk closes when it
+holds ``chunk_size`` bytes or when it has been open ``max_chunk_duration_s`` seconds of *wall*
+time (steady clock), whichever comes first: on the next :meth:`BagWriter.write`, or when the
+owner calls :meth:`BagWriter.close_chunk_if_due` (the recorder does from a timer, so a quiet
+topic does not hold data back). Wall time, not the messages' log time: what a crash loses is
+what the process held in memory for so long, and log times may be simulated ones that run
+faster than the wall clock, or stop.
 
 Errors: every failure of this module is a :class:`BagError` (like ``mcap``'s ``McapError``:
 one root, typed subclasses): :class:`BagArgumentError` (also a ``ValueError``) for a bad
@@ -28,6 +29,7 @@ from __future__ import annotations
 import datetime
 import os
 import struct
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -90,27 +92,70 @@ def qos_profiles_yaml(
 
 
 class _DurableFile:
-    """An unbuffered file whose large writes (chunks) are fsync'ed: they survive a crash."""
+    """An unbuffered file whose writes (chunks, records) a thread of its own fsyncs.
+
+    A chunk is in the kernel once :meth:`write` returns, so it survives the process's SIGKILL;
+    the fsync makes it survive a power cut too, right after. It runs beside the writer, not in
+    its way: beside a busy disk an fsync can take seconds, and a recorder that waited for it
+    took no messages meanwhile (in lockstep the whole loop waited for it). Requests that come
+    while one runs are served by one more. An fsync's error is raised by the next
+    :meth:`write`, :meth:`flush` or :meth:`close`; :meth:`close` fsyncs once more, and waits.
+    """
 
     def __init__(self, path: Path) -> None:
         self._raw = open(path, 'wb', buffering=0)
         self.bytes_written = 0
+        #: the longest an fsync took, s
+        self.slowest_sync_s = 0.0
+        self._wanted = threading.Event()
+        self._closing = False
+        self._error: Optional[OSError] = None
+        self._syncer = threading.Thread(target=self._sync_when_wanted, daemon=True)
+        self._syncer.start()
+
+    def _sync_when_wanted(self) -> None:
+        while True:
+            self._wanted.wait()
+            self._wanted.clear()
+            if self._closing:
+                return
+            started = time.monotonic()
+            try:
+                os.fsync(self._raw.fileno())
+            except OSError as error:
+                self._error = error
+                return
+            self.slowest_sync_s = max(self.slowest_sync_s, time.monotonic() - started)
+
+    def _raise_sync_error(self) -> None:
+        if self._error is not None:
+            raise self._error
 
     def write(self, data) -> int:
+        self._raise_sync_error()
         written = self._raw.write(data)
         self.bytes_written += written
-        if len(data) >= 4096:
-            os.fsync(self._raw.fileno())
+        self._wanted.set()  # mcap writes to the stream only what is complete: a chunk, a record
         return written
 
     def tell(self) -> int:
         return self._raw.tell()
 
     def flush(self) -> None:
-        os.fsync(self._raw.fileno())
+        self._raise_sync_error()
+        self._wanted.set()
 
     def close(self) -> None:
-        self._raw.close()
+        if self._raw.closed:
+            return
+        self._closing = True
+        self._wanted.set()
+        self._syncer.join()
+        try:
+            self._raise_sync_error()
+            os.fsync(self._raw.fileno())
+        finally:
+            self._raw.close()
 
 
 @dataclass
@@ -176,6 +221,7 @@ class BagWriter:
         self._files: List[_File] = []
         self._closed = False
         self._failed: Optional[BagIOError] = None
+        self._slowest_closed_sync_s = 0.0
         try:
             self.path.mkdir(parents=True)
         except OSError as error:
@@ -216,6 +262,11 @@ class BagWriter:
             topic.name, 'cdr', schema_id, {'offered_qos_profiles': topic.qos}
         )
 
+    @property
+    def slowest_sync_s(self) -> float:
+        """The longest an fsync of this bag's chunks has taken so far, s (they run beside)."""
+        return max(self._slowest_closed_sync_s, self._stream.slowest_sync_s)
+
     def _finish_file(self) -> None:
         self._guard(
             'writing',
@@ -225,6 +276,7 @@ class BagWriter:
         )
         self._guard('writing', self._writer.finish)
         self._guard('closing', self._stream.close)
+        self._slowest_closed_sync_s = max(self._slowest_closed_sync_s, self._stream.slowest_sync_s)
 
     def add_topic(self, name: str, type_name: str, qos: Optional[str] = None) -> None:
         """Declare a topic of type ``pkg/msg/Type`` before writing to it."""
@@ -282,7 +334,7 @@ class BagWriter:
         self.close_chunk_if_due()
 
     def close_chunk_if_due(self) -> bool:
-        """Write and fsync the chunk being filled if it has been open ``max_chunk_duration_s``.
+        """Write the chunk being filled if it has been open ``max_chunk_duration_s`` (then fsync).
 
         Returns:
             Whether a chunk was written.
@@ -297,7 +349,7 @@ class BagWriter:
             or time.monotonic() - self._chunk_opened < self.max_chunk_duration_s
         ):
             return False
-        self._guard('writing', self._writer.flush)  # finishes the chunk; fsyncs (_DurableFile)
+        self._guard('writing', self._writer.flush)  # finishes the chunk; _DurableFile fsyncs it
         self._chunk_opened = None
         return True
 

@@ -2,6 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """rosbag2 MCAP bags, read back by readers the project did not write (rosbags, mcap)."""
 
+import os
+import threading
 import time
 
 import pytest
@@ -228,6 +230,10 @@ class _FullDisk:
     def close(self):
         self.inner.close()
 
+    @property
+    def slowest_sync_s(self):
+        return self.inner.slowest_sync_s
+
 
 def test_full_disk_is_a_clear_error_and_keeps_what_was_written(tmp_path, monkeypatch):
     import ftde_msgs_py.bag as bag_module
@@ -342,3 +348,51 @@ def test_a_quiet_topic_does_not_keep_its_chunk_open_when_the_owner_asks(tmp_path
 def test_a_negative_chunk_duration_is_refused(tmp_path):
     with pytest.raises(BagArgumentError, match='limits >= 0'):
         BagWriter(tmp_path / 'x', max_chunk_duration_s=-1.0)
+
+
+def _joint_states(writer, count):
+    for k in range(count):
+        message = joint_state_msg(['j1'], [float(k)], [0.0], [0.0])
+        writer.write(JOINT_STATES, serialize_message(message), k)
+
+
+def test_a_slow_fsync_does_not_hold_the_writer_up(tmp_path, monkeypatch):
+    import ftde_msgs_py.bag as bag_module
+
+    real_fsync, gate, syncing = bag_module.os.fsync, threading.Event(), threading.Event()
+
+    def slow_disk(fd):
+        if '/slow/' in os.readlink(f'/proc/self/fd/{fd}'):  # not the recovered copy's
+            syncing.set()
+            assert gate.wait(30.0), 'the test never let the disk finish'
+        real_fsync(fd)
+
+    monkeypatch.setattr(bag_module.os, 'fsync', slow_disk)
+    writer = BagWriter(tmp_path / 'slow', chunk_size=4096)
+    writer.add_topic(JOINT_STATES, 'sensor_msgs/msg/JointState')
+    _joint_states(writer, 200)  # a chunk is full: its fsync begins, and does not end
+    assert syncing.wait(10.0)
+    _joint_states(writer, 2000)  # many more chunks, written while that fsync still waits
+    assert not gate.is_set()
+    assert _what_a_crash_leaves(tmp_path / 'slow', tmp_path / 'crashed') > 1000  # in the file
+    gate.set()
+    writer.close()  # waits for the fsyncs, and fsyncs once more
+    assert len(list(read_messages(tmp_path / 'slow'))) == 2200
+    assert writer.slowest_sync_s > 0.0
+
+
+def test_an_fsync_that_fails_is_an_error_of_the_next_write(tmp_path, monkeypatch):
+    import ftde_msgs_py.bag as bag_module
+
+    def failing_disk(fd):
+        raise OSError(5, 'Input/output error')
+
+    monkeypatch.setattr(bag_module.os, 'fsync', failing_disk)
+    writer = BagWriter(tmp_path / 'eio', chunk_size=4096)
+    writer.add_topic(JOINT_STATES, 'sensor_msgs/msg/JointState')
+    with pytest.raises(BagIOError, match='Input/output error'):
+        deadline = time.monotonic() + 10.0
+        while time.monotonic() < deadline:  # until the fsync thread has failed
+            _joint_states(writer, 50)
+    with pytest.raises(BagError, match='Input/output error'):
+        writer.close()

@@ -46,6 +46,13 @@ INERTIA_BAR = {'analytic': [7.5, 0.0, 0.0, 6.5], 'pybullet': [12.0, 5.5, 5.5, 5.
 
 #: seconds the nodes get to exit after SIGINT when the demo is stopped, before SIGKILL
 STOP_TIMEOUT_S = 5.0
+#: seconds a node gets to exit after SIGINT at the end of a run, before SIGKILL
+NODE_STOP_TIMEOUT_S = 10.0
+#: the same for the recorder, which stops last: beside make test-under-load's load one that
+#: had closed its bag (metadata.yaml written) had not exited 10 s after SIGINT, once in 118
+#: demos; where it was held up after that is not known (its log ended before the close then;
+#: it now says "recorder closed" once the bag is closed)
+RECORDER_STOP_TIMEOUT_S = 30.0
 #: s without a joint state after which the controller stops, in lockstep. The loop waits for
 #: its slowest subscriber: beside make test-under-load's load a recorder held it up for more
 #: than 2 s, twice in 54 demos (the controller stopped safely, and the bag missed its ~/state
@@ -395,7 +402,7 @@ class _Process:
         except subprocess.TimeoutExpired:
             pass
 
-    def stop(self, timeout: float = 10.0) -> int:
+    def stop(self, timeout: float = NODE_STOP_TIMEOUT_S) -> int:
         if self.proc.poll() is None:
             self.proc.send_signal(signal.SIGINT)
             try:
@@ -564,7 +571,9 @@ class _Nodes:
         finally:
             for name in ('arm_sim', 'controller', 'recorder'):  # the recorder last: it takes all
                 if name in self.processes:
-                    codes[name] = self.processes[name].stop()
+                    codes[name] = self.processes[name].stop(
+                        RECORDER_STOP_TIMEOUT_S if name == 'recorder' else NODE_STOP_TIMEOUT_S
+                    )
         self.check_signals()  # one that came while the nodes were stopping
         return codes
 

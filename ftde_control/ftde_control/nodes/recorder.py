@@ -12,9 +12,11 @@ the controller, and the bag holds (and the graph is searched for) the name the d
 travels on, ``/my_arm/joint_states``. A topic with no publisher :data:`NO_PUBLISHER_WARNING_S`
 seconds after start-up is warned about once, by name.
 
-Durability: a chunk is written and fsync'ed when it holds ``chunk_size`` bytes or has been
-open ``max_chunk_duration`` seconds (wall clock, checked on every message and every 0.1 s), so
-a SIGKILL loses at most that much (``ftde bag recover`` returns the rest).
+Durability: a chunk is written when it holds ``chunk_size`` bytes or has been open
+``max_chunk_duration`` seconds (wall clock, checked on every message and every 0.1 s), so a
+SIGKILL loses at most that much (``ftde bag recover`` returns the rest); a thread fsyncs each
+chunk beside the recording, which does not wait for the disk. An fsync slower than
+:data:`SLOW_SYNC_S` is warned about once, and the slowest is reported on exit.
 
 Executor: ``EventsExecutor`` driven by ``spin_once`` — measured here to take 20 000 msg/s
 where the default executor dropped above ~4 000 msg/s (measured on 2 cores), and ``spin_once``
@@ -54,6 +56,8 @@ KNOWN_TYPES = default_topics.MESSAGE_TYPES
 NO_PUBLISHER_WARNING_S = 3.0
 #: seconds at most that a stopping recorder spends writing what DDS has delivered already
 DRAIN_S = 1.0
+#: seconds an fsync of a chunk may take before the recorder warns that the disk is slow
+SLOW_SYNC_S = 0.5
 
 
 def message_class(type_name: str):
@@ -83,6 +87,7 @@ class RecorderNode(Node):
         )
         self.error: Optional[BagError] = None
         self.written = 0
+        self._warned_slow_sync = False
         self._recorded: Dict[str, Optional[Subscription]] = {}  # None: type unknown
         #: messages DDS reports lost per topic (dropped by a writer before this reader had them)
         self.lost: Dict[str, int] = {}
@@ -163,6 +168,12 @@ class RecorderNode(Node):
             self.writer.close_chunk_if_due()
         except BagError as error:
             self._failed(error)
+        if not self._warned_slow_sync and self.writer.slowest_sync_s > SLOW_SYNC_S:
+            self._warned_slow_sync = True
+            self.get_logger().warning(
+                f'the disk is slow: an fsync of a chunk took {self.writer.slowest_sync_s:.2f} s '
+                '(the recording does not wait for it)'
+            )
 
     def _failed(self, error: BagError) -> None:
         self.error = error
@@ -216,9 +227,15 @@ def main(args=None) -> int:
         if node is not None:
             try:
                 node.close()
+                print(f'recorder closed {node.path}: {node.written} messages', flush=True)
             except BagError as error:
                 print(f'recorder: {error}', file=sys.stderr)
                 code = 1
+            if node.writer.slowest_sync_s > SLOW_SYNC_S:
+                slowest = node.writer.slowest_sync_s
+                print(
+                    f'recorder: the slowest fsync of a chunk took {slowest:.2f} s', file=sys.stderr
+                )
             node.destroy_node()
         rclpy.try_shutdown()
     return code
