@@ -43,6 +43,10 @@ from .processes import BenchError, NodeProcess
 JOINTS = ('joint1', 'joint2')
 #: s a node gets from its start to its first command
 START_TIMEOUT_S = 30.0
+#: s the closed loop waits for the driver's counters and the controller's ``~/state`` stamped
+#: after its window (see :func:`_hears_both`). Counters have come up to 3 s late; a reliable
+#: sample a reader missed is sent again at the writer's next heartbeat, every 3 s in Fast DDS
+LATE_WAIT_S = 8.0
 #: the paper arm's M̄ of the analytic backend (ftde_sim.demo.INERTIA_BAR['analytic']), diagonal
 ANALYTIC_INERTIA_BAR = '[7.5, 6.5]'
 
@@ -92,7 +96,7 @@ class Probe:
             self._on_controller_state,
             CONTROLLER_STATE_QOS,
         )
-        self.node.create_subscription(
+        self._stats_sub = self.node.create_subscription(
             Float64MultiArray, topics.DRIVER_STATS_RESOLVED, self._on_stats, DIAGNOSTICS_QOS
         )
         self.executor = EventsExecutor(context=context)
@@ -115,6 +119,10 @@ class Probe:
         elif not on and self._command_sub is not None:
             self.node.destroy_subscription(self._command_sub)
             self._command_sub = None
+
+    def stats_publishers(self) -> int:
+        """Return how many publishers of driver counters the probe's subscription matched."""
+        return self._stats_sub.get_publisher_count()
 
     def close(self) -> None:
         """Destroy the node."""
@@ -346,6 +354,17 @@ def measure_node(
 
 
 # -- the realtime closed loop against driver_arm -------------------------------------------------
+def _hears_both(probe: Probe, since: float) -> bool:
+    """Tell whether the probe has driver counters and a controller state stamped after ``since``.
+
+    The probe's process outlives many nodes, and a new one's counters have reached it up to 3 s
+    after the node's commands reached the controller (in 2 of 30 quick loops on a quiet
+    machine, the counters of its first 2–3 s never came), so a window starts only once both
+    have come, and ends only once both have come from after it.
+    """
+    return probe.answered_since(since) and any(t > since for t, _counts in probe.received.stats)
+
+
 def closed_loop(
     probe: Probe, rate_hz: float, seconds: float, domain: int, logs: Path
 ) -> Dict[str, Any]:
@@ -363,7 +382,11 @@ def closed_loop(
         ``latency_s``: median, p99, max of the driver's sample stamp → the arrival at the probe
         of the ``~/state`` the controller sent right after its command; ``tracking_rms_rad``:
         the worst joint's RMS error; ``torque_step_nm``: median over consecutive samples of the
-        largest joint's |Δτ| (both from ``~/state``).
+        largest joint's |Δτ| (both from ``~/state``); ``waited_after_window_s``: how long the
+        window's last counters and states took to come (DDS repairs a missed one late).
+
+    Raises:
+        BenchError: a node exited, or no counters or states came after the window.
     """
     tag = f'{rate_hz:g}'
     probe.watch_commands(False)
@@ -399,16 +422,31 @@ def closed_loop(
         )
         with driver:
             nodes = (controller, driver)
-            if not probe.spin(START_TIMEOUT_S, lambda: probe.answered_since(since), nodes):
-                raise BenchError(f'no command within {START_TIMEOUT_S:g} s of the closed loop')
+            if not probe.spin(START_TIMEOUT_S, lambda: _hears_both(probe, since), nodes):
+                raise BenchError(
+                    f'the closed loop got no {topics.CONTROLLER_STATE_RESOLVED} and '
+                    f'{topics.DRIVER_STATS_RESOLVED} within {START_TIMEOUT_S:g} s (it got '
+                    f'{len(probe.received.stats)} {topics.DRIVER_STATS_RESOLVED}, from '
+                    f'{probe.stats_publishers()} matched publisher(s))'
+                )
             probe.spin(1.0, nodes=nodes)  # the blend and 0.5 s
             start = time.time()
             probe.spin(seconds, nodes=nodes)
             end = time.time()
-            probe.spin(0.3, nodes=nodes)  # the stats after the window
+            waited = time.monotonic()
+            repaired = probe.spin(LATE_WAIT_S, lambda: _hears_both(probe, end), nodes)
+            waited = time.monotonic() - waited
             received = probe.received
+            matched = probe.stats_publishers()
     probe.drain()
     probe.watch_commands(True)
+    if not repaired:
+        raise BenchError(
+            f'the closed loop got no {topics.DRIVER_STATS_RESOLVED} and '
+            f'{topics.CONTROLLER_STATE_RESOLVED} stamped after its window within '
+            f'{LATE_WAIT_S:g} s (it got {len(received.stats)} {topics.DRIVER_STATS_RESOLVED}, '
+            f'from {matched} matched publisher(s))'
+        )
     # the counters at the window's ends: the last ones of the driver's time <= start (else its
     # first) and <= end (else its last); a stalled machine may have held some back
     stats = sorted(received.stats, key=lambda item: item[0])
@@ -430,6 +468,7 @@ def closed_loop(
     torques = rows.values['torque'][window]
     steps = np.max(np.abs(np.diff(torques, axis=0)), axis=1) if len(torques) > 1 else []
     return {
+        'waited_after_window_s': waited,
         'fresh_command_share': fresh / ticks if ticks else 0.0,
         'ticks': ticks,
         'counted_s': last_t - first_t,

@@ -38,7 +38,7 @@ from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import joint_state_msg
 from ftde_msgs_py.qos import COMMAND_QOS, LIVE_STATE_QOS
 
-from .processes import NodeProcess
+from .processes import BenchError, NodeProcess
 
 #: s before a state's due time at which the pulse stops sleeping and busy-waits: a third of a
 #: core at 1 kHz, and sleeps wake up within it here (0.1 ms left the p99 at 0.1–0.2; 0.6 ms
@@ -135,6 +135,28 @@ class Pulse:
             )
         )
         return True
+
+    def await_matched(self, node: NodeProcess, timeout_s: float) -> None:
+        """Wait until the node's command writer and state reader have matched the pulse's.
+
+        The bench's process outlives many nodes, and what a new node sends has reached it up to
+        3 s after it reached another node (:func:`~ftde_sim.bench.probe.closed_loop`).
+
+        Raises:
+            BenchError: ``node`` exited, or they did not match within ``timeout_s``.
+        """
+        deadline = time.monotonic() + timeout_s
+        while (
+            self._publisher.get_subscription_count() < 1 or self._commands.get_publisher_count() < 1
+        ):
+            node.check()
+            if time.monotonic() > deadline:
+                raise BenchError(
+                    f'{node.name} did not match the pulse within {timeout_s:g} s (its '
+                    f'state readers: {self._publisher.get_subscription_count()}, its command '
+                    f'writers: {self._commands.get_publisher_count()})'
+                )
+            time.sleep(0.01)
 
     def discard(self) -> None:
         """Take and forget the commands that came (those of an earlier node or phase)."""

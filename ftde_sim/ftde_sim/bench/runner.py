@@ -30,6 +30,7 @@ from . import core
 from .lockstep import lockstep
 from .probe import (
     JOINTS,
+    START_TIMEOUT_S,
     Probe,
     await_answers,
     closed_loop,
@@ -215,6 +216,7 @@ def _node_rates(probe, settings, domain, folder, results, say) -> None:
                 with start_node(kind, rate, domain, folder, f'{rate:g}') as node:
                     await_answers(probe, node, rate, 0.5, since)
                     probe.watch_commands(False)
+                    pulse.await_matched(node, START_TIMEOUT_S)
                     pulse.discard()
                     run = pulse.run(rate, settings['node_seconds'] + 0.2, node)
                     start = float(run.published[0]) + 0.1  # past the node's first answers
