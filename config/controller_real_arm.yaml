@@ -36,6 +36,11 @@ controller:
     joints: [PLACEHOLDER_joint1, PLACEHOLDER_joint2]
     # control rate, Hz (double, read-only, > 0.0, <= 20000.0)
     rate_hz: 1000.0
+    # SCHED_FIFO priority (1-99) for every thread of the node's process, as ros2_control's
+    # thread_priority (50 there) gives its update loop; 0, normal scheduling. Refused by the system
+    # (no CAP_SYS_NICE, no rtprio limit), a warning and normal scheduling (int, read-only, in [0,
+    # 99])
+    thread_priority: 50
     # torque limit per joint, N m; not set (or inf), unlimited, and configure fails unless
     # allow_unlimited_effort (double_array, 1 or len(joints) values, each > 0.0)
     effort_limits: [20.0, 10.0]

@@ -27,6 +27,7 @@ from rclpy.experimental import EventsExecutor
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.processes import find_executable
+from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT, GROUND_TRUTH_LAYOUT
 from ftde_msgs_py.qos import COMMAND_QOS, CONTROLLER_STATE_QOS
 from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, EFFORT_COMMANDS, GROUND_TRUTH_RESOLVED
@@ -72,6 +73,9 @@ ARM_PARAMETERS = [
     'disturbance:=false',
     'effort_limit:=3000.0',
 ]
+#: both loops at realtime priority, as a driver's and its controller's on a real arm (not in
+#: the flood test: there a realtime node would spend its priority on the flood)
+REALTIME = [f'thread_priority:={LOOP_PRIORITY}']
 
 
 class Node:
@@ -201,13 +205,19 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
         domain,
         tmp_path / 'controller.log',
         *_controller_parameters(use_sim_time),
+        *REALTIME,
     )
     arm = None
     try:
         phases = []
         for phase in ('first start', 'restart'):
             arm = Node(
-                'ftde_sim', 'arm_sim', domain, tmp_path / f'arm_{len(phases)}.log', *ARM_PARAMETERS
+                'ftde_sim',
+                'arm_sim',
+                domain,
+                tmp_path / f'arm_{len(phases)}.log',
+                *ARM_PARAMETERS,
+                *REALTIME,
             )
             started = time.monotonic()
             log_at_start = len(controller.log)

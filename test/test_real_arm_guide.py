@@ -10,6 +10,7 @@ second.
 """
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -32,6 +33,7 @@ from ftde_control.parameters import (
     split_header,
 )
 from ftde_control.processes import find_executable
+from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import JointStateReader
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
@@ -238,6 +240,7 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
                 *('-p', f'joints:={joints}'),
                 *('-p', 'rate_hz:=1000.0'),  # the controller's rate_hz
                 *('-p', f'effort_limits:=[{ARM_LIMIT}]'),
+                *('-p', f'thread_priority:={LOOP_PRIORITY}'),  # a driver's loop is realtime
             ],
         )
         assert watcher.spin_until(lambda: watcher.positions, START_S), logs()
@@ -254,15 +257,22 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
         # 4. deactivate: zero torque, then no more commands
         deactivate = _lifecycle(ros_context, 'controller', 'deactivate')
         assert deactivate.returncode == 0 and 'active -> inactive' in deactivate.stdout, deactivate
-        # its zero torque (held for stop_hold_time, 0.5 s) arrives, and what the test has not
-        # taken from DDS yet: wait until no command came for a second
+        # its zero torque is held for stop_hold_time (0.5 s) and sent by now; unpowered, the
+        # stand-in drifts on (the paper's disturbance) until its simulation diverges some 20 s
+        # later, so it stops now: beside a busy machine's load, the test has then had up to a
+        # minute of messages left to take from DDS
+        watcher.spin(1.0)
+        running = driver.poll() is None and controller.poll() is None
+        driver_code = _stop(driver)
+        # the zero torque arrives, and what the test has not taken from DDS yet: wait until no
+        # command came for a second
         assert watcher.spin_until_quiet(lambda: len(watcher.commands), 1.0, 60.0), (
             'commands went on after deactivate'
         )
         commands_at_rest = len(watcher.commands)
         watcher.spin(1.5)
         commands_before_sigint = len(watcher.commands)
-        running = driver.poll() is None and controller.poll() is None
+        running = running and controller.poll() is None
     finally:
         controller_code = _stop(controller)
         driver_code = None if driver is None else _stop(driver)
@@ -270,6 +280,11 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
         watcher.close()
     assert running and controller_code == 0 and driver_code == 0, logs()
     assert 'Traceback' not in logs(), logs()
+    # the template and the test's driver ask for realtime priority: given, or refused with a
+    # warning (then the loops run on at normal priority)
+    for name in ('controller.log', 'driver_arm.log'):
+        log = (tmp_path / name).read_text()
+        assert re.search(f'SCHED_FIFO priority {LOOP_PRIORITY}(:| refused)', log), log
 
     commands = np.array([values for _, values in watcher.commands])
     assert commands.shape[1] == len(JOINTS)

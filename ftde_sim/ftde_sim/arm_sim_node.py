@@ -37,6 +37,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.models.two_link import TABLE1_ACTUAL, TwoLinkParameters
+from ftde_control.nodes import apply_thread_priority
 from ftde_control.nodes.parameters import DeclaredParameters
 from ftde_control.parameters import ParameterValueError
 from ftde_msgs_py import topics
@@ -296,6 +297,7 @@ def main(args=None) -> int:
     code = 0
     try:
         node = ArmSimNode()
+        apply_thread_priority(node)
         executor = EventsExecutor()
         executor.add_node(node)
         last_report = 0.0

@@ -33,6 +33,7 @@ import numpy as np
 import yaml
 
 from ftde_control.processes import find_executable, pick_domain_id
+from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py import topics
 from ftde_msgs_py.domains import DomainClaim, DomainClaimError, claim_domain_id
 
@@ -330,7 +331,7 @@ def _use_urdf_arm(params: Dict[str, Any], arm: UrdfArm) -> None:
 
 def _paper_params(backend: str, law: str, duration: float, mode: str, bag: Path) -> Dict[str, Any]:
     """Return the parameters of the paper's two-link task, per node."""
-    return {
+    params: Dict[str, Any] = {
         'arm_sim': {
             'ros__parameters': {
                 'backend': backend,
@@ -367,6 +368,10 @@ def _paper_params(backend: str, law: str, duration: float, mode: str, bag: Path)
         },
         'recorder': {'ros__parameters': {'output': str(bag), 'use_sim_time': True}},
     }
+    if mode == 'realtime':  # two loops on their own clocks: both at SCHED_FIFO, as a driver's
+        for node in ('arm_sim', 'controller'):
+            params[node]['ros__parameters']['thread_priority'] = LOOP_PRIORITY
+    return params
 
 
 class _Process:

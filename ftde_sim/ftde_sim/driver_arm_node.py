@@ -58,7 +58,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.models.two_link import TABLE1_ACTUAL
-from ftde_control.nodes import init_with_stop_signals, wants_help
+from ftde_control.nodes import apply_thread_priority, init_with_stop_signals, wants_help
 from ftde_control.nodes.parameters import DeclaredParameters
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import joint_state_msg
@@ -245,6 +245,7 @@ def main(args=None) -> int:
     code = 0
     try:
         node = DriverArmNode()
+        apply_thread_priority(node)
         executor = EventsExecutor()
         executor.add_node(node)
         while rclpy.ok() and not stopped() and not node.failed:

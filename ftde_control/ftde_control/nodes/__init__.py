@@ -6,6 +6,9 @@ import signal
 from typing import Callable, List, Sequence
 
 import rclpy
+from rclpy.node import Node
+
+from ..realtime import RealtimeError, set_fifo_priority
 
 
 def init_with_stop_signals(args=None) -> Callable[[], bool]:
@@ -27,3 +30,20 @@ def wants_help(argv: Sequence[str]) -> bool:
     if '--ros-args' in own:
         own = own[: own.index('--ros-args')]
     return '-h' in own or '--help' in own
+
+
+def apply_thread_priority(node: Node) -> None:
+    """Give the node's process its ``thread_priority`` parameter (0: normal scheduling).
+
+    A refusal is logged as a warning and the node runs on at normal priority, as ros2_control's
+    controller_manager does (see :mod:`ftde_control.realtime`).
+    """
+    priority = node.get_parameter('thread_priority').value
+    if not priority:
+        return
+    try:
+        threads = set_fifo_priority(priority)
+    except RealtimeError as error:
+        node.get_logger().warning(f'{error}; running at normal priority')
+        return
+    node.get_logger().info(f'SCHED_FIFO priority {priority}: {threads} threads')

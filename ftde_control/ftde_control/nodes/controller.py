@@ -73,7 +73,7 @@ from ftde_msgs_py.qos import (
 from ..config import ControllerConfig, build_config, controller_schema
 from ..core.errors import FtdeError
 from ..runtime import ControllerRuntime, Output, Supervision, start_checks, supervision_from
-from . import init_with_stop_signals, wants_help
+from . import apply_thread_priority, init_with_stop_signals, wants_help
 from .parameters import DeclaredParameters
 
 #: s between the steady-clock watchdog's checks (feedback loss, a stop's repeated zeros)
@@ -365,6 +365,7 @@ def main(args=None) -> int:
         if node.autostart_error is not None:
             print(f'controller: {node.autostart_error}', file=sys.stderr)
             return 2
+        apply_thread_priority(node)
         executor = EventsExecutor()
         executor.add_node(node)
         while rclpy.ok() and not stopped():

@@ -36,6 +36,16 @@ controller:
     validation:
       gt: [0.0]
       lt_eq: [20000.0]
+  thread_priority:
+    type: int
+    default_value: 0
+    read_only: true
+    description: >-
+      SCHED_FIFO priority (1-99) for every thread of the node's process, as ros2_control's
+      thread_priority (50 there) gives its update loop; 0, normal scheduling. Refused by the
+      system (no CAP_SYS_NICE, no rtprio limit), a warning and normal scheduling
+    validation:
+      bounds: [0, 99]
   effort_limits:
     type: double_array
     description: >-

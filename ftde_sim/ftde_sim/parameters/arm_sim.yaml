@@ -39,6 +39,16 @@ arm_sim:
     description: simulation rate, Hz; the period is 1/rate_hz
     validation:
       gt: [0.0]
+  thread_priority:
+    type: int
+    default_value: 0
+    read_only: true
+    description: >-
+      SCHED_FIFO priority (1-99) for every thread of the node's process, as ros2_control's
+      thread_priority (50 there) gives its update loop; 0, normal scheduling. Refused by the
+      system (no CAP_SYS_NICE, no rtprio limit), a warning and normal scheduling
+    validation:
+      bounds: [0, 99]
   initial_positions:
     type: double_array
     default_value: [0.2, 0.2]
