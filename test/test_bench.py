@@ -12,11 +12,14 @@ from __future__ import annotations
 import json
 import math
 import os
+import signal
 import subprocess
+import time
 
 import pytest
 
 from ftde_control.processes import find_executable
+from ftde_msgs_py.testing import private_domain
 
 pytestmark = pytest.mark.slow
 
@@ -90,3 +93,56 @@ def test_no_gross_slowdown(figures):
     assert figures['lockstep_realtime_factor'] > 0.1, figures['lockstep']
     # the recorder keeps up with at least the smallest load (1 topic at 1 kHz)
     assert figures['recorder_msgs_per_s'] > 500.0, figures['recorder_loads']
+
+
+def _nodes_on(domain: int) -> list:
+    """Return the pids of the ftde nodes running on ROS domain ``domain``."""
+    found = []
+    for entry in os.listdir('/proc'):
+        if not entry.isdigit():
+            continue
+        try:
+            environ = open(f'/proc/{entry}/environ', 'rb').read().split(b'\0')
+            command = open(f'/proc/{entry}/cmdline', 'rb').read()
+        except OSError:
+            continue  # ended meanwhile, or another user's
+        if f'ROS_DOMAIN_ID={domain}'.encode() in environ and b'/lib/ftde_' in command:
+            found.append(int(entry))
+    return found
+
+
+def test_sigterm_stops_the_bench_and_its_nodes(tmp_path):
+    """SIGTERM's default would end the bench at once and leave its nodes running, unclaimed."""
+    with private_domain() as claim:
+        domain = claim.domain_id  # free now; the bench claims it itself
+    bench = subprocess.Popen(
+        [find_executable('ftde_control', 'ftde'), 'bench', '--quick']
+        + ['--domain-id', str(domain), '--logs', str(tmp_path)],
+        env={**os.environ, 'PYTHONUNBUFFERED': '1'},
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        lines = []
+        for line in bench.stderr:
+            lines.append(line)
+            if line.startswith('controller at 500 Hz'):
+                break
+        deadline = time.monotonic() + 60.0
+        while not _nodes_on(domain) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert _nodes_on(domain), lines  # a node of the bench runs
+        bench.send_signal(signal.SIGTERM)
+        code = bench.wait(timeout=60)
+        rest = bench.stderr.read()
+    finally:
+        if bench.poll() is None:
+            bench.kill()
+            bench.wait()
+    assert code == 128 + signal.SIGTERM, ''.join(lines) + rest
+    assert 'stopped by SIGTERM; its nodes were stopped' in rest, rest
+    deadline = time.monotonic() + 10.0
+    while _nodes_on(domain) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _nodes_on(domain)

@@ -7,17 +7,56 @@ Used by ``ftde demo`` (in ``ftde_sim``), the benchmarks and the tests over real 
 
 from __future__ import annotations
 
+import ctypes
 import os
 import shutil
+import signal
 import sys
 import time
 from pathlib import Path
+from typing import Callable
 
 from ftde_msgs_py.domains import DomainClaim, DomainClaimError, claim_domain_id
 
 
 class ProcessError(RuntimeError):
     """An executable cannot be found, or no free ROS domain is left."""
+
+
+#: prctl's option that asks for a signal when the parent dies (linux/prctl.h)
+_PR_SET_PDEATHSIG = 1
+
+
+def _prctl():
+    """Return libc's ``prctl``, or ``None`` where there is none (not Linux)."""
+    if not sys.platform.startswith('linux'):
+        return None
+    try:
+        return ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
+        return None
+
+
+def ends_with_parent(signum: int = signal.SIGTERM) -> Callable[[], None]:
+    """Return a ``preexec_fn`` that sends the child ``signum`` when its parent dies (Linux).
+
+    A node started in a session of its own outlives a parent that is killed: a benchmark's
+    controller, left running on a domain whose claim died with the parent, started commanding
+    the arm of the next ``ftde demo`` that claimed the domain. With this the kernel stops it
+    (SIGTERM: the node sends its zero torque and exits), even after a SIGKILL. The parent is
+    the thread that starts the child: start nodes from a thread that lives as long as they do
+    (the main thread, here). Elsewhere than Linux it does nothing.
+    """
+    parent = os.getpid()
+    prctl = _prctl()  # resolved here: the child, forked from a threaded parent, only calls it
+
+    def preexec() -> None:
+        if prctl is None or prctl(_PR_SET_PDEATHSIG, int(signum), 0, 0, 0) != 0:
+            return
+        if os.getppid() != parent:  # the parent died before the request: nobody else will tell
+            os.kill(os.getpid(), signum)
+
+    return preexec
 
 
 def find_executable(package: str, name: str) -> str:

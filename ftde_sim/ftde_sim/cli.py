@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import gc
+import signal
 import sys
 from pathlib import Path
 
@@ -469,15 +470,26 @@ def add_check_mbar(commands: argparse._SubParsersAction) -> None:
     check.set_defaults(handler=_check_mbar)
 
 
+#: the signals that stop ``ftde bench`` cleanly
+_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
 def _bench(args: argparse.Namespace) -> int:
     import json
 
     from ftde_control.processes import ProcessError
 
-    from .bench.processes import BenchError
+    from .bench.processes import BenchError, BenchInterrupted
     from .bench.runner import format_report, run_bench
 
+    def interrupt(signum: int, _frame: object) -> None:
+        raise BenchInterrupted(signum)
+
     logs = Path(args.logs) if args.logs else None
+    # where the bench is, the exception stops and reaps its nodes on the way out (SIGTERM's
+    # default would end the process there, and its nodes would run on, orphans on a domain
+    # no longer claimed)
+    handlers = {signum: signal.signal(signum, interrupt) for signum in _STOP_SIGNALS}
     try:
         results = run_bench(
             quick=args.quick,
@@ -488,6 +500,12 @@ def _bench(args: argparse.Namespace) -> int:
     except (BenchError, ProcessError) as error:
         print(f'ftde bench: {error}', file=sys.stderr)
         return 1
+    except BenchInterrupted as stop:
+        print(f'ftde bench: {stop}', file=sys.stderr)
+        return stop.exit_code
+    finally:
+        for signum, handler in handlers.items():
+            signal.signal(signum, handler)
     print(format_report(results))
     if args.json:
         path = Path(args.json)

@@ -32,7 +32,7 @@ from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple
 import numpy as np
 import yaml
 
-from ftde_control.processes import find_executable, pick_domain_id
+from ftde_control.processes import ends_with_parent, find_executable, pick_domain_id
 from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py import topics
 from ftde_msgs_py.domains import DomainClaim, DomainClaimError, claim_domain_id
@@ -389,6 +389,7 @@ class _Process:
             stderr=self._log,
             text=True,
             start_new_session=True,
+            preexec_fn=ends_with_parent(),
         )
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()

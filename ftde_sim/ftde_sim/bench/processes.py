@@ -10,7 +10,7 @@ import subprocess
 from pathlib import Path
 from typing import Optional, Sequence
 
-from ftde_control.processes import find_executable
+from ftde_control.processes import ends_with_parent, find_executable
 
 #: s a node gets to exit after SIGINT before it is killed
 STOP_TIMEOUT_S = 10.0
@@ -20,6 +20,20 @@ LOG_TAIL = 2000
 
 class BenchError(RuntimeError):
     """A benchmark could not run: a node failed to start, exited early or never answered."""
+
+
+class BenchInterrupted(Exception):
+    """SIGINT or SIGTERM stopped the benchmark; raised where it ran, so its nodes are stopped.
+
+    Args:
+        signum: the signal's number.
+    """
+
+    def __init__(self, signum: int) -> None:
+        """Record the signal; :attr:`exit_code` is the shell's convention, 128 + its number."""
+        self.signum = signum
+        self.exit_code = 128 + signum
+        super().__init__(f'stopped by {signal.Signals(signum).name}; its nodes were stopped')
 
 
 class NodeProcess:
@@ -44,7 +58,12 @@ class NodeProcess:
         env = {**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'}
         with open(log, 'w') as out:
             self.proc = subprocess.Popen(
-                argv, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True
+                argv,
+                env=env,
+                stdout=out,
+                stderr=subprocess.STDOUT,
+                start_new_session=True,
+                preexec_fn=ends_with_parent(),
             )
         self.returncode: Optional[int] = None
 
