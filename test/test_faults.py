@@ -26,7 +26,7 @@ import rclpy.node
 from rclpy.experimental import EventsExecutor
 from std_msgs.msg import Float64MultiArray
 
-from ftde_control.processes import find_executable
+from ftde_control.processes import ends_with_parent, find_executable
 from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT, GROUND_TRUTH_LAYOUT
 from ftde_msgs_py.qos import COMMAND_QOS, CONTROLLER_STATE_QOS
@@ -89,7 +89,12 @@ class Node:
         env = {**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'}
         with open(log, 'w') as out:
             self.process = subprocess.Popen(
-                args, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True
+                args,
+                env=env,
+                stdout=out,
+                stderr=subprocess.STDOUT,
+                start_new_session=True,
+                preexec_fn=ends_with_parent(),  # none runs on (at SCHED_FIFO) if the test dies
             )
 
     @property

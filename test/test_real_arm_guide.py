@@ -14,6 +14,7 @@ import re
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -22,7 +23,7 @@ import pytest
 import rclpy.node
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
@@ -32,7 +33,7 @@ from ftde_control.parameters import (
     render_parameter_file,
     split_header,
 )
-from ftde_control.processes import find_executable
+from ftde_control.processes import ends_with_parent, find_executable
 from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import JointStateReader
@@ -106,20 +107,40 @@ def _start(context, log_path, args):
     log = open(log_path, 'w')
     try:
         return subprocess.Popen(
-            args, env=_env(context), stdout=log, stderr=subprocess.STDOUT, text=True
+            args,
+            env=_env(context),
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            text=True,
+            preexec_fn=ends_with_parent(),  # none runs on (at realtime priority) if the test dies
         )
     finally:
         log.close()  # the child has its own descriptor
 
 
-def _lifecycle(context, *args):
-    return subprocess.run(
-        [sys.executable, '-m', 'ftde_control.cli', 'lifecycle', *args],
-        env=_env(context),
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+def _lifecycle(context, watcher, *args):
+    """Run ``ftde lifecycle ARGS``; the watcher takes its messages meanwhile.
+
+    A lifecycle call takes seconds on a busy machine (up to 16 s beside its load), and messages
+    at 1 kHz that queued in DDS meanwhile took the test up to a minute to take afterwards.
+    """
+    with tempfile.TemporaryFile('w+') as out, tempfile.TemporaryFile('w+') as err:
+        process = subprocess.Popen(
+            [sys.executable, '-m', 'ftde_control.cli', 'lifecycle', *args],
+            env=_env(context),
+            stdout=out,
+            stderr=err,
+            text=True,
+        )
+        deadline = time.monotonic() + 120.0
+        while process.poll() is None and time.monotonic() < deadline:
+            watcher.spin(0.05)
+        if process.poll() is None:
+            process.kill()
+        process.wait()
+        out.seek(0)
+        err.seek(0)
+        return subprocess.CompletedProcess(process.args, process.returncode, out.read(), err.read())
 
 
 def _stop(process):
@@ -143,7 +164,10 @@ class Watcher:
         self.commands = []  # (arrival, values)
         self.diagnostics = []  # DiagnosticStatus of the controller
         self.controller_states = []  # its ~/state: reference, error, torque per sample
-        self.node.create_subscription(JointState, topics.JOINT_STATES, self._on_state, FEEDBACK_QOS)
+        # the newest joint state, until the arm is up: 1 kHz more for the test to take after
+        self._state_sub = self.node.create_subscription(
+            JointState, topics.JOINT_STATES, self._on_state, FEEDBACK_QOS
+        )
         self.node.create_subscription(
             Float64MultiArray,
             topics.EFFORT_COMMANDS,
@@ -159,11 +183,19 @@ class Watcher:
             self.controller_states.append,
             CONTROLLER_STATE_QOS,
         )
-        self.executor = SingleThreadedExecutor(context=context)
+        # the events executor takes messages faster: beside a busy machine's load and two loops
+        # at SCHED_FIFO, the test fell a minute behind the 1 kHz topics with the waitset one
+        self.executor = EventsExecutor(context=context)
         self.executor.add_node(self.node)
 
     def _on_state(self, msg):
         self.positions[:] = [self.reader.positions(msg)]
+
+    def stop_taking_states(self):
+        """Leave the joint states out from now on (the arm is up)."""
+        if self._state_sub is not None:
+            self.node.destroy_subscription(self._state_sub)
+            self._state_sub = None
 
     def _on_diagnostics(self, msg):
         self.diagnostics += [s for s in msg.status if s.name.startswith('controller')]
@@ -222,14 +254,16 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
 
     try:
         # 1. the controller is up, unconfigured, and commands nothing
-        status = _lifecycle(ros_context, 'controller', 'status', '--timeout', str(START_S))
+        status = _lifecycle(ros_context, watcher, 'controller', 'status', '--timeout', str(START_S))
         assert status.returncode == 0 and 'unconfigured' in status.stdout, (status, logs())
         # 2. configure: validates the parameters and the law
-        configure = _lifecycle(ros_context, 'controller', 'configure')
+        configure = _lifecycle(ros_context, watcher, 'controller', 'configure')
         assert configure.returncode == 0, (configure, logs())
         assert 'unconfigured -> inactive' in configure.stdout, configure
-        # the arm, only now: unpowered, the paper's disturbance makes it drift (about 0.01 t^2
-        # rad on the elbow), so that holding it takes torque
+        # the arm, only now: braked until the first command (left to drift, it went past the
+        # template's position limits while a busy machine took 20 s to activate), then the
+        # paper's disturbance makes it drift (about 0.01 t^2 rad on the elbow), so that
+        # holding it takes torque
         driver = _start(
             ros_context,
             tmp_path / 'driver_arm.log',
@@ -241,13 +275,15 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
                 *('-p', 'rate_hz:=1000.0'),  # the controller's rate_hz
                 *('-p', f'effort_limits:=[{ARM_LIMIT}]'),
                 *('-p', f'thread_priority:={LOOP_PRIORITY}'),  # a driver's loop is realtime
+                *('-p', 'brake_until_command:=true'),
             ],
         )
         assert watcher.spin_until(lambda: watcher.positions, START_S), logs()
+        watcher.stop_taking_states()
         watcher.spin(1.0)
         assert not watcher.commands, watcher.commands[:3]  # inactive: no command
         # 3. activate: holds the pose measured now
-        activate = _lifecycle(ros_context, 'controller', 'activate')
+        activate = _lifecycle(ros_context, watcher, 'controller', 'activate')
         assert activate.returncode == 0 and 'inactive -> active' in activate.stdout, activate
         assert watcher.spin_until(lambda: watcher.commands, 30.0), logs()
         watcher.spin(4.0)  # the start blend (3 s) and some hold after it
@@ -255,7 +291,7 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
             lambda: any(s.message == 'tracking' for s in watcher.diagnostics), 10.0
         ), [s.message for s in watcher.diagnostics[-3:]]
         # 4. deactivate: zero torque, then no more commands
-        deactivate = _lifecycle(ros_context, 'controller', 'deactivate')
+        deactivate = _lifecycle(ros_context, watcher, 'controller', 'deactivate')
         assert deactivate.returncode == 0 and 'active -> inactive' in deactivate.stdout, deactivate
         # its zero torque is held for stop_hold_time (0.5 s) and sent by now; unpowered, the
         # stand-in drifts on (the paper's disturbance) until its simulation diverges some 20 s
@@ -267,7 +303,10 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
         # the zero torque arrives, and what the test has not taken from DDS yet: wait until no
         # command came for a second
         assert watcher.spin_until_quiet(lambda: len(watcher.commands), 1.0, 60.0), (
-            'commands went on after deactivate'
+            'commands went on after deactivate',
+            len(watcher.commands),
+            [(round(t, 3), c) for t, c in watcher.commands[-5:]],
+            logs(),
         )
         commands_at_rest = len(watcher.commands)
         watcher.spin(1.5)
@@ -300,7 +339,7 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
     assert np.all(commands[commands_at_rest:] == 0.0), commands[commands_at_rest:]
     # the arm was held near its pose at activation: the error from the hold reference (the pose
     # measured at activation, blended in) stays small. (The test's own arrival times are no
-    # clock for this: while a lifecycle call runs, the test does not spin and messages queue.)
+    # clock for this: on a busy machine, messages queue whenever the test falls behind.)
     rows = CONTROLLER_STATE_LAYOUT.rows(watcher.controller_states)
     assert rows.joints == tuple(JOINTS)
     error = rows.field('error')

@@ -14,7 +14,9 @@ controller on a real arm, over a plant of :mod:`ftde_sim.plants` (``pybullet``, 
   controller that answers a sample within the period sees its torque act one period later
   (ros2_control's read, update, write, with the controller outside the loop). TDE that takes
   its last command as the torque that acted is off by that period; with ``publish_effort``
-  the controller's ``use_measured_effort`` reads the torque that did act.
+  the controller's ``use_measured_effort`` reads the torque that did act. With
+  ``brake_until_command`` the arm stays still until the first accepted command (its brakes),
+  then moves from there.
 * **/joint_states** (sensor_msgs/JointState): the stamp is the node's clock (wall-clock ROS
   time, as a driver's) read at the instant the arm was sampled; the names are the ``joints``
   and the ``extra_joints`` (a gripper's, constant at 0, taking no command) in alphabetical
@@ -108,6 +110,7 @@ class DriverArmNode(Node):
         self.period = 1.0 / p['rate_hz']
         self.command_timeout = p['command_timeout']
         self.publish_effort = p['publish_effort']
+        self.brake_until_command = p['brake_until_command']
         self.plant = self._build_plant(p)
         self.plant.reset(np.asarray(p['initial_positions'], dtype=float), np.zeros(n))
         # JointState in alphabetical order, as joint_state_broadcaster lists a URDF's joints
@@ -173,13 +176,15 @@ class DriverArmNode(Node):
             return
         now = time.monotonic()
         stamp = self.get_clock().now().to_msg()  # the arm is sampled at `now`
+        braked = self.brake_until_command and self._command is None
         if self._last_tick is not None and now > self._last_tick:
             interval = now - self._last_tick
             if interval > LATE_TICK_PERIODS * self.period:
                 self.counts['late_ticks'] += 1
             self.counts['max_tick_interval'] = max(self.counts['max_tick_interval'], interval)
             try:
-                self.plant.step(self._applied, interval)
+                if not braked:
+                    self.plant.step(self._applied, interval)
             except PlantError as error:
                 self.get_logger().error(f'simulation stopped: {error}')
                 self.failed = True

@@ -70,6 +70,13 @@ driver_arm:
     default_value: true
     read_only: true
     description: apply the paper's disturbance tau_d = 0.5 dq^2 + 0.2 q + 0.1
+  brake_until_command:
+    type: bool
+    default_value: false
+    read_only: true
+    description: >-
+      hold the arm still (its brakes) until the first accepted command, as an arm whose drives
+      hold it while no effort controller commands it; false, it moves from the start
   effort_limits:
     type: double_array
     default_value: [1000.0]
