@@ -125,7 +125,7 @@ class Watcher:
     def __init__(self, context, commands: bool = True, applied: bool = False):
         self.node = rclpy.node.Node('watcher', context=context)
         self.commands: list = []  # (steady time, torque list)
-        self.errors: list = []  # (steady time, tracking error per joint)
+        self.errors: list = []  # (steady time, the controller's stamp, error per joint)
         self.torques: list = []  # (steady time, the torque of a command, from ~/state)
         self.applied: list = []  # (steady time, the torque the arm applied, its ground truth)
         if applied:
@@ -152,8 +152,8 @@ class Watcher:
         self.applied.append((time.monotonic(), values['tau']))
 
     def _on_state(self, msg: Float64MultiArray) -> None:
-        _, values = CONTROLLER_STATE_LAYOUT.split(msg)
-        self.errors.append((time.monotonic(), values['error']))
+        stamp, values = CONTROLLER_STATE_LAYOUT.split(msg)
+        self.errors.append((time.monotonic(), stamp, values['error']))
         self.torques.append((time.monotonic(), values['torque']))
 
     def spin(self, seconds: float, until=lambda: False) -> bool:
@@ -239,7 +239,13 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             applied = [(s, tau) for s, tau in watcher.applied if s >= started]
             applying_from = min((s for s, tau in applied if np.any(tau)), default=math.inf)
             window = [(s, tau) for s, tau in applied if s >= applying_from]
-            errors = [e for s, e in watcher.errors if s >= time.monotonic() - 0.5]
+            # the last 0.5 s of the controller's samples, by its own stamps: by the test's
+            # arrival times, a stall of the test's process beside a busy machine's load left
+            # none in the window
+            samples = [(t, e) for s, t, e in watcher.errors if s >= started]
+            last = max((t for t, _e in samples), default=math.inf)
+            errors = [e for t, e in samples if t >= last - 0.5]
+            assert errors, f'{phase}: no controller state came\n{controller.log}'
             start = [(s, tau) for s, tau in window if s - applying_from <= START_WINDOW_S]
             # a start whose first commands did not reach the arm: the effort check stops it
             unapplied = controller.log[log_at_start:].count('the arm does not apply the commands')
