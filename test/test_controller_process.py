@@ -14,7 +14,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.nodes.controller import ACK_TIMEOUT
-from ftde_control.processes import find_executable
+from ftde_control.processes import ends_with_parent, find_executable
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
 from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, EFFORT_COMMANDS, JOINT_STATES
@@ -29,7 +29,12 @@ def _controller(context, *parameters):
     for parameter in parameters:
         args += ['-p', parameter]
     return subprocess.Popen(
-        args, env=_env(context), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+        args,
+        env=_env(context),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        preexec_fn=ends_with_parent(),
     )
 
 
@@ -167,6 +172,7 @@ def test_a_stalled_recorder_of_its_state_is_warned_about_at_exit(ros_context, sp
         env=_env(ros_context),
         stdout=subprocess.PIPE,
         text=True,
+        preexec_fn=ends_with_parent(),
     )
     process = _controller(ros_context, 'effort_limits:=[50.0, 50.0]', 'stop_hold_time:=0.0')
     try:

@@ -22,6 +22,7 @@ from pathlib import Path
 import pytest
 from packaging.requirements import Requirement
 
+from ftde_control.processes import ends_with_parent
 from ftde_msgs_py import topics
 from ftde_msgs_py.bag import read_messages
 from ftde_msgs_py.testing import private_domain
@@ -193,6 +194,7 @@ def _start(venv: Path, name: str, domain_id: int, *ros_args: str) -> subprocess.
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=ends_with_parent(),
     )
 
 

@@ -19,7 +19,7 @@ from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from ftde_control.processes import find_executable
+from ftde_control.processes import ends_with_parent, find_executable
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import time_to_seconds
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT, DRIVER_STATS_LAYOUT
@@ -36,7 +36,14 @@ def _start(context, log_path, executable, *parameters):
     env = {**os.environ, 'ROS_DOMAIN_ID': str(context.get_domain_id()), 'PYTHONUNBUFFERED': '1'}
     log = open(log_path, 'w')
     try:
-        return subprocess.Popen(args, env=env, stdout=log, stderr=subprocess.STDOUT, text=True)
+        return subprocess.Popen(
+            args,
+            env=env,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            text=True,
+            preexec_fn=ends_with_parent(),
+        )
     finally:
         log.close()  # the child has its own descriptor
 

@@ -200,7 +200,7 @@ def test_recover_refuses_a_file_that_is_not_a_bag(tmp_path):
 
 def test_sigkilled_recorder_bag_is_recovered(tmp_path, domain_id):
     """A SIGKILLed recorder leaves no summary, no metadata.yaml: recover keeps every whole chunk."""
-    from ftde_control.processes import find_executable
+    from ftde_control.processes import ends_with_parent, find_executable
 
     domain = domain_id
     bag = tmp_path / 'killed'
@@ -218,6 +218,7 @@ def test_sigkilled_recorder_bag_is_recovered(tmp_path, domain_id):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=ends_with_parent(),
     )
     context = Context()
     rclpy.init(context=context, domain_id=domain)

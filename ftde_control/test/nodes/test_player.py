@@ -11,7 +11,7 @@ from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
-from ftde_control.processes import find_executable
+from ftde_control.processes import ends_with_parent, find_executable
 from ftde_msgs_py.bag import BagWriter, read_messages
 from ftde_msgs_py.conversions import (
     joint_state_msg,
@@ -98,6 +98,7 @@ def _record_playback(tmp_path: Path, source: Path, topics, domain: int, rate: fl
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=ends_with_parent(),
     )
     try:
         assert 'recorder ready' in recorder.stdout.readline()
@@ -227,6 +228,7 @@ def test_loop_plays_again_until_stopped(tmp_path, domain_id):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=ends_with_parent(),
     )
     # from when it plays: a busy machine took more than 1.5 s to start the player
     assert 'player ready' in player.stdout.readline()

@@ -24,7 +24,7 @@ from rosbags.highlevel import AnyReader
 from sensor_msgs.msg import JointState
 
 from ftde_control.nodes.recorder import NO_PUBLISHER_WARNING_S
-from ftde_control.processes import find_executable
+from ftde_control.processes import ends_with_parent, find_executable
 from ftde_msgs_py.bag import read_messages
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS, STATE_QOS
@@ -43,6 +43,7 @@ def test_records_and_closes_cleanly_on_signal(tmp_path, signum, spin_until, doma
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=ends_with_parent(),
     )
     context = Context()
     rclpy.init(context=context, domain_id=domain_id)
@@ -133,6 +134,7 @@ def _start_recorder(bag, domain_id, *ros_args):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=ends_with_parent(),
     )
     assert 'recorder ready' in recorder.stdout.readline()
     return recorder
