@@ -52,6 +52,9 @@ ARM_LIMIT = 300.0
 CONTROLLER_LIMIT = 250.0
 #: s a process gets to start (imports, numba, DDS discovery) on a loaded machine
 START_S = 60.0
+#: s without a command after which the test takes the command topic as at rest: longer than
+#: Fast DDS's heartbeat period (3 s), after which a reliable writer sends a missed sample again
+QUIET_S = 3.5
 
 
 def test_the_template_is_the_rendering_of_its_values():
@@ -141,6 +144,11 @@ def _lifecycle(context, watcher, *args):
         out.seek(0)
         err.seek(0)
         return subprocess.CompletedProcess(process.args, process.returncode, out.read(), err.read())
+
+
+def _last_commands(watcher, count=5):
+    """Return how many commands the test took and the newest, with arrival times (s, monotonic)."""
+    return len(watcher.commands), [(round(t, 3), c) for t, c in watcher.commands[-count:]]
 
 
 def _stop(process):
@@ -300,12 +308,16 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
         watcher.spin(1.0)
         running = driver.poll() is None and controller.poll() is None
         driver_code = _stop(driver)
-        # the zero torque arrives, and what the test has not taken from DDS yet: wait until no
-        # command came for a second
-        assert watcher.spin_until_quiet(lambda: len(watcher.commands), 1.0, 60.0), (
+        # the zero torque arrives after what the test has not taken from DDS yet (a reliable
+        # reader gets a writer's samples in order); a sample the test's reader missed (a busy
+        # machine starved it) is sent again at the writer's next heartbeat, every 3 s in Fast
+        # DDS: so wait for a zero, then until no command came for longer than that
+        assert watcher.spin_until(
+            lambda: watcher.commands and not any(watcher.commands[-1][1]), 60.0
+        ), ('no zero torque after deactivate', _last_commands(watcher), logs())
+        assert watcher.spin_until_quiet(lambda: len(watcher.commands), QUIET_S, 60.0), (
             'commands went on after deactivate',
-            len(watcher.commands),
-            [(round(t, 3), c) for t, c in watcher.commands[-5:]],
+            _last_commands(watcher),
             logs(),
         )
         commands_at_rest = len(watcher.commands)
@@ -334,7 +346,7 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
     assert np.any(commands != 0.0)
     # deactivate: the last command is zero, and none followed it while inactive (at SIGINT
     # the node may send zero torque once more)
-    assert not np.any(commands[commands_at_rest - 1]), commands[commands_at_rest - 5 :]
+    assert not np.any(commands[commands_at_rest - 1]), (_last_commands(watcher), logs())
     assert commands_before_sigint == commands_at_rest, commands[commands_at_rest:]
     assert np.all(commands[commands_at_rest:] == 0.0), commands[commands_at_rest:]
     # the arm was held near its pose at activation: the error from the hold reference (the pose
