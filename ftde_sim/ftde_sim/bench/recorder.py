@@ -21,6 +21,7 @@ from typing import Dict, List, Optional, Sequence, Set, Tuple
 import numpy as np
 import rclpy.node
 from rclpy.context import Context
+from rclpy.duration import Duration
 from rclpy.experimental import EventsExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.serialization import deserialize_message
@@ -47,6 +48,9 @@ QUICK_LOADS: Tuple[Tuple[int, float], ...] = ((1, 1000), (5, 2000))
 SENT_SHARE = 0.9
 #: the goal of the issue, messages/s without a drop
 GOAL_MSGS_PER_S = 20_000.0
+#: s the publisher waits, after a load, for the recorder to acknowledge every message: longer
+#: than Fast DDS's heartbeat period (3 s), after which a reliable writer sends a missed one again
+ACK_WAIT_S = 10.0
 
 
 def record_load(
@@ -58,7 +62,9 @@ def record_load(
         ``topics``, ``rate_per_topic``, ``sent``, ``recorded``, ``dropped``, ``sent_per_s``
         (what the publisher achieved, msg/s), ``blocked`` (the recorder fell so far behind
         that a KEEP_ALL history stayed full for Fast DDS's 100 ms blocking time: the load
-        ends there, a limit as a drop is) and ``bag`` (its folder, a str).
+        ends there, a limit as a drop is), ``acked`` (the recorder acknowledged every message
+        within :data:`ACK_WAIT_S`), ``ack_wait_s`` (how long that took, s) and ``bag`` (its
+        folder, a str).
     """
     names = [f'/bench{i}' for i in range(topics)]
     bag = folder / f'load_{topics}x{int(rate)}'
@@ -117,7 +123,14 @@ def record_load(
                 sent += 1
             tick += 1
         achieved = sent / (time.monotonic() - start)
-        time.sleep(1.0)
+        # the recorder acknowledges what it has queued: a sample it missed (its reader starved
+        # on a busy machine) comes again at the writer's next heartbeat, so a fixed wait would
+        # count a late sample as lost
+        ack_start = time.monotonic()
+        acked = all(
+            publisher.wait_for_all_acked(Duration(seconds=ACK_WAIT_S)) for publisher in publishers
+        )
+        ack_wait = time.monotonic() - ack_start
         executor.shutdown(timeout_sec=1.0)
     finally:
         if recorder.poll() is None:
@@ -136,6 +149,8 @@ def record_load(
         'recorded': recorded,
         'dropped': sent - recorded,
         'blocked': blocked,
+        'acked': acked,
+        'ack_wait_s': ack_wait,
         'sent_per_s': achieved,
         'bag': str(bag),
     }

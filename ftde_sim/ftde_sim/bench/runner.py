@@ -437,7 +437,9 @@ def format_report(results: Dict[str, Any]) -> str:
         'recorder: '
         + ', '.join(
             f'{load["topics"]}x{load["rate_per_topic"]:g}: {load["sent_per_s"]:.0f}/s sent, '
-            f'{load["dropped"]} dropped' + (', blocked' if load.get('blocked') else '')
+            f'{load["dropped"]} dropped'
+            + (', blocked' if load.get('blocked') else '')
+            + ('' if load.get('acked', True) else ', not all acknowledged')
             for load in results['recorder_loads']
         )
     )
