@@ -20,6 +20,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.processes import ends_with_parent, find_executable
+from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import time_to_seconds
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT, DRIVER_STATS_LAYOUT
@@ -27,6 +28,9 @@ from ftde_msgs_py.qos import COMMAND_QOS, CONTROLLER_STATE_QOS, DIAGNOSTICS_QOS,
 
 #: s a process gets to start (imports, numba, DDS discovery) on a loaded machine
 START_S = 60.0
+#: a closed loop's nodes ask for realtime priority, as on a real arm (docs/real_arm.md); a
+#: refusal leaves them at normal priority
+REALTIME = [f'thread_priority:={LOOP_PRIORITY}']
 
 
 def _start(context, log_path, executable, *parameters):
@@ -75,7 +79,9 @@ class Probe:
         self.received = []  # wall-clock time at which each state was taken from DDS
         self.stats = []
         self.controller_states = []
-        self.node.create_subscription(JointState, topics.JOINT_STATES, self._on_state, RECORDER_QOS)
+        self._state_sub = self.node.create_subscription(
+            JointState, topics.JOINT_STATES, self._on_state, RECORDER_QOS
+        )
         self.node.create_subscription(
             Float64MultiArray,
             topics.DRIVER_STATS_RESOLVED,
@@ -97,6 +103,17 @@ class Probe:
     def _on_state(self, msg):
         self.states.append(msg)
         self.received.append(time.time())
+
+    def stop_taking_states(self):
+        """Leave the driver's JointStates out from now on: fewer messages to take."""
+        self.node.destroy_subscription(self._state_sub)
+
+    def controller_seconds(self):
+        """Return the span of the controller's ``~/state`` stamps taken so far, s."""
+        if not self.controller_states:
+            return 0.0
+        first_and_last = [self.controller_states[0], self.controller_states[-1]]
+        return float(np.ptp(CONTROLLER_STATE_LAYOUT.rows(first_and_last).t))
 
     def command(self, values):
         self.commands.publish(Float64MultiArray(data=[float(v) for v in values]))
@@ -289,6 +306,7 @@ def test_the_controller_process_tracks_on_the_driver(ros_context, probe, spin_un
         f'joints:={joints}',
         'effort_limits:=[300.0]',
         'stats_period:=0.2',
+        *REALTIME,
     )
     controller = _start(
         ros_context,
@@ -302,15 +320,21 @@ def test_the_controller_process_tracks_on_the_driver(ros_context, probe, spin_un
         'reference.frequency_hz:=[0.5]',
         'start_blend_time:=0.5',
         'feedback_timeout:=0.5',  # a loaded machine stalls; the test is about tracking
+        *REALTIME,
     )
     try:
         _wait_for_states(probe, spin_until, driver, tmp_path / 'driver_arm.log')
+        probe.stop_taking_states()  # two loops at 500 Hz on a busy machine: the test lags less
         assert spin_until(probe.executor, lambda: probe.controller_states, START_S), (
             tmp_path / 'controller.log'
         ).read_text()
         probe.spin(1.5)  # the blend from the measured pose, and convergence
-        stats_before, tracked_from = probe.stats[-1], len(probe.controller_states)
+        stats_before = probe.stats[-1]
         probe.spin(3.0)
+        # and until it has taken 4.5 s of the controller's samples, by their stamps
+        assert spin_until(probe.executor, lambda: probe.controller_seconds() >= 4.5, START_S), (
+            probe.controller_seconds()
+        )
         stats = probe.stats[-1]
         running = driver.poll() is None and controller.poll() is None
     finally:
@@ -327,10 +351,13 @@ def test_the_controller_process_tracks_on_the_driver(ros_context, probe, spin_un
     # seen unloaded: a new command for 70-99 % of the ticks, the others held, no timeouts
     assert ticks > 0 and fresh / ticks > 0.4, stats
     assert timeouts / ticks < 0.2 and rejected == 0, stats
-    rows = CONTROLLER_STATE_LAYOUT.rows(probe.controller_states[tracked_from:])
+    rows = CONTROLLER_STATE_LAYOUT.rows(probe.controller_states)
     assert rows.joints == ('shoulder', 'elbow')
-    error = rows.field('error')
-    reference = rows.field('q_ref')
+    # tracking from 1.5 s after its first sample, by the controller's own stamps: the test's
+    # arrival times are no clock for it (messages queue whenever the test falls behind)
+    tracked = rows.t >= rows.t[0] + 1.5
+    error = rows.field('error')[tracked]
+    reference = rows.field('q_ref')[tracked]
     assert np.ptp(reference[:, 0]) > 0.3  # the sine is being tracked, not a pose held
     # seen unloaded: 1-4 mrad (the lockstep demo: 0.1 mrad); the bound leaves room for load
     assert np.max(np.abs(error)) < 0.05, np.max(np.abs(error), axis=0)
