@@ -46,6 +46,8 @@ from .processes import BenchError, NodeProcess
 SPIN_S = 0.0003
 #: s a take of one command may need; none is started later than this before a due time
 TAKE_S = 0.0001
+#: s of states per try of :meth:`Pulse.await_answers`
+WARM_UP_S = 0.2
 
 
 @dataclass
@@ -157,6 +159,28 @@ class Pulse:
                     f'writers: {self._commands.get_publisher_count()})'
                 )
             time.sleep(0.01)
+
+    def await_answers(self, rate_hz: float, node: NodeProcess, timeout_s: float) -> None:
+        """Publish states at ``rate_hz`` until the node answers one of them; forget what came.
+
+        Matched is not yet delivered: once, in a quick run beside a busy machine's load, a
+        controller had matched the pulse, yet the pulse took none of its commands in the
+        measured run. (A reliable sample a reader missed comes again at the writer's next
+        heartbeat, every 3 s in Fast DDS.)
+
+        Raises:
+            BenchError: ``node`` exited, or it answered none within ``timeout_s``.
+        """
+        deadline = time.monotonic() + timeout_s
+        while True:
+            since = time.time()
+            run = self.run(rate_hz, WARM_UP_S, node)
+            if np.any(run.source >= since):
+                return
+            if time.monotonic() > deadline:
+                raise BenchError(
+                    f"{node.name} answered none of the pulse's states within {timeout_s:g} s"
+                )
 
     def discard(self) -> None:
         """Take and forget the commands that came (those of an earlier node or phase)."""

@@ -217,6 +217,7 @@ def _node_rates(probe, settings, domain, folder, results, say) -> None:
                     await_answers(probe, node, rate, 0.5, since)
                     probe.watch_commands(False)
                     pulse.await_matched(node, START_TIMEOUT_S)
+                    pulse.await_answers(rate, node, START_TIMEOUT_S)
                     pulse.discard()
                     run = pulse.run(rate, settings['node_seconds'] + 0.2, node)
                     start = float(run.published[0]) + 0.1  # past the node's first answers
