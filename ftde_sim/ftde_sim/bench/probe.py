@@ -43,6 +43,8 @@ from .processes import BenchError, NodeProcess
 JOINTS = ('joint1', 'joint2')
 #: s a node gets from its start to its first command
 START_TIMEOUT_S = 30.0
+#: s within which an answer must come after its state before a node's window starts
+FRESH_ANSWER_S = 0.05
 #: s the closed loop waits for the driver's counters and the controller's ``~/state`` stamped
 #: after its window (see :func:`_hears_both`). Counters have come up to 3 s late; a reliable
 #: sample a reader missed is sent again at the writer's next heartbeat, every 3 s in Fast DDS
@@ -164,6 +166,21 @@ class Probe:
                 return True
         return bool(received.state_messages) and received.state_messages[-1].data[0] >= since
 
+    def answered_fresh(self, since: float, within: float) -> bool:
+        """Tell whether the newest answer is fresh: to a state of ``since`` or later, within s.
+
+        Within ``within`` s of that state's stamp, so that no backlog is left on the path.
+        """
+        received = self.received
+        if received.commands and received.commands[-1][1]:
+            arrival, values = received.commands[-1]
+            if values[0] >= since and arrival - values[0] <= within:
+                return True
+        if received.state_messages:
+            stamp = received.state_messages[-1].data[0]
+            return stamp >= since and received.states[-1][0] - stamp <= within
+        return False
+
     def drain(self, seconds: float = 0.2) -> None:
         """Take what a stopped node sent last (so that no later part counts it), then forget."""
         self.spin(seconds)
@@ -237,8 +254,15 @@ def commands_in(received: Received, start: float, end: float) -> List[Tuple[floa
 
 
 def echo_latencies(received: Received, start: float, end: float) -> List[float]:
-    """Return each echo command's latency in the window: arrival − the stamp it carries, s."""
-    return [a - values[0] for a, values in commands_in(received, start, end) if values]
+    """Return each echo command's latency in the window: arrival − the stamp it carries, s.
+
+    Only the answers to the window's states (stamped from ``start``) count.
+    """
+    return [
+        a - values[0]
+        for a, values in commands_in(received, start, end)
+        if values and values[0] >= start
+    ]
 
 
 def controller_rows(received: Received, start: float, end: float):
@@ -265,12 +289,16 @@ def controller_rows(received: Received, start: float, end: float):
 
 
 def controller_latencies(received: Received, start: float, end: float) -> List[float]:
-    """Return each controller command's latency in the window: arrival − the state's stamp, s."""
+    """Return each controller command's latency in the window: arrival − the state's stamp, s.
+
+    Only the answers to the window's states (stamped from ``start``) count.
+    """
     found = controller_rows(received, start - 5.0, end + 5.0)
     if found is None:
         return []
     _arrivals, command_arrivals, rows = found
-    return (command_arrivals - rows.t).tolist()
+    ours = rows.t >= start
+    return (command_arrivals[ours] - rows.t[ours]).tolist()
 
 
 # -- the node under test ------------------------------------------------------------------------
@@ -304,11 +332,22 @@ def start_node(kind: str, rate_hz: float, domain: int, logs: Path, tag: str) -> 
 def await_answers(
     probe: Probe, node: NodeProcess, state_hz: float, settle_s: float, since: float
 ) -> None:
-    """Drive the node until it answers a state of ``since`` or later, then ``settle_s`` more."""
+    """Drive the node until it answers a state of ``since`` or later, then ``settle_s`` more.
+
+    And until an answer comes within :data:`FRESH_ANSWER_S` of its state: beside a busy
+    machine's load, a new node's first answers have reached the probe 2 s late, and the
+    backlog came in the measured window.
+    """
     probe.drive(state_hz, START_TIMEOUT_S, until=lambda: probe.answered_since(since), node=node)
     if not probe.answered_since(since):
         node.check()
         raise BenchError(f'{node.name} sent no command within {START_TIMEOUT_S:g} s')
+    probe.drive(
+        state_hz,
+        START_TIMEOUT_S,
+        until=lambda: probe.answered_fresh(since, FRESH_ANSWER_S),
+        node=node,
+    )
     probe.drive(state_hz, settle_s, node=node)
 
 
