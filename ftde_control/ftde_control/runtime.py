@@ -20,7 +20,9 @@ repeated, backwards or in the future, position jumps beyond ``max_joint_speed``)
 ``position_limits``. A refused sample is counted per reason (:meth:`ControllerRuntime.status`)
 and never reaches the estimators. A commanding controller stops safely on a refused sample, on
 ``feedback_timeout`` without an accepted one (measured on the steady clock the caller passes,
-so that it fires when a simulation's clock stops too), on any error of the law, on a non-finite
+so that it fires when a simulation's clock stops too; judged at every tick, watchdog tick and
+arriving state, so that a state ending a stall of the caller stops the law instead of stepping
+it across the gap), on any error of the law, on a non-finite
 torque, or when the arm's reported effort (``use_measured_effort``) matches none of the torques
 sent for ``effort_mismatch_timeout`` (the commands do not reach the arm:
 :class:`~ftde_control.core.supervision.AppliedEffortMonitor`): it sends zero torque at once and
@@ -42,8 +44,10 @@ cross-fades over ``change_blend_time``: the old and the new law both run, the ne
 at the first sample after the change (its observer from the old law's velocity estimate), and
 the torque moves from the old law's to the new one's with the quintic weight
 ``s = 10x³ − 15x⁴ + 6x⁵``; a changed reference fades the same way. Both laws' TDE are told the
-torque that was sent. Every torque is rate limited (``max_torque_rate``) and clipped to
-``effort_limits`` last.
+torque that was sent. Every torque is rate limited (``max_torque_rate``); after a start, with
+the effort check, it stays within twice ``effort_mismatch_tolerance`` until the arm reports an
+effort that shows a command applied (so a command path that comes up late, or never, gets no
+torque risen meanwhile: the check stops such a start); it is clipped to ``effort_limits`` last.
 """
 
 from __future__ import annotations
@@ -480,6 +484,8 @@ class ControllerRuntime:
         self._last_sent = self._zero.copy()
         self._last_command: Optional[Tuple[FloatArray, FloatArray]] = None  # q_ref, q
         self._effort_monitor: Optional[AppliedEffortMonitor] = None  # built at each start
+        #: (n,) N m the torque stays within until the arm is seen to apply a command
+        self._unconfirmed_bound: Optional[FloatArray] = None
 
     # -- lifecycle -----------------------------------------------------------------------------
     def activate(self, now: float) -> None:
@@ -571,6 +577,11 @@ class ControllerRuntime:
             now_ros: the node's ROS clock (the stamps' time base), s.
             now: the steady clock, s.
         """
+        # a state that ends a gap longer than feedback_timeout stops the law as the watchdog
+        # would have: after a stall of this process (its timers had no chance to fire first),
+        # the law's step across the gap took an arm that had drifted 0.67 rad under the held
+        # torque to the effort limits. The state itself starts the history the resume needs.
+        stopped = self._check_feedback(now)
         previous = self._newest
         try:
             sample = self._judge(stamp, names, positions, velocities, efforts, now_ros, now)
@@ -580,8 +591,10 @@ class ControllerRuntime:
         if sample is None:
             if self.phase == Phase.RUNNING and not self._resent:
                 return self._stop(f'joint state refused ({self._last_refusal})', now)
-            return []
+            return stopped
         self._last_accepted = now
+        if stopped:
+            return stopped
         self._pending = sample
         # at once if a tick came since the last command, or if the arm samples no faster than
         # rate_hz: waiting for the next tick cost up to a period, for a third of the samples
@@ -761,6 +774,10 @@ class ControllerRuntime:
             fault = monitor.check(sample.effort, now)
             if fault is not None:
                 return self._stop(fault, now)
+            if self._unconfirmed_bound is not None and monitor.confirms(sample.effort):
+                self._unconfirmed_bound = None
+        elif sample.effort is None:
+            self._unconfirmed_bound = None  # an arm that reports no effort: nothing to see
         try:
             output = self._command(sample, now)
         except Exception as error:  # noqa: BLE001 - any error of the law stops it safely
@@ -796,7 +813,10 @@ class ControllerRuntime:
         law.started = True
         self._law, self._fading = law, None
         self._last_sent = self._zero.copy()
-        self._effort_monitor = self._make_effort_monitor(sample.received)
+        self._effort_monitor = monitor = self._make_effort_monitor(sample.received)
+        self._unconfirmed_bound = (
+            None if monitor is None else monitor.UNCONFIRMED_BOUND * monitor.tolerance
+        )
         self._last_stamp = None
         self.phase = Phase.RUNNING
         what = 'resumed' if resuming else 'started'
@@ -947,6 +967,9 @@ class ControllerRuntime:
             )
             step = rate * dt
             torque = self._last_sent + np.clip(torque - self._last_sent, -step, step)
+        bound = self._unconfirmed_bound
+        if bound is not None:  # the arm is not yet seen to apply a command (AppliedEffortMonitor)
+            torque = np.minimum(np.maximum(torque, -bound), bound)
         limits = self._effort_limits
         if limits is not None:
             torque = np.minimum(np.maximum(torque, -limits), limits)  # np.clip, at a third

@@ -288,6 +288,26 @@ def test_feedback_loss_stops_within_the_timeout_on_the_steady_clock():
     assert runtime.on_tick(now + 0.3) == []  # then silence: the driver holds the zero
 
 
+def test_a_state_after_a_stall_longer_than_the_timeout_stops_instead_of_stepping_the_law():
+    # the controller's process stalled (no tick, no watchdog) while the arm ran on under the
+    # held torque: the first state after the stall finds the gap, as the watchdog would have
+    runtime = make(feedback_timeout=0.05, stop_hold_time=0.1, start_blend_time=0.2)
+    arm = Arm()
+    _, now = feed(runtime, arm, 100, 0.0)
+    for _ in range(300):  # 0.3 s of the arm under its last torque, unseen
+        arm.step()
+    stop = runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now + 0.3)
+    assert len(stop) == 1 and stop[0].stop and np.all(stop[0].torque == 0.0)
+    assert runtime.phase == Phase.STOPPED and 'feedback lost' in runtime.status()[1]
+    assert 'no accepted joint state for 0.300 s' in runtime.stop_reason
+    # after the hold it resumes from the arm's pose, with no torque step
+    arm.torque = np.zeros(2)
+    resumed, _ = feed(runtime, arm, 400, now + 0.3)
+    torque = torques(resumed)
+    assert len(torque) and not any(o.stop for o in resumed[-300:])
+    assert np.abs(torque[0]).max() < 0.2 * np.abs(torque).max()
+
+
 def test_the_reference_clock_runs_on_through_a_stop():
     runtime = make(
         law='tdc', **{'reference.type': 'sine'}, start_blend_time=0.1, stop_hold_time=0.05
@@ -596,6 +616,36 @@ def test_without_the_check_such_commands_wind_up_to_the_limits():
     at_limit = np.abs(torques(outputs)).max(axis=1) >= 300.0
     assert at_limit[-1000:].all()  # for ever at the limit, "OK tracking"
     assert runtime.status()[:2] == (OK, 'tracking')
+
+
+def _first_applied_torque(runtime, path_up_after):
+    """Start against an arm whose command path comes up ``path_up_after`` steps late.
+
+    Returns the torque the arm gets first (N m), and the runtime's outputs.
+    """
+    arm = ReportingArm(applies=False)
+    outputs, now = feed_reporting(runtime, arm, path_up_after, 0.0)
+    arm.applies = True
+    later, _ = feed_reporting(runtime, arm, 1000, now)
+    return np.abs(later[0].torque).max(), outputs + later
+
+
+def test_a_command_path_that_comes_up_late_gets_no_torque_risen_meanwhile():
+    """Until the arm reports a command applied, the torque stays within twice the tolerance.
+
+    Seen over DDS: a restarted arm whose command reader was matched 80 ms after its states
+    reached the controller got 1100 N m at once (limit 1500), its controller having raised the
+    torque for an arm that did not move. The tolerance here is 0.05 of 300 N m.
+    """
+    values = dict(use_measured_effort=True, start_blend_time=0.2, **{'reference.type': 'sine'})
+    first, outputs = _first_applied_torque(make(**values), path_up_after=80)
+    assert first <= 2.0 * 0.05 * 300.0 + 1e-9, first
+    assert not any(o.stop for o in outputs)
+    # once the arm applies them, the bound is gone: the sine takes more than it
+    assert np.abs(torques(outputs[-500:])).max() > 2.0 * 0.05 * 300.0
+    # without the check (and so without the bound) the arm gets the torque risen meanwhile
+    unchecked, _ = _first_applied_torque(make(**values, effort_mismatch_timeout=0.0), 80)
+    assert unchecked > 3.0 * first, (unchecked, first)
 
 
 class LateArm(Arm):

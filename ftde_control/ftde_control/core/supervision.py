@@ -243,6 +243,12 @@ class AppliedEffortMonitor:
     sample has mismatched for ``timeout`` s and at least :attr:`MIN_SAMPLES` samples, so that
     one late sample after a stall (the driver's own command timeout applied zero) is no fault.
 
+    Until the arm has been seen to apply a command (:meth:`confirms`: an effort beyond the
+    tolerance from zero that matches a torque sent), a zero effort matches every small torque,
+    so the path is not known to work: the caller keeps its torque within
+    :attr:`UNCONFIRMED_BOUND` tolerances then. A restarted arm whose command reader DDS matched
+    80 ms late got its controller's torque, risen meanwhile to the limits, at once.
+
     Args:
         tolerance: (n,) N·m per joint, > 0.
         timeout: s of mismatch before :meth:`check` reports it (> 0).
@@ -252,6 +258,9 @@ class AppliedEffortMonitor:
 
     #: the fewest mismatching samples in a row that make a fault (besides ``timeout`` s)
     MIN_SAMPLES = 5
+    #: the bound on the torque, in tolerances, until the arm is seen to apply the commands:
+    #: beyond one, a zero effort mismatches it (the fault comes in ``timeout``)
+    UNCONFIRMED_BOUND = 2.0
 
     def __init__(
         self,
@@ -291,6 +300,19 @@ class AppliedEffortMonitor:
         cutoff = now - self.window
         while len(self._sent) > 1 and self._sent[1][0] <= cutoff:
             self._sent.pop(0)  # the newest send at or before the window's start stays
+
+    def confirms(self, effort: ArrayLike) -> bool:
+        """Whether a reported effort (n,) N·m shows a command applied.
+
+        True when, on some joint, it is more than the tolerance from zero and within the
+        tolerance of a torque sent in the window: no arm at rest reports that by chance.
+        """
+        if not self._sent:
+            return False
+        effort = np.asarray(effort, dtype=float)
+        sent = np.array([torque for _, torque in self._sent])  # (k, n)
+        matched = np.any(np.abs(sent - effort) <= self.tolerance, axis=0)  # (n,)
+        return bool(np.any(matched & (np.abs(effort) > self.tolerance)))
 
     def check(self, effort: ArrayLike, now: float) -> Optional[str]:
         """Judge a sample's reported effort (n,) N·m at ``now``; returns the fault, or ``None``."""

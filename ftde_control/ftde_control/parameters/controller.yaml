@@ -130,7 +130,9 @@ controller:
       long (and at least 5 samples) an effort that matches no torque sent in the last as many
       seconds stops safely: the commands do not reach the arm (its effort controller not
       active, a command path down), and its torque would otherwise rise to the limits, which
-      the arm would get at once when the path comes back; 0, no such check
+      the arm would get at once when the path comes back; after each start the torque stays
+      within twice effort_mismatch_tolerance until the arm reports an effort that shows a
+      command applied (beyond the tolerance and matching a torque sent); 0, no such check
     validation:
       gt_eq: [0.0]
   effort_mismatch_tolerance:

@@ -186,6 +186,17 @@ def test_the_effort_monitor_accepts_an_arm_that_applies_the_commands_late():
         sent.append(torque)
 
 
+def test_only_an_effort_beyond_the_tolerance_that_matches_a_command_confirms_the_path():
+    monitor = AppliedEffortMonitor([1.0, 1.0], timeout=0.05)
+    monitor.reset(np.zeros(2), 0.0)
+    monitor.sent([0.5, -3.0], 0.001)
+    assert not monitor.confirms([0.0, 0.0])  # an arm at rest matches every small torque
+    assert not monitor.confirms([0.5, 0.0])  # within the tolerance of zero: no proof
+    assert not monitor.confirms([0.0, 3.0])  # beyond it, but no torque sent was 3
+    assert monitor.confirms([0.0, -2.5])  # the elbow applies its -3 N m command
+    assert not AppliedEffortMonitor([1.0], timeout=0.05).confirms([5.0])  # nothing sent yet
+
+
 def test_the_effort_monitor_reports_an_arm_that_does_not_apply_them():
     monitor = AppliedEffortMonitor([1.0, 1.0], timeout=0.05, joint_names=['shoulder', 'elbow'])
     monitor.reset(np.zeros(2), 0.0)
