@@ -78,11 +78,12 @@ from .parameters import DeclaredParameters
 
 #: s between the steady-clock watchdog's checks (feedback loss, a stop's repeated zeros)
 WATCHDOG_PERIOD = 0.01
-#: s that shutdown waits at most for the subscribers of ``~/state`` to acknowledge the last
-#: ones (a recorder behind by more than 1 s lost the end of a demo's bag), then for those of
-#: the commands (their arm may be gone: a dead reader never acknowledges)
-ACK_TIMEOUT = 3.0
-COMMAND_ACK_TIMEOUT = 0.5
+#: s that shutdown waits at most for the subscribers of ``~/state`` and of the commands to
+#: acknowledge the last ones (a dead reader, a killed arm, never does). Longer than Fast DDS's
+#: heartbeat period (3 s), at which a reliable writer learns what a reader missed and sends it
+#: again: a reader SIGSTOPped for 1 s got every sample, 1050 of them up to 2.7 s late. When
+#: the commands had 0.5 s, a demo whose recorder was stopped for 1 s recorded 639 of 3000.
+ACK_TIMEOUT = 4.0
 
 USAGE = f"""\
 usage: ros2 run ftde_control controller [--ros-args -p NAME:=VALUE | --params-file FILE ...]
@@ -232,15 +233,16 @@ class ControllerNode(LifecycleNode):
             if time.monotonic() > deadline:
                 break
             executor.spin_once(timeout_sec=WATCHDOG_PERIOD)
-        # ~/state first: what a recorder misses if it is not acknowledged; then the commands,
-        # whose main reader, the arm, may be gone already (a dead reader never acknowledges)
-        if not self._state_pub.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT)):
-            self.get_logger().warn(
-                f'a subscriber of {self._state_pub.topic_name} did not acknowledge the last '
-                f'messages within {ACK_TIMEOUT:g} s: it died, or it fell behind (a recorder) '
-                'and misses them'
-            )
-        self._command_pub.wait_for_all_acked(Duration(seconds=COMMAND_ACK_TIMEOUT))
+        # one deadline for both: each writer's repairs come within a heartbeat period
+        acked_by = time.monotonic() + ACK_TIMEOUT
+        for publisher in (self._state_pub, self._command_pub):
+            left = max(0.0, acked_by - time.monotonic())
+            if not publisher.wait_for_all_acked(Duration(seconds=left)):
+                self.get_logger().warn(
+                    f'a subscriber of {publisher.topic_name} did not acknowledge the last '
+                    f'messages within {ACK_TIMEOUT:g} s: it died (an arm that was killed), or '
+                    'it fell behind (a recorder) and misses them'
+                )
 
     # -- configuration -------------------------------------------------------------------------
     def _check_config(self, values: dict) -> None:
