@@ -28,7 +28,7 @@ from std_msgs.msg import Float64MultiArray
 
 from ftde_control.processes import ends_with_parent, find_executable
 from ftde_control.realtime import LOOP_PRIORITY
-from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT, GROUND_TRUTH_LAYOUT
+from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
 from ftde_msgs_py.qos import COMMAND_QOS, CONTROLLER_STATE_QOS
 from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, EFFORT_COMMANDS, GROUND_TRUTH_RESOLVED
 
@@ -122,16 +122,11 @@ class Node:
 class Watcher:
     """The test's node: every command and controller state, stamped on arrival (steady clock)."""
 
-    def __init__(self, context, commands: bool = True, applied: bool = False):
+    def __init__(self, context, commands: bool = True):
         self.node = rclpy.node.Node('watcher', context=context)
         self.commands: list = []  # (steady time, torque list)
         self.errors: list = []  # (steady time, the controller's stamp, error per joint)
         self.torques: list = []  # (steady time, the torque of a command, from ~/state)
-        self.applied: list = []  # (steady time, the torque the arm applied, its ground truth)
-        if applied:
-            self.node.create_subscription(
-                Float64MultiArray, GROUND_TRUTH_RESOLVED, self._on_truth, CONTROLLER_STATE_QOS
-            )
         if commands:  # a command flood would swamp this process: ~/state has the torques too
             self.node.create_subscription(
                 Float64MultiArray, EFFORT_COMMANDS, self._on_command, COMMAND_QOS
@@ -146,10 +141,6 @@ class Watcher:
     def _on_command(self, msg: Float64MultiArray) -> None:
         if msg.layout.data_offset != FLOOD_MARK:  # not the flood's (test_floods_...)
             self.commands.append((time.monotonic(), list(msg.data)))
-
-    def _on_truth(self, msg: Float64MultiArray) -> None:
-        _, values = GROUND_TRUTH_LAYOUT.split(msg)
-        self.applied.append((time.monotonic(), values['tau']))
 
     def _on_state(self, msg: Float64MultiArray) -> None:
         stamp, values = CONTROLLER_STATE_LAYOUT.split(msg)
@@ -203,7 +194,7 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
     so the loss is seen all the same (the issue: never detected, 7.8e5 N m on the restart).
     """
     domain = ros_context.get_domain_id()
-    watcher = Watcher(ros_context, applied=True)
+    watcher = Watcher(ros_context)
     controller = Node(
         'ftde_control',
         'controller',
@@ -235,18 +226,23 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             # controller: discovery), the effort check stopped that start, and the next one,
             # 0.44 s later, tracked
             watcher.spin(2.5)
-            # what the arm applied (its ground truth), from the first torque it applied on
-            applied = [(s, tau) for s, tau in watcher.applied if s >= started]
-            applying_from = min((s for s, tau in applied if np.any(tau)), default=math.inf)
-            window = [(s, tau) for s, tau in applied if s >= applying_from]
-            # the last 0.5 s of the controller's samples, by its own stamps: by the test's
-            # arrival times, a stall of the test's process beside a busy machine's load left
-            # none in the window
-            samples = [(t, e) for s, t, e in watcher.errors if s >= started]
-            last = max((t for t, _e in samples), default=math.inf)
-            errors = [e for t, e in samples if t >= last - 0.5]
+            # the last 0.5 s of the controller's samples, and its torques from the first nonzero
+            # one on, by its own stamps (~/state): by the test's arrival times, a stall of the
+            # test's process beside a busy machine's load left none in the window, and the
+            # arm's ground truth reached this process too late for the window once in 20
+            # restarts (the start was then judged on nothing)
+            samples = [
+                (t, e, tau)
+                for (s, t, e), (_s, tau) in zip(watcher.errors, watcher.torques)
+                if s >= started
+            ]
+            last = max((t for t, _e, _tau in samples), default=math.inf)
+            errors = [e for t, e, _tau in samples if t >= last - 0.5]
             assert errors, f'{phase}: no controller state came\n{controller.log}'
-            start = [(s, tau) for s, tau in window if s - applying_from <= START_WINDOW_S]
+            commanding_from = min((t for t, _e, tau in samples if np.any(tau)), default=math.inf)
+            window = [(t, tau) for t, _e, tau in samples if t >= commanding_from]
+            start = [(t, tau) for t, tau in window if t - commanding_from <= START_WINDOW_S]
+            assert start, f'{phase}: no nonzero torque in ~/state\n{controller.log}'
             # a start whose first commands did not reach the arm: the effort check stops it
             unapplied = controller.log[log_at_start:].count('the arm does not apply the commands')
             before_kill = len(watcher.commands)
@@ -318,7 +314,7 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             assert not watcher.commands_since(silent_from), 'commands after the hold time'
         first, restart = phases
         print(
-            f'peak torque applied: first start {first["peak"]:.1f} ({first["start"]:.1f} in its '
+            f'peak torque commanded: first start {first["peak"]:.1f} ({first["start"]:.1f} in its '
             f'first {START_WINDOW_S:g} s), restart {restart["peak"]:.1f} ({restart["start"]:.1f}) '
             'N m'
         )
@@ -330,16 +326,19 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
         worst = [max(float(np.max(np.abs(e))) for e in phase['errors']) for phase in phases]
         assert worst[0] < 0.05, ('tracking after 2 s', worst)
         # the restart starts from the arm's pose (blended reference, estimators reset): the
-        # torque the arm applies rises as at the first start, with no spike (a spike comes at
-        # once: the issue's 7.8e5 N m). Each phase's peak over its 2.5 s depends on where on
-        # the sine they fall (the reference clock runs on through the stop): 429 to 1215 N m
-        # beside two CPU hogs, so the start windows are compared (the blend asks more where
-        # the sine moves faster: 245 to 585 N m were seen)
+        # torque rises as at the first start, with no spike (a spike comes at once: the issue's
+        # 7.8e5 N m). Each phase's peak over its 2.5 s depends on where on the sine they fall
+        # (the reference clock runs on through the stop): 429 to 1215 N m applied beside two
+        # CPU hogs, so the start windows are compared (the blend asks more where the sine moves
+        # faster: 245 to 585 N m were seen). A stall of the controller's process past the
+        # feedback timeout right after the resume once took the arm 0.67 rad off under the
+        # held torque, and the law's step across the gap to the limits: such a state now stops
+        # the law (runtime), and the stop is one of those allowed below
         # (the restarted arm once got the commands late or never, in about 1 restart in 8: the
         # test's own checks had rescanned every message so far at each event, and that took a
         # core from the processes under test; see commands_since)
         restart_figures = (
-            f'the restart applied {restart["start"]:.0f} N m in its first {START_WINDOW_S:g} s '
+            f'the restart commanded {restart["start"]:.0f} N m in its first {START_WINDOW_S:g} s '
             f'(the first start {first["start"]:.0f}), peak {restart["peak"]:.0f}, error '
             f'{worst[1]:.3f} rad after 2.5 s, stopped before the kill: {restart["stopped"]}'
         )
