@@ -55,14 +55,26 @@ def test_the_json_holds_every_figure_of_the_issue(figures):
     for law in LAWS:
         assert set(figures['core_step_us'][law]) == {'2', '7'}
         assert all(_number(v) and v > 0 for v in figures['core_step_us'][law].values())
-    for key in ('node_rate_ratio', 'node_period_p99_error'):
-        assert set(figures[key]) == set(NODE_RATES), key
-        assert all(_number(v) for v in figures[key].values()), figures[key]
+    ratios = figures['node_rate_ratio']
+    assert set(ratios) == set(NODE_RATES) and all(_number(v) for v in ratios.values()), ratios
+
+    def unmeasured(rate: str, value) -> bool:
+        # a period takes two answers in the window: beside make test-under-load's load the
+        # pulse once took none at 2 kHz (ratio 0.0), and the bench writes null then; at 500 Hz
+        # and 1 kHz test_no_gross_slowdown asks for a tenth of the rate
+        return value is None and ratios[rate] < 0.01
+
+    assert set(figures['node_period_p99_error']) == set(NODE_RATES)
+    for rate, p99 in figures['node_period_p99_error'].items():
+        assert _number(p99) or unmeasured(rate, p99), (rate, p99, ratios)
     # the node's periods by its DDS source timestamps, and beside them what the reader saw
     # and what the pulse itself sent (its own jitter, so that a reader can judge the figure)
     for key in ('node_period_error', 'node_period_error_received', 'node_input_period_error'):
         assert set(figures[key]) == set(NODE_RATES), key
         for rate, errors in figures[key].items():
+            if key != 'node_input_period_error' and unmeasured(rate, errors['p99']):
+                assert errors == {'p50': None, 'p99': None, 'max': None}, (key, rate, errors)
+                continue
             assert all(_number(errors[k]) and errors[k] >= 0 for k in ('p50', 'p99', 'max'))
             assert errors['p50'] <= errors['p99'] <= errors['max'], (key, rate, errors)
     assert all(isinstance(n, int) and n >= 0 for n in figures['node_missed_by_reader'].values())

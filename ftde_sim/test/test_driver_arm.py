@@ -166,7 +166,9 @@ def test_help_prints_the_usage_and_exits_without_starting():
 def test_publishes_on_the_wall_clock_at_its_rate_as_a_driver_does(
     ros_context, probe, spin_until, tmp_path
 ):
-    process = _driver(ros_context, tmp_path, 'stats_period:=0.2')  # the pybullet arm
+    # the pybullet arm, at realtime priority as a driver's loop runs: at normal priority beside
+    # make test-under-load's load its median interval was once 3.3 ms
+    process = _driver(ros_context, tmp_path, 'stats_period:=0.2', *REALTIME)
     try:
         _wait_for_states(probe, spin_until, process, tmp_path / 'driver_arm.log')
         first = len(probe.states)
