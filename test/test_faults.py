@@ -24,13 +24,20 @@ import numpy as np
 import pytest
 import rclpy.node
 from rclpy.experimental import EventsExecutor
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.processes import ends_with_parent, find_executable
 from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
-from ftde_msgs_py.qos import COMMAND_QOS, CONTROLLER_STATE_QOS
-from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, EFFORT_COMMANDS, GROUND_TRUTH_RESOLVED
+from ftde_msgs_py.qos import COMMAND_QOS, CONTROLLER_STATE_QOS, FEEDBACK_QOS
+from ftde_msgs_py.topics import (
+    CLOCK,
+    CONTROLLER_STATE_RESOLVED,
+    EFFORT_COMMANDS,
+    GROUND_TRUTH_RESOLVED,
+    JOINT_STATES,
+)
 
 pytestmark = pytest.mark.slow
 
@@ -242,7 +249,7 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             commanding_from = min((t for t, _e, tau in samples if np.any(tau)), default=math.inf)
             window = [(t, tau) for t, _e, tau in samples if t >= commanding_from]
             start = [(t, tau) for t, tau in window if t - commanding_from <= START_WINDOW_S]
-            assert start, f'{phase}: no nonzero torque in ~/state\n{controller.log}'
+            assert start, f'{phase}: no nonzero torque in the controller states\n{controller.log}'
             # a start whose first commands did not reach the arm: the effort check stops it
             unapplied = controller.log[log_at_start:].count('the arm does not apply the commands')
             before_kill = len(watcher.commands)
@@ -523,3 +530,68 @@ def test_floods_on_the_state_and_command_topics_crash_nothing_and_memory_stays_b
         arm.stop(signal.SIGKILL)
         controller.stop(signal.SIGKILL)
         watcher.close()
+
+
+def test_sigint_to_a_lockstep_arm_held_up_by_a_stopped_recorder_exits_0(ros_context, tmp_path):
+    """The arm waits in a publish for a recorder that takes nothing; SIGINT ends it cleanly.
+
+    The arm takes SIGINT as a request now, between callbacks: rclpy's own handler shut the
+    context down under whatever callback ran (once after the flood test: a publish raised,
+    exit 1). That race is not reproduced here; what is, is that the request also ends a
+    publish that waits for a stalled reader, which no longer sees its context shut down.
+    """
+    domain = ros_context.get_domain_id()
+    recorder = Node(
+        'ftde_control',
+        'recorder',
+        domain,
+        tmp_path / 'recorder.log',
+        f'output:={tmp_path / "bag"}',
+        f'topics:=["{JOINT_STATES}", "{GROUND_TRUTH_RESOLVED}", "{CLOCK}"]',
+    )
+    node = rclpy.node.Node('responder', context=ros_context)
+    commands = node.create_publisher(Float64MultiArray, EFFORT_COMMANDS, COMMAND_QOS)
+    answered = []
+
+    def answer(_msg: JointState) -> None:  # the lockstep arm steps once per command
+        commands.publish(Float64MultiArray(data=[0.0, 0.0]))
+        answered.append(time.monotonic())
+
+    node.create_subscription(JointState, JOINT_STATES, answer, FEEDBACK_QOS)
+    executor = EventsExecutor(context=ros_context)
+    executor.add_node(node)
+
+    def spin_until(condition, seconds: float) -> bool:
+        deadline = time.monotonic() + seconds
+        while not condition() and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.01)
+        return condition()
+
+    # it starts once it has matched both readers of /joint_states (this test's and the
+    # recorder's), and the recorder's of its ground truth and /clock
+    arm = Node(
+        'ftde_sim',
+        'arm_sim',
+        domain,
+        tmp_path / 'arm.log',
+        'backend:=analytic',
+        'mode:=lockstep',
+        'disturbance:=false',
+        'wait_for_subscribers:=2',
+    )
+    try:
+        assert spin_until(lambda: len(answered) >= 200, 60.0), (recorder.log, arm.log)
+        recorder.process.send_signal(signal.SIGSTOP)  # it acknowledges nothing from here on
+        # the KEEP_ALL history fills (5000 samples), and the arm's publish waits for the recorder
+        assert spin_until(lambda: 'to catch up' in arm.log, 120.0), (len(answered), arm.log)
+        # at once, not when DDS gives the stopped reader up (its lease, 20 s by default)
+        assert arm.stop(signal.SIGINT, timeout=10.0) == 0, arm.log
+        assert 'Traceback' not in arm.log, arm.log
+    finally:
+        arm.stop(signal.SIGKILL)
+        # SIGINT, not SIGKILL: stopped, it may hold the mutex of a Fast DDS shared-memory port,
+        # and killed so it leaves it locked: every participant created after it on this machine
+        # then hung (seen: all of a make test run's later nodes, in rclpy's Node())
+        recorder.process.send_signal(signal.SIGCONT)
+        recorder.stop()
+        node.destroy_node()

@@ -23,13 +23,14 @@ from __future__ import annotations
 
 import sys
 import time
-from typing import Optional, Sequence
+from typing import Callable, Optional, Sequence
 
 import numpy as np
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
@@ -37,7 +38,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.models.two_link import TABLE1_ACTUAL, TwoLinkParameters
-from ftde_control.nodes import apply_thread_priority
+from ftde_control.nodes import apply_thread_priority, init_with_stop_signals
 from ftde_control.nodes.parameters import DeclaredParameters
 from ftde_control.parameters import ParameterValueError
 from ftde_msgs_py import topics
@@ -93,9 +94,14 @@ def planar_gravity(gravity: Optional[Sequence[float]]) -> float:
 class ArmSimNode(Node):
     """Simulated arm node; see the module docstring for topics and modes."""
 
-    def __init__(self, **node_options) -> None:
-        """Declare the parameters and build the plant; ``node_options`` go to :class:`Node`."""
+    def __init__(self, stopping: Callable[[], bool] = lambda: False, **node_options) -> None:
+        """Declare the parameters and build the plant; ``node_options`` go to :class:`Node`.
+
+        ``stopping()``: true once the process is to stop (a signal); a publish waiting for a
+        stalled reader then gives up.
+        """
         super().__init__('arm_sim', **node_options)
+        self._stopping = stopping
         p = DeclaredParameters(self, arm_sim_schema()).values  # all read-only: read once
         self.joint_names = list(p['joints'])
         disturbance = PaperDisturbance() if p['disturbance'] else NO_DISTURBANCE
@@ -279,29 +285,37 @@ class ArmSimNode(Node):
     def _send(self, publisher, msg) -> None:
         # KEEP_ALL (ftde_msgs_py.qos): a reader that has not acknowledged 5000 samples, e.g. a
         # stalled recorder, makes this wait (the loop slows) rather than lose what it has not got
-        publish_waiting(
-            publisher,
-            msg,
-            self.context.ok,
-            lambda: self.get_logger().warn(
-                f'waiting for a subscriber of {publisher.topic_name} to catch up (a recorder?)',
-                throttle_duration_sec=5.0,
-            ),
-        )
+        try:
+            publish_waiting(
+                publisher,
+                msg,
+                lambda: self.context.ok() and not self._stopping(),
+                lambda: self.get_logger().warn(
+                    f'waiting for a subscriber of {publisher.topic_name} to catch up (a recorder?)',
+                    throttle_duration_sec=5.0,
+                ),
+            )
+        except _rclpy.RCLError:
+            if not self._stopping():
+                raise
+            # stopping: what the stalled reader has not taken is not sent
 
 
 def main(args=None) -> int:
     """Run the simulated arm until its duration ends or SIGINT/SIGTERM; returns the exit code."""
-    rclpy.init(args=args)
+    # the loop ends on a signal, between callbacks: rclpy's own handler shut the context down
+    # in the middle of one, whose publish then raised (exit 1 after a flood, beside a busy
+    # machine's load)
+    stopped = init_with_stop_signals(args)
     node = None
     code = 0
     try:
-        node = ArmSimNode()
+        node = ArmSimNode(stopping=stopped)
         apply_thread_priority(node)
         executor = EventsExecutor()
         executor.add_node(node)
         last_report = 0.0
-        while rclpy.ok() and not node.finished:
+        while rclpy.ok() and not stopped() and not node.finished:
             executor.spin_once(timeout_sec=0.1)
             if node.duration > 0.0 and node.plant.time - last_report >= 0.5:
                 last_report = node.plant.time
