@@ -12,3 +12,11 @@ inside the package, where this does not arise.)
 import ftde_control  # noqa: F401
 import ftde_msgs_py  # noqa: F401
 import ftde_sim  # noqa: F401
+
+
+def pytest_sessionstart(session):
+    """Release what a killed node of an earlier run left locked, before any node starts."""
+    from ftde_msgs_py.testing import release_stale_fastdds_locks
+
+    for path in release_stale_fastdds_locks():
+        print(f'removed a Fast DDS shared-memory lock left by a dead process: {path}')

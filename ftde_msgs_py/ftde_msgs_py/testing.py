@@ -8,6 +8,9 @@ import domain_id, ...``): a private ROS domain per test and a spin helper. Its
 package's folder, as ROS 2 packages run ament_flake8, ament_pep257 and ament_copyright.
 """
 
+import ctypes
+import ctypes.util
+import os
 import shutil
 import subprocess
 import sys
@@ -104,3 +107,72 @@ def missing_licence_headers(folder: Path) -> List[str]:
         if not all(line in head for line in LICENCE_LINES):
             missing.append(str(path))
     return missing
+
+
+#: where Fast DDS keeps its shared-memory ports, and the semaphores that guard them
+SHM_FOLDER = Path('/dev/shm')
+
+
+def _mapped_shm_inodes() -> set:
+    """Inodes of the files under /dev/shm that a live process has open or mapped.
+
+    By inode, not name: glibc creates a named semaphore under a temporary name and links it
+    to its own after mapping it, so its creator's maps name the temporary one.
+    """
+    inodes = set()
+    for pid in filter(str.isdigit, os.listdir('/proc')):
+        try:
+            for line in Path(f'/proc/{pid}/maps').read_text().splitlines():
+                fields = line.split(maxsplit=5)
+                if len(fields) == 6 and fields[5].startswith('/dev/shm/'):
+                    inodes.add(int(fields[4]))
+            for fd in os.listdir(f'/proc/{pid}/fd'):
+                if os.readlink(f'/proc/{pid}/fd/{fd}').startswith('/dev/shm/'):
+                    inodes.add(os.stat(f'/proc/{pid}/fd/{fd}').st_ino)
+        except OSError:
+            continue  # ended meanwhile, or another user's
+    return inodes
+
+
+def release_stale_fastdds_locks(folder: Path = SHM_FOLDER) -> List[str]:
+    """Remove Fast DDS shared-memory port mutexes left locked by processes that died.
+
+    A process killed (SIGKILL) while it holds a port's mutex (a named semaphore; one that was
+    SIGSTOPped in the middle of a push is the likely case) leaves it locked for good, and every
+    participant created after it that opens the port hangs in its creation (seen: all of a
+    ``make test`` run's later nodes, in rclpy's ``Node()``). A mutex at 0 that no live process
+    maps has no owner that could release it; it is removed with its port's files when no live
+    process maps those either, as ``fastdds shm clean`` removes a dead port. Returns the paths
+    removed.
+    """
+    libc = ctypes.CDLL(ctypes.util.find_library('c') or 'libc.so.6', use_errno=True)
+    libc.sem_open.restype = ctypes.c_void_p
+    libc.sem_open.argtypes = [ctypes.c_char_p, ctypes.c_int]
+    libc.sem_getvalue.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_int)]
+    libc.sem_close.argtypes = [ctypes.c_void_p]
+    mapped = _mapped_shm_inodes()
+
+    def unused(path: Path) -> bool:
+        try:
+            return path.stat().st_ino not in mapped
+        except FileNotFoundError:
+            return False
+
+    removed = []
+    for path in sorted(folder.glob('sem.fastrtps_*_mutex')):
+        if not unused(path):
+            continue
+        semaphore = libc.sem_open(('/' + path.name[len('sem.') :]).encode(), 0)
+        if not semaphore:
+            continue  # removed meanwhile
+        value = ctypes.c_int(1)
+        libc.sem_getvalue(semaphore, ctypes.byref(value))
+        libc.sem_close(semaphore)
+        if value.value > 0:
+            continue  # free: nothing waits for it
+        port = path.name[len('sem.') : -len('_mutex')]
+        for stale in (path, folder / port, folder / f'{port}_el'):
+            if unused(stale):
+                stale.unlink()
+                removed.append(str(stale))
+    return removed
