@@ -278,9 +278,11 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             ), f'{phase}: no zero torque after the arm died\n{controller.log}'
             watcher.spin(0.8)  # the stop's hold (0.3 s), then silence
             after_kill = watcher.commands[before_kill:]
-            first_zero = next(i for i, (_, c) in enumerate(after_kill) if not any(c))
-            # what was in flight at the kill arrives first; from the first zero on, only zeros
-            assert all(not any(c) for _, c in after_kill[first_zero:]), after_kill[-5:]
+            # what was in flight at the kill arrives first, then the stop's zeros: from the
+            # last torque on. (Not from the first zero: a start that the effort check stopped
+            # just before the kill put its hold's zeros, then the next start's torques, first.)
+            first_zero = 1 + max((i for i, (_, c) in enumerate(after_kill) if any(c)), default=-1)
+            assert first_zero < len(after_kill), after_kill[-5:]
             # the controller sends the zero when it finds no accepted state for the feedback
             # timeout: how long it had waited is in its ERROR, on the clock it published by
             # (the promise: the timeout and a period); as the watcher received them, the zero
@@ -290,6 +292,9 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
                 assert time.monotonic() < deadline, controller.log
                 watcher.spin(0.05)
             waited = _feedback_losses(controller.log)
+            # and no start after the kill's stop: nothing it still received resumed the law
+            after_stop = controller.log[controller.log.rindex('feedback lost') :]
+            assert 'resumed' not in after_stop, after_stop
             assert waited[-1] <= FEEDBACK_TIMEOUT_S + 1.0 / ARM_RATE_HZ + SCHEDULING_SLACK_S, (
                 phase,
                 waited,
