@@ -38,7 +38,7 @@ test: $(STAMP)
 # system (`ftde demo` in a loop, in its own folder; it claims its ROS domain as the tests do,
 # ftde_msgs_py/domains.py) run beside it; all of them are stopped at the end (trap), also on
 # Ctrl-C. Fails if any of the three runs fails (the demos' own failures are kept in
-# $(OUT)/load-demo-failed-N for a look, and do not fail it). Takes about 45 minutes.
+# $(OUT)/load-demo-failed-N for a look, and do not fail it). Takes about an hour.
 test-under-load: $(STAMP)
 	@mkdir -p $(OUT); \
 	python3 -c 'while True: pass' & hog1=$$!; \
