@@ -32,6 +32,8 @@ from ftde_msgs_py.topics import CLOCK, JOINT_STATES
 
 #: s of scheduling slack of a loaded 2-core machine (make test-under-load)
 SCHEDULING_SLACK_S = 0.2
+#: s given to the recorder's side of a discovery this process's side has seen (loaded machine)
+DISCOVERY_SLACK_S = 1.0
 
 
 @pytest.mark.parametrize('signum', [signal.SIGTERM, signal.SIGINT])
@@ -117,7 +119,7 @@ def _clean_up(recorder, node, context) -> None:
     """Destroy the test's node and context; kill the recorder if it still runs."""
     node.destroy_node()
     rclpy.try_shutdown(context=context)
-    if recorder.poll() is None:
+    if recorder is not None and recorder.poll() is None:
         recorder.kill()
 
 
@@ -187,24 +189,26 @@ def test_remapped_topics_are_recorded_by_their_remapped_names(tmp_path, spin_unt
     """``-r /joint_states:=/my_arm/joint_states`` as for the controller; silent topics warned."""
     bag = tmp_path / 'bag'
     remapped = '/my_arm/joint_states'
-    recorder = _start_recorder(
-        bag,
-        domain_id,
-        '-r',
-        f'{JOINT_STATES}:={remapped}',
-        '-p',
-        f'topics:=["{JOINT_STATES}", "{CLOCK}"]',
-    )
     context = Context()
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.node.Node('driver', context=context)
     publisher = node.create_publisher(JointState, remapped, STATE_QOS)
     executor = rclpy.executors.SingleThreadedExecutor(context=context)
     executor.add_node(node)
+    recorder = None
     try:
+        recorder = _start_recorder(
+            bag,
+            domain_id,
+            '-r',
+            f'{JOINT_STATES}:={remapped}',
+            '-p',
+            f'topics:=["{JOINT_STATES}", "{CLOCK}"]',
+        )
         assert spin_until(executor, lambda: publisher.get_subscription_count() >= 1, 15.0), (
             f'the recorder never subscribed to {remapped}'
         )
+        matched_at = time.time()  # the wall clock, as the recorder's log stamps
         spin_until(executor, lambda: False, 0.5)
         for k in range(100):
             publisher.publish(joint_state_msg(['j1'], [k * 1e-3]))
@@ -224,7 +228,17 @@ def test_remapped_topics_are_recorded_by_their_remapped_names(tmp_path, spin_unt
     assert counts == {remapped: 100, CLOCK: 0}
     assert len(list(read_messages(bag, [remapped]))) == 100
     warnings = [line for line in stderr.splitlines() if 'no publisher of' in line]
-    assert len(warnings) == 1 and f'no publisher of {CLOCK} after' in warnings[0], stderr
+    assert [line for line in warnings if f'no publisher of {CLOCK} after' in line], stderr
+    # The remapped topic had a publisher, so it is not warned of, unless discovery took the
+    # warning's time: beside make test-under-load's load the recorder once warned of it 2.9 s
+    # after it started, when its publisher was created after the recorder. It is created
+    # first now, and the check holds when this process saw the match a second within the time
+    # (the recorder's side of the same discovery is given that second)
+    started_at = float(re.search(r'\[(\d+\.\d+)\] \[recorder\]: recording', stderr).group(1))
+    if matched_at - started_at < NO_PUBLISHER_WARNING_S - DISCOVERY_SLACK_S:
+        assert len(warnings) == 1, (matched_at - started_at, stderr)
+    else:
+        print(f'matched {matched_at - started_at:.2f} s after the recorder started: {warnings}')
 
 
 def test_messages_lost_before_they_reach_the_recorder_are_reported(tmp_path, spin_until, domain_id):
