@@ -103,7 +103,9 @@ class RecorderNode(Node):
         self._started = time.monotonic()
         self.create_timer(0.1, self._discover, clock=steady)
         self.create_timer(0.1, self._close_due_chunk, clock=steady)
-        self._discover()
+        # no discovery here: its "recorder matched" lines come after main's "recorder ready"
+        # (a publisher found at once here printed them first, and a reader of the first line
+        # took that for a failed start)
         self.get_logger().info(f'recording {self.wanted} to {self.path}')
 
     def _discover(self) -> None:
