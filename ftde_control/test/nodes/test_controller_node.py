@@ -278,6 +278,10 @@ def test_a_trajectory_lacking_joints_is_refused_naming_the_missing_ones(ros_cont
     refusals = lambda: [m.msg for m in logs if 'trajectory' in m.msg]  # noqa: E731
     try:
         assert spin_until(executor, lambda: trajectory_pub.get_subscription_count() >= 1, 5.0)
+        # the controller's start-up lines come first: /rosout reaches the listener then. Beside
+        # make test-under-load's load the refusal, logged 50 ms after the start, had not come
+        # 5 s later (transient local keeps /rosout's lines only for its 10 s lifespan)
+        assert spin_until(executor, lambda: logs, 15.0), 'no /rosout line of the controller'
         trajectory_pub.publish(
             JointTrajectory(
                 joint_names=['elbow', 'gripper'],
@@ -286,7 +290,7 @@ def test_a_trajectory_lacking_joints_is_refused_naming_the_missing_ones(ros_cont
                 ],
             )
         )
-        assert spin_until(executor, lambda: refusals(), 5.0), 'no error logged'
+        assert spin_until(executor, lambda: refusals(), 15.0), 'no error logged'
     finally:
         controller.destroy_node()
         listener.destroy_node()
