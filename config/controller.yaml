@@ -29,7 +29,8 @@ controller:
     feedback_timeout: 0.1
     # s over which the reference is blended (a quintic) from the measured pose into the configured
     # one at activation and at every resume; 0, none at activation (the paper's start: for a
-    # simulation only), and a resume then blends over change_blend_time (double, >= 0.0)
+    # simulation only), and a resume then blends over change_blend_time. Longer over a wide gap: a
+    # blend moves at no more than half of max_joint_speed (double, >= 0.0)
     start_blend_time: 0.0
     # the arm's rigid-body model, if known: paper_two_link, the paper's Table 1 arm (its model
     # checks condition (A5) of M-bar at configure, a warning); urdf, the model of the file urdf, its

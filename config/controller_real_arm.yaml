@@ -64,10 +64,13 @@ controller:
     stop_hold_time: 0.5
     # s over which the reference is blended (a quintic) from the measured pose into the configured
     # one at activation and at every resume; 0, none at activation (the paper's start: for a
-    # simulation only), and a resume then blends over change_blend_time (double, >= 0.0)
+    # simulation only), and a resume then blends over change_blend_time. Longer over a wide gap: a
+    # blend moves at no more than half of max_joint_speed (double, >= 0.0)
     start_blend_time: 3.0
     # s over which a runtime change of the law's or the reference's parameters is blended in (torque
-    # and reference cross-fade from the old to the new; the reference clock runs on) (double, > 0.0)
+    # and reference cross-fade from the old to the new; the reference clock runs on). A reference's
+    # fade is longer over a wide gap: it moves at no more than half of max_joint_speed (double, >
+    # 0.0)
     change_blend_time: 1.0
     # TDE uses JointState.effort as the torque that acted (if the driver reports the applied effort
     # in N m), instead of the last command (bool)

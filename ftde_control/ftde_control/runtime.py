@@ -30,7 +30,10 @@ repeats it at every tick for ``stop_hold_time``, reports ERROR once (with the re
 the old samples (``SampleGate.reset``), and resumes only after the hold, from a fresh accepted
 sample, with a new law (observer and TDE reset at that sample) and the reference blended from
 the measured pose over ``start_blend_time``
-(:class:`~ftde_control.core.supervision.BlendedReference`): no torque step on resume.
+(:class:`~ftde_control.core.supervision.BlendedReference`): no torque step on resume. A blend
+or cross-fade over a wide gap takes longer, so that it moves at no more than half of
+``max_joint_speed`` (:func:`~ftde_control.core.supervision.blend_duration`): the arm that
+follows it stays within the gate's bound on its samples.
 Deactivation sends zero torque too (as ros2_control's JointGroupEffortController writes zero
 when it is deactivated) and holds it the same way.
 
@@ -75,6 +78,7 @@ from .core.supervision import (
     RejectReason,
     SampleChecks,
     SampleGate,
+    blend_duration,
 )
 
 Sample = Tuple[FloatArray, FloatArray, FloatArray]
@@ -806,6 +810,8 @@ class ControllerRuntime:
             blend = self.supervision.change_blend_time
         if blend > 0.0:  # from the measured pose (and velocity, if the arm moves)
             shifted = _Shifted(self._target, tau)
+            gap = np.asarray(shifted.sample(0.0)[0], dtype=float) - sample.q
+            blend = self._stretched(blend, gap, 'the blend from the measured pose')
             reference = _Shifted(BlendedReference(shifted, sample.q, blend, velocity), -tau)
         self._reference, self._change_reference = reference, None
         law = _Law(self.config.make_controller())
@@ -828,6 +834,21 @@ class ControllerRuntime:
             )
         )
         self.report_now = True
+
+    def _stretched(self, duration: float, gap: FloatArray, what: str) -> float:
+        """Return ``duration`` stretched for ``gap`` (:func:`blend_duration`), said if it is."""
+        speed = self.supervision.max_joint_speed
+        stretched = blend_duration(duration, gap, speed)
+        if stretched > duration:
+            self.events.append(
+                (
+                    'info',
+                    f'{what} takes {stretched:.3g} s, not {duration:g}: the reference is '
+                    f'{float(np.max(np.abs(gap))):.4g} rad away, and a blend moves at no more '
+                    f'than half of max_joint_speed ({speed:g} rad/s)',
+                )
+            )
+        return stretched
 
     def _make_effort_monitor(self, now: float) -> Optional[AppliedEffortMonitor]:
         """Return the check that the arm applies the commands (or ``None``: not checked)."""
@@ -909,9 +930,11 @@ class ControllerRuntime:
         t = sample.stamp
         tau = t - self._anchor
         if self._change_reference is not None:
-            self._reference = _CrossFade(
-                self._reference, self._change_reference, tau, self.supervision.change_blend_time
+            gap = np.asarray(self._change_reference.sample(tau)[0], dtype=float) - np.asarray(
+                self._reference.sample(tau)[0], dtype=float
             )
+            fade = self._stretched(self.supervision.change_blend_time, gap, 'the cross-fade')
+            self._reference = _CrossFade(self._reference, self._change_reference, tau, fade)
             self._target, self._change_reference = self._change_reference, None
         if isinstance(self._reference, _CrossFade) and self._reference.done(tau):
             self._reference = self._reference.new

@@ -205,6 +205,30 @@ def test_a_resume_blends_from_the_pose_even_when_the_start_does_not():
     assert np.abs(late['q_ref'] - 0.5 * np.sin(2 * np.pi * (arm.t - T0 - DT))).max() < 1e-6, late
 
 
+def test_a_start_far_from_the_reference_never_drives_the_arm_past_its_speed_bound():
+    """A start 150 rad off the sine: the blend is stretched, and the arm follows it.
+
+    Found by the flood test beside a loaded machine: flooded commands had spun the arm round
+    to -152 rad; the resume blended onto the sine in 0.5 s, the law drove the arm at its limits
+    past max_joint_speed, the gate refused its samples as position jumps, and the arm, at zero
+    torque and without friction, spun on: the controller never commanded again.
+    """
+    runtime = make(
+        law='tdc',
+        max_joint_speed=100.0,
+        **{'reference.type': 'sine', 'reference.amplitude': [0.5, 0.5]},
+    )
+    arm = Arm(q=(150.0, -0.2))
+    outputs, now = feed(runtime, arm, 12000, 0.0)
+    events = ' '.join(text for _, text in runtime.take_events())
+    assert 'takes 5.62 s, not 2' in events, events
+    assert not any(o.stop for o in outputs), events
+    assert np.abs(np.array([o.state['dq_ref'] for o in outputs])).max() < 52.0
+    assert runtime.phase == Phase.RUNNING and runtime.counts.rejected['position jump'] == 0
+    late = outputs[-1].state  # on the sine, 12 s later
+    assert np.abs(late['error']).max() < 0.01, late
+
+
 def test_a_stray_sample_ahead_of_the_arm_in_a_stop_does_not_block_its_samples():
     """Another publisher's valid-looking sample, stamped ahead of the arm, during a stop's hold.
 

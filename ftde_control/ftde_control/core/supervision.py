@@ -12,7 +12,8 @@ that loops, a driver that restarts — starts afresh instead of being refused fo
 :class:`BlendedReference` starts a law from the measured pose: it moves the reference from
 where the arm is to where the configured reference is, over a blend time, with a quintic whose
 velocity and acceleration are zero at both ends, so that activating or resuming a law asks for
-no step in position or velocity.
+no step in position or velocity; :func:`blend_duration` stretches the blend time so that the
+blend's speed stays within the gate's speed bound.
 """
 
 from __future__ import annotations
@@ -164,6 +165,36 @@ class Reference(Protocol):
     def sample(self, t: float) -> Sample:
         """Return q_d (n,) rad, q̇_d (n,) rad/s, q̈_d (n,) rad/s² at t (s)."""
         ...
+
+
+#: max of s'(x) for the quintic s = 10x³ − 15x⁴ + 6x⁵: a blend over a gap D in T s moves at
+#: up to 1.875 D / T
+QUINTIC_PEAK_SPEED = 1.875
+#: the share of ``max_joint_speed`` a blend's own speed may take (see :func:`blend_duration`)
+BLEND_SPEED_SHARE = 0.5
+
+
+def blend_duration(duration: float, gap: ArrayLike, max_joint_speed: float) -> float:
+    """Return the blend time for ``gap``: ``duration``, longer if the blend would be too fast.
+
+    A blend's own speed peaks at ``1.875·|gap|/T``. Over a fixed time it grows with the gap:
+    a resume 152 rad from the reference (an arm spun round by others' commands) asked for
+    570 rad/s in 0.5 s; the law drove the arm at its effort limits past ``max_joint_speed``,
+    where its own samples are refused as glitches, and the arm, stopped with zero torque and no
+    friction, spun on at 101 rad/s for ever. So the time is stretched until the blend's speed is
+    at most :data:`BLEND_SPEED_SHARE` of ``max_joint_speed``: the arm's own speed stays within
+    the gate's bound while it follows.
+
+    Args:
+        duration: the configured blend time, s (> 0).
+        gap: target − start positions (n,), rad.
+        max_joint_speed: the gate's speed bound, rad/s (> 0).
+    """
+    gap = np.asarray(gap, dtype=float)
+    widest = float(np.max(np.abs(gap))) if gap.size else 0.0
+    if not math.isfinite(widest):
+        return duration
+    return max(duration, QUINTIC_PEAK_SPEED * widest / (BLEND_SPEED_SHARE * max_joint_speed))
 
 
 class BlendedReference:

@@ -111,7 +111,8 @@ controller:
     description: >-
       s over which the reference is blended (a quintic) from the measured pose into the
       configured one at activation and at every resume; 0, none at activation (the paper's
-      start: for a simulation only), and a resume then blends over change_blend_time
+      start: for a simulation only), and a resume then blends over change_blend_time. Longer
+      over a wide gap: a blend moves at no more than half of max_joint_speed
     validation:
       gt_eq: [0.0]
   change_blend_time:
@@ -119,7 +120,9 @@ controller:
     default_value: 0.5
     description: >-
       s over which a runtime change of the law's or the reference's parameters is blended in
-      (torque and reference cross-fade from the old to the new; the reference clock runs on)
+      (torque and reference cross-fade from the old to the new; the reference clock runs on).
+      A reference's fade is longer over a wide gap: it moves at no more than half of
+      max_joint_speed
     validation:
       gt: [0.0]
   effort_mismatch_timeout:

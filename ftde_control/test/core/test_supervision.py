@@ -17,6 +17,7 @@ from ftde_control.core.supervision import (
     RejectReason,
     SampleChecks,
     SampleGate,
+    blend_duration,
 )
 
 CHECKS = SampleChecks(max_joint_speed=10.0, max_future=0.5)
@@ -148,6 +149,19 @@ def test_blend_derivatives_are_the_derivatives_of_its_position():
 def test_blend_duration_is_validated():
     with pytest.raises(ParameterError, match='blend'):
         BlendedReference(SineReference(2), [0.0, 0.0], duration=0.0)
+
+
+def test_a_blend_over_a_wide_gap_is_stretched_to_half_the_speed_bound():
+    assert blend_duration(0.5, [0.3, -0.2], 100.0) == 0.5  # 1.2 rad/s: as configured
+    stretched = blend_duration(0.5, [0.0, -152.0], 100.0)
+    assert stretched == pytest.approx(1.875 * 152.0 / 50.0)
+    target = SineReference(2, amplitude=1.0, frequency_hz=1.0)
+    q0 = np.array([0.0, -152.0])
+    blend = BlendedReference(target, q0, duration=blend_duration(0.5, -q0, 100.0))
+    # the blend's own speed peaks at half the bound; the sine's 2π rad/s comes on top
+    speeds = [np.abs(blend.sample(t)[1]).max() for t in np.linspace(0.0, stretched, 2001)]
+    assert 49.0 < max(speeds) <= 50.0 + 2.0 * math.pi
+    assert blend_duration(0.5, [], 100.0) == 0.5
 
 
 def test_a_blend_from_a_moving_arm_starts_at_its_velocity_and_joins_the_target():
