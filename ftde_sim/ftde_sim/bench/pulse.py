@@ -48,6 +48,8 @@ SPIN_S = 0.0003
 TAKE_S = 0.0001
 #: s of states per try of :meth:`Pulse.await_answers`
 WARM_UP_S = 0.2
+#: s a run waits, after its last state, for a command the node published after it
+DRAIN_S = 2.0
 
 
 @dataclass
@@ -219,8 +221,14 @@ class Pulse:
             self._publisher.publish(self._message)
             published.append(ns * 1e-9)
             tick = max(tick + 1, int((time.monotonic() - start) / period) + 1)
-        deadline = time.monotonic() + 0.05  # the answers to the last states
-        while time.monotonic() < deadline:
+        # what the node sent during the run, up to its answer to the last state: commands come
+        # in the order they were published, so one published after the last state ends it.
+        # With a fixed 50 ms instead, a quick run beside make test-under-load's load counted
+        # none of the node's commands (rate ratio 0.0), though the node logged no stop: what
+        # had not arrived by then was not counted.
+        last = published[-1] if published else time.time()
+        deadline = time.monotonic() + DRAIN_S
+        while time.monotonic() < deadline and not (taken and taken[-1][0] >= last):
             if not self._take(taken):
                 time.sleep(0.001)
         columns = np.array(taken, dtype=float).reshape(-1, 3)
