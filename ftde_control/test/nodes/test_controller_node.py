@@ -245,12 +245,18 @@ def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_u
         )
 
 
-def test_a_trajectory_lacking_joints_is_refused_naming_the_missing_ones(ros_context, spin_until):
-    """The error on /rosout names the joints the trajectory lacks, not every configured joint."""
+def test_a_trajectory_lacking_joints_is_refused_naming_the_missing_ones(
+    ros_context, spin_until, capfd
+):
+    """The error names the joints the trajectory lacks, not every configured joint.
+
+    Read from the node's console output, which the log call that publishes the line on /rosout
+    writes at once. A /rosout listener in this process failed twice beside make
+    test-under-load's load: the refusal, logged 0.1 s after the start, had not come 5 s and
+    then 15 s later, though the controller's earlier lines had.
+    """
     import rclpy.node
     from builtin_interfaces.msg import Duration
-    from rcl_interfaces.msg import Log
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
     executor = SingleThreadedExecutor(context=ros_context)
@@ -263,25 +269,17 @@ def test_a_trajectory_lacking_joints_is_refused_naming_the_missing_ones(ros_cont
         ],
     )
     executor.add_node(controller)
-    listener = rclpy.node.Node('listener', context=ros_context)
-    logs = []
-    rosout_qos = QoSProfile(
-        depth=100,
-        reliability=ReliabilityPolicy.RELIABLE,
-        durability=DurabilityPolicy.TRANSIENT_LOCAL,
-    )
-    listener.create_subscription(
-        Log, '/rosout', lambda m: logs.append(m) if m.name == 'controller' else None, rosout_qos
-    )
-    trajectory_pub = listener.create_publisher(JointTrajectory, REFERENCE_RESOLVED, 10)
-    executor.add_node(listener)
-    refusals = lambda: [m.msg for m in logs if 'trajectory' in m.msg]  # noqa: E731
+    sender = rclpy.node.Node('sender', context=ros_context)
+    trajectory_pub = sender.create_publisher(JointTrajectory, REFERENCE_RESOLVED, 10)
+    executor.add_node(sender)
+    console = []
+
+    def refusals():
+        console.append(capfd.readouterr().err)
+        return [line for line in ''.join(console).splitlines() if 'trajectory refused' in line]
+
     try:
         assert spin_until(executor, lambda: trajectory_pub.get_subscription_count() >= 1, 5.0)
-        # the controller's start-up lines come first: /rosout reaches the listener then. Beside
-        # make test-under-load's load the refusal, logged 50 ms after the start, had not come
-        # 5 s later (transient local keeps /rosout's lines only for its 10 s lifespan)
-        assert spin_until(executor, lambda: logs, 15.0), 'no /rosout line of the controller'
         trajectory_pub.publish(
             JointTrajectory(
                 joint_names=['elbow', 'gripper'],
@@ -290,13 +288,14 @@ def test_a_trajectory_lacking_joints_is_refused_naming_the_missing_ones(ros_cont
                 ],
             )
         )
-        assert spin_until(executor, lambda: refusals(), 15.0), 'no error logged'
+        assert spin_until(executor, lambda: refusals(), 15.0), 'no refusal logged'
     finally:
         controller.destroy_node()
-        listener.destroy_node()
-    (message,) = refusals()
-    assert "lacks joints ['shoulder']" in message, message
-    assert "'elbow'" not in message.split('lacks joints')[1].split(';')[0], message
+        sender.destroy_node()
+    (line,) = refusals()
+    assert '[ERROR]' in line and '[controller]' in line, line
+    assert "lacks joints ['shoulder']" in line, line
+    assert "'elbow'" not in line.split('lacks joints')[1].split(';')[0], line
 
 
 def _diagnostics_after_three_states(ros_context, spin_until, quiet_s, **parameters):
