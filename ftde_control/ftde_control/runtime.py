@@ -811,8 +811,10 @@ class ControllerRuntime:
         if blend > 0.0:  # from the measured pose (and velocity, if the arm moves)
             shifted = _Shifted(self._target, tau)
             gap = np.asarray(shifted.sample(0.0)[0], dtype=float) - sample.q
-            blend = self._stretched(blend, gap, 'the blend from the measured pose')
-            reference = _Shifted(BlendedReference(shifted, sample.q, blend, velocity), -tau)
+            stretched = self._stretched(blend, gap, 'the blend from the measured pose')
+            # the arm's own velocity fades over the configured time, not the stretched one
+            blended = BlendedReference(shifted, sample.q, stretched, velocity, blend)
+            reference = _Shifted(blended, -tau)
         self._reference, self._change_reference = reference, None
         law = _Law(self.config.make_controller())
         law.controller.reset(t, sample.q, velocity)  # TDE's first difference from it, not 0

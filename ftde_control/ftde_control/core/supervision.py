@@ -206,13 +206,18 @@ class BlendedReference:
 
     An arm that is moving when the law starts (a resume after a stop) starts from its measured
     velocity ``dq0`` instead: ``q_d = q_t + (1 − s)·(q0 + dq0·t − q_t)``, which starts at q0
-    with velocity dq0 and no acceleration, and is the blend above for dq0 = 0.
+    with velocity dq0 and no acceleration, and is the blend above for dq0 = 0. Its
+    extrapolation ``dq0·t`` carries the reference on in the arm's direction by up to
+    ``0.27·T·|dq0|`` before it turns back; a blend stretched for a wide gap
+    (:func:`blend_duration`) lets that part fade over a shorter ``velocity_duration`` T_v:
+    ``q_d = q_t + (1 − s(t/T))·(q0 − q_t) + (1 − s(t/T_v))·dq0·t``, the same start.
 
     Args:
         target: the configured reference, sampled at the same t.
         q0: the measured positions (n,) rad at t = 0.
         duration: T, s (> 0).
         dq0: the measured velocities (n,) rad/s at t = 0; ``None``: at rest.
+        velocity_duration: T_v, s, in (0, T]; default T.
     """
 
     def __init__(
@@ -221,12 +226,22 @@ class BlendedReference:
         q0: ArrayLike,
         duration: float,
         dq0: Optional[ArrayLike] = None,
+        velocity_duration: Optional[float] = None,
     ) -> None:
         if not (math.isfinite(duration) and duration > 0.0):
             raise ParameterError(f'blend duration must be finite and > 0, got {duration!r}')
+        if velocity_duration is not None and not (0.0 < velocity_duration <= duration):
+            raise ParameterError(
+                f'velocity_duration must be in (0, {duration!r}], got {velocity_duration!r}'
+            )
         self.target = target
         self.q0 = np.array(q0, dtype=float)
         self.duration = float(duration)
+        self.velocity_duration = (
+            None
+            if velocity_duration is None or velocity_duration == duration
+            else float(velocity_duration)
+        )
         self.dq0 = None if dq0 is None else np.array(dq0, dtype=float)
         if self.dq0 is not None and not (
             self.dq0.shape == self.q0.shape and np.all(np.isfinite(self.dq0))
@@ -242,6 +257,8 @@ class BlendedReference:
         s = x**3 * (10.0 + x * (-15.0 + 6.0 * x))
         ds = 30.0 * x**2 * (1.0 - x) ** 2 / self.duration
         dds = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / self.duration**2
+        if self.dq0 is not None and self.velocity_duration is not None:
+            return self._fading_velocity(max(t, 0.0), (s, ds, dds), q, dq, ddq)
         if self.dq0 is not None:
             t = max(t, 0.0)
             q_t, dq_t, ddq_t = (np.asarray(v, dtype=float) for v in (q, dq, ddq))
@@ -257,6 +274,32 @@ class BlendedReference:
             self.q0 + s * gap,
             ds * gap + s * np.asarray(dq, dtype=float),
             dds * gap + 2.0 * ds * np.asarray(dq, dtype=float) + s * np.asarray(ddq, dtype=float),
+        )
+
+    def _fading_velocity(
+        self,
+        t: float,
+        weights: Tuple[float, float, float],
+        q: ArrayLike,
+        dq: ArrayLike,
+        ddq: ArrayLike,
+    ) -> Sample:
+        """Return the blend with ``dq0·t`` faded over ``velocity_duration`` (t < ``duration``)."""
+        assert self.dq0 is not None and self.velocity_duration is not None
+        s, ds, dds = weights
+        q_t, dq_t, ddq_t = (np.asarray(v, dtype=float) for v in (q, dq, ddq))
+        if t < self.velocity_duration:
+            x = t / self.velocity_duration
+            s_v = x**3 * (10.0 + x * (-15.0 + 6.0 * x))
+            ds_v = 30.0 * x**2 * (1.0 - x) ** 2 / self.velocity_duration
+            dds_v = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / self.velocity_duration**2
+        else:
+            s_v, ds_v, dds_v = 1.0, 0.0, 0.0
+        gap = self.q0 - q_t
+        return (
+            q_t + (1.0 - s) * gap + (1.0 - s_v) * self.dq0 * t,
+            s * dq_t - ds * gap + self.dq0 * ((1.0 - s_v) - ds_v * t),
+            s * ddq_t + 2.0 * ds * dq_t - dds * gap - self.dq0 * (2.0 * ds_v + dds_v * t),
         )
 
 

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ftde_control.core import ParameterError, SineReference
+from ftde_control.core import HoldReference, ParameterError, SineReference
 from ftde_control.core.supervision import (
     RELATIVE_REASONS,
     AppliedEffortMonitor,
@@ -162,6 +162,40 @@ def test_a_blend_over_a_wide_gap_is_stretched_to_half_the_speed_bound():
     speeds = [np.abs(blend.sample(t)[1]).max() for t in np.linspace(0.0, stretched, 2001)]
     assert 49.0 < max(speeds) <= 50.0 + 2.0 * math.pi
     assert blend_duration(0.5, [], 100.0) == 0.5
+
+
+def test_a_stretched_blend_fades_the_arms_velocity_over_the_shorter_time():
+    dq0 = np.array([2.0, -1.0])
+    hold = HoldReference(2, [0.0, 0.0])
+    long = BlendedReference(hold, [0.0, 0.0], duration=5.0, dq0=dq0)
+    faded = BlendedReference(hold, [0.0, 0.0], duration=5.0, dq0=dq0, velocity_duration=0.5)
+    ts = np.linspace(0.0, 6.0, 6001)
+    # how far each carries the reference on in the arm's direction: 0.273 T |dq0|
+    assert max(long.sample(t)[0][0] for t in ts) == pytest.approx(0.273 * 5.0 * 2.0, rel=1e-3)
+    assert max(faded.sample(t)[0][0] for t in ts) == pytest.approx(0.273 * 0.5 * 2.0, rel=1e-3)
+    q, dq, ddq = faded.sample(0.0)  # the same start
+    np.testing.assert_allclose(q, 0.0)
+    np.testing.assert_allclose(dq, dq0)
+    np.testing.assert_allclose(ddq, 0.0, atol=1e-12)
+    target = SineReference(2, amplitude=1.0, frequency_hz=1.0)
+    faded = BlendedReference(target, [0.3, -0.2], 2.0, dq0=dq0, velocity_duration=0.5)
+    h = 1e-6  # the derivatives are those of q_d, across the end of the fade too
+    for t in np.concatenate([np.linspace(0.01, 1.99, 23), [0.5 - 1e-3, 0.5 + 1e-3]]):
+        (q_a, dq_a, _), (q_b, dq_b, _) = faded.sample(t - h), faded.sample(t + h)
+        _, dq, ddq = faded.sample(t)
+        np.testing.assert_allclose((q_b - q_a) / (2 * h), dq, atol=1e-6)
+        np.testing.assert_allclose((dq_b - dq_a) / (2 * h), ddq, atol=1e-4)
+    for t in (2.0, 2.3):
+        for mine, theirs in zip(faded.sample(t), target.sample(t)):
+            np.testing.assert_allclose(mine, theirs)
+    same = BlendedReference(target, [0.3, -0.2], 2.0, dq0=dq0, velocity_duration=2.0)
+    default = BlendedReference(target, [0.3, -0.2], 2.0, dq0=dq0)
+    for t in (0.1, 0.9, 1.7):
+        for mine, theirs in zip(same.sample(t), default.sample(t)):
+            np.testing.assert_array_equal(mine, theirs)
+    for bad in (0.0, 2.5, math.nan):
+        with pytest.raises(ParameterError, match='velocity_duration'):
+            BlendedReference(target, [0.0, 0.0], 2.0, dq0=dq0, velocity_duration=bad)
 
 
 def test_a_blend_from_a_moving_arm_starts_at_its_velocity_and_joins_the_target():
