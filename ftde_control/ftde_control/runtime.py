@@ -490,6 +490,10 @@ class ControllerRuntime:
         self._effort_monitor: Optional[AppliedEffortMonitor] = None  # built at each start
         #: (n,) N m the torque stays within until the arm is seen to apply a command
         self._unconfirmed_bound: Optional[FloatArray] = None
+        #: the command writer is to be renewed (take_command_writer_renewal), and has been since
+        #: the arm last applied a command (one renewal per episode, not one per failed start)
+        self._renew_command_writer = False
+        self._command_writer_renewed = False
 
     # -- lifecycle -----------------------------------------------------------------------------
     def activate(self, now: float) -> None:
@@ -521,6 +525,17 @@ class ControllerRuntime:
             return self.deactivate(now, reason)
         self.phase = Phase.INACTIVE
         return []
+
+    def take_command_writer_renewal(self) -> bool:
+        """Whether the caller should replace its command writer now (true once per request).
+
+        Requested when the applied-effort check stops a start of which the arm applied no
+        command, once until the arm is next seen to apply one: a writer that matched the arm's
+        reader but delivers nothing to it stays so, and a new writer is matched afresh. The
+        stop's zero torque is the first thing the new writer should send.
+        """
+        renew, self._renew_command_writer = self._renew_command_writer, False
+        return renew
 
     def holding(self, now: float) -> bool:
         """Whether a stop's zero torque is still being repeated at ``now`` (steady, s)."""
@@ -777,9 +792,15 @@ class ControllerRuntime:
         if monitor is not None and sample.effort is not None:
             fault = monitor.check(sample.effort, now)
             if fault is not None:
+                if self._unconfirmed_bound is not None and not self._command_writer_renewed:
+                    # nothing of this start reached the arm: a DDS writer can match a
+                    # restarted reader and never deliver to it, where a new writer delivers
+                    # (README, Safety)
+                    self._renew_command_writer = self._command_writer_renewed = True
                 return self._stop(fault, now)
             if self._unconfirmed_bound is not None and monitor.confirms(sample.effort):
                 self._unconfirmed_bound = None
+                self._command_writer_renewed = False
         elif sample.effort is None:
             self._unconfirmed_bound = None  # an arm that reports no effort: nothing to see
         try:

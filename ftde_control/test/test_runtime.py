@@ -630,6 +630,54 @@ def test_commands_that_do_not_reach_the_arm_stop_it_safely_and_say_why():
     assert all(np.all(o.torque == 0.0) for o in outputs if o.stop)
 
 
+def _renewals(runtime, arm, steps, now):
+    """Feed ``steps`` samples one at a time; return the step indices that requested a renewal."""
+    asked = []
+    for k in range(steps):
+        _, now = feed_reporting(runtime, arm, 1, now)
+        if runtime.take_command_writer_renewal():
+            asked.append(k)
+    return asked, now
+
+
+def test_a_start_of_which_nothing_reached_the_arm_asks_once_for_a_new_command_writer():
+    """One renewal per episode: at the first stop, not at every start that fails after it.
+
+    Over DDS a restarted arm_sim was seen to get nothing, start after start, from a command
+    writer that DDS reported matched with it; a new writer delivers.
+    """
+    runtime = make(
+        use_measured_effort=True,
+        stop_hold_time=0.05,
+        start_blend_time=0.2,
+        **{'reference.type': 'sine'},
+    )
+    arm = ReportingArm(applies=False)
+    asked, now = _renewals(runtime, arm, 2000, 0.0)
+    stops = [text for level, text in runtime.take_events() if 'safe stop' in text]
+    assert len(stops) >= 5 and len(asked) == 1, (asked, len(stops))
+    # the arm applies the commands again: no request while it does; a later fault asks again
+    arm.applies = True
+    asked, now = _renewals(runtime, arm, 2000, now)
+    assert asked == [] and runtime.phase == Phase.RUNNING
+    arm.applies = False
+    arm.torque = np.zeros(2)
+    asked, now = _renewals(runtime, arm, 2000, now)
+    assert len(asked) == 1, asked
+
+
+def test_a_fault_after_commands_were_applied_asks_for_no_new_writer():
+    """A path that worked in this start is no writer that never delivered: the stop alone."""
+    runtime = make(use_measured_effort=True, stop_hold_time=10.0, **{'reference.type': 'sine'})
+    arm = ReportingArm()
+    _, now = feed_reporting(runtime, arm, 1000, 0.0)
+    arm.applies = False  # the arm goes on reporting the last torque it applied
+    asked, now = _renewals(runtime, arm, 1000, now)
+    assert runtime.phase == Phase.STOPPED, runtime.status()
+    assert 'the arm does not apply the commands' in runtime.stop_reason
+    assert asked == []
+
+
 def test_without_the_check_such_commands_wind_up_to_the_limits():
     runtime = make(
         use_measured_effort=True, effort_mismatch_timeout=0.0, **{'reference.type': 'sine'}

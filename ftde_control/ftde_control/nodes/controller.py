@@ -41,6 +41,7 @@ raised the share of 1 kHz realtime steps answered from 74 % to 93 % on 2 cores
 
 from __future__ import annotations
 
+import copy
 import sys
 import time
 from typing import List, Optional, Sequence
@@ -118,18 +119,10 @@ class ControllerNode(LifecycleNode):
         self.runtime: Optional[ControllerRuntime] = None
         self.autostart_error: Optional[str] = None
         self._configure_error: str = ''
-        # a driver's QoS may differ from ours: qos_overrides.<topic>.<publisher|subscription>.*
-        # parameters (reliability, depth, ...) adapt the feedback and command endpoints
-        overridable = QoSOverridingOptions.with_default_policies()
         self._command_msg: Float64MultiArray = torque_msg(np.zeros(len(self.config.joints)))
         self._state_msg: Optional[Float64MultiArray] = None
         # plain publishers, not lifecycle ones: the zero torque of a stop goes out in any state
-        self._command_pub: Publisher = self.create_publisher(
-            Float64MultiArray,
-            topics.EFFORT_COMMANDS,
-            COMMAND_QOS,
-            qos_overriding_options=overridable,
-        )
+        self._command_pub: Publisher = self._create_command_publisher()
         self._state_pub: Publisher = self.create_publisher(
             Float64MultiArray, topics.CONTROLLER_STATE, CONTROLLER_STATE_QOS
         )
@@ -140,8 +133,8 @@ class ControllerNode(LifecycleNode):
             JointState,
             topics.JOINT_STATES,
             self._on_joint_state,
-            FEEDBACK_QOS,
-            qos_overriding_options=overridable,
+            copy.copy(FEEDBACK_QOS),  # rclpy writes the overrides into the profile it is given
+            qos_overriding_options=QoSOverridingOptions.with_default_policies(),
         )
         self.create_subscription(
             JointTrajectory, topics.REFERENCE, self._on_reference, REFERENCE_QOS
@@ -153,6 +146,27 @@ class ControllerNode(LifecycleNode):
         self.create_timer(1.0, self._publish_diagnostics, clock=steady)
         if self.parameters['autostart']:
             self._autostart()
+
+    def _create_command_publisher(self) -> Publisher:
+        # a driver's QoS may differ from ours: qos_overrides.<topic>.<publisher|subscription>.*
+        # parameters (reliability, depth, ...) adapt the feedback and command endpoints
+        return self.create_publisher(
+            Float64MultiArray,
+            topics.EFFORT_COMMANDS,
+            copy.copy(COMMAND_QOS),  # rclpy writes the overrides into the profile it is given
+            qos_overriding_options=QoSOverridingOptions.with_default_policies(),
+        )
+
+    def _renew_command_publisher(self) -> None:
+        """Replace the command writer by a new one (the runtime asks: nothing reached the arm)."""
+        old = self._command_pub
+        self._command_pub = self._create_command_publisher()
+        self.destroy_publisher(old)
+        self.get_logger().warn(
+            f'the arm applied no command of this start: {topics.EFFORT_COMMANDS} is now '
+            'published by a new DDS writer (one that matched a restarted arm and delivered '
+            'nothing to it was seen to stay so)'
+        )
 
     # -- lifecycle -----------------------------------------------------------------------------
     def _autostart(self) -> None:
@@ -305,6 +319,8 @@ class ControllerNode(LifecycleNode):
     # -- outputs -------------------------------------------------------------------------------
     def _emit(self, outputs: Sequence[Output]) -> None:
         runtime = self.runtime
+        if runtime is not None and runtime.take_command_writer_renewal():
+            self._renew_command_publisher()  # before the stop's zeros: the new writer sends them
         for output in outputs:
             # one message of each kind, refilled (its layout never changes: joints are
             # read-only), publishing the command first: the arm waits for it

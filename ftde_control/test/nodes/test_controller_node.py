@@ -341,3 +341,59 @@ def test_diagnostics_report_error_once_feedback_is_stale(ros_context, spin_until
     assert status.level == DiagnosticStatus.ERROR
     assert status.message.startswith('safe stop: feedback lost: no accepted joint state for')
     assert {kv.key: kv.value for kv in status.values}['commands_sent'] == '3'
+
+
+def test_a_start_the_arm_applied_nothing_of_gets_a_new_command_writer(
+    ros_context, spin_until, capfd
+):
+    """An arm reporting zero effort under commands: the stop, then a new writer sends the zeros.
+
+    (Over DDS a restarted arm was seen to get nothing from a writer matched with it; a new
+    writer delivered. Here the arm's reports alone make the fault; the test checks the remedy.)
+    """
+    executor = SingleThreadedExecutor(context=ros_context)
+    parameters = {
+        **PAPER_START,
+        'use_measured_effort': True,
+        'stop_hold_time': 0.2,
+        'effort_mismatch_timeout': 0.05,
+    }
+    overrides = [Parameter(name, value=value) for name, value in parameters.items()]
+    controller = ControllerNode(context=ros_context, parameter_overrides=overrides)
+    executor.add_node(controller)
+    probe = Probe(ros_context, executor, spin_until)
+    probe.wait_for(controller)
+
+    def writers():
+        infos = probe.node.get_publishers_info_by_topic(EFFORT_COMMANDS)
+        return {bytes(info.endpoint_gid) for info in infos}
+
+    try:
+        first = writers()
+        assert len(first) == 1, first
+        states = _states(count=3000)  # zero effort reported throughout
+        k, renewed_at = 0, None
+        while k < len(states) and renewed_at is None:
+            probe.publisher.publish(states[k])
+            k += 1
+            spin_until(executor, lambda: False, 0.002)
+            if 'new DDS writer' in capfd.readouterr().err:
+                renewed_at = len(probe.commands)
+        assert renewed_at is not None, f'no renewal after {k} states'
+        assert any(np.any(c) for c in probe.commands[:renewed_at])  # it had commanded
+        # the new writer is the topic's only one, and it delivers: the stop's zeros
+        assert spin_until(executor, lambda: writers() and writers() != first, 5.0), writers()
+        assert len(writers()) == 1
+
+        def zeros_after_renewal():
+            return [
+                i for i in range(renewed_at, len(probe.commands)) if not np.any(probe.commands[i])
+            ]
+
+        assert spin_until(executor, lambda: zeros_after_renewal(), 5.0), probe.commands[-3:]
+        spin_until(executor, lambda: False, 0.3)  # the hold's zeros; no state, so no resume
+        assert not any(np.any(c) for c in probe.commands[zeros_after_renewal()[0] :])
+    finally:
+        executor.remove_node(controller)
+        controller.destroy_node()
+        probe.node.destroy_node()
