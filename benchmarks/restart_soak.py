@@ -10,8 +10,9 @@ next starts at once, while the dead one's DDS participant is still within its le
 the restart of ``test/test_faults.py``, repeated often enough to bring out a fault seen there in
 1 restart of 64: the restarted arm never got a command (README, Safety).
 
-Printed per restart: seconds to tracking (or ``never``), safe stops for unapplied commands,
-renewals of the command writer. At the end: how many restarts never tracked, and the median
+Printed per restart: seconds to tracking (or ``never``), to the first torque the arm applied
+(arm_sim reports it as the effort), safe stops for unapplied commands, renewals of the command
+writer. At the end: how many restarts never tracked, and the median
 time to tracking. ``--json FILE`` writes them.
 
 Run: ``.venv/bin/python benchmarks/restart_soak.py [--restarts N] [--domain D]``
@@ -37,12 +38,13 @@ import numpy as np
 import rclpy
 import rclpy.node
 from rclpy.experimental import EventsExecutor
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.processes import ends_with_parent, find_executable, pick_domain_id
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
-from ftde_msgs_py.qos import CONTROLLER_STATE_QOS
-from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED
+from ftde_msgs_py.qos import CONTROLLER_STATE_QOS, FEEDBACK_QOS
+from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, JOINT_STATES
 
 CONTROLLER = [
     'law:=ft_tde_ob',
@@ -83,20 +85,32 @@ def _start(package: str, executable: str, domain: int, log: Path, parameters: Li
 
 
 class StateWatcher:
-    """The controller's ``~/state``: (its stamp, the worst joint's |error|) per message."""
+    """The controller's ``~/state`` (its stamps and errors), and when the arm applied a torque."""
 
     def __init__(self, context) -> None:
         self.node = rclpy.node.Node('restart_soak', context=context)
-        self.errors: List[tuple] = []
+        self.errors: List[tuple] = []  # (stamp s, worst joint's |error| rad, arrival s)
+        self.applied: List[float] = []  # arrival s of each arm state with a nonzero effort
         self.node.create_subscription(
             Float64MultiArray, CONTROLLER_STATE_RESOLVED, self._on_state, CONTROLLER_STATE_QOS
         )
+        # arm_sim reports the torque it applies as the effort
+        self.node.create_subscription(JointState, JOINT_STATES, self._on_arm_state, FEEDBACK_QOS)
         self.executor = EventsExecutor(context=context)
         self.executor.add_node(self.node)
 
     def _on_state(self, msg: Float64MultiArray) -> None:
         stamp, values = CONTROLLER_STATE_LAYOUT.split(msg)
         self.errors.append((stamp, float(np.max(np.abs(values['error']))), time.monotonic()))
+
+    def _on_arm_state(self, msg: JointState) -> None:
+        if any(msg.effort):
+            self.applied.append(time.monotonic())
+
+    def first_applied_since(self, since: float) -> Optional[float]:
+        """Arrival (steady s) of the first arm state after ``since`` that shows a torque applied."""
+        later = [t for t in self.applied[-2000:] if t >= since]
+        return later[0] if later else None
 
     def tracking_since(self, since: float, tolerance: float) -> bool:
         """Whether the states that came after ``since`` (steady s) end in 0.5 s within tolerance."""
@@ -121,6 +135,13 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument('--domain', type=int, help='default: a free one')
     parser.add_argument('--tolerance', type=float, default=0.05, help='rad')
     parser.add_argument('--give-up', type=float, default=15.0, help='s per restart')
+    parser.add_argument(
+        '--kill-after',
+        type=float,
+        help='kill each arm at a random time up to this many s after the first torque it '
+        'applies (or after --give-up), without waiting for tracking: restarts as often as '
+        'a plain-rclpy reproduction of the fault had them',
+    )
     parser.add_argument('--json', type=Path)
     parser.add_argument('--logs', type=Path, help='folder for the node logs; default: a temp one')
     args = parser.parse_args(argv)
@@ -144,11 +165,17 @@ def main(argv: Optional[List[str]] = None) -> int:
             log_before = controller_log.read_text(errors='replace')
             started = time.monotonic()
             arm = _start('ftde_sim', 'arm_sim', domain, logs / f'arm_{k}.log', ARM)
-            tracked = watcher.spin(
-                args.give_up, lambda: watcher.tracking_since(started, args.tolerance)
-            )
+            if args.kill_after is None:
+                tracked = watcher.spin(
+                    args.give_up, lambda: watcher.tracking_since(started, args.tolerance)
+                )
+                time.sleep(random.uniform(0.0, 0.5))  # killed at a random point of its run
+            else:  # killed soon after the first torque it applies, tracking or not
+                tracked = False
+                watcher.spin(args.give_up, lambda: watcher.first_applied_since(started) is not None)
+                watcher.spin(random.uniform(0.0, args.kill_after), lambda: False)
             took = time.monotonic() - started
-            time.sleep(random.uniform(0.0, 0.5))  # killed at a random point of its run
+            applied = watcher.first_applied_since(started)
             arm.send_signal(signal.SIGKILL)
             arm.wait(10)
             watcher.spin(0.5, lambda: False)  # the controller's stop for the lost feedback
@@ -156,13 +183,15 @@ def main(argv: Optional[List[str]] = None) -> int:
             row = {
                 'restart': k,
                 'tracked_after_s': round(took, 3) if tracked else None,
+                'applied_after_s': None if applied is None else round(applied - started, 3),
                 'unapplied_stops': new_lines.count(UNAPPLIED),
                 'renewals': new_lines.count(RENEWED),
             }
             rows.append(row)
             print(
                 f'restart {k}: tracking after '
-                f'{"never" if not tracked else f"{took:.2f} s"}, '
+                f'{"never" if not tracked else f"{took:.2f} s"}, first torque applied after '
+                f'{"never" if applied is None else f"{applied - started:.2f} s"}, '
                 f'{row["unapplied_stops"]} unapplied stops, {row["renewals"]} renewals',
                 flush=True,
             )
@@ -179,9 +208,12 @@ def main(argv: Optional[List[str]] = None) -> int:
         if claim is not None:
             claim.release()
     times = [r['tracked_after_s'] for r in rows if r['tracked_after_s'] is not None]
+    applied_times = [r['applied_after_s'] for r in rows if r['applied_after_s'] is not None]
     summary = {
         'restarts': len(rows),
         'never_tracked': sum(r['tracked_after_s'] is None for r in rows),
+        'never_applied': sum(r['applied_after_s'] is None for r in rows),
+        'median_applied_after_s': statistics.median(applied_times) if applied_times else None,
         'median_tracked_after_s': statistics.median(times) if times else None,
         'with_unapplied_stops': sum(r['unapplied_stops'] > 0 for r in rows),
         'with_renewals': sum(r['renewals'] > 0 for r in rows),
