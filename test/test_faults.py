@@ -50,6 +50,10 @@ INERTIA_BAR = [7.5, 0.0, 0.0, 6.5]
 SCHEDULING_SLACK_S = 0.2
 #: s after the first command in which a start's torque is judged (a spike comes at once)
 START_WINDOW_S = 0.1
+#: rad: a start tracks when the controller's error stays within this over 0.5 s
+TRACKING_RAD = 0.05
+#: s from an arm's start within which the controller must track it
+TRACK_WITHIN_S = 10.0
 #: s a reliable stream may take to reach a loaded observer (this test's process) on top of
 #: that: a sample the observer's transport dropped waits for its repair, and the samples
 #: behind it with it (0.97 s was seen once in 40 kills beside two CPU hogs)
@@ -192,6 +196,27 @@ def _zeros_after_last_torque(commands: list) -> bool:
     return bool(commands) and not any(commands[-1][1])
 
 
+def _samples_since(watcher: Watcher, since: float) -> list:
+    """Return (controller stamp s, error (n,) rad, torque (n,) N m) of each ~/state since then."""
+    # bisected, as Watcher.commands_since: the tracking check runs at every spin
+    first = bisect.bisect_left(watcher.errors, since, key=lambda item: item[0])
+    return [
+        (t, e, tau)
+        for (_s, t, e), (_s2, tau) in zip(watcher.errors[first:], watcher.torques[first:])
+    ]
+
+
+def _last_errors(watcher: Watcher, since: float) -> list:
+    """Return the errors of the last 0.5 s of ~/state since ``since``, by its stamps."""
+    samples = _samples_since(watcher, since)
+    last = max((t for t, _e, _tau in samples), default=math.inf)
+    return [e for t, e, _tau in samples if t >= last - 0.5]
+
+
+def _tracking(errors: list) -> bool:
+    return bool(errors) and max(float(np.max(np.abs(e))) for e in errors) < TRACKING_RAD
+
+
 def _peak(torques: list) -> float:
     return max((max(abs(x) for x in c) for _, c in torques if len(c)), default=0.0)
 
@@ -233,23 +258,23 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             assert watcher.spin(60.0, lambda: _commanding(watcher, started)), (
                 f'{phase}: no command\n{controller.log}\n{arm.log}'
             )
-            # the blend (0.5 s) and the law's convergence; once, the restarted arm's first
-            # commands were lost (they reached it only after its states had reached the
-            # controller: discovery), the effort check stopped that start, and the next one,
-            # 0.44 s later, tracked
+            # the blend (0.5 s) and the law's convergence, then until it tracks: a restarted
+            # arm's command reader is often matched after its states have reached the
+            # controller (discovery), and the effort check stops each start until the
+            # commands arrive (up to 9 starts, 3.7 s, in benchmarks/restart_soak.py)
             watcher.spin(2.5)
+            watcher.spin(
+                TRACK_WITHIN_S - 2.5,
+                # of the last 2 s that came (the check runs at every spin)
+                lambda: _tracking(_last_errors(watcher, max(started, time.monotonic() - 2.0))),
+            )
             # the last 0.5 s of the controller's samples, and its torques from the first nonzero
             # one on, by its own stamps (~/state): by the test's arrival times, a stall of the
             # test's process beside a busy machine's load left none in the window, and the
             # arm's ground truth reached this process too late for the window once in 20
             # restarts (the start was then judged on nothing)
-            samples = [
-                (t, e, tau)
-                for (s, t, e), (_s, tau) in zip(watcher.errors, watcher.torques)
-                if s >= started
-            ]
-            last = max((t for t, _e, _tau in samples), default=math.inf)
-            errors = [e for t, e, _tau in samples if t >= last - 0.5]
+            samples = _samples_since(watcher, started)
+            errors = _last_errors(watcher, started)
             assert errors, f'{phase}: no controller state came\n{controller.log}'
             commanding_from = min((t for t, _e, tau in samples if np.any(tau)), default=math.inf)
             window = [(t, tau) for t, _e, tau in samples if t >= commanding_from]
@@ -257,6 +282,7 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             assert start, f'{phase}: no nonzero torque in the controller states\n{controller.log}'
             # a start whose first commands did not reach the arm: the effort check stops it
             unapplied = controller.log[log_at_start:].count('the arm does not apply the commands')
+            renewals = controller.log[log_at_start:].count('new DDS writer')
             losses_before_kill = len(_feedback_losses(controller.log))
             stops_before_kill = controller.log.count('safe stop:')
             phases.append(
@@ -265,6 +291,8 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
                     'start': _peak(start),
                     'errors': errors,
                     'unapplied': unapplied,
+                    'renewals': renewals,
+                    'tracked_after': time.monotonic() - started,
                     # a safe stop before the kill: a starting arm_sim beside two CPU hogs
                     # stalled past the feedback timeout, or its command reader was matched
                     # after its states had reached the controller (two discovery matches,
@@ -350,7 +378,7 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
         assert controller.stop() == 0, log
         assert 'Traceback' not in controller.log
         worst = [max(float(np.max(np.abs(e))) for e in phase['errors']) for phase in phases]
-        assert worst[0] < 0.05, ('tracking after 2 s', worst)
+        assert worst[0] < TRACKING_RAD, (f'tracking within {TRACK_WITHIN_S:g} s', worst)
         # the restart starts from the arm's pose (blended reference, estimators reset): the
         # torque rises as at the first start, with no spike (a spike comes at once: the issue's
         # 7.8e5 N m). Each phase's peak over its 2.5 s depends on where on the sine they fall
@@ -362,20 +390,19 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
         # the law (runtime), and the stop is one of those allowed below
         # (the restarted arm once got the commands late or never, in about 1 restart in 8: the
         # test's own checks had rescanned every message so far at each event, and that took a
-        # core from the processes under test; see commands_since)
+        # core from the processes under test; see commands_since.) In 1 restart of 64 beside
+        # two CPU hogs the restarted arm never received a command, start after start, from a
+        # writer DDS reported matched with it: the first start the arm applied nothing of now
+        # gets a new writer (the controller's "new DDS writer" warning)
         restart_figures = (
             f'the restart commanded {restart["start"]:.0f} N m in its first {START_WINDOW_S:g} s '
             f'(the first start {first["start"]:.0f}), peak {restart["peak"]:.0f}, error '
-            f'{worst[1]:.3f} rad after 2.5 s, stopped before the kill: {restart["stopped"]}'
+            f'{worst[1]:.3f} rad {restart["tracked_after"]:.1f} s after the arm started, '
+            f'stopped before the kill: {restart["stopped"]}, starts found unapplied: '
+            f'{restart["unapplied"]}, command writers renewed: {restart["renewals"]}'
         )
-        if worst[1] >= 0.05 and restart['unapplied'] >= 2:
-            # A KNOWN DEFECT, issue 9 left open: in 1 restart of 64 (beside two CPU hogs) the
-            # restarted arm_sim never received a command, though the controller received its
-            # states and DDS reported its command reader matched: the effort check stopped
-            # every start ("the arm does not apply the commands"), and no torque reached the
-            # arm. The checks above (zero torque in time, held, then silence) held.
-            pytest.xfail(f'{restart_figures}; {restart["unapplied"]} starts found unapplied')
-        assert worst[1] < 0.05, restart_figures
+        print(restart_figures)
+        assert worst[1] < TRACKING_RAD, restart_figures
         if restart['stopped']:  # the stop was for one of the two reasons above, and announced
             stops = re.findall(r'safe stop: ([^:]+):', log)
             assert set(stops) <= {'feedback lost', 'the arm does not apply the commands'}, log
