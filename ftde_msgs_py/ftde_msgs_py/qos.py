@@ -42,8 +42,12 @@ process grew by 2 MB/s, the controller's under a BEST_EFFORT flood, arm_sim's un
 one, against < 1 MB in 30 s with RELIABLE readers. That restart failure was mostly the
 test's own observer, which rescanned all it had received at every message and took a core
 from the processes under test; with it fixed, RELIABLE readers tracked in 14 restarts of 14
-under one controller (UDPv4 alone, beside two CPU hogs) and in 63 test restarts of 64; the
-one left is an open defect, in the README's Safety section.) A lockstep arm takes every
+under one controller (UDPv4 alone, beside two CPU hogs) and in 63 test restarts of 64. In
+the one left the restarted arm got nothing, start after start, from the controller's matched
+KEEP_LAST(10 000) writer; ``benchmarks/dds_restart_repro.py`` shows this with plain rclpy,
+more often the deeper the writer (none in 40 restarts at depth 1000, 15 of 80 at 10 000), and
+a new writer delivering at once, which the controller now creates when the arm applies nothing
+of a start: the README's Safety section.) A lockstep arm takes every
 command (one per step: :data:`COMMAND_QOS`). rclpy's time source subscribes /clock
 BEST_EFFORT, depth 1, which a RELIABLE writer serves and which acknowledges nothing either.
 """
