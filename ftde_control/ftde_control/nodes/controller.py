@@ -41,7 +41,6 @@ raised the share of 1 kHz realtime steps answered from 74 % to 93 % on 2 cores
 
 from __future__ import annotations
 
-import copy
 import sys
 import time
 from typing import List, Optional, Sequence
@@ -133,7 +132,7 @@ class ControllerNode(LifecycleNode):
             JointState,
             topics.JOINT_STATES,
             self._on_joint_state,
-            copy.copy(FEEDBACK_QOS),  # rclpy writes the overrides into the profile it is given
+            FEEDBACK_QOS,
             qos_overriding_options=QoSOverridingOptions.with_default_policies(),
         )
         self.create_subscription(
@@ -153,7 +152,7 @@ class ControllerNode(LifecycleNode):
         return self.create_publisher(
             Float64MultiArray,
             topics.EFFORT_COMMANDS,
-            copy.copy(COMMAND_QOS),  # rclpy writes the overrides into the profile it is given
+            COMMAND_QOS,
             qos_overriding_options=QoSOverridingOptions.with_default_policies(),
         )
 
