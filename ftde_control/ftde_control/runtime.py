@@ -79,6 +79,7 @@ from .core.supervision import (
     SampleChecks,
     SampleGate,
     blend_duration,
+    quintic,
 )
 
 Sample = Tuple[FloatArray, FloatArray, FloatArray]
@@ -356,16 +357,6 @@ class _Law:
     initial_velocity: Optional[FloatArray] = None
 
 
-def _quintic(x: float) -> Tuple[float, float, float]:
-    """s(x) = 10x³ − 15x⁴ + 6x⁵ and its first two derivatives, x clipped to [0, 1]."""
-    x = min(max(x, 0.0), 1.0)
-    return (
-        x**3 * (10.0 + x * (-15.0 + 6.0 * x)),
-        30.0 * x**2 * (1.0 - x) ** 2,
-        60.0 * x * (1.0 - x) * (1.0 - 2.0 * x),
-    )
-
-
 @dataclass
 class _Shifted:
     """``reference.sample(t + shift)``: a reference on another clock."""
@@ -397,8 +388,7 @@ class _CrossFade:
         if self.done(t):
             return new[0], new[1], new[2]
         old = [np.asarray(v, dtype=float) for v in self.old.sample(t)]
-        s, ds, dds = _quintic((t - self.start) / self.duration)
-        ds, dds = ds / self.duration, dds / self.duration**2
+        s, ds, dds = quintic(t - self.start, self.duration)
         gap = [b - a for a, b in zip(old, new)]
         return (
             old[0] + s * gap[0],
@@ -969,7 +959,7 @@ class ControllerRuntime:
             if start is None:
                 start = tau
                 self._fading = (old, start)
-            weight = _quintic((tau - start) / self.supervision.change_blend_time)[0]
+            weight = quintic(tau - start, self.supervision.change_blend_time)[0]
             old_torque = self._step_law(old, sample, (q_ref, dq_ref, ddq_ref), applied)
             torque = (1.0 - weight) * old_torque + weight * torque
             if weight >= 1.0:

@@ -167,6 +167,20 @@ class Reference(Protocol):
         ...
 
 
+def quintic(t: float, duration: float) -> Tuple[float, float, float]:
+    """Return the quintic s = 10x³ − 15x⁴ + 6x⁵ of x = t / duration, ds/dt (1/s), d²s/dt² (1/s²).
+
+    x is clipped to [0, 1]: (0, 0, 0) before the start, (1, 0, 0) from ``duration`` on; s
+    rises from 0 to 1 with zero first and second derivatives at both ends.
+    """
+    x = min(max(t / duration, 0.0), 1.0)
+    return (
+        x**3 * (10.0 + x * (-15.0 + 6.0 * x)),
+        30.0 * x**2 * (1.0 - x) ** 2 / duration,
+        60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / duration**2,
+    )
+
+
 #: max of s'(x) for the quintic s = 10x³ − 15x⁴ + 6x⁵: a blend over a gap D in T s moves at
 #: up to 1.875 D / T
 QUINTIC_PEAK_SPEED = 1.875
@@ -253,10 +267,7 @@ class BlendedReference:
         q, dq, ddq = self.target.sample(t)
         if t >= self.duration:
             return q, dq, ddq
-        x = max(t, 0.0) / self.duration
-        s = x**3 * (10.0 + x * (-15.0 + 6.0 * x))
-        ds = 30.0 * x**2 * (1.0 - x) ** 2 / self.duration
-        dds = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / self.duration**2
+        s, ds, dds = quintic(t, self.duration)
         if self.dq0 is not None and self.velocity_duration is not None:
             return self._fading_velocity(max(t, 0.0), (s, ds, dds), q, dq, ddq)
         if self.dq0 is not None:
@@ -288,13 +299,7 @@ class BlendedReference:
         assert self.dq0 is not None and self.velocity_duration is not None
         s, ds, dds = weights
         q_t, dq_t, ddq_t = (np.asarray(v, dtype=float) for v in (q, dq, ddq))
-        if t < self.velocity_duration:
-            x = t / self.velocity_duration
-            s_v = x**3 * (10.0 + x * (-15.0 + 6.0 * x))
-            ds_v = 30.0 * x**2 * (1.0 - x) ** 2 / self.velocity_duration
-            dds_v = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / self.velocity_duration**2
-        else:
-            s_v, ds_v, dds_v = 1.0, 0.0, 0.0
+        s_v, ds_v, dds_v = quintic(t, self.velocity_duration)
         gap = self.q0 - q_t
         return (
             q_t + (1.0 - s) * gap + (1.0 - s_v) * self.dq0 * t,

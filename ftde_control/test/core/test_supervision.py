@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from ftde_control.core import HoldReference, ParameterError, SineReference
 from ftde_control.core.supervision import (
+    QUINTIC_PEAK_SPEED,
     RELATIVE_REASONS,
     AppliedEffortMonitor,
     BlendedReference,
@@ -18,6 +19,7 @@ from ftde_control.core.supervision import (
     SampleChecks,
     SampleGate,
     blend_duration,
+    quintic,
 )
 
 CHECKS = SampleChecks(max_joint_speed=10.0, max_future=0.5)
@@ -25,6 +27,23 @@ CHECKS = SampleChecks(max_joint_speed=10.0, max_future=0.5)
 
 def gate():
     return SampleGate(CHECKS, 2)
+
+
+def test_quintic_rises_from_rest_to_rest_and_its_derivatives_are_its_own():
+    duration = 0.8
+    assert quintic(-0.1, duration) == (0.0, 0.0, 0.0)
+    assert quintic(duration, duration) == (1.0, 0.0, 0.0)
+    assert quintic(2.0, duration) == (1.0, 0.0, 0.0)
+    s_mid, ds_mid, dds_mid = quintic(0.5 * duration, duration)
+    assert s_mid == pytest.approx(0.5) and dds_mid == pytest.approx(0.0, abs=1e-12)
+    assert ds_mid == pytest.approx(QUINTIC_PEAK_SPEED / duration)  # its peak, at the middle
+    h = 1e-6
+    for t in np.linspace(0.05, 0.75, 8):
+        s_minus, ds_minus, _ = quintic(t - h, duration)
+        s_plus, ds_plus, _ = quintic(t + h, duration)
+        _, ds, dds = quintic(t, duration)
+        assert ds == pytest.approx((s_plus - s_minus) / (2 * h), rel=1e-6)
+        assert dds == pytest.approx((ds_plus - ds_minus) / (2 * h), rel=1e-5, abs=1e-6)
 
 
 @pytest.mark.parametrize(
