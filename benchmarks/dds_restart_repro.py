@@ -6,7 +6,8 @@ A 500 Hz RELIABLE KEEP_LAST(``--depth``) writer of ``std_msgs/Float64MultiArray`
 controller's command QoS) in one process; in another, a RELIABLE depth-1 reader (an arm's
 command reader), SIGKILLed at a random time up to 0.5 s after its first message (or after
 ``--give-up`` s without one) and started again at once, ``--cycles`` times. A restart fails
-when the new reader is matched but receives nothing within ``--give-up`` s. With ``--renew``
+when the new reader is matched but receives nothing within ``--give-up`` s (one not matched
+either is counted apart). With ``--renew``
 the writer process, told of such a failure, destroys its publisher and creates a new one, and
 the time until the reader's first message is printed.
 
@@ -159,7 +160,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         env['ROS_DOMAIN_ID'] = str(args.domain)
     writer = _child('writer', env, '--depth', str(args.depth))
     writer_lines = Lines(writer)
-    failures, delays, renewed = [], [], []
+    failures, unmatched, delays, renewed = [], [], [], []
     try:
         if writer_lines.wait_for('ready', 30.0) is None:
             raise SystemExit('the writer did not start')
@@ -167,9 +168,12 @@ def main(argv: Optional[List[str]] = None) -> int:
             reader = _child('reader', env)
             lines = Lines(reader)
             got = lines.wait_for('got', args.give_up)
-            matched = lines.wait_for('matched', 0.0)
+            matched = lines.wait_for('matched', 1.0)  # printed before 'got', if at all
             if got is None:
-                failures.append(cycle)
+                if matched is not None:
+                    failures.append(cycle)
+                else:
+                    unmatched.append(cycle)
                 outcome = f'NOTHING within {args.give_up:g} s (matched: {matched is not None})'
                 if args.renew:
                     told = time.monotonic()
@@ -194,8 +198,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     median = f'{statistics.median(delays):.3f} s' if delays else 'none'
     print(
         f'depth {args.depth}, {"UDPv4" if args.udp else "default transports"}: '
-        f'{len(failures)} of {args.cycles} restarts got nothing {failures}; median match to '
-        f'first message {median}' + (f'; after a new publisher: {renewed}' if args.renew else '')
+        f'{len(failures)} of {args.cycles} restarts matched and got nothing {failures} '
+        f'({len(unmatched)} not matched either: {unmatched}); median match to first message '
+        f'{median}' + (f'; after a new publisher: {renewed}' if args.renew else '')
     )
     return 0
 

@@ -22,6 +22,7 @@ Run: ``.venv/bin/python benchmarks/restart_soak.py [--restarts N] [--domain D]``
 from __future__ import annotations
 
 import argparse
+import bisect
 import json
 import os
 import random
@@ -109,8 +110,8 @@ class StateWatcher:
 
     def first_applied_since(self, since: float) -> Optional[float]:
         """Arrival (steady s) of the first arm state after ``since`` that shows a torque applied."""
-        later = [t for t in self.applied[-2000:] if t >= since]
-        return later[0] if later else None
+        first = bisect.bisect_left(self.applied, since)
+        return self.applied[first] if first < len(self.applied) else None
 
     def tracking_since(self, since: float, tolerance: float) -> bool:
         """Whether the states that came after ``since`` (steady s) end in 0.5 s within tolerance."""

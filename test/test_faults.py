@@ -52,8 +52,9 @@ SCHEDULING_SLACK_S = 0.2
 START_WINDOW_S = 0.1
 #: rad: a start tracks when the controller's error stays within this over 0.5 s
 TRACKING_RAD = 0.05
-#: s from an arm's start within which the controller must track it
-TRACK_WITHIN_S = 10.0
+#: s from an arm's start within which the controller must track it (the longest seen in
+#: benchmarks/restart_soak.py: 6.7 s, before the command writer was renewed)
+TRACK_WITHIN_S = 15.0
 #: s a reliable stream may take to reach a loaded observer (this test's process) on top of
 #: that: a sample the observer's transport dropped waits for its repair, and the samples
 #: behind it with it (0.97 s was seen once in 40 kills beside two CPU hogs)
@@ -158,11 +159,15 @@ class Watcher:
         self.errors.append((time.monotonic(), stamp, values['error']))
         self.torques.append((time.monotonic(), values['torque']))
 
-    def spin(self, seconds: float, until=lambda: False) -> bool:
+    def spin(self, seconds: float, until=lambda: False, check_every: float = 0.0) -> bool:
+        """Spin for ``seconds`` or until ``until()``, asked at most every ``check_every`` s."""
         deadline = time.monotonic() + seconds
+        checked = -math.inf
         while time.monotonic() < deadline:
-            if until():
-                return True
+            if time.monotonic() - checked >= check_every:
+                checked = time.monotonic()
+                if until():
+                    return True
             self.executor.spin_once(timeout_sec=0.005)
         return until()
 
@@ -213,8 +218,21 @@ def _last_errors(watcher: Watcher, since: float) -> list:
     return [e for t, e, _tau in samples if t >= last - 0.5]
 
 
-def _tracking(errors: list) -> bool:
-    return bool(errors) and max(float(np.max(np.abs(e))) for e in errors) < TRACKING_RAD
+def _tracking(samples: list) -> bool:
+    """Whether ~/state ``samples`` end in a start of 1 s or more, within TRACKING_RAD for 0.5 s.
+
+    A start begins on the measured pose (a blend of 0.5 s), so its first samples are close by
+    any start; one the effort check stops lasts some 50 ms. A gap in the stamps beyond the
+    feedback timeout is a stop.
+    """
+    if not samples:
+        return False
+    stamps = np.array([t for t, _e, _tau in samples])
+    last = stamps[-1]
+    run = stamps[stamps >= last - 1.0]
+    if last - run[0] < 0.95 or np.any(np.diff(run) > FEEDBACK_TIMEOUT_S):
+        return False
+    return all(float(np.max(np.abs(e))) < TRACKING_RAD for t, e, _tau in samples if t >= last - 0.5)
 
 
 def _peak(torques: list) -> float:
@@ -261,12 +279,14 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             # the blend (0.5 s) and the law's convergence, then until it tracks: a restarted
             # arm's command reader is often matched after its states have reached the
             # controller (discovery), and the effort check stops each start until the
-            # commands arrive (up to 9 starts, 3.7 s, in benchmarks/restart_soak.py)
+            # commands arrive (up to 9 starts in a row in benchmarks/restart_soak.py)
             watcher.spin(2.5)
             watcher.spin(
                 TRACK_WITHIN_S - 2.5,
-                # of the last 2 s that came (the check runs at every spin)
-                lambda: _tracking(_last_errors(watcher, max(started, time.monotonic() - 2.0))),
+                # on the last 2 s that came, every 0.1 s (a check at every message would take
+                # this process a core)
+                lambda: _tracking(_samples_since(watcher, max(started, time.monotonic() - 2.0))),
+                check_every=0.1,
             )
             # the last 0.5 s of the controller's samples, and its torques from the first nonzero
             # one on, by its own stamps (~/state): by the test's arrival times, a stall of the
@@ -276,6 +296,7 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             samples = _samples_since(watcher, started)
             errors = _last_errors(watcher, started)
             assert errors, f'{phase}: no controller state came\n{controller.log}'
+            tracked = _tracking(samples)
             commanding_from = min((t for t, _e, tau in samples if np.any(tau)), default=math.inf)
             window = [(t, tau) for t, _e, tau in samples if t >= commanding_from]
             start = [(t, tau) for t, tau in window if t - commanding_from <= START_WINDOW_S]
@@ -293,6 +314,7 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
                     'unapplied': unapplied,
                     'renewals': renewals,
                     'tracked_after': time.monotonic() - started,
+                    'tracked': tracked,
                     # a safe stop before the kill: a starting arm_sim beside two CPU hogs
                     # stalled past the feedback timeout, or its command reader was matched
                     # after its states had reached the controller (two discovery matches,
@@ -378,7 +400,11 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
         assert controller.stop() == 0, log
         assert 'Traceback' not in controller.log
         worst = [max(float(np.max(np.abs(e))) for e in phase['errors']) for phase in phases]
-        assert worst[0] < TRACKING_RAD, (f'tracking within {TRACK_WITHIN_S:g} s', worst)
+        assert 'callback failed' not in log, log
+        assert first['tracked'] and worst[0] < TRACKING_RAD, (
+            f'tracking within {TRACK_WITHIN_S:g} s',
+            worst,
+        )
         # the restart starts from the arm's pose (blended reference, estimators reset): the
         # torque rises as at the first start, with no spike (a spike comes at once: the issue's
         # 7.8e5 N m). Each phase's peak over its 2.5 s depends on where on the sine they fall
@@ -402,7 +428,7 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             f'{restart["unapplied"]}, command writers renewed: {restart["renewals"]}'
         )
         print(restart_figures)
-        assert worst[1] < TRACKING_RAD, restart_figures
+        assert restart['tracked'] and worst[1] < TRACKING_RAD, restart_figures
         if restart['stopped']:  # the stop was for one of the two reasons above, and announced
             stops = re.findall(r'safe stop: ([^:]+):', log)
             assert set(stops) <= {'feedback lost', 'the arm does not apply the commands'}, log

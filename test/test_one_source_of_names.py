@@ -128,6 +128,17 @@ def test_the_check_lets_docstrings_name_topics(tmp_path):
 QOS_PROFILES = {name for name in vars(qos) if name.endswith('_QOS')}
 
 
+def _copied(argument: ast.expr) -> ast.expr:
+    """Return X of ``copy.copy(X)``, else the argument itself."""
+    if (
+        isinstance(argument, ast.Call)
+        and ast.unparse(argument.func) == 'copy.copy'
+        and len(argument.args) == 1
+    ):
+        return argument.args[0]
+    return argument
+
+
 def qos_arguments_not_from_the_qos_module(path: Path):
     """(line, text) of create_publisher/create_subscription calls whose QoS is not a named profile.
 
@@ -150,6 +161,8 @@ def qos_arguments_not_from_the_qos_module(path: Path):
             choices = (
                 [argument.body, argument.orelse] if isinstance(argument, ast.IfExp) else [argument]
             )
+            # or a copy of one (rclpy writes qos_overrides into the profile it is given)
+            choices = [_copied(c) for c in choices]
             if not all(isinstance(c, ast.Name) and c.id in QOS_PROFILES for c in choices):
                 found.append((node.lineno, ast.unparse(argument)))
     return found
@@ -173,9 +186,12 @@ def test_the_qos_check_finds_a_depth(tmp_path):
         'node.create_publisher(T, JOINT_STATES, STATE_QOS)\n'
         'node.create_publisher(T, JOINT_STATES, STATE_QOS if a else LIVE_STATE_QOS)\n'
         'node.create_publisher(T, JOINT_STATES, STATE_QOS if a else 5)\n'
+        'node.create_publisher(T, JOINT_STATES, copy.copy(STATE_QOS))\n'
+        'node.create_publisher(T, JOINT_STATES, copy.copy(MY_QOS))\n'
     )
     assert qos_arguments_not_from_the_qos_module(sample) == [
         (1, '10'),
         (2, 'MY_QOS'),
         (5, 'STATE_QOS if a else 5'),
+        (7, 'copy.copy(MY_QOS)'),
     ]

@@ -357,6 +357,10 @@ class _Law:
     initial_velocity: Optional[FloatArray] = None
 
 
+def _is_power_of_four(count: int) -> bool:
+    return count > 0 and count & (count - 1) == 0 and (count.bit_length() - 1) % 2 == 0
+
+
 @dataclass
 class _Shifted:
     """``reference.sample(t + shift)``: a reference on another clock."""
@@ -480,10 +484,10 @@ class ControllerRuntime:
         self._effort_monitor: Optional[AppliedEffortMonitor] = None  # built at each start
         #: (n,) N m the torque stays within until the arm is seen to apply a command
         self._unconfirmed_bound: Optional[FloatArray] = None
-        #: the command writer is to be renewed (take_command_writer_renewal), and has been since
-        #: the arm last applied a command (one renewal per episode, not one per failed start)
+        #: the command writer is to be renewed (take_command_writer_renewal)
         self._renew_command_writer = False
-        self._command_writer_renewed = False
+        #: starts in a row the effort check stopped with no command applied
+        self._unapplied_starts = 0
 
     # -- lifecycle -----------------------------------------------------------------------------
     def activate(self, now: float) -> None:
@@ -499,6 +503,7 @@ class ControllerRuntime:
         self._reference, self._change_reference = None, None
         self._last_sent = self._zero.copy()
         self._due = True
+        self._unapplied_starts = 0
         self.events.append(('info', 'active: starts at the first accepted joint state'))
         self.report_now = True
 
@@ -520,9 +525,10 @@ class ControllerRuntime:
         """Whether the caller should replace its command writer now (true once per request).
 
         Requested when the applied-effort check stops a start of which the arm applied no
-        command, once until the arm is next seen to apply one: a writer that matched the arm's
+        command, at the 1st, 4th, 16th, ... such start in a row (counted from activation or
+        from the last command the arm was seen to apply): a writer that matched the arm's
         reader but delivers nothing to it stays so, and a new writer is matched afresh. The
-        stop's zero torque is the first thing the new writer should send.
+        request comes with the stop's zero torque, which should go out on both writers.
         """
         renew, self._renew_command_writer = self._renew_command_writer, False
         return renew
@@ -782,15 +788,17 @@ class ControllerRuntime:
         if monitor is not None and sample.effort is not None:
             fault = monitor.check(sample.effort, now)
             if fault is not None:
-                if self._unconfirmed_bound is not None and not self._command_writer_renewed:
+                if self._unconfirmed_bound is not None:
                     # nothing of this start reached the arm: a DDS writer can match a
                     # restarted reader and never deliver to it, where a new writer delivers
-                    # (README, Safety)
-                    self._renew_command_writer = self._command_writer_renewed = True
+                    # (README, Safety); at the 1st, 4th, 16th, ... such start in a row
+                    self._unapplied_starts += 1
+                    if _is_power_of_four(self._unapplied_starts):
+                        self._renew_command_writer = True
                 return self._stop(fault, now)
             if self._unconfirmed_bound is not None and monitor.confirms(sample.effort):
                 self._unconfirmed_bound = None
-                self._command_writer_renewed = False
+                self._unapplied_starts = 0
         elif sample.effort is None:
             self._unconfirmed_bound = None  # an arm that reports no effort: nothing to see
         try:

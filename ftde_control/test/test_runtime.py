@@ -631,17 +631,22 @@ def test_commands_that_do_not_reach_the_arm_stop_it_safely_and_say_why():
 
 
 def _renewals(runtime, arm, steps, now):
-    """Feed ``steps`` samples one at a time; return the step indices that requested a renewal."""
+    """Feed ``steps`` samples one at a time; return the stop count at each renewal request.
+
+    Each request must come with the stop's zero torque, in the same call's outputs (the node
+    publishes those on both writers).
+    """
     asked = []
-    for k in range(steps):
-        _, now = feed_reporting(runtime, arm, 1, now)
+    for _ in range(steps):
+        outputs, now = feed_reporting(runtime, arm, 1, now)
         if runtime.take_command_writer_renewal():
-            asked.append(k)
+            assert outputs and outputs[0].stop and not np.any(outputs[0].torque), outputs
+            asked.append(runtime.counts.stops)
     return asked, now
 
 
-def test_a_start_of_which_nothing_reached_the_arm_asks_once_for_a_new_command_writer():
-    """One renewal per episode: at the first stop, not at every start that fails after it.
+def test_starts_of_which_nothing_reached_the_arm_ask_for_a_new_command_writer_backing_off():
+    """A request at the 1st, 4th, 16th, ... such start in a row, not at every one.
 
     Over DDS a restarted arm_sim was seen to get nothing, start after start, from a command
     writer that DDS reported matched with it; a new writer delivers.
@@ -653,17 +658,26 @@ def test_a_start_of_which_nothing_reached_the_arm_asks_once_for_a_new_command_wr
         **{'reference.type': 'sine'},
     )
     arm = ReportingArm(applies=False)
-    asked, now = _renewals(runtime, arm, 2000, 0.0)
-    stops = [text for level, text in runtime.take_events() if 'safe stop' in text]
-    assert len(stops) >= 5 and len(asked) == 1, (asked, len(stops))
+    asked, now = _renewals(runtime, arm, 5000, 0.0)
+    stops = runtime.counts.stops
+    assert stops >= 16 and asked == [1, 4, 16], (asked, stops)
     # the arm applies the commands again: no request while it does; a later fault asks again
     arm.applies = True
     asked, now = _renewals(runtime, arm, 2000, now)
     assert asked == [] and runtime.phase == Phase.RUNNING
     arm.applies = False
     arm.torque = np.zeros(2)
-    asked, now = _renewals(runtime, arm, 2000, now)
-    assert len(asked) == 1, asked
+    stops = runtime.counts.stops
+    asked, now = _renewals(runtime, arm, 300, now)
+    # the stop of the start that had worked asks nothing; the next, of which the arm applies
+    # nothing, asks
+    assert asked and asked[0] == stops + 2, (asked, stops)
+    # and so does the first such start after a deactivation and activation
+    runtime.deactivate(now)
+    runtime.activate(now)
+    stops = runtime.counts.stops
+    asked, now = _renewals(runtime, arm, 300, now)
+    assert asked and asked[0] == stops + 1, (asked, stops)
 
 
 def test_a_fault_after_commands_were_applied_asks_for_no_new_writer():

@@ -41,6 +41,8 @@ raised the share of 1 kHz realtime steps answered from 74 % to 93 % on 2 cores
 
 from __future__ import annotations
 
+import copy
+import math
 import sys
 import time
 from typing import List, Optional, Sequence
@@ -122,6 +124,9 @@ class ControllerNode(LifecycleNode):
         self._state_msg: Optional[Float64MultiArray] = None
         # plain publishers, not lifecycle ones: the zero torque of a stop goes out in any state
         self._command_pub: Publisher = self._create_command_publisher()
+        #: a command writer replaced by a new one (and when), kept for the stop's zeros
+        self._retired_command_pub: Optional[Publisher] = None
+        self._retired_at: float = -math.inf
         self._state_pub: Publisher = self.create_publisher(
             Float64MultiArray, topics.CONTROLLER_STATE, CONTROLLER_STATE_QOS
         )
@@ -132,7 +137,7 @@ class ControllerNode(LifecycleNode):
             JointState,
             topics.JOINT_STATES,
             self._on_joint_state,
-            FEEDBACK_QOS,
+            copy.copy(FEEDBACK_QOS),  # rclpy writes the qos_overrides into it
             qos_overriding_options=QoSOverridingOptions.with_default_policies(),
         )
         self.create_subscription(
@@ -147,25 +152,45 @@ class ControllerNode(LifecycleNode):
             self._autostart()
 
     def _create_command_publisher(self) -> Publisher:
+        """Create a writer of the command topic (there is one at a time, but for a renewal)."""
         # a driver's QoS may differ from ours: qos_overrides.<topic>.<publisher|subscription>.*
-        # parameters (reliability, depth, ...) adapt the feedback and command endpoints
+        # parameters (reliability, depth, ...) adapt the feedback and command endpoints; rclpy
+        # writes them into the profile it is given, hence a copy
         return self.create_publisher(
             Float64MultiArray,
             topics.EFFORT_COMMANDS,
-            COMMAND_QOS,
+            copy.copy(COMMAND_QOS),
             qos_overriding_options=QoSOverridingOptions.with_default_policies(),
         )
 
     def _renew_command_publisher(self) -> None:
-        """Replace the command writer by a new one (the runtime asks: nothing reached the arm)."""
-        old = self._command_pub
+        """Publish the commands on a new writer; the old one sends the stop's zeros too."""
+        self._release_retired_publisher(force=True)
+        self._retired_command_pub, self._retired_at = self._command_pub, time.monotonic()
         self._command_pub = self._create_command_publisher()
-        self.destroy_publisher(old)
         self.get_logger().warn(
-            f'the arm applied no command of this start: {topics.EFFORT_COMMANDS} is now '
-            'published by a new DDS writer (one that matched a restarted arm and delivered '
-            'nothing to it was seen to stay so)'
+            f'the arm applied no command of this start: {topics.EFFORT_COMMANDS} now goes out '
+            'on a new DDS writer, in case the old one, though matched with the arm, delivers '
+            'nothing to it (seen after an arm was restarted); the zero torque goes out on both'
         )
+
+    def _release_retired_publisher(self, force: bool = False) -> None:
+        """Destroy a replaced writer once the stop's hold is over and its readers have it all.
+
+        Or ``ACK_TIMEOUT`` after its replacement: a killed arm's reader never acknowledges.
+        """
+        retired = self._retired_command_pub
+        if retired is None:
+            return
+        if not force:
+            now = time.monotonic()
+            if self.runtime is not None and self.runtime.holding(now):
+                return
+            acked = retired.wait_for_all_acked(Duration(seconds=0))
+            if not acked and now - self._retired_at < ACK_TIMEOUT:
+                return
+        self._retired_command_pub = None
+        self.destroy_publisher(retired)
 
     # -- lifecycle -----------------------------------------------------------------------------
     def _autostart(self) -> None:
@@ -301,6 +326,7 @@ class ControllerNode(LifecycleNode):
     def _on_watchdog(self) -> None:
         if self.runtime is not None:
             self._emit(self.runtime.on_watchdog(time.monotonic(), WATCHDOG_PERIOD))
+        self._release_retired_publisher()
 
     def _on_reference(self, msg: JointTrajectory) -> None:
         try:
@@ -319,13 +345,15 @@ class ControllerNode(LifecycleNode):
     def _emit(self, outputs: Sequence[Output]) -> None:
         runtime = self.runtime
         if runtime is not None and runtime.take_command_writer_renewal():
-            self._renew_command_publisher()  # before the stop's zeros: the new writer sends them
+            self._renew_command_publisher()  # before the stop's zeros, which go on both writers
         for output in outputs:
             # one message of each kind, refilled (its layout never changes: joints are
             # read-only), publishing the command first: the arm waits for it
             command = self._command_msg
             command.data = output.torque.tolist()
             self._command_pub.publish(command)
+            if output.stop and self._retired_command_pub is not None:
+                self._retired_command_pub.publish(command)  # it may reach the arm after all
             if output.state is not None:
                 joints = self.config.joints
                 data = CONTROLLER_STATE_LAYOUT.data(joints, output.stamp, output.state).tolist()

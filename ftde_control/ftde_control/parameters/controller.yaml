@@ -135,9 +135,10 @@ controller:
       active, a command path down), and its torque would otherwise rise to the limits, which
       the arm would get at once when the path comes back; after each start the torque stays
       within twice effort_mismatch_tolerance until the arm reports an effort that shows a
-      command applied (beyond the tolerance and matching a torque sent); a stop of a start
-      of which the arm applied no command also replaces the command topic's DDS writer, once
-      until the arm applies a command again; 0, no such check
+      command applied (beyond the tolerance and matching a torque sent); the stop of a start
+      of which the arm applied no command also puts the command topic on a new DDS writer
+      (at the 1st, 4th, 16th, ... such start in a row; the stop's zeros go out on both);
+      0, no such check
     validation:
       gt_eq: [0.0]
   effort_mismatch_tolerance:

@@ -346,10 +346,11 @@ def test_diagnostics_report_error_once_feedback_is_stale(ros_context, spin_until
 def test_a_start_the_arm_applied_nothing_of_gets_a_new_command_writer(
     ros_context, spin_until, capfd
 ):
-    """An arm reporting zero effort under commands: the stop, then a new writer sends the zeros.
+    """An arm reporting zero effort under commands: the stop, and a new writer from then on.
 
     (Over DDS a restarted arm was seen to get nothing from a writer matched with it; a new
-    writer delivered. Here the arm's reports alone make the fault; the test checks the remedy.)
+    writer delivered. Here the arm's reports alone make the fault; the test checks the remedy:
+    the zeros go out on both writers, and the old one goes once the hold is over.)
     """
     executor = SingleThreadedExecutor(context=ros_context)
     parameters = {
@@ -372,18 +373,17 @@ def test_a_start_the_arm_applied_nothing_of_gets_a_new_command_writer(
         first = writers()
         assert len(first) == 1, first
         states = _states(count=3000)  # zero effort reported throughout
-        k, renewed_at = 0, None
+        k, renewed_at, console = 0, None, ''
         while k < len(states) and renewed_at is None:
             probe.publisher.publish(states[k])
             k += 1
             spin_until(executor, lambda: False, 0.002)
-            if 'new DDS writer' in capfd.readouterr().err:
+            console += capfd.readouterr().err
+            if 'new DDS writer' in console:
                 renewed_at = len(probe.commands)
-        assert renewed_at is not None, f'no renewal after {k} states'
+        assert renewed_at is not None, f'no renewal after {k} states\n{console}'
         assert any(np.any(c) for c in probe.commands[:renewed_at])  # it had commanded
-        # the new writer is the topic's only one, and it delivers: the stop's zeros
-        assert spin_until(executor, lambda: writers() and writers() != first, 5.0), writers()
-        assert len(writers()) == 1
+        assert 'safe stop: the arm does not apply the commands' in console
 
         def zeros_after_renewal():
             return [
@@ -391,8 +391,21 @@ def test_a_start_the_arm_applied_nothing_of_gets_a_new_command_writer(
             ]
 
         assert spin_until(executor, lambda: zeros_after_renewal(), 5.0), probe.commands[-3:]
-        spin_until(executor, lambda: False, 0.3)  # the hold's zeros; no state, so no resume
+        # no state comes, so no resume: after the hold (0.2 s) the old writer goes, and the
+        # new one is the topic's only writer
+        assert spin_until(executor, lambda: len(writers()) == 1 and writers() != first, 5.0), (
+            writers(),
+            first,
+        )
         assert not any(np.any(c) for c in probe.commands[zeros_after_renewal()[0] :])
+        # the new writer delivers: fresh states start the law again, and its torques come
+        before = len(probe.commands)
+        for msg in states[k : k + 20]:
+            probe.publisher.publish(msg)
+            spin_until(executor, lambda: False, 0.002)
+        assert spin_until(executor, lambda: any(np.any(c) for c in probe.commands[before:]), 5.0), (
+            probe.commands[before:]
+        )
     finally:
         executor.remove_node(controller)
         controller.destroy_node()
