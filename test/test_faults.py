@@ -418,8 +418,9 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
         # test's own checks had rescanned every message so far at each event, and that took a
         # core from the processes under test; see commands_since.) In 1 restart of 64 beside
         # two CPU hogs the restarted arm never received a command, start after start, from a
-        # writer DDS reported matched with it: the first start the arm applied nothing of now
-        # gets a new writer (the controller's "new DDS writer" warning)
+        # writer DDS reported matched with it: a start the arm applies nothing of now puts the
+        # commands on a new writer (the 1st, 4th, 16th, ... in a row; its "new DDS writer"
+        # warning)
         restart_figures = (
             f'the restart commanded {restart["start"]:.0f} N m in its first {START_WINDOW_S:g} s '
             f'(the first start {first["start"]:.0f}), peak {restart["peak"]:.0f}, error '

@@ -31,7 +31,10 @@ Safe stop (feedback loss, a refused sample while commanding, position limits, an
 law): zero torque on the (reliable) command topic at once and at every tick for
 ``stop_hold_time``, ERROR once in the log and on /diagnostics (with the reason; the key/values
 count the refused samples per reason), and a resume from a fresh sample with a new law and a
-blended reference. SIGINT/SIGTERM: the node sends its zero torque (held for
+blended reference. When the effort check (``use_measured_effort``) stops a start of which the
+arm applied no command, the commands go on a new DDS writer from then on (the runtime says
+when: :meth:`ControllerRuntime.take_command_writer_renewal`; the stop's zeros go out on both,
+README "Safety"). SIGINT/SIGTERM: the node sends its zero torque (held for
 ``stop_hold_time`` and acknowledged by the subscribers, at most 3.5 s) before it exits 0.
 
 Executor: ``EventsExecutor`` driven by ``spin_once``. Against rclpy's default executor it
