@@ -212,13 +212,19 @@ def main(argv: Optional[List[str]] = None) -> int:
     applied_times = [r['applied_after_s'] for r in rows if r['applied_after_s'] is not None]
     summary = {
         'restarts': len(rows),
-        'never_tracked': sum(r['tracked_after_s'] is None for r in rows),
+        'never_tracked': None  # not waited for
+        if args.kill_after is not None
+        else sum(r['tracked_after_s'] is None for r in rows),
         'never_applied': sum(r['applied_after_s'] is None for r in rows),
         'median_applied_after_s': statistics.median(applied_times) if applied_times else None,
         'median_tracked_after_s': statistics.median(times) if times else None,
         'with_unapplied_stops': sum(r['unapplied_stops'] > 0 for r in rows),
         'with_renewals': sum(r['renewals'] > 0 for r in rows),
         'controller_exit': controller.returncode,
+        'controller_errors': sum(
+            controller_log.read_text(errors='replace').count(text)
+            for text in ('callback failed', 'Traceback')
+        ),
         'logs': str(logs),
     }
     print(json.dumps(summary))

@@ -57,6 +57,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.publisher import Publisher
 from rclpy.qos_overriding_options import QoSOverridingOptions
@@ -168,9 +169,14 @@ class ControllerNode(LifecycleNode):
 
     def _renew_command_publisher(self) -> None:
         """Publish the commands on a new writer; the old one sends the stop's zeros too."""
+        try:
+            new = self._create_command_publisher()
+        except _rclpy.RCLError as error:  # the stop goes on, on the old writer
+            self.get_logger().error(f'no new command writer: {error}; the old one stays')
+            return
         self._release_retired_publisher(force=True)
         self._retired_command_pub, self._retired_at = self._command_pub, time.monotonic()
-        self._command_pub = self._create_command_publisher()
+        self._command_pub = new
         self.get_logger().warn(
             f'the arm applied no command of this start: {topics.EFFORT_COMMANDS} now goes out '
             'on a new DDS writer, in case the old one, though matched with the arm, delivers '
