@@ -24,7 +24,6 @@ from __future__ import annotations
 import argparse
 import bisect
 import json
-import os
 import random
 import signal
 import statistics
@@ -42,10 +41,11 @@ from rclpy.experimental import EventsExecutor
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from ftde_control.processes import ends_with_parent, find_executable, pick_domain_id
+from ftde_control.processes import pick_domain_id
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
 from ftde_msgs_py.qos import CONTROLLER_STATE_QOS, FEEDBACK_QOS
 from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, JOINT_STATES
+from ftde_sim.bench.processes import NodeProcess
 
 CONTROLLER = [
     'law:=ft_tde_ob',
@@ -67,22 +67,6 @@ ARM = [
 ]
 UNAPPLIED = 'the arm does not apply the commands'
 RENEWED = 'new DDS writer'
-
-
-def _start(package: str, executable: str, domain: int, log: Path, parameters: List[str]):
-    args = [find_executable(package, executable), '--ros-args']
-    for parameter in parameters:
-        args += ['-p', parameter]
-    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'}
-    with open(log, 'w') as out:
-        return subprocess.Popen(
-            args,
-            env=env,
-            stdout=out,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-            preexec_fn=ends_with_parent(),
-        )
 
 
 class StateWatcher:
@@ -158,14 +142,14 @@ def main(argv: Optional[List[str]] = None) -> int:
     rclpy.init(context=context, domain_id=domain)
     watcher = StateWatcher(context)
     controller_log = logs / 'controller.log'
-    controller = _start('ftde_control', 'controller', domain, controller_log, CONTROLLER)
+    controller = NodeProcess('ftde_control', 'controller', domain, controller_log, CONTROLLER).proc
     rows = []
     arm = None
     try:
         for k in range(args.restarts):
             log_before = controller_log.read_text(errors='replace')
             started = time.monotonic()
-            arm = _start('ftde_sim', 'arm_sim', domain, logs / f'arm_{k}.log', ARM)
+            arm = NodeProcess('ftde_sim', 'arm_sim', domain, logs / f'arm_{k}.log', ARM).proc
             if args.kill_after is None:
                 tracked = watcher.spin(
                     args.give_up, lambda: watcher.tracking_since(started, args.tolerance)
