@@ -48,8 +48,10 @@ SPIN_S = 0.0003
 TAKE_S = 0.0001
 #: s of states per try of :meth:`Pulse.await_answers`
 WARM_UP_S = 0.2
-#: s a run waits, after its last state, for a command the node published after it
-DRAIN_S = 2.0
+#: s a run waits, after its last state, for a command the node published after it: longer
+#: than Fast DDS's heartbeat period (3 s), at which a reliable writer re-sends what a reader
+#: missed, and the reader delivers nothing after a missed sample until then
+DRAIN_S = 4.0
 
 
 @dataclass
@@ -225,7 +227,8 @@ class Pulse:
         # in the order they were published, so one published after the last state ends it.
         # With a fixed 50 ms instead, a quick run beside make test-under-load's load counted
         # none of the node's commands (rate ratio 0.0), though the node logged no stop: what
-        # had not arrived by then was not counted.
+        # had not arrived by then was not counted. With 2 s, once more in make test-under-load
+        # (1 kHz, after its warm-up had been answered): a repair comes within a heartbeat.
         last = published[-1] if published else time.time()
         deadline = time.monotonic() + DRAIN_S
         while time.monotonic() < deadline and not (taken and taken[-1][0] >= last):
