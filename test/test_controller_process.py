@@ -14,7 +14,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.nodes.controller import ACK_TIMEOUT
-from ftde_control.processes import ends_with_parent, find_executable
+from ftde_control.processes import find_executable
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import COMMAND_QOS, STATE_QOS
 from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, EFFORT_COMMANDS, JOINT_STATES
@@ -22,20 +22,6 @@ from ftde_msgs_py.topics import CONTROLLER_STATE_RESOLVED, EFFORT_COMMANDS, JOIN
 
 def _env(context):
     return {**os.environ, 'ROS_DOMAIN_ID': str(context.get_domain_id()), 'PYTHONUNBUFFERED': '1'}
-
-
-def _controller(context, *parameters):
-    args = [find_executable('ftde_control', 'controller'), '--ros-args']
-    for parameter in parameters:
-        args += ['-p', parameter]
-    return subprocess.Popen(
-        args,
-        env=_env(context),
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-        preexec_fn=ends_with_parent(),
-    )
 
 
 def test_help_prints_the_usage_and_exits_without_starting():
@@ -55,7 +41,9 @@ def test_help_prints_the_usage_and_exits_without_starting():
 STOP_SIGNALS = [signal.SIGINT] * 20 + [signal.SIGTERM] * 5
 
 
-def test_sigint_and_sigterm_under_live_traffic_send_zero_torque_and_exit_0(ros_context, spin_until):
+def test_sigint_and_sigterm_under_live_traffic_send_zero_torque_and_exit_0(
+    ros_context, node_process, spin_until
+):
     """The issue: rc 1, "publisher's context is invalid"; now zero torque, then rc 0, each time."""
     arm = rclpy.node.Node('arm', context=ros_context)
     states = arm.create_publisher(JointState, JOINT_STATES, STATE_QOS)
@@ -68,8 +56,9 @@ def test_sigint_and_sigterm_under_live_traffic_send_zero_torque_and_exit_0(ros_c
     try:
         for run, stop_signal in enumerate(STOP_SIGNALS):
             commands.clear()
-            process = _controller(
-                ros_context,
+            process = node_process(
+                'ftde_control',
+                'controller',
                 'effort_limits:=[50.0, 50.0]',
                 'reference.type:=sine',
                 'stop_hold_time:=0.2',
@@ -96,12 +85,11 @@ def test_sigint_and_sigterm_under_live_traffic_send_zero_torque_and_exit_0(ros_c
                 traffic(time.monotonic() + 0.3)
                 process.send_signal(stop_signal)
                 traffic(time.monotonic() + 0.5)  # traffic goes on while it stops
-                output, _ = process.communicate(timeout=20)
+                returncode = process.stop(stop_signal, timeout=20.0, strict=True)
             finally:
-                if process.poll() is None:
-                    process.kill()
-                    process.wait()
-            assert process.returncode == 0, f'run {run}:\n{output}'
+                process.kill()
+            output = process.log
+            assert returncode == 0, f'run {run}:\n{output}'
             assert 'context is invalid' not in output and 'Traceback' not in output, output
             spin_until(executor, lambda: False, 0.2)
             assert commands and not any(commands[-1]), f'run {run}: the last command {commands[-1]}'
@@ -119,8 +107,10 @@ def _lifecycle(context, *args):
     )
 
 
-def test_ftde_lifecycle_drives_the_controller_through_its_states(ros_context):
-    process = _controller(ros_context, 'autostart:=false', 'effort_limits:=[10.0]')
+def test_ftde_lifecycle_drives_the_controller_through_its_states(ros_context, node_process):
+    process = node_process(
+        'ftde_control', 'controller', 'autostart:=false', 'effort_limits:=[10.0]'
+    )
     try:
         status = _lifecycle(ros_context, 'controller', 'status', '--timeout', '20')
         assert (status.returncode, status.stdout) == (0, 'controller: unconfigured\n'), status
@@ -139,9 +129,8 @@ def test_ftde_lifecycle_drives_the_controller_through_its_states(ros_context):
             assert result.returncode == 0, result
             assert result.stdout == f'/controller: {transition}: {before} -> {after}\n'
     finally:
-        process.send_signal(signal.SIGINT)
-        output, _ = process.communicate(timeout=20)
-    assert process.returncode == 0, output
+        returncode = process.stop(signal.SIGINT, timeout=20.0, strict=True)
+    assert returncode == 0, process.log
     missing = _lifecycle(ros_context, 'no_such_node', 'status', '--timeout', '1')
     assert missing.returncode == 1
     assert "no lifecycle node 'no_such_node'" in missing.stderr, missing.stderr
@@ -161,22 +150,22 @@ rclpy.spin(node)
 """
 
 
-def test_a_stalled_recorder_of_its_state_is_warned_about_at_exit(ros_context, spin_until):
+def test_a_stalled_recorder_of_its_state_is_warned_about_at_exit(
+    ros_context, node_process, spin_until
+):
     """A ~/state subscriber that never acknowledges (SIGSTOP): the exit says so, and exits 0."""
     arm = rclpy.node.Node('arm', context=ros_context)
     states = arm.create_publisher(JointState, JOINT_STATES, STATE_QOS)
     executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(arm)
-    reader = subprocess.Popen(
-        [sys.executable, '-c', STATE_READER],
-        env=_env(ros_context),
-        stdout=subprocess.PIPE,
-        text=True,
-        preexec_fn=ends_with_parent(),
+    reader = node_process.command(
+        [sys.executable, '-c', STATE_READER], name='stalled_recorder', keep_lines=True
     )
-    process = _controller(ros_context, 'effort_limits:=[50.0, 50.0]', 'stop_hold_time:=0.0')
+    process = node_process(
+        'ftde_control', 'controller', 'effort_limits:=[50.0, 50.0]', 'stop_hold_time:=0.0'
+    )
     try:
-        assert reader.stdout is not None and reader.stdout.readline().strip() == 'subscribed'
+        assert reader.wait_for_line('subscribed', 60.0).strip() == 'subscribed'
         assert spin_until(executor, lambda: states.get_subscription_count() >= 1, 20.0)
         t0 = time.time()
         for k in range(1500):  # 1.5 s of live traffic: the controller commands and reports
@@ -194,14 +183,12 @@ def test_a_stalled_recorder_of_its_state_is_warned_about_at_exit(ros_context, sp
                 )
             )
             executor.spin_once(timeout_sec=0.001)
-        process.send_signal(signal.SIGINT)
-        output, _ = process.communicate(timeout=20)
+        returncode = process.stop(signal.SIGINT, timeout=20.0, strict=True)
     finally:
         for child in (process, reader):
-            if child.poll() is None:
-                child.kill()
-                child.wait()
+            child.kill()
         arm.destroy_node()
-    assert process.returncode == 0, output
+    output = process.log
+    assert returncode == 0, output
     assert f'did not acknowledge the last messages within {ACK_TIMEOUT:g} s' in output, output
     assert CONTROLLER_STATE_RESOLVED in output, output

@@ -12,13 +12,10 @@ from __future__ import annotations
 
 import bisect
 import math
-import os
 import re
 import signal
-import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -27,7 +24,6 @@ from rclpy.experimental import EventsExecutor
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from ftde_control.processes import ends_with_parent, find_executable
 from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
 from ftde_msgs_py.qos import COMMAND_QOS, CONTROLLER_STATE_QOS, FEEDBACK_QOS
@@ -88,47 +84,6 @@ ARM_PARAMETERS = [
 #: both loops at realtime priority, as a driver's and its controller's on a real arm (not in
 #: the flood test: there a realtime node would spend its priority on the flood)
 REALTIME = [f'thread_priority:={LOOP_PRIORITY}']
-
-
-class Node:
-    """One node as a child process in its own session, its output in a log file."""
-
-    def __init__(self, package: str, executable: str, domain: int, log: Path, *parameters):
-        self.log_path = log
-        args = [find_executable(package, executable), '--ros-args']
-        for parameter in parameters:
-            args += ['-p', parameter]
-        env = {**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'}
-        with open(log, 'w') as out:
-            self.process = subprocess.Popen(
-                args,
-                env=env,
-                stdout=out,
-                stderr=subprocess.STDOUT,
-                start_new_session=True,
-                preexec_fn=ends_with_parent(),  # none runs on (at SCHED_FIFO) if the test dies
-            )
-
-    @property
-    def log(self) -> str:
-        return self.log_path.read_text(errors='replace')
-
-    def rss_kib(self) -> int:
-        for line in Path(f'/proc/{self.process.pid}/status').read_text().splitlines():
-            if line.startswith('VmRSS:'):
-                return int(line.split()[1])
-        raise AssertionError(f'no VmRSS for {self.process.pid}')
-
-    def stop(self, sig=signal.SIGINT, timeout: float = 20.0) -> int:
-        if self.process.poll() is None:
-            self.process.send_signal(sig)
-            try:
-                self.process.wait(timeout)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
-                raise AssertionError(f'did not stop within {timeout} s:\n{self.log}') from None
-        return self.process.returncode
 
 
 class Watcher:
@@ -241,20 +196,17 @@ def _peak(torques: list) -> float:
 
 @pytest.mark.parametrize('use_sim_time', [False, True], ids=['steady', 'use_sim_time'])
 def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a_spike(
-    ros_context, tmp_path, use_sim_time
+    ros_context, node_process, use_sim_time
 ):
     """SIGKILL the arm mid-run: zero torque within the timeout and a period; restart: no spike.
 
     With ``use_sim_time`` the arm's /clock dies with it: the watchdog runs on the steady clock,
     so the loss is seen all the same (the issue: never detected, 7.8e5 N m on the restart).
     """
-    domain = ros_context.get_domain_id()
     watcher = Watcher(ros_context)
-    controller = Node(
+    controller = node_process(
         'ftde_control',
         'controller',
-        domain,
-        tmp_path / 'controller.log',
         *_controller_parameters(use_sim_time),
         *REALTIME,
     )
@@ -262,11 +214,9 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
     try:
         phases = []
         for phase in ('first start', 'restart'):
-            arm = Node(
+            arm = node_process(
                 'ftde_sim',
                 'arm_sim',
-                domain,
-                tmp_path / f'arm_{len(phases)}.log',
                 *ARM_PARAMETERS,
                 *REALTIME,
             )
@@ -324,8 +274,7 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
                     'stopped': stops_before_kill > stops_at_start,
                 }
             )
-            arm.process.send_signal(signal.SIGKILL)
-            arm.process.wait(10)
+            arm.stop(signal.SIGKILL)
             # the controller's zeros after its last torque: those of the stop for the lost
             # feedback, or, when the effort check had stopped a start just before the kill and
             # the kill came in that stop's hold, those of that stop
@@ -397,7 +346,7 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
         log = controller.log
         # one per kill; beside two CPU hogs a starting arm_sim once stalled 0.11 s as well
         assert log.count('feedback lost') >= 2, log
-        assert controller.stop() == 0, log
+        assert controller.stop(timeout=20.0, strict=True) == 0, log
         assert 'Traceback' not in controller.log
         worst = [max(float(np.max(np.abs(e))) for e in phase['errors']) for phase in phases]
         assert 'callback failed' not in log, log
@@ -509,23 +458,10 @@ FLOOD_MARK = 7
 FLOOD_S = 30.0
 
 
-def _flood(kind: str, domain: int, log: Path) -> subprocess.Popen:
-    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'}
-    with open(log, 'w') as out:
-        return subprocess.Popen(
-            [sys.executable, '-c', FLOOD, kind, str(FLOOD_RATE_HZ), str(FLOOD_S), str(FLOOD_MARK)],
-            env=env,
-            stdout=out,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-        )
-
-
 def test_floods_on_the_state_and_command_topics_crash_nothing_and_memory_stays_bounded(
-    ros_context, tmp_path
+    ros_context, node_process, tmp_path
 ):
     """20 kHz of mostly bad states into the controller and commands into the arm, for 30 s."""
-    domain = ros_context.get_domain_id()
     watcher = Watcher(ros_context, commands=False)
     arm_times = []  # (steady time, the arm's simulated time) from its ground truth
     watcher.node.create_subscription(
@@ -534,14 +470,12 @@ def test_floods_on_the_state_and_command_topics_crash_nothing_and_memory_stays_b
         lambda msg: arm_times.append((time.monotonic(), msg.data[0])),
         CONTROLLER_STATE_QOS,
     )
-    controller = Node(
+    controller = node_process(
         'ftde_control',
         'controller',
-        domain,
-        tmp_path / 'controller.log',
         *_controller_parameters(False),
     )
-    arm = Node('ftde_sim', 'arm_sim', domain, tmp_path / 'arm.log', *ARM_PARAMETERS)
+    arm = node_process('ftde_sim', 'arm_sim', *ARM_PARAMETERS)
     logs = {kind: tmp_path / f'flood_{kind}.log' for kind in ('state', 'command')}
     floods = []
 
@@ -551,7 +485,22 @@ def test_floods_on_the_state_and_command_topics_crash_nothing_and_memory_stays_b
     try:
         assert watcher.spin(60.0, lambda: commanding_since(0.0)), controller.log
         watcher.spin(1.0)
-        floods = [_flood(kind, domain, log) for kind, log in logs.items()]
+        floods = [
+            node_process.command(
+                [
+                    sys.executable,
+                    '-c',
+                    FLOOD,
+                    kind,
+                    str(FLOOD_RATE_HZ),
+                    str(FLOOD_S),
+                    str(FLOOD_MARK),
+                ],
+                name=f'flood_{kind}',
+                log=log,
+            )
+            for kind, log in logs.items()
+        ]
         assert watcher.spin(
             30.0, lambda: all('flooding' in log.read_text() for log in logs.values())
         )
@@ -560,7 +509,7 @@ def test_floods_on_the_state_and_command_topics_crash_nothing_and_memory_stays_b
         while time.monotonic() - flood_start < FLOOD_S:
             watcher.spin(1.0)
             for name, node in (('controller', controller), ('arm', arm)):
-                assert node.process.poll() is None, f'{name} exited under the flood:\n{node.log}'
+                assert node.running(), f'{name} exited under the flood:\n{node.log}'
                 rss[name].append(node.rss_kib())
         for flood in floods:
             flood.wait(30)
@@ -592,20 +541,21 @@ def test_floods_on_the_state_and_command_topics_crash_nothing_and_memory_stays_b
         for name, sizes in rss.items():
             # past the first seconds (allocator warm-up), no growth with the messages
             assert sizes[-1] - sizes[4] <= 16 * 1024, (name, sizes)
-        assert controller.stop() == 0 and arm.stop() == 0
+        assert controller.stop(timeout=20.0, strict=True) == 0
+        assert arm.stop(timeout=20.0, strict=True) == 0
         for node in (controller, arm):
             assert 'Traceback' not in node.log, node.log
     finally:
         for flood in floods:
-            if flood.poll() is None:
-                flood.kill()
-                flood.wait()
+            flood.kill()
         arm.stop(signal.SIGKILL)
         controller.stop(signal.SIGKILL)
         watcher.close()
 
 
-def test_sigint_to_a_lockstep_arm_held_up_by_a_stopped_recorder_exits_0(ros_context, tmp_path):
+def test_sigint_to_a_lockstep_arm_held_up_by_a_stopped_recorder_exits_0(
+    ros_context, node_process, tmp_path
+):
     """The arm waits in a publish for a recorder that takes nothing; SIGINT ends it cleanly.
 
     The arm takes SIGINT as a request now, between callbacks: rclpy's own handler shut the
@@ -613,12 +563,9 @@ def test_sigint_to_a_lockstep_arm_held_up_by_a_stopped_recorder_exits_0(ros_cont
     exit 1). That race is not reproduced here; what is, is that the request also ends a
     publish that waits for a stalled reader, which no longer sees its context shut down.
     """
-    domain = ros_context.get_domain_id()
-    recorder = Node(
+    recorder = node_process(
         'ftde_control',
         'recorder',
-        domain,
-        tmp_path / 'recorder.log',
         f'output:={tmp_path / "bag"}',
         f'topics:=["{JOINT_STATES}", "{GROUND_TRUTH_RESOLVED}", "{CLOCK}"]',
     )
@@ -642,11 +589,9 @@ def test_sigint_to_a_lockstep_arm_held_up_by_a_stopped_recorder_exits_0(ros_cont
 
     # it starts once it has matched both readers of /joint_states (this test's and the
     # recorder's), and the recorder's of its ground truth and /clock
-    arm = Node(
+    arm = node_process(
         'ftde_sim',
         'arm_sim',
-        domain,
-        tmp_path / 'arm.log',
         'backend:=analytic',
         'mode:=lockstep',
         'disturbance:=false',
@@ -654,17 +599,17 @@ def test_sigint_to_a_lockstep_arm_held_up_by_a_stopped_recorder_exits_0(ros_cont
     )
     try:
         assert spin_until(lambda: len(answered) >= 200, 60.0), (recorder.log, arm.log)
-        recorder.process.send_signal(signal.SIGSTOP)  # it acknowledges nothing from here on
+        recorder.send_signal(signal.SIGSTOP)  # it acknowledges nothing from here on
         # the KEEP_ALL history fills (5000 samples), and the arm's publish waits for the recorder
         assert spin_until(lambda: 'to catch up' in arm.log, 120.0), (len(answered), arm.log)
         # at once, not when DDS gives the stopped reader up (its lease, 20 s by default)
-        assert arm.stop(signal.SIGINT, timeout=10.0) == 0, arm.log
+        assert arm.stop(signal.SIGINT, timeout=10.0, strict=True) == 0, arm.log
         assert 'Traceback' not in arm.log, arm.log
     finally:
         arm.stop(signal.SIGKILL)
         # SIGINT, not SIGKILL: stopped, it may hold the mutex of a Fast DDS shared-memory port,
         # and killed so it leaves it locked: every participant created after it on this machine
         # then hung (seen: all of a make test run's later nodes, in rclpy's Node())
-        recorder.process.send_signal(signal.SIGCONT)
-        recorder.stop()
+        recorder.send_signal(signal.SIGCONT)
+        recorder.stop(timeout=20.0, strict=True)
         node.destroy_node()

@@ -1,12 +1,13 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""Fixtures shared by ftde_control's tests: DDS (see :mod:`ftde_msgs_py.testing`), a URDF arm."""
+"""Fixtures shared by ftde_control's tests: DDS, nodes (:mod:`ftde_control.testing`), a URDF arm."""
 
 import pytest
 
+from ftde_control.testing import node_process
 from ftde_msgs_py.testing import domain_id, ros_context, spin_until
 
-__all__ = ['domain_id', 'ros_context', 'spin_until', 'three_joint_urdf']
+__all__ = ['domain_id', 'node_process', 'ros_context', 'spin_until', 'three_joint_urdf']
 
 
 #: a planar three-joint arm (z axes), for a controller given its model by a URDF

@@ -42,13 +42,16 @@ def domain_id():
 
 
 @pytest.fixture
-def ros_context():
-    """Give one test an initialised rclpy context on a private domain, shut down after it."""
-    with private_domain() as claim:
-        context = Context()
-        rclpy.init(context=context, domain_id=claim.domain_id)
-        yield context
-        rclpy.try_shutdown(context=context)
+def ros_context(domain_id):
+    """Give one test an initialised rclpy context on its private domain, shut down after it.
+
+    The domain is the test's ``domain_id``: nodes it starts (``node_process`` of
+    :mod:`ftde_control.testing`) share it.
+    """
+    context = Context()
+    rclpy.init(context=context, domain_id=domain_id)
+    yield context
+    rclpy.try_shutdown(context=context)
 
 
 def _spin_until(executor: SingleThreadedExecutor, condition, timeout: float = 10.0) -> bool:

@@ -19,7 +19,6 @@ from __future__ import annotations
 import contextlib
 import importlib.util
 import json
-import os
 import shutil
 import signal
 import subprocess
@@ -32,7 +31,7 @@ from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple
 import numpy as np
 import yaml
 
-from ftde_control.processes import ends_with_parent, find_executable, pick_domain_id
+from ftde_control.processes import NodeProcess, pick_domain_id, stop_all
 from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py import topics
 from ftde_msgs_py.domains import DomainClaim, DomainClaimError, claim_domain_id
@@ -363,6 +362,7 @@ def _paper_params(backend: str, law: str, duration: float, mode: str, bag: Path)
                 'allow_unlimited_effort': True,
                 'start_blend_time': 0.0,
                 'reference': {'type': 'sine'},
+                'state_decimation': 1,  # the bag's analysis reads every command's state
                 'use_sim_time': True,
             }
         },
@@ -372,63 +372,6 @@ def _paper_params(backend: str, law: str, duration: float, mode: str, bag: Path)
         for node in ('arm_sim', 'controller'):
             params[node]['ros__parameters']['thread_priority'] = LOOP_PRIORITY
     return params
-
-
-class _Process:
-    """A node as a child process: stderr to its log, stdout to the log and to ``lines``."""
-
-    def __init__(self, name: str, argv: List[str], env: Dict[str, str], log: Path) -> None:
-        self.name = name
-        self.log_path = log
-        self._log = open(log, 'w')
-        self.lines: List[str] = []
-        self.proc = subprocess.Popen(
-            argv,
-            env=env,
-            stdout=subprocess.PIPE,
-            stderr=self._log,
-            text=True,
-            start_new_session=True,
-            preexec_fn=ends_with_parent(),
-        )
-        self._reader = threading.Thread(target=self._read, daemon=True)
-        self._reader.start()
-
-    def _read(self) -> None:
-        assert self.proc.stdout is not None  # stdout=PIPE
-        for line in self.proc.stdout:
-            self.lines.append(line.rstrip('\n'))
-            self._log.write(line)
-            self._log.flush()
-
-    def wait_for_exit(self, timeout: float) -> None:
-        """Give the process ``timeout`` seconds to exit by itself (then :meth:`stop` it)."""
-        try:
-            self.proc.wait(timeout)
-        except subprocess.TimeoutExpired:
-            pass
-
-    def stop(self, timeout: float = NODE_STOP_TIMEOUT_S) -> int:
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-            try:
-                self.proc.wait(timeout)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-        self._reader.join(timeout=2.0)
-        self._log.close()
-        return self.proc.returncode
-
-
-def _stop_all(processes: List[_Process], timeout: float) -> None:
-    """SIGINT every process at once, SIGKILL those still running after ``timeout``, reap all."""
-    for process in processes:
-        if process.proc.poll() is None:
-            process.proc.send_signal(signal.SIGINT)
-    deadline = time.monotonic() + timeout
-    for process in processes:
-        process.stop(max(0.0, deadline - time.monotonic()))
 
 
 def run_demo(
@@ -537,18 +480,25 @@ class _Nodes:
 
     def __init__(self, out: Path, params: Path, domain: int, signals: List[int]) -> None:
         self.out = out
-        self.env = {**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'}
-        self.args = ['--ros-args', '--params-file', str(params)]
+        self.domain = domain
+        self.args = ['--params-file', str(params)]
         self.signals = signals
-        self.processes: Dict[str, _Process] = {}
+        self.processes: Dict[str, NodeProcess] = {}
 
     def check_signals(self) -> None:
         if self.signals:
             raise DemoInterrupted(self.signals[0])
 
-    def start(self, package: str, name: str) -> _Process:
-        argv = [find_executable(package, name)] + self.args
-        process = self.processes[name] = _Process(name, argv, self.env, self.out / f'{name}.log')
+    def start(self, package: str, name: str) -> NodeProcess:
+        """Start a node: stdout to its log and kept (progress lines), stderr to the log."""
+        process = self.processes[name] = NodeProcess(
+            package,
+            name,
+            self.domain,
+            self.out / f'{name}.log',
+            ros_arguments=self.args,
+            keep_lines=True,
+        )
         print(f'started {name}: pid {process.proc.pid}, log {process.log_path}', flush=True)
         return process
 
@@ -567,23 +517,28 @@ class _Nodes:
             # the simulation has ended: the controller goes first, so that it does not report
             # the arm's silence as a feedback loss; the arm, waiting for the recorder to take
             # its last states, exits by itself
-            codes['controller'] = self.processes['controller'].stop()
-            arm_sim.wait_for_exit(ACK_TIMEOUT_S + STOP_TIMEOUT_S)
+            codes['controller'] = self.processes['controller'].stop(timeout=NODE_STOP_TIMEOUT_S)
+            try:  # it exits by itself, or is stopped below
+                arm_sim.wait(ACK_TIMEOUT_S + STOP_TIMEOUT_S)
+            except subprocess.TimeoutExpired:
+                pass
         except DemoInterrupted:
             if show_progress:
                 print()
-            _stop_all(list(self.processes.values()), STOP_TIMEOUT_S)
+            stop_all(list(self.processes.values()), STOP_TIMEOUT_S)
             raise
         finally:
             for name in ('arm_sim', 'controller', 'recorder'):  # the recorder last: it takes all
                 if name in self.processes:
                     codes[name] = self.processes[name].stop(
-                        RECORDER_STOP_TIMEOUT_S if name == 'recorder' else NODE_STOP_TIMEOUT_S
+                        timeout=RECORDER_STOP_TIMEOUT_S
+                        if name == 'recorder'
+                        else NODE_STOP_TIMEOUT_S
                     )
         self.check_signals()  # one that came while the nodes were stopping
         return codes
 
-    def watch(self, arm_sim: _Process, label: str, duration: float, show_progress: bool) -> None:
+    def watch(self, arm_sim: NodeProcess, label: str, duration: float, show_progress: bool) -> None:
         """Wait for ``arm_sim`` to end its simulation (or exit), showing its progress.
 
         Raises:
@@ -614,7 +569,7 @@ class _Nodes:
         if show_progress:
             print()
 
-    def wait_for(self, process: _Process, text: str, timeout: float) -> None:
+    def wait_for(self, process: NodeProcess, text: str, timeout: float) -> None:
         """Wait for a line containing ``text`` on the stdout of ``process``."""
         deadline = time.monotonic() + timeout
         while not any(text in line for line in process.lines):

@@ -7,7 +7,6 @@ messages DDS reports lost are reported.
 """
 
 import ast
-import os
 import re
 import signal
 import subprocess
@@ -24,7 +23,7 @@ from rosbags.highlevel import AnyReader
 from sensor_msgs.msg import JointState
 
 from ftde_control.nodes.recorder import NO_PUBLISHER_WARNING_S
-from ftde_control.processes import ends_with_parent, find_executable
+from ftde_control.processes import find_executable
 from ftde_msgs_py.bag import read_messages
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS, STATE_QOS
@@ -37,16 +36,11 @@ DISCOVERY_SLACK_S = 1.0
 
 
 @pytest.mark.parametrize('signum', [signal.SIGTERM, signal.SIGINT])
-def test_records_and_closes_cleanly_on_signal(tmp_path, signum, spin_until, domain_id):
+def test_records_and_closes_cleanly_on_signal(
+    tmp_path, signum, spin_until, domain_id, node_process
+):
     bag = tmp_path / 'bag'
-    recorder = subprocess.Popen(
-        [find_executable('ftde_control', 'recorder'), '--ros-args', '-p', f'output:={bag}'],
-        env={**os.environ, 'ROS_DOMAIN_ID': str(domain_id)},
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        preexec_fn=ends_with_parent(),
-    )
+    recorder = node_process('ftde_control', 'recorder', f'output:={bag}')
     context = Context()
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.node.Node('publisher', context=context)
@@ -64,11 +58,10 @@ def test_records_and_closes_cleanly_on_signal(tmp_path, signum, spin_until, doma
                 joint_state_msg(['j1'], [k * 1e-3], [0.0], [0.0], seconds_to_time(k * 1e-3))
             )
         spin_until(executor, lambda: False, 0.5)  # let the messages arrive
-        recorder.send_signal(signum)
-        _, stderr = recorder.communicate(timeout=15)
+        returncode = recorder.stop(signum, timeout=15.0, strict=True)
     finally:
         _clean_up(recorder, node, context)
-    assert recorder.returncode == 0, stderr
+    assert returncode == 0, recorder.log
     metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert metadata['topics_with_message_count'][0]['message_count'] == 200
     with AnyReader([bag]) as reader:
@@ -119,33 +112,29 @@ def _clean_up(recorder, node, context) -> None:
     """Destroy the test's node and context; kill the recorder if it still runs."""
     node.destroy_node()
     rclpy.try_shutdown(context=context)
-    if recorder is not None and recorder.poll() is None:
+    if recorder is not None:
         recorder.kill()
 
 
-def _start_recorder(bag, domain_id, *ros_args):
-    recorder = subprocess.Popen(
-        [
-            find_executable('ftde_control', 'recorder'),
-            '--ros-args',
-            '-p',
-            f'output:={bag}',
-            *ros_args,
-        ],
-        env={**os.environ, 'ROS_DOMAIN_ID': str(domain_id)},
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        preexec_fn=ends_with_parent(),
+def _start_recorder(node_process, bag, *ros_arguments):
+    """Start the recorder and wait until it is ready (its stdout lines kept; the log has both)."""
+    recorder = node_process(
+        'ftde_control',
+        'recorder',
+        f'output:={bag}',
+        ros_arguments=ros_arguments,
+        keep_lines=True,
     )
-    assert 'recorder ready' in recorder.stdout.readline()
+    recorder.wait_for_line('recorder ready', 60.0)
     return recorder
 
 
-def test_a_killed_recorder_loses_at_most_the_last_second(tmp_path, spin_until, domain_id):
+def test_a_killed_recorder_loses_at_most_the_last_second(
+    tmp_path, spin_until, domain_id, node_process
+):
     """SIGKILL after 3 s of 1 kHz joint states: `ftde bag recover` returns all but the end."""
     bag = tmp_path / 'bag'
-    recorder = _start_recorder(bag, domain_id, '-p', f'topics:=["{JOINT_STATES}"]')
+    recorder = _start_recorder(node_process, bag, '-p', f'topics:=["{JOINT_STATES}"]')
     context = Context()
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.node.Node('arm', context=context)
@@ -162,9 +151,9 @@ def test_a_killed_recorder_loses_at_most_the_last_second(tmp_path, spin_until, d
             publisher.publish(joint_state_msg(['j1'], [k * 1e-3], stamp=seconds_to_time(k * 1e-3)))
             published.append(time.monotonic())
             time.sleep(max(0.0, start + (k + 1) * 1e-3 - time.monotonic()))
-        recorder.kill()
+        recorder.send_signal(signal.SIGKILL)
         killed = time.monotonic()
-        recorder.communicate(timeout=15)
+        recorder.wait(15)
     finally:
         _clean_up(recorder, node, context)
     result = subprocess.run(
@@ -185,7 +174,9 @@ def test_a_killed_recorder_loses_at_most_the_last_second(tmp_path, spin_until, d
     assert recovered == pytest.approx([k * 1e-3 for k in range(len(recovered))])  # a prefix
 
 
-def test_remapped_topics_are_recorded_by_their_remapped_names(tmp_path, spin_until, domain_id):
+def test_remapped_topics_are_recorded_by_their_remapped_names(
+    tmp_path, spin_until, domain_id, node_process
+):
     """``-r /joint_states:=/my_arm/joint_states`` as for the controller; silent topics warned."""
     bag = tmp_path / 'bag'
     remapped = '/my_arm/joint_states'
@@ -198,8 +189,8 @@ def test_remapped_topics_are_recorded_by_their_remapped_names(tmp_path, spin_unt
     recorder = None
     try:
         recorder = _start_recorder(
+            node_process,
             bag,
-            domain_id,
             '-r',
             f'{JOINT_STATES}:={remapped}',
             '-p',
@@ -214,12 +205,12 @@ def test_remapped_topics_are_recorded_by_their_remapped_names(tmp_path, spin_unt
             publisher.publish(joint_state_msg(['j1'], [k * 1e-3]))
         # past NO_PUBLISHER_WARNING_S and a few discovery rounds more: /clock has no publisher
         spin_until(executor, lambda: False, NO_PUBLISHER_WARNING_S + 1.5)
-        recorder.send_signal(signal.SIGINT)
-        stdout, stderr = recorder.communicate(timeout=15)
+        returncode = recorder.stop(signal.SIGINT, timeout=15.0, strict=True)
     finally:
         _clean_up(recorder, node, context)
-    assert recorder.returncode == 0, stderr
-    assert f'recorder matched {remapped}' in stdout
+    stderr = recorder.log
+    assert returncode == 0, stderr
+    assert f'recorder matched {remapped}' in '\n'.join(recorder.lines)
     metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     counts = {
         t['topic_metadata']['name']: t['message_count']
@@ -241,7 +232,9 @@ def test_remapped_topics_are_recorded_by_their_remapped_names(tmp_path, spin_unt
         print(f'matched {matched_at - started_at:.2f} s after the recorder started: {warnings}')
 
 
-def test_messages_lost_before_they_reach_the_recorder_are_reported(tmp_path, spin_until, domain_id):
+def test_messages_lost_before_they_reach_the_recorder_are_reported(
+    tmp_path, spin_until, domain_id, node_process
+):
     """A writer that keeps only its newest sample, and a stalled recorder: the loss is told.
 
     DDS reports each sample the writer dropped before the reader had it (a message-lost
@@ -249,7 +242,7 @@ def test_messages_lost_before_they_reach_the_recorder_are_reported(tmp_path, spi
     says so. What it recorded and what it reports lost add up to what was published.
     """
     bag = tmp_path / 'bag'
-    recorder = _start_recorder(bag, domain_id, '-p', f'topics:=["{JOINT_STATES}"]')
+    recorder = _start_recorder(node_process, bag, '-p', f'topics:=["{JOINT_STATES}"]')
     context = Context()
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.node.Node('newest_only', context=context)
@@ -273,11 +266,11 @@ def test_messages_lost_before_they_reach_the_recorder_are_reported(tmp_path, spi
         publisher.publish(joint_state_msg(['j1'], [0.0], stamp=seconds_to_time(published * 1e-3)))
         published += 1
         spin_until(executor, lambda: False, 2.0)
-        recorder.send_signal(signal.SIGINT)
-        _, stderr = recorder.communicate(timeout=30)
+        returncode = recorder.stop(signal.SIGINT, timeout=30.0, strict=True)
     finally:
         _clean_up(recorder, node, context)
-    assert recorder.returncode == 0, stderr
+    stderr = recorder.log
+    assert returncode == 0, stderr
     summary = re.search(r'recorder: lost before they were recorded: (\{.*\})', stderr)
     assert summary is not None, stderr
     lost = ast.literal_eval(summary.group(1))
