@@ -3,7 +3,6 @@
 """`ftde analyze`, `ftde rerun` and `ftde bag recover` as a user runs them, on real bags."""
 
 import json
-import os
 import signal
 import subprocess
 import sys
@@ -198,28 +197,11 @@ def test_recover_refuses_a_file_that_is_not_a_bag(tmp_path):
     assert not (tmp_path / 'notes.txt_recovered').exists()
 
 
-def test_sigkilled_recorder_bag_is_recovered(tmp_path, domain_id):
+def test_sigkilled_recorder_bag_is_recovered(tmp_path, domain_id, node_process):
     """A SIGKILLed recorder leaves no summary, no metadata.yaml: recover keeps every whole chunk."""
-    from ftde_control.processes import ends_with_parent, find_executable
-
     domain = domain_id
     bag = tmp_path / 'killed'
-    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
-    recorder = subprocess.Popen(
-        [
-            find_executable('ftde_control', 'recorder'),
-            '--ros-args',
-            '-p',
-            f'output:={bag}',
-            '-p',
-            'chunk_size:=4096',
-        ],
-        env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        preexec_fn=ends_with_parent(),
-    )
+    recorder = node_process('ftde_control', 'recorder', f'output:={bag}', 'chunk_size:=4096')
     context = Context()
     rclpy.init(context=context, domain_id=domain)
     node = rclpy.node.Node('publisher', context=context)
@@ -242,8 +224,7 @@ def test_sigkilled_recorder_bag_is_recovered(tmp_path, domain_id):
         end = time.monotonic() + 1.0
         while time.monotonic() < end:
             executor.spin_once(timeout_sec=0.05)
-        recorder.send_signal(signal.SIGKILL)
-        recorder.communicate(timeout=10)
+        recorder.stop(signal.SIGKILL, timeout=10.0)
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=context)

@@ -3,6 +3,7 @@
 """The player as a process: record → play → record keeps every message, also of foreign bags."""
 
 import os
+import signal
 import subprocess
 import time
 from pathlib import Path
@@ -11,7 +12,7 @@ from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
-from ftde_control.processes import ends_with_parent, find_executable
+from ftde_control.processes import find_executable
 from ftde_msgs_py.bag import BagWriter, read_messages
 from ftde_msgs_py.conversions import (
     joint_state_msg,
@@ -82,26 +83,18 @@ def _foreign_bag(path: Path, steps: int = 300) -> Path:
     return path
 
 
-def _record_playback(tmp_path: Path, source: Path, topics, domain: int, rate: float = 2.0):
-    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
+def _record_playback(tmp_path: Path, source: Path, topics, node_process, rate: float = 2.0):
+    env = {**os.environ, 'ROS_DOMAIN_ID': str(node_process.domain)}
     copy = tmp_path / 'replayed'
-    recorder = subprocess.Popen(
-        [
-            find_executable('ftde_control', 'recorder'),
-            '--ros-args',
-            '-p',
-            f'output:={copy}',
-            '-p',
-            f'topics:={topics!r}'.replace("'", '"'),
-        ],
-        env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        preexec_fn=ends_with_parent(),
+    recorder = node_process(
+        'ftde_control',
+        'recorder',
+        f'output:={copy}',
+        f'topics:={topics!r}'.replace("'", '"'),
+        keep_lines=True,
     )
     try:
-        assert 'recorder ready' in recorder.stdout.readline()
+        recorder.wait_for_line('recorder ready', 60.0)
         player = subprocess.run(
             [
                 find_executable('ftde_control', 'player'),
@@ -121,9 +114,8 @@ def _record_playback(tmp_path: Path, source: Path, topics, domain: int, rate: fl
         assert player.returncode == 0, player.stderr
         time.sleep(0.5)
     finally:
-        recorder.send_signal(2)
-        recorder.communicate(timeout=15)
-    assert recorder.returncode == 0
+        returncode = recorder.stop(signal.SIGINT, timeout=15.0, strict=True)
+    assert returncode == 0, recorder.log
     return copy, player.stdout
 
 
@@ -134,9 +126,9 @@ def _by_topic(bag, topics):
     return messages
 
 
-def test_record_play_record_gives_the_same_messages(tmp_path, domain_id):
+def test_record_play_record_gives_the_same_messages(tmp_path, node_process):
     source = _own_bag(tmp_path / 'source')
-    copy, output = _record_playback(tmp_path, source, TOPICS + [CLOCK], domain_id)
+    copy, output = _record_playback(tmp_path, source, TOPICS + [CLOCK], node_process)
     assert 'player done: 900 messages' in output
     original, replayed = _by_topic(source, TOPICS), _by_topic(copy, TOPICS)
     assert {t: len(m) for t, m in replayed.items()} == {t: 300 for t in TOPICS}
@@ -145,9 +137,9 @@ def test_record_play_record_gives_the_same_messages(tmp_path, domain_id):
     assert len(clock) == 900  # one /clock per replayed time stamp
 
 
-def test_plays_a_bag_written_by_another_library(tmp_path, domain_id):
+def test_plays_a_bag_written_by_another_library(tmp_path, node_process):
     source = _foreign_bag(tmp_path / 'foreign')
-    copy, _ = _record_playback(tmp_path, source, [JOINT_STATES], domain_id)
+    copy, _ = _record_playback(tmp_path, source, [JOINT_STATES], node_process)
     assert _by_topic(copy, [JOINT_STATES]) == _by_topic(source, [JOINT_STATES])
 
 
@@ -210,33 +202,21 @@ def test_no_bag_is_an_error_naming_the_parameter_not_a_replay_of_the_current_fol
     assert 'player done' not in result.stdout and 'Traceback' not in result.stderr
 
 
-def test_loop_plays_again_until_stopped(tmp_path, domain_id):
+def test_loop_plays_again_until_stopped(tmp_path, node_process):
     source = _own_bag(tmp_path / 'source', steps=100)  # 0.1 s of messages
-    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain_id)}
-    player = subprocess.Popen(
-        [
-            find_executable('ftde_control', 'player'),
-            '--ros-args',
-            '-p',
-            f'bag:={source}',
-            '-p',
-            'loop:=true',
-            '-p',
-            'rate:=1.0',
-        ],
-        env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        preexec_fn=ends_with_parent(),
+    player = node_process(
+        'ftde_control',
+        'player',
+        f'bag:={source}',
+        'loop:=true',
+        'rate:=1.0',
+        keep_lines=True,
     )
     # from when it plays: a busy machine took more than 1.5 s to start the player
-    assert 'player ready' in player.stdout.readline()
+    player.wait_for_line('player ready', 60.0)
     time.sleep(1.5)
-    player.send_signal(2)
-    stdout, stderr = player.communicate(timeout=15)
-    assert player.returncode == 0, stderr
-    played = int(stdout.split('player done: ')[1].split()[0])
+    assert player.stop(signal.SIGINT, timeout=15.0, strict=True) == 0, player.log
+    played = int(player.wait_for_line('player done: ', 0.0).split('player done: ')[1].split()[0])
     assert played > 3 * 300  # several passes over the 300 messages
 
 
