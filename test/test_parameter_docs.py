@@ -1,11 +1,23 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""docs/parameters.md is the rendering of the five nodes' parameter schemas."""
+"""docs/parameters.md and the README's summary are renderings of the nodes' parameter schemas."""
 
+import textwrap
 from pathlib import Path
 
-from ftde_control.parameters import node_schema, render_markdown_document
+import pytest
+import yaml
+
+from ftde_control.parameters import node_schema, parse_schema, render_markdown_document
 from ftde_control.parameters.__main__ import DOCS_PREAMBLE
+from ftde_control.parameters.render import (
+    README_BEGIN,
+    README_END,
+    main,
+    readme_block,
+    render_markdown_summary,
+    update_readme,
+)
 from ftde_sim.parameters import arm_sim_schema, driver_arm_schema
 
 REPO = Path(__file__).resolve().parents[1]
@@ -33,10 +45,75 @@ def test_every_parameter_of_every_node_is_in_the_docs():
             assert f'| `{spec.name}` | {spec.type} |' in text
 
 
-def test_readme_controller_table_is_the_rendering_of_its_schema():
-    from ftde_control.parameters.render import render_markdown
-
+def test_readme_controller_summary_is_the_rendering_of_its_schema():
+    """Regenerate with ``python -m ftde_control.parameters.render README.md``."""
     readme = (REPO / 'README.md').read_text()
-    start = readme.index('<!-- generated: controller parameters')
-    block = readme[readme.index('\n', start) + 1 : readme.index('<!-- end of generated table -->')]
-    assert block == render_markdown(node_schema('controller'), '####')
+    begin, end = readme_block(readme)
+    assert readme[begin:end] == render_markdown_summary(node_schema('controller'))
+    assert update_readme(readme, node_schema('controller')) == readme
+
+
+def test_readme_summary_names_every_controller_parameter_and_links_the_descriptions():
+    readme = (REPO / 'README.md').read_text()
+    begin, end = readme_block(readme)
+    block = readme[begin:end]
+    for spec in node_schema('controller'):
+        group, dot, key = spec.name.partition('.')
+        if dot:
+            assert f'| `{group}.*` |' in block and f'`{key}' in block, spec.name
+        else:
+            assert f'| `{spec.name}` | {spec.type} |' in block, spec.name
+    # the descriptions are not copied into the README: they are written once, in the schema
+    for spec in node_schema('controller'):
+        if len(spec.description) > 40:
+            assert spec.description not in readme, spec.name
+    assert '(docs/parameters.md)' in readme[:begin]
+
+
+SCHEMA = parse_schema(
+    yaml.safe_load(
+        textwrap.dedent(
+            """
+            node:
+              rate: {type: double, default_value: 1.0, read_only: true, description: the rate}
+              out: {type: string, description: 'where | when'}
+              a:
+                b:
+                  gain: {type: double_array, default_value: [1.0], description: gains}
+                c: {type: string, default_value: x, read_only: true}
+                d: {type: string, required: true}
+              topics: {type: string_array, default_value: [t, u], description: topics}
+            """
+        )
+    ),
+    'test.yaml',
+)
+
+
+def test_the_summary_has_a_row_per_parameter_and_one_per_group_without_descriptions():
+    assert render_markdown_summary(SCHEMA) == textwrap.dedent(
+        """\
+        | Parameter | Type | Default | Read-only |
+        | --- | --- | --- | --- |
+        | `rate` | double | `1.0` | yes |
+        | `out` | string | *not set* |  |
+        | `a.*` | | `b.gain: [1.0]`, `c: x` (read-only), `d` *required* | |
+        | `topics` | string_array | `[t, u]` |  |
+        """
+    )
+
+
+def test_update_readme_replaces_only_the_generated_block(tmp_path):
+    text = f'# title\n\nbefore\n{README_BEGIN}\nold rows\n{README_END}\nafter\n'
+    updated = update_readme(text, SCHEMA)
+    assert updated == text.replace('old rows\n', render_markdown_summary(SCHEMA))
+    assert update_readme(updated, SCHEMA) == updated
+    path = tmp_path / 'README.md'
+    path.write_text(text)
+    assert main([str(path)]) == 0  # it renders the controller's schema
+    assert path.read_text() == update_readme(text, node_schema('controller'))
+    with pytest.raises(ValueError):
+        readme_block('no markers here')
+    (tmp_path / 'other.md').write_text('no markers here')
+    assert main([str(tmp_path / 'other.md')]) == 2
+    assert main([]) == 2

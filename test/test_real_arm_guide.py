@@ -99,7 +99,13 @@ def test_the_guide_links_its_files_and_the_readme_links_the_guide():
         assert (
             f'tuning_{figure}.png' in guide and (REPO / 'docs' / f'tuning_{figure}.png').is_file()
         )
-    assert '(docs/real_arm.md)' in (REPO / 'README.md').read_text()
+    # ftde check-mbar's full description is the guide's (the README has it in short)
+    assert '### Choosing M̄: `ftde check-mbar`' in guide
+    for option in ('--half-width', '--no-verify', '--out snippet.yaml', 'exit status'):
+        assert option in guide, option
+    readme = (REPO / 'README.md').read_text()
+    assert '(docs/real_arm.md)' in readme
+    assert '(docs/real_arm.md#choosing-m̄-ftde-check-mbar)' in readme
 
 
 def _env(context):

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import textwrap
 from pathlib import Path
-from typing import Any, Dict, Iterable, Mapping, Tuple, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import yaml
 
@@ -43,6 +43,11 @@ def _default_cell(spec: ParameterSpec) -> str:
     return '*required*' if spec.required else '*not set*'
 
 
+def _default_in_cell(spec: ParameterSpec) -> str:
+    """Return the default as a table cell shows it: code, in which only ``|`` is special."""
+    return _default_cell(spec).replace('|', '\\|')
+
+
 def render_markdown(schema: Schema, heading: str = '##') -> str:
     """Render ``schema`` as a Markdown section: a heading (the node name) and one table.
 
@@ -57,7 +62,7 @@ def render_markdown(schema: Schema, heading: str = '##') -> str:
     ]
     for spec in schema:
         constraints = '; '.join(spec.constraints())
-        default = _default_cell(spec).replace('|', '\\|')  # code: only | is special
+        default = _default_in_cell(spec)
         lines.append(
             f'| `{spec.name}` | {spec.type} | {default} | '
             f'{"yes" if spec.read_only else ""} | {_cell(constraints)} | '
@@ -70,6 +75,75 @@ def render_markdown_document(schemas: Iterable[Schema], preamble: str = '') -> s
     """Render several schemas as one Markdown document: ``preamble``, then a section each."""
     sections = [render_markdown(schema) for schema in schemas]
     return (preamble.rstrip('\n') + '\n\n' if preamble else '') + '\n'.join(sections)
+
+
+def _member(spec: ParameterSpec) -> str:
+    """Return a group's parameter as the summary lists it: ``key: default`` (read-only)."""
+    key = spec.name.partition('.')[2]
+    if spec.default is not None:
+        text = f'`{key}: {format_value(spec.default)}`'.replace('|', '\\|')
+    else:
+        text = f'`{key}` {_default_cell(spec)}'
+    return text + (' (read-only)' if spec.read_only else '')
+
+
+def render_markdown_summary(schema: Schema) -> str:
+    """Render ``schema`` as a short Markdown table: names, types and defaults, no descriptions.
+
+    One row per parameter outside a group; one row per group (the first part of a dotted
+    name, ``ft.*``), at its first parameter's place, listing its parameters with their
+    defaults (``key: default``). The descriptions stay in the full table
+    (:func:`render_markdown`), so that the schema is still the only place they are written.
+    """
+    lines = [
+        '| Parameter | Type | Default | Read-only |',
+        '| --- | --- | --- | --- |',
+    ]
+    groups: Dict[str, List[ParameterSpec]] = {}
+    order: List[Union[ParameterSpec, str]] = []
+    for spec in schema:
+        group, dot, _ = spec.name.partition('.')
+        if not dot:
+            order.append(spec)
+            continue
+        if group not in groups:
+            groups[group] = []
+            order.append(group)
+        groups[group].append(spec)
+    for item in order:
+        if isinstance(item, str):
+            members = ', '.join(_member(spec) for spec in groups[item])
+            lines.append(f'| `{item}.*` | | {members} | |')
+        else:
+            read_only = 'yes' if item.read_only else ''
+            lines.append(
+                f'| `{item.name}` | {item.type} | {_default_in_cell(item)} | {read_only} |'
+            )
+    return '\n'.join(lines) + '\n'
+
+
+#: the lines around the generated block of the README (:func:`update_readme`)
+README_BEGIN = (
+    '<!-- generated from the schema: python -m ftde_control.parameters.render README.md -->'
+)
+README_END = '<!-- end of generated table -->'
+
+
+def readme_block(text: str) -> Tuple[int, int]:
+    """Return where the generated block of ``text`` starts and ends (between the markers).
+
+    Raises:
+        ValueError: a marker is missing, or they are out of order.
+    """
+    begin = text.index(README_BEGIN) + len(README_BEGIN) + 1
+    end = text.index(README_END, begin)
+    return begin, end
+
+
+def update_readme(text: str, schema: Schema) -> str:
+    """Return ``text`` with its generated block replaced by ``schema``'s summary."""
+    begin, end = readme_block(text)
+    return text[:begin] + render_markdown_summary(schema) + text[end:]
 
 
 # -- parameter files ----------------------------------------------------------------------------
@@ -166,3 +240,30 @@ def read_parameter_file(path: Union[str, Path], node: str) -> Dict[str, Any]:
     if not isinstance(tree, dict):
         raise ParameterError(f'{path}: {node}: ros__parameters: is not a mapping')
     return _flatten(tree)
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Rewrite the README's generated block from the controller's schema.
+
+    ``python -m ftde_control.parameters.render README.md``; the full tables of every node are
+    ``python -m ftde_control.parameters markdown ...`` (docs/parameters.md).
+    """
+    import sys
+
+    from . import node_schema
+
+    paths = list(sys.argv[1:] if argv is None else argv)
+    if len(paths) != 1:
+        print('usage: python -m ftde_control.parameters.render README.md', file=sys.stderr)
+        return 2
+    path = Path(paths[0])
+    try:
+        path.write_text(update_readme(path.read_text(), node_schema('controller')))
+    except (OSError, ValueError) as error:
+        print(f'{path}: {error}', file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
