@@ -7,7 +7,6 @@ Bounds are generous: the tests must hold on a busy 2-core machine, where a Pytho
 """
 
 import math
-import os
 import signal
 import subprocess
 import time
@@ -19,7 +18,7 @@ from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
-from ftde_control.processes import ends_with_parent, find_executable
+from ftde_control.processes import find_executable
 from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import time_to_seconds
@@ -33,41 +32,14 @@ START_S = 60.0
 REALTIME = [f'thread_priority:={LOOP_PRIORITY}']
 
 
-def _start(context, log_path, executable, *parameters):
-    args = [executable, '--ros-args']
-    for parameter in parameters:
-        args += ['-p', parameter]
-    env = {**os.environ, 'ROS_DOMAIN_ID': str(context.get_domain_id()), 'PYTHONUNBUFFERED': '1'}
-    log = open(log_path, 'w')
-    try:
-        return subprocess.Popen(
-            args,
-            env=env,
-            stdout=log,
-            stderr=subprocess.STDOUT,
-            text=True,
-            preexec_fn=ends_with_parent(),
-        )
-    finally:
-        log.close()  # the child has its own descriptor
-
-
-def _driver(context, tmp_path, *parameters):
-    return _start(
-        context, tmp_path / 'driver_arm.log', find_executable('ftde_sim', 'driver_arm'), *parameters
-    )
+def _driver(node_process, *parameters):
+    """Start driver_arm with ``parameters``; its log is the test's ``driver_arm.log``."""
+    return node_process('ftde_sim', 'driver_arm', *parameters)
 
 
 def _stop(process, signum=signal.SIGINT):
-    """Stop a process with ``signum``; returns its exit code."""
-    if process.poll() is None:
-        process.send_signal(signum)
-    try:
-        return process.wait(timeout=30)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
-        raise
+    """Stop a process with ``signum``; returns its exit code (fails if it had to be killed)."""
+    return process.stop(signum, timeout=30.0, strict=True)
 
 
 class Probe:
@@ -164,11 +136,11 @@ def test_help_prints_the_usage_and_exits_without_starting():
 
 
 def test_publishes_on_the_wall_clock_at_its_rate_as_a_driver_does(
-    ros_context, probe, spin_until, tmp_path
+    ros_context, probe, spin_until, node_process, tmp_path
 ):
     # the pybullet arm, at realtime priority as a driver's loop runs: at normal priority beside
     # make test-under-load's load its median interval was once 3.3 ms
-    process = _driver(ros_context, tmp_path, 'stats_period:=0.2', *REALTIME)
+    process = _driver(node_process, 'stats_period:=0.2', *REALTIME)
     try:
         _wait_for_states(probe, spin_until, process, tmp_path / 'driver_arm.log')
         first = len(probe.states)
@@ -202,10 +174,11 @@ def test_publishes_on_the_wall_clock_at_its_rate_as_a_driver_does(
     assert 'stopped: ticks' in log, log
 
 
-def test_applies_zero_torque_after_its_command_timeout(ros_context, probe, spin_until, tmp_path):
+def test_applies_zero_torque_after_its_command_timeout(
+    ros_context, probe, spin_until, node_process, tmp_path
+):
     process = _driver(
-        ros_context,
-        tmp_path,
+        node_process,
         'backend:=analytic',
         'joints:=[joint2, joint1]',  # command order; JointState stays alphabetical
         'initial_positions:=[0.2, 0.2]',
@@ -243,10 +216,11 @@ def test_applies_zero_torque_after_its_command_timeout(ros_context, probe, spin_
     ), stats
 
 
-def test_rejects_invalid_commands_and_stays_up(ros_context, probe, spin_until, tmp_path):
+def test_rejects_invalid_commands_and_stays_up(
+    ros_context, probe, spin_until, node_process, tmp_path
+):
     process = _driver(
-        ros_context,
-        tmp_path,
+        node_process,
         'backend:=analytic',
         'effort_limits:=[10.0]',
         'publish_effort:=true',
@@ -291,29 +265,29 @@ def test_rejects_invalid_commands_and_stays_up(ros_context, probe, spin_until, t
     assert stats['timeout_ticks'] == 0 and stats['fresh_command_ticks'] >= 1, stats
 
 
-def test_refuses_extra_joints_that_are_controlled_joints(ros_context, tmp_path):
-    process = _driver(ros_context, tmp_path, 'backend:=analytic', 'extra_joints:=[joint1]')
+def test_refuses_extra_joints_that_are_controlled_joints(ros_context, node_process, tmp_path):
+    process = _driver(node_process, 'backend:=analytic', 'extra_joints:=[joint1]')
     assert process.wait(timeout=START_S) == 2
     assert 'extra_joints' in (tmp_path / 'driver_arm.log').read_text()
 
 
 @pytest.mark.slow
-def test_the_controller_process_tracks_on_the_driver(ros_context, probe, spin_until, tmp_path):
+def test_the_controller_process_tracks_on_the_driver(
+    ros_context, probe, spin_until, node_process, tmp_path
+):
     """The real controller against the driver: its own clocks, names not in command order."""
     joints = '[shoulder, elbow]'  # JointState: elbow, gripper_finger_joint, shoulder
     driver = _driver(
-        ros_context,
-        tmp_path,
+        node_process,
         'backend:=analytic',
         f'joints:={joints}',
         'effort_limits:=[300.0]',
         'stats_period:=0.2',
         *REALTIME,
     )
-    controller = _start(
-        ros_context,
-        tmp_path / 'controller.log',
-        find_executable('ftde_control', 'controller'),
+    controller = node_process(
+        'ftde_control',
+        'controller',
         f'joints:={joints}',
         'rate_hz:=500.0',
         'effort_limits:=[250.0]',  # below the driver's: it never rejects the controller
