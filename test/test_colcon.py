@@ -5,6 +5,7 @@
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -57,7 +58,7 @@ def test_build_installs_executables_config_and_urdf(workspace):
         ).is_file()
 
 
-def test_installed_controller_runs_like_ros2_run(workspace, domain_id):
+def test_installed_controller_runs_like_ros2_run(workspace, domain_id, node_process):
     """Resolve lib/<pkg>/<exe> through the ament index, as `ros2 run` does."""
     install = workspace / 'install'
     prefixes = os.pathsep.join(str(install / p) for p in PACKAGES)
@@ -72,20 +73,16 @@ def test_installed_controller_runs_like_ros2_run(workspace, domain_id):
     assert prefix.returncode == 0, prefix.stderr
     executable = Path(prefix.stdout.strip()) / 'lib' / 'ftde_control' / 'controller'
     config = install / 'ftde_control' / 'share' / 'ftde_control' / 'config' / 'controller.yaml'
-    process = subprocess.Popen(
-        [str(executable), '--ros-args', '--params-file', str(config)],
-        env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
+    process = node_process.command(
+        [str(executable), '--ros-args', '--params-file', str(config)], name='controller', env=env
     )
     try:
-        _, stderr = process.communicate(timeout=4)
-    except subprocess.TimeoutExpired:
-        process.send_signal(2)  # SIGINT: the Jazzy shutdown path
-        _, stderr = process.communicate(timeout=10)
-    assert process.returncode == 0, stderr
-    assert 'ft_tde_ob on joints' in stderr
+        returncode = process.wait(4)
+    except subprocess.TimeoutExpired:  # SIGINT: the Jazzy shutdown path
+        returncode = process.stop(signal.SIGINT, timeout=10.0, strict=True)
+    log = process.log  # its stdout and stderr
+    assert returncode == 0, log
+    assert 'ft_tde_ob on joints' in log
 
 
 def test_colcon_test_runs_a_packages_own_tests_and_lint(workspace, domain_id):

@@ -33,7 +33,6 @@ from ftde_control.parameters import (
     render_parameter_file,
     split_header,
 )
-from ftde_control.processes import ends_with_parent, find_executable
 from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import JointStateReader
@@ -112,21 +111,6 @@ def _env(context):
     return {**os.environ, 'ROS_DOMAIN_ID': str(context.get_domain_id()), 'PYTHONUNBUFFERED': '1'}
 
 
-def _start(context, log_path, args):
-    log = open(log_path, 'w')
-    try:
-        return subprocess.Popen(
-            args,
-            env=_env(context),
-            stdout=log,
-            stderr=subprocess.STDOUT,
-            text=True,
-            preexec_fn=ends_with_parent(),  # none runs on (at realtime priority) if the test dies
-        )
-    finally:
-        log.close()  # the child has its own descriptor
-
-
 def _lifecycle(context, watcher, *args):
     """Run ``ftde lifecycle ARGS``; the watcher takes its messages meanwhile.
 
@@ -158,14 +142,8 @@ def _last_commands(watcher, count=5):
 
 
 def _stop(process):
-    if process.poll() is None:
-        process.send_signal(signal.SIGINT)
-    try:
-        return process.wait(timeout=30)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
-        raise
+    """SIGINT; fails (with its log) if it had to be killed after 30 s."""
+    return process.stop(signal.SIGINT, timeout=30.0, strict=True)
 
 
 class Watcher:
@@ -242,20 +220,17 @@ class Watcher:
 
 
 @pytest.mark.slow
-def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
+def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, node_process, tmp_path):
     watcher = Watcher(ros_context)
     joints = '[' + ', '.join(JOINTS) + ']'
-    controller = _start(
-        ros_context,
-        tmp_path / 'controller.log',
-        [
-            find_executable('ftde_control', 'controller'),
-            '--ros-args',
-            *('--params-file', str(TEMPLATE)),
-            *('-p', f'joints:={joints}'),
-            *('-p', f'effort_limits:=[{CONTROLLER_LIMIT}]'),
-            *('-p', 'inertia_bar:=[7.5, 6.5]'),  # the analytic arm's (docs/design.md)
-        ],
+    # none of the nodes runs on (at realtime priority) if the test dies: see NodeProcess
+    controller = node_process(
+        'ftde_control',
+        'controller',
+        f'joints:={joints}',
+        f'effort_limits:=[{CONTROLLER_LIMIT}]',
+        'inertia_bar:=[7.5, 6.5]',  # the analytic arm's (docs/design.md)
+        ros_arguments=['--params-file', str(TEMPLATE)],
     )
     driver = None
 
@@ -278,19 +253,15 @@ def test_the_guides_bring_up_on_the_driver_stand_in(ros_context, tmp_path):
         # template's position limits while a busy machine took 20 s to activate), then the
         # paper's disturbance makes it drift (about 0.01 t^2 rad on the elbow), so that
         # holding it takes torque
-        driver = _start(
-            ros_context,
-            tmp_path / 'driver_arm.log',
-            [
-                find_executable('ftde_sim', 'driver_arm'),
-                '--ros-args',
-                *('-p', 'backend:=analytic'),
-                *('-p', f'joints:={joints}'),
-                *('-p', 'rate_hz:=1000.0'),  # the controller's rate_hz
-                *('-p', f'effort_limits:=[{ARM_LIMIT}]'),
-                *('-p', f'thread_priority:={LOOP_PRIORITY}'),  # a driver's loop is realtime
-                *('-p', 'brake_until_command:=true'),
-            ],
+        driver = node_process(
+            'ftde_sim',
+            'driver_arm',
+            'backend:=analytic',
+            f'joints:={joints}',
+            'rate_hz:=1000.0',  # the controller's rate_hz
+            f'effort_limits:=[{ARM_LIMIT}]',
+            f'thread_priority:={LOOP_PRIORITY}',  # a driver's loop is realtime
+            'brake_until_command:=true',
         )
         assert watcher.spin_until(lambda: watcher.positions, START_S), logs()
         watcher.stop_taking_states()

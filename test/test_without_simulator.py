@@ -13,7 +13,6 @@ says which package it needs.
 
 import importlib.metadata as metadata
 import os
-import signal
 import subprocess
 import sys
 import xml.etree.ElementTree as ElementTree
@@ -22,7 +21,6 @@ from pathlib import Path
 import pytest
 from packaging.requirements import Requirement
 
-from ftde_control.processes import ends_with_parent
 from ftde_msgs_py import topics
 from ftde_msgs_py.bag import read_messages
 from ftde_msgs_py.testing import private_domain
@@ -186,53 +184,41 @@ def test_simulator_commands_name_the_package_they_need(controller_venv):
         assert 'needs the simulator package ftde_sim' in result.stderr
 
 
-def _start(venv: Path, name: str, domain_id: int, *ros_args: str) -> subprocess.Popen:
-    return subprocess.Popen(
+def _start(node_process, venv: Path, name: str, *ros_args: str):
+    """Start an executable that pip installed into ``venv``, in the venv's environment."""
+    return node_process.command(
         [_executable(venv, name), '--ros-args', *ros_args],
-        env=_env(domain_id),
+        name=name,
+        env=_env(node_process.domain),
         cwd=venv,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        preexec_fn=ends_with_parent(),
     )
 
 
-def _stop(process: subprocess.Popen) -> tuple:
-    process.send_signal(signal.SIGINT)
-    try:
-        return process.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        return process.communicate()
-
-
 def test_player_feeds_the_controller_and_the_recorder_records_it(
-    controller_venv, tmp_path, domain_id
+    controller_venv, tmp_path, node_process
 ):
     """Play the sample bag's joint states into a controller; record its commands."""
-    domain = domain_id
     recorded = tmp_path / 'commands'
     recorder = _start(
+        node_process,
         controller_venv,
         'recorder',
-        domain,
         '-p',
         f'output:={recorded}',
         '-p',
         f'topics:=[{topics.EFFORT_COMMANDS}]',
     )
     controller = _start(
+        node_process,
         controller_venv,
         'controller',
-        domain,
         '--params-file',  # as installed from config/ by ftde_control's setup.py
         str(controller_venv / 'share' / 'ftde_control' / 'config' / 'controller_pybullet.yaml'),
     )
     player = _start(
+        node_process,
         controller_venv,
         'player',
-        domain,
         '-p',
         f'bag:={REPO / "bags" / "paper_pybullet_1s"}',
         '-p',
@@ -245,13 +231,15 @@ def test_player_feeds_the_controller_and_the_recorder_records_it(
         'wait_for_subscribers:=1',
     )
     try:
-        player_out, player_err = player.communicate(timeout=120)
+        player_code = player.wait(120)
     finally:
-        controller_out, controller_err = _stop(controller)
-        recorder_out, recorder_err = _stop(recorder)
-    assert player.returncode == 0, player_err
-    assert controller.returncode == 0, controller_err
-    assert recorder.returncode == 0, recorder_err
+        controller_code = controller.stop(timeout=30.0, strict=True)
+        recorder_code = recorder.stop(timeout=30.0, strict=True)
+    player_out = player.log  # the logs hold stdout and stderr both
+    controller_err, recorder_err = controller.log, recorder.log
+    assert player_code == 0, player_out
+    assert controller_code == 0, controller_err
+    assert recorder_code == 0, recorder_err
     commands = list(read_messages(recorded))
     # 1000 joint states at 500 Hz: the 1 kHz controller answers each new one it sees (about all
     # of them on an idle machine; a busy one merges some), so a few hundred show it is commanding

@@ -18,7 +18,7 @@ import sys
 import threading
 import time
 from pathlib import Path
-from typing import IO, Callable, Dict, List, Optional, Sequence, Union
+from typing import IO, Callable, Dict, List, Optional, Self, Sequence, Union
 
 from ftde_msgs_py.domains import DomainClaim, DomainClaimError, claim_domain_id
 
@@ -175,9 +175,11 @@ class NodeProcess:
         domain: see above.
         log: the log file (overwritten).
         parameters: ``name:=value`` items, each passed as ``-p``.
-        ros_arguments: further arguments after ``--ros-args`` (``--params-file``, a ``-r``).
+        ros_arguments: arguments after ``--ros-args`` (``--params-file``, ``-r``), before the
+            parameters' ``-p`` items (which override a params file's values).
         arguments: arguments before ``--ros-args`` (a ``--help``).
-        env: variables on top of this process's environment (ROS_DOMAIN_ID is set last).
+        env: its environment, by default this process's (PYTHONUNBUFFERED and ROS_DOMAIN_ID
+            are set on top).
         cwd: the folder it runs in.
         keep_lines: keep its stdout lines in :attr:`lines` (a thread reads them).
         name: the name used in messages; by default the executable's.
@@ -207,10 +209,9 @@ class NodeProcess:
         """Start the node."""
         argv = [find_executable(package, executable), *arguments]
         if parameters or ros_arguments:
-            argv.append('--ros-args')
+            argv += ['--ros-args', *ros_arguments]  # first: a later -p overrides a params file
             for parameter in parameters:
                 argv += ['-p', parameter]
-            argv += list(ros_arguments)
         self._start(name or executable, argv, domain, log, env, cwd, keep_lines)
 
     @classmethod
@@ -257,8 +258,8 @@ class NodeProcess:
             except DomainClaimError as error:
                 raise ProcessError(str(error)) from None
         self.domain_id = domain.domain_id if isinstance(domain, DomainClaim) else int(domain)
-        environment = {**os.environ, 'PYTHONUNBUFFERED': '1', **(env or {})}
-        environment['ROS_DOMAIN_ID'] = str(self.domain_id)
+        environment = dict(os.environ if env is None else env)
+        environment.update(PYTHONUNBUFFERED='1', ROS_DOMAIN_ID=str(self.domain_id))
         self._log: IO[str] = open(self.log_path, 'w')
         try:
             self.proc = subprocess.Popen(
@@ -428,7 +429,7 @@ class NodeProcess:
                 return int(line.split()[1])
         raise ProcessError(f'no VmRSS for {self.name} (pid {self.pid})')
 
-    def __enter__(self) -> NodeProcess:
+    def __enter__(self) -> Self:
         """Return the process itself."""
         return self
 
