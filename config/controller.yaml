@@ -22,6 +22,10 @@ controller:
     joints: [joint1, joint2]
     # control rate, Hz (double, read-only, > 0.0, <= 20000.0)
     rate_hz: 1000.0
+    # ~/state (reference, error, estimates and torque, 1 + 7 n values) carries every k-th command's
+    # state; 1, every command, as a bag for offline analysis needs (ftde analyze). Publishing it at
+    # every command of a 1 kHz loop costs about as much as the law itself (int, in [1, 1000000])
+    state_decimation: 1
     # let the controller run without effort_limits (a simulation); it warns at configure (bool)
     allow_unlimited_effort: true
     # s (steady clock, also under use_sim_time) without an accepted joint state before the

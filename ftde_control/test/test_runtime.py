@@ -26,7 +26,13 @@ JOINTS = ('joint1', 'joint2')
 DT = 1e-3
 T0 = 1000.0  # stamps and the ROS clock, s (a wall clock would be ~1.7e9)
 #: parameters for the test arm below (inertia 2 kg m^2: M-bar 1.5 keeps (A5), 0.25 < 1)
-ARM = {'effort_limits': [300.0, 300.0], 'law': 'tdc', 'inertia_bar': [1.5, 1.5]}
+#: and ~/state with every command (state_decimation 1), which these tests read
+ARM = {
+    'effort_limits': [300.0, 300.0],
+    'law': 'tdc',
+    'inertia_bar': [1.5, 1.5],
+    'state_decimation': 1,
+}
 
 
 def make(**values):
@@ -156,7 +162,7 @@ def test_a_refused_sample_while_commanding_stops_safely_and_the_law_resumes(bad,
     assert level == ERROR and reason in message, message
     assert dict(values)[f'rejected: {reason}'] == '1'
     assert [text for level, text in runtime.take_events() if level == 'error'] == [
-        f'safe stop: joint state refused ({runtime._last_refusal}); zero torque sent, '
+        f'safe stop: joint state refused ({runtime.intake.last_refusal}); zero torque sent, '
         'not commanding'
     ]
     arm.torque = np.zeros(2)
@@ -267,23 +273,23 @@ def test_the_start_velocity_is_a_line_through_the_last_samples_or_none():
 
     def send(t, q):
         runtime.on_joint_state(T0 + t, list(JOINTS), list(q), [], [], T0 + t, t)
-        return runtime._newest
+        return runtime.intake.newest
 
     velocity = np.array([0.3, -0.2])
     for k in range(2):
         newest = send(k * DT, [0.1, 0.2] + velocity * k * DT)
-    assert runtime._start_velocity(newest) is None  # two samples are not enough
+    assert runtime.intake.start_velocity(newest) is None  # two samples are not enough
     for k in range(2, 6):
         newest = send(k * DT, [0.1, 0.2] + velocity * k * DT)
-    np.testing.assert_allclose(runtime._start_velocity(newest), velocity, rtol=1e-6)
+    np.testing.assert_allclose(runtime.intake.start_velocity(newest), velocity, rtol=1e-6)
     # a stray 0.03 rad off, within max_joint_speed (100 rad/s: 0.05 rad in 0.5 ms), then the arm
     stray = send(5.5 * DT, [0.13, 0.17] + velocity * 5.5 * DT)
     assert stray.stamp == T0 + 5.5 * DT  # accepted
     newest = send(6 * DT, [0.1, 0.2] + velocity * 6 * DT)
-    assert runtime._start_velocity(newest) is None  # not on a line: the arm taken at rest
+    assert runtime.intake.start_velocity(newest) is None  # not on a line: the arm taken at rest
     for k in range(7, 12):  # once the stray has left the window
         newest = send(k * DT, [0.1, 0.2] + velocity * k * DT)
-    np.testing.assert_allclose(runtime._start_velocity(newest), velocity, rtol=1e-6)
+    np.testing.assert_allclose(runtime.intake.start_velocity(newest), velocity, rtol=1e-6)
 
 
 def test_the_last_state_sent_again_is_not_used_twice_and_is_no_fault():

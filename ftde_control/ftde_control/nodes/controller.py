@@ -44,11 +44,12 @@ raised the share of 1 kHz realtime steps answered from 74 % to 93 % on 2 cores
 
 from __future__ import annotations
 
+import array
 import copy
 import math
 import sys
 import time
-from typing import List, Optional, Sequence
+from typing import Any, List, Optional, Sequence
 
 import numpy as np
 import rclpy
@@ -77,8 +78,10 @@ from ftde_msgs_py.qos import (
 )
 
 from ..config import ControllerConfig, build_config, controller_schema
+from ..config.checks import start_checks
+from ..config.supervision import Supervision, supervision_from
 from ..core.errors import FtdeError
-from ..runtime import ControllerRuntime, Output, Supervision, start_checks, supervision_from
+from ..runtime import ControllerRuntime, Output
 from . import apply_thread_priority, init_with_stop_signals, wants_help
 from .parameters import DeclaredParameters
 
@@ -147,6 +150,8 @@ class ControllerNode(LifecycleNode):
         self.create_subscription(
             JointTrajectory, topics.REFERENCE, self._on_reference, REFERENCE_QOS
         )
+        # the ROS clock (sim time if set); its rcl handle, read in _ros_now
+        self._clock_handle: Any = self.get_clock().handle
         self.create_timer(1.0 / self.config.rate_hz, self._on_tick)
         # feedback loss and health on the steady clock, also when sim time has stopped
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -310,7 +315,11 @@ class ControllerNode(LifecycleNode):
 
     # -- inputs --------------------------------------------------------------------------------
     def _ros_now(self) -> float:
-        return self.get_clock().now().nanoseconds * 1e-9
+        # the clock's handle, not Clock.now(): its Time object cost 15 µs of a 1 kHz tick
+        clock = self._clock_handle
+        with clock:
+            nanoseconds: int = clock.get_now().nanoseconds
+        return nanoseconds * 1e-9
 
     def _on_joint_state(self, msg: JointState) -> None:
         if self.runtime is None:
@@ -357,33 +366,36 @@ class ControllerNode(LifecycleNode):
             self._renew_command_publisher()  # before the stop's zeros, which go on both writers
         for output in outputs:
             # one message of each kind, refilled (its layout never changes: joints are
-            # read-only), publishing the command first: the arm waits for it
+            # read-only), publishing the command first: the arm waits for it. The arrays go in
+            # as array.array, which rclpy takes without checking each element
             command = self._command_msg
-            command.data = output.torque.tolist()
+            command.data = _doubles(output.torque)
             self._command_pub.publish(command)
             if output.stop and self._retired_command_pub is not None:
                 self._retired_command_pub.publish(command)  # it may reach the arm after all
-            if output.state is not None:
-                joints = self.config.joints
-                data = CONTROLLER_STATE_LAYOUT.data(joints, output.stamp, output.state).tolist()
-                if self._state_msg is None:
-                    self._state_msg = CONTROLLER_STATE_LAYOUT.message(
-                        joints, output.stamp, output.state
-                    )
-                self._state_msg.data = data
-                self._state_pub.publish(self._state_msg)
+            if output.state is not None:  # every state_decimation-th command
+                self._publish_state(output.stamp, output.state)
         if runtime is None:
             return
-        log = self.get_logger()
-        for level, text in runtime.take_events():  # one call site per severity (rclpy's rule)
-            if level == 'error':
-                log.error(text)
-            elif level == 'warn':
-                log.warn(text)
-            else:
-                log.info(text)
+        if runtime.events:
+            log = self.get_logger()
+            for level, text in runtime.take_events():  # one call site per severity (rclpy's)
+                if level == 'error':
+                    log.error(text)
+                elif level == 'warn':
+                    log.warn(text)
+                else:
+                    log.info(text)
         if runtime.report_now:
             self._publish_diagnostics()
+
+    def _publish_state(self, stamp: float, state: dict) -> None:
+        joints = self.config.joints
+        if self._state_msg is None:
+            self._state_msg = CONTROLLER_STATE_LAYOUT.message(joints, stamp, state)
+        else:
+            self._state_msg.data = _doubles(CONTROLLER_STATE_LAYOUT.data(joints, stamp, state))
+        self._state_pub.publish(self._state_msg)
 
     def _publish_diagnostics(self) -> None:
         values: List[KeyValue] = []
@@ -404,6 +416,13 @@ class ControllerNode(LifecycleNode):
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.get_clock().now().to_msg()
         self._diagnostics_pub.publish(array)
+
+
+def _doubles(values: np.ndarray) -> array.array:
+    """Return float64 values as the ``array.array('d')`` a message's float64[] field holds."""
+    doubles = array.array('d')
+    doubles.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
+    return doubles
 
 
 def main(args=None) -> int:

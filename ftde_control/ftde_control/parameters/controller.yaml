@@ -46,6 +46,15 @@ controller:
       system (no CAP_SYS_NICE, no rtprio limit), a warning and normal scheduling
     validation:
       bounds: [0, 99]
+  state_decimation:
+    type: int
+    default_value: 10
+    description: >-
+      ~/state (reference, error, estimates and torque, 1 + 7 n values) carries every k-th
+      command's state; 1, every command, as a bag for offline analysis needs (ftde analyze).
+      Publishing it at every command of a 1 kHz loop costs about as much as the law itself
+    validation:
+      bounds: [1, 1000000]
   effort_limits:
     type: double_array
     description: >-

@@ -174,6 +174,7 @@ def test_follows_a_joint_trajectory_from_the_reference_topic(ros_context, spin_u
             Parameter('law', value='tdc'),
             Parameter('feedback_timeout', value=10.0),
             Parameter('effort_limits', value=[5000.0, 5000.0]),
+            Parameter('state_decimation', value=1),  # the test reads every state
         ],
     )  # the test pauses between samples
     executor.add_node(controller)

@@ -29,10 +29,10 @@ from typing import Any, Dict, Iterable, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
-from .core.errors import ParameterError
-from .core.laws import Controller, make_controller
-from .core.references import HoldReference, MultiSineReference, SineReference
-from .parameters import Schema, node_schema, read_parameter_file
+from ..core.errors import ParameterError
+from ..core.laws import Controller, make_controller
+from ..core.references import HoldReference, MultiSineReference, SineReference
+from ..parameters import Schema, node_schema, read_parameter_file
 
 
 def controller_schema() -> Schema:
@@ -64,6 +64,7 @@ _COMMON = (
     'use_measured_effort',
     'command_delay',
     'nominal_model',
+    'state_decimation',
 )
 _FT = ('xi', 'l0', 'l1', 'l2', 'gamma', 'lambda1', 'lambda2', 'zeta', 'delta')
 #: the library's names for what each law parameter group sets (make_controller's keywords and
@@ -131,6 +132,8 @@ class ControllerConfig:
     use_measured_effort: bool
     reference_type: str
     reference: Any  # a reference object, or None for 'topic'
+    #: ~/state carries every k-th command's state
+    state_decimation: int
     #: the rigid-body model of ``nominal_model`` (``None``: not set)
     nominal_model: Optional[Any] = None
     #: s from a sample's stamp until its torque acts on the arm (``None``: at once, lockstep)
@@ -245,7 +248,7 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
                 f'paper two-link arm, which has 2 joints, not {n}: set nominal_model urdf'
             )
         if model is None:
-            from .models.two_link import TABLE1_NOMINAL, TwoLinkModel
+            from ..models.two_link import TABLE1_NOMINAL, TwoLinkModel
 
             model = TwoLinkModel(TABLE1_NOMINAL)
         kwargs['model'] = model
@@ -261,16 +264,17 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
         names = REFERENCE_LIBRARY_NAMES[reference_type]
         raise _naming_parameters(error, names, sorted(set(names.values()))) from error
     config = ControllerConfig(
-        law,
-        joints,
-        rate_hz,
-        timeout,
-        kwargs,
-        v['use_measured_effort'],
-        reference_type,
-        reference,
-        model,
-        v.get('command_delay'),
+        law=law,
+        joints=joints,
+        rate_hz=rate_hz,
+        feedback_timeout=timeout,
+        law_kwargs=kwargs,
+        use_measured_effort=v['use_measured_effort'],
+        reference_type=reference_type,
+        reference=reference,
+        state_decimation=v['state_decimation'],
+        nominal_model=model,
+        command_delay=v['command_delay'],
     )
     try:
         config.make_controller()  # surfaces every validation error of the library now
@@ -299,7 +303,7 @@ def nominal_model(v: Mapping[str, Any], joints: Tuple[str, ...]) -> Optional[Any
             raise ParameterError(
                 f'nominal_model, joints: paper_two_link has 2 joints, not {len(joints)}'
             )
-        from .models.two_link import TABLE1_NOMINAL, TwoLinkModel
+        from ..models.two_link import TABLE1_NOMINAL, TwoLinkModel
 
         return TwoLinkModel(TABLE1_NOMINAL)
     if v['urdf'] is None:
@@ -313,7 +317,7 @@ def nominal_model(v: Mapping[str, Any], joints: Tuple[str, ...]) -> Optional[Any
 @lru_cache(maxsize=8)
 def _urdf_model(path: str, joints: Tuple[str, ...], gravity: Tuple[float, ...]) -> Any:
     """Load a URDF model once per (file, joints, gravity): a runtime change rebuilds the law."""
-    from .models.rigid_body import UrdfModel  # pinocchio, only for an arm given by its URDF
+    from ..models.rigid_body import UrdfModel  # pinocchio, only for an arm given by its URDF
 
     return UrdfModel.from_urdf(path, list(joints), gravity=gravity)
 
