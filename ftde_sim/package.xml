@@ -15,6 +15,7 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>ftde_msgs_py</exec_depend>
   <exec_depend>ftde_control</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

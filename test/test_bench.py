@@ -33,12 +33,21 @@ def _number(value) -> bool:
 
 
 @pytest.fixture(scope='module')
-def figures(tmp_path_factory):
-    folder = tmp_path_factory.mktemp('bench')
-    out = folder / 'bench.json'
+def run_folder(tmp_path_factory):
+    return tmp_path_factory.mktemp('bench')
+
+
+@pytest.fixture(scope='module')
+def logs(run_folder):
+    return run_folder / 'logs'
+
+
+@pytest.fixture(scope='module')
+def figures(run_folder, logs):
+    out = run_folder / 'bench.json'
     run = subprocess.run(
         [find_executable('ftde_control', 'ftde'), 'bench', '--quick', '--json', str(out)]
-        + ['--logs', str(folder / 'logs')],
+        + ['--logs', str(logs)],
         env={**os.environ, 'PYTHONUNBUFFERED': '1'},
         capture_output=True,
         text=True,
@@ -46,6 +55,7 @@ def figures(tmp_path_factory):
     )
     assert run.returncode == 0, run.stdout + run.stderr
     assert 'MISSED' in run.stdout or 'met' in run.stdout, run.stdout  # the goals' table
+    # a goal missed is a figure, not a failure: the bench exits 0 either way (checked above)
     return json.loads(out.read_text())
 
 
@@ -83,7 +93,46 @@ def test_the_json_holds_every_figure_of_the_issue(figures):
         assert _number(figures[key]), (key, figures[key])
     assert figures['machine']['cores'] >= 1
     goals = figures['goals']
-    assert len(goals) == 7 and all(isinstance(goal['met'], bool) for goal in goals)
+    assert len(goals) == 8 and all(isinstance(goal['met'], bool) for goal in goals)
+    assert all(set(goal) >= {'goal', 'bound', 'value', 'controller', 'floor'} for goal in goals)
+
+
+def _positive(value) -> bool:
+    return _number(value) and value > 0
+
+
+def test_the_floors_of_issue_22_were_measured_in_the_same_run(figures, logs):
+    # CPU per sample of the controller and of the echo node at 1 kHz (quick: the echo there
+    # only), each the node's own process over the window, and their ratio
+    cpu = figures['tick_cpu_us']
+    assert set(cpu['controller']) == set(NODE_RATES) and '1000' in cpu['echo'], cpu
+    assert all(_positive(us) for kind in cpu.values() for us in kind.values()), cpu
+    for kind in ('controller', 'echo'):
+        window = figures['tick_cpu'][kind]['1000']
+        assert window['samples'] > 0 and window['wall_s'] > 0, window
+        # a Python node answering 1000 states a second uses CPU, and no more than the 2+
+        # cores of a machine (a gross check of the meter's units: s, not ticks or ns)
+        assert 0.0 < window['cpu_share'] < figures['machine']['cores'], (kind, window)
+    ratio = figures['tick_cpu_ratio_to_floor']['1000']
+    assert ratio == pytest.approx(cpu['controller']['1000'] / cpu['echo']['1000'])
+    assert _number(figures['echo_rate_ratio']['1000'])
+    assert _number(figures['echo_period_p99_error']['1000'])
+    # the echo node in the controller's place in the driver_arm loop and in the lockstep loop
+    assert 0.0 <= figures['echo_fresh_command_share']['1000'] <= 1.0
+    assert _positive(figures['lockstep_echo_realtime_factor']), figures['lockstep_echo']
+    # the bare raw subscriber beside the recorder, on the same loads
+    assert _positive(figures['recorder_floor_msgs_per_s']), figures['recorder_floor_loads']
+    loads = [(load['topics'], load['rate_per_topic']) for load in figures['recorder_floor_loads']]
+    assert loads[0] == (1, 1000), loads
+    # the goals are judged against those floors, each given beside the controller's figure
+    rows = {goal['goal']: goal for goal in figures['goals']}
+    floors = [row['floor'] for name, row in rows.items() if 'at 500 Hz' not in name]
+    assert all(_positive(floor) for floor in floors), rows
+    # and the floors ran in this run: each echo node's log says it answered (this run's folder)
+    for log in ('echo_1000.log', 'loop_echo_1000.log'):
+        text = (logs / log).read_text()
+        assert 'answered' in text and ' 0 joint states' not in text, (log, text[-500:])
+    assert (logs / 'lockstep_echo' / 'bench_echo.log').exists()
 
 
 def test_no_gross_slowdown(figures):

@@ -15,18 +15,27 @@ controller's ``~/state`` topic, so that a probe takes the same traffic from both
 executor as the controller (``EventsExecutor`` driven by ``spin_once``), same process
 start-up, no law, no checks: what the controller's latency exceeds this by is the
 controller's own.
+
+Parameters (read-only): ``answer``, ``stamp`` (the default, as above) or ``zeros``, a zero
+torque per joint instead, so that the echo can take the controller's place in a loop with an
+arm that applies what it gets (``ftde bench``'s lockstep and driver_arm loops; the
+``~/state`` carries the stamp either way); ``joints``, the joints it answers for, as the
+controller's parameter of that name (not set: every joint of each state; a driver that lists
+a gripper's joint too takes only the arm's).
 """
 
 from __future__ import annotations
 
 import sys
-from typing import Optional
+from typing import List, Optional
 
 import numpy as np
 import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
@@ -42,8 +51,14 @@ Answers each JointState on {topics.JOINT_STATES} at once with a Float64MultiArra
 {topics.EFFORT_COMMANDS}: one value per joint, each the state's stamp in s (not a torque).
 Then, as the controller does, a state of its layout (zeros but the stamp) on
 {topics.CONTROLLER_STATE_RESOLVED}.
-The floor of the controller's latency in `ftde bench`. Exit code 0 after SIGINT/SIGTERM.
+With -p answer:=zeros, each command is zeros instead (a loop with an arm that applies it);
+with -p joints:=[a, b], one value for each of those joints (default: each joint of the state).
+The floor of the controller's latency in `ftde bench`. Exit code 0 after SIGINT/SIGTERM;
+2 for an unknown answer.
 """
+
+#: what the commands carry: each state's stamp, or a zero torque
+ANSWERS = ('stamp', 'zeros')
 
 
 class EchoNode(Node):
@@ -52,6 +67,26 @@ class EchoNode(Node):
     def __init__(self, **node_options) -> None:
         """Create the subscription and the publisher; ``node_options`` go to :class:`Node`."""
         super().__init__('echo', **node_options)
+        answer = self.declare_parameter(
+            'answer',
+            'stamp',
+            ParameterDescriptor(
+                description="the commands' values: each state's stamp, s, or zeros",
+                read_only=True,
+            ),
+        ).value
+        if answer not in ANSWERS:
+            raise ValueError(f'answer must be one of {", ".join(ANSWERS)}, not {answer!r}')
+        self._zero_answers = answer == 'zeros'
+        joints = self.declare_parameter(
+            'joints',
+            Parameter.Type.STRING_ARRAY,
+            ParameterDescriptor(
+                description='the joints answered for (not set: every joint of the state)',
+                read_only=True,
+            ),
+        ).value
+        self._joints: Optional[List[str]] = list(joints) if joints else None
         self.answered = 0
         self._command_pub = self.create_publisher(
             Float64MultiArray, topics.EFFORT_COMMANDS, COMMAND_QOS
@@ -65,13 +100,13 @@ class EchoNode(Node):
 
     def _on_state(self, msg: JointState) -> None:
         stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
-        n = len(msg.name)
+        names = self._joints if self._joints is not None else list(msg.name)
+        n = len(names)
         command = Float64MultiArray()
         command.layout.dim = [MultiArrayDimension(label='joints', size=n, stride=n)]
-        command.data = [stamp] * n
+        command.data = [0.0 if self._zero_answers else stamp] * n
         self._command_pub.publish(command)
         self.answered += 1
-        names = list(msg.name)
         if len(self._zeros.get('torque', ())) != n:
             self._zeros = {field: np.zeros(n) for field in CONTROLLER_STATE_LAYOUT.fields}
             self._state_msg = CONTROLLER_STATE_LAYOUT.message(names, stamp, self._zeros)
@@ -96,6 +131,9 @@ def main(args=None) -> int:
         node.get_logger().info(f'stopped: answered {node.answered} joint states')
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except ValueError as error:  # a parameter
+        print(f'bench_echo: {error}', file=sys.stderr)
+        return 2
     finally:
         if node is not None:
             node.destroy_node()

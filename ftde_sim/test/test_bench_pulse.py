@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ftde_sim.bench.pulse import PulseRun, node_rate_figures, period_errors
+from ftde_sim.bench.pulse import PulseRun, node_rate_figures, period_errors, tick_cpu
 
 RATE = 1000.0
 
@@ -54,3 +54,28 @@ def test_the_window_keeps_what_was_sent_in_it():
     window = run.window(2e-3, 5e-3)
     assert window.sequence.tolist() == [2, 3, 4, 5]
     assert window.published.size == 4
+
+
+def test_cpu_per_command_is_the_meters_rise_over_the_commands_between_its_readings():
+    # commands a period apart; the meter (CPU s) read at 10.5 and 20.5 ms: commands 11..20
+    # were published between them, 2 ms of CPU, so 200 µs each; the reader lost one (15)
+    sequence = np.array([i for i in range(30) if i != 15])
+    run = _run(sequence * 1e-3, sequence)
+    run.meter = np.array([[10.5e-3, 1.000], [20.5e-3, 1.002]])
+    figures = tick_cpu(run)
+    assert figures['samples'] == 10
+    assert figures['us_per_sample'] == pytest.approx(200.0)
+    assert figures['cpu_share'] == pytest.approx(0.2)
+
+
+def test_cpu_per_command_needs_two_readings_and_a_command():
+    run = _run(np.arange(5) * 1e-3, np.arange(5))
+    assert tick_cpu(run)['us_per_sample'] is None  # no reading
+    run.meter = np.array([[10.0, 1.0], [11.0, 1.5]])  # no command between them
+    assert tick_cpu(run)['us_per_sample'] is None
+
+
+def test_the_window_keeps_the_readings_in_it():
+    run = _run(np.arange(10) * 1e-3, np.arange(10))
+    run.meter = np.array([[1e-3, 0.5], [4e-3, 0.6], [9e-3, 0.7]])
+    assert run.window(2e-3, 5e-3).meter.tolist() == [[4e-3, 0.6]]

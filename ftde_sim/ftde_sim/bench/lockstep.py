@@ -7,6 +7,10 @@ analytic backend at 1 kHz. The loop's speed is timed from ``arm_sim``'s progress
 every 0.5 simulated s) as this process reads them: simulated seconds between the first one and
 the end of the simulation, over the wall seconds between them; start-up and shutdown are left
 out.
+
+The floor: the same loop with the ``bench_echo`` node (:mod:`ftde_sim.echo_node`, answering
+each state at once with zero torques) in the controller's place: what the loop costs without
+a controller.
 """
 
 from __future__ import annotations
@@ -15,9 +19,11 @@ import contextlib
 import io
 import time
 from pathlib import Path
-from typing import Dict, List, Tuple
+from typing import Any, Dict, List, Tuple
 
-from ..demo import _Nodes, _Process, write_params
+import yaml
+
+from ..demo import _Nodes, write_params
 from ..progress import FINISHED, PROGRESS
 from .processes import BenchError
 
@@ -35,9 +41,19 @@ class _TimedLines(list):
 
 
 class _TimedNodes(_Nodes):
-    """``ftde demo``'s nodes, arm_sim's stdout lines timed on arrival."""
+    """``ftde demo``'s nodes, arm_sim's stdout lines timed on arrival; or the echo's loop.
 
-    def start(self, package: str, name: str) -> _Process:
+    With ``echo`` (set on the instance), ``bench_echo`` is started where the controller would
+    be, and is the ``'controller'`` of :attr:`processes` (which the demo's run stops first).
+    """
+
+    echo = False
+
+    def start(self, package: str, name: str) -> Any:
+        if name == 'controller' and self.echo:
+            process = super().start('ftde_sim', 'bench_echo')
+            self.processes['controller'] = self.processes.pop('bench_echo')
+            return process
         process = super().start(package, name)
         if name == 'arm_sim':
             process.lines = _TimedLines(process.lines)
@@ -51,8 +67,12 @@ def _simulated(line: str) -> float:
     return float(line.rpartition('=')[2].split()[0])
 
 
-def lockstep(out: Path, duration: float, domain: int, law: str = 'ft_tde_ob') -> Dict[str, float]:
+def lockstep(
+    out: Path, duration: float, domain: int, law: str = 'ft_tde_ob', echo: bool = False
+) -> Dict[str, float]:
     """Run the lockstep demo for ``duration`` simulated s on ``domain`` (claimed by the caller).
+
+    With ``echo``, the echo node (zero torques) takes the controller's place: the floor.
 
     Returns:
         ``realtime_factor`` (simulated s per wall s), ``simulated_s`` and ``wall_s`` of the
@@ -63,7 +83,12 @@ def lockstep(out: Path, duration: float, domain: int, law: str = 'ft_tde_ob') ->
     """
     out.mkdir(parents=True, exist_ok=True)
     params = write_params(out, 'analytic', law, duration, 'lockstep', out / 'bag')
+    if echo:  # the echo node's own block in the file every node reads
+        blocks = yaml.safe_load(params.read_text())
+        blocks['echo'] = {'ros__parameters': {'answer': 'zeros'}}
+        params.write_text(yaml.safe_dump(blocks, sort_keys=False))
     nodes = _TimedNodes(out, params, domain, [])
+    nodes.echo = echo
     with contextlib.redirect_stdout(io.StringIO()):  # its "started <node>: pid" lines
         codes = nodes.run('lockstep', duration, show_progress=False)
     failed = {name: code for name, code in codes.items() if code != 0}

@@ -405,12 +405,20 @@ def _hears_both(probe: Probe, since: float) -> bool:
 
 
 def closed_loop(
-    probe: Probe, rate_hz: float, seconds: float, domain: int, logs: Path
+    probe: Probe,
+    rate_hz: float,
+    seconds: float,
+    domain: int,
+    logs: Path,
+    kind: str = 'controller',
 ) -> Dict[str, Any]:
     """Run the controller against ``driver_arm`` (analytic backend), both at ``rate_hz``.
 
     The paper's sine, FT-TDE-OB, the torque that acted read from JointState.effort; the window
-    of ``seconds`` starts 0.5 s after the start blend (0.5 s). The probe only watches, and
+    of ``seconds`` starts 0.5 s after the start blend (0.5 s). With ``kind`` ``'echo'``, the
+    echo node (zero torques, each state answered at once) takes the controller's place: the
+    floor of the same loop (its tracking error and torques are then the arm's drift and zeros,
+    no figure of merit). The probe only watches, and
     only the controller's ``~/state`` (which holds its torques) and the driver's ``~/stats``:
     the window is taken on their own clocks (the driver's sample stamps and its counters' time,
     the wall clock), so that a probe lagging behind the loop does not move it.
@@ -431,27 +439,36 @@ def closed_loop(
     probe.watch_commands(False)
     probe.clear()
     since = time.time()
-    controller = NodeProcess(
-        'ftde_control',
-        'controller',
-        domain,
-        logs / f'loop_controller_{tag}.log',
-        [
-            'law:=ft_tde_ob',
-            f'rate_hz:={rate_hz}',
-            f'inertia_bar:={ANALYTIC_INERTIA_BAR}',
-            'effort_limits:=[1000.0]',  # the driver's default limit
-            'reference.type:=sine',
-            'use_measured_effort:=true',
-            'start_blend_time:=0.5',
-        ],
-    )
+    if kind == 'echo':
+        controller = NodeProcess(
+            'ftde_sim',
+            'bench_echo',
+            domain,
+            logs / f'loop_echo_{tag}.log',
+            ['answer:=zeros', f'joints:=[{", ".join(JOINTS)}]'],  # the controller's joints
+        )
+    else:
+        controller = NodeProcess(
+            'ftde_control',
+            'controller',
+            domain,
+            logs / f'loop_controller_{tag}.log',
+            [
+                'law:=ft_tde_ob',
+                f'rate_hz:={rate_hz}',
+                f'inertia_bar:={ANALYTIC_INERTIA_BAR}',
+                'effort_limits:=[1000.0]',  # the driver's default limit
+                'reference.type:=sine',
+                'use_measured_effort:=true',
+                'start_blend_time:=0.5',
+            ],
+        )
     with controller:
         driver = NodeProcess(
             'ftde_sim',
             'driver_arm',
             domain,
-            logs / f'loop_driver_arm_{tag}.log',
+            logs / f'loop_driver_arm_{tag}{"_echo" if kind == "echo" else ""}.log',
             [
                 'backend:=analytic',
                 f'rate_hz:={rate_hz}',

@@ -20,13 +20,17 @@ stamps' intervals, in one run on a quiet machine). The :class:`Pulse` has neithe
 Consecutive publication sequence numbers tell the node's consecutive commands apart from
 commands the pulse's reader dropped (none at the depth of :data:`~ftde_msgs_py.qos.COMMAND_QOS`
 so far), so a dropped one is no false period error.
+
+A run can also read a meter (the node's CPU time, :class:`~ftde_sim.bench.cpu.ProcessCpu`) right
+after chosen states: :func:`tick_cpu` divides what it rose by between two readings by the
+commands the node published between them.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
-from typing import Dict, List, Optional, Sequence
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 import rclpy.node
@@ -63,19 +67,26 @@ class PulseRun:
         source: each command's DDS source timestamp (the node published it), shape (m,).
         received: each command's DDS reception timestamp in the pulse, shape (m,).
         sequence: each command's publication sequence number (its writer's), shape (m,).
+        meter: (wall clock, the meter's value) of each reading of the meter, shape (r, 2).
     """
 
     published: np.ndarray
     source: np.ndarray
     received: np.ndarray
     sequence: np.ndarray
+    meter: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
     def window(self, start: float, end: float) -> PulseRun:
-        """Return the states published and the commands sent (source time) in [start, end]."""
+        """Return the states published, commands sent (source time), readings in [start, end]."""
         sent = (self.published >= start) & (self.published <= end)
         took = (self.source >= start) & (self.source <= end)
+        read = (self.meter[:, 0] >= start) & (self.meter[:, 0] <= end)
         return PulseRun(
-            self.published[sent], self.source[took], self.received[took], self.sequence[took]
+            self.published[sent],
+            self.source[took],
+            self.received[took],
+            self.sequence[took],
+            self.meter[read],
         )
 
 
@@ -191,15 +202,29 @@ class Pulse:
         while self._take([]):
             pass
 
-    def run(self, rate_hz: float, seconds: float, node: Optional[NodeProcess] = None) -> PulseRun:
+    def run(
+        self,
+        rate_hz: float,
+        seconds: float,
+        node: Optional[NodeProcess] = None,
+        meter: Optional[Callable[[], float]] = None,
+        meter_at: Sequence[float] = (),
+    ) -> PulseRun:
         """Publish states at ``rate_hz`` for ``seconds``, taking commands in between.
 
         Like a driver, a late loop skips the ticks it missed instead of bursting. Raises
         :class:`~ftde_sim.bench.processes.BenchError` if ``node`` exits.
+
+        Args:
+            meter: read right after the first state published at or after each of
+                ``meter_at`` (s after the first state), e.g. the node's CPU time; it must be
+                quick (a microsecond or so: it delays the state after it by that much).
         """
         period = 1.0 / rate_hz
         published: List[float] = []
         taken: List[tuple] = []
+        marks = sorted(meter_at) if meter is not None else []
+        readings: List[tuple] = []
         stamp = self._message.header.stamp
         start = time.monotonic() + period
         checked = start
@@ -222,6 +247,10 @@ class Pulse:
             stamp.sec, stamp.nanosec = divmod(ns, 1_000_000_000)
             self._publisher.publish(self._message)
             published.append(ns * 1e-9)
+            if marks and ns * 1e-9 - published[0] >= marks[0]:
+                assert meter is not None  # marks are empty without one
+                readings.append((time.time(), meter()))
+                del marks[0]
             tick = max(tick + 1, int((time.monotonic() - start) / period) + 1)
         # what the node sent during the run, up to its answer to the last state: commands come
         # in the order they were published, so one published after the last state ends it.
@@ -236,7 +265,11 @@ class Pulse:
                 time.sleep(0.001)
         columns = np.array(taken, dtype=float).reshape(-1, 3)
         return PulseRun(
-            np.array(published), columns[:, 0], columns[:, 1], columns[:, 2].astype(np.int64)
+            np.array(published),
+            columns[:, 0],
+            columns[:, 1],
+            columns[:, 2].astype(np.int64),
+            np.array(readings, dtype=float).reshape(-1, 2),
         )
 
 
@@ -262,4 +295,36 @@ def node_rate_figures(run: PulseRun, rate_hz: float, seconds: float) -> Dict[str
         'period_error_received': period_errors(run.received[order], rate_hz, consecutive),
         'input_period_error': period_errors(run.published, rate_hz),
         'missed_by_reader': published - int(sequence.size),
+    }
+
+
+def tick_cpu(run: PulseRun) -> Dict[str, Optional[float]]:
+    """Return the node's CPU per command between the first and the last meter reading of ``run``.
+
+    The meter is the node's CPU time (s); the commands are those it published (source time)
+    between the two readings, counted by sequence number (as :func:`node_rate_figures` counts
+    them, so that one the pulse's reader dropped still counts).
+
+    Returns:
+        ``us_per_sample``: µs of CPU per command; ``cpu_s``: the CPU time; ``samples``: the
+        commands; ``wall_s``: the wall time between the readings; ``cpu_share``: CPU s per
+        wall s (1.0 is a whole core). ``None`` for each without two readings or a command.
+    """
+    none: Dict[str, Optional[float]] = dict.fromkeys(
+        ('us_per_sample', 'cpu_s', 'samples', 'wall_s', 'cpu_share')
+    )
+    if run.meter.shape[0] < 2:
+        return none
+    (t0, cpu0), (t1, cpu1) = run.meter[0], run.meter[-1]
+    between = np.sort(run.sequence[(run.source >= t0) & (run.source <= t1)])
+    if between.size == 0 or t1 <= t0:
+        return none
+    samples = int(between[-1] - between[0] + 1)
+    cpu = float(cpu1 - cpu0)
+    return {
+        'us_per_sample': cpu / samples * 1e6,
+        'cpu_s': cpu,
+        'samples': samples,
+        'wall_s': float(t1 - t0),
+        'cpu_share': cpu / float(t1 - t0),
     }

@@ -6,6 +6,11 @@ For each load (topics × messages/s per topic), a publisher in this process send
 JointState messages to a real ``recorder`` process over FastDDS for a few seconds; the bag is
 read back and its messages counted. The loads rise until one loses a message (or the publisher
 cannot send at the load's rate); the figure is the highest rate sent without a drop.
+
+The floor: at each load, right after the recorder, the same publisher sends the same load to
+a :mod:`~ftde_sim.bench.counter` (a raw subscriber with the recorder's QoS and executor that
+only counts), whose loads rise the same way: what the recorder takes, as a share of what a bare
+subscriber takes in the same run, is the recorder's own cost.
 """
 
 from __future__ import annotations
@@ -14,9 +19,10 @@ import os
 import signal
 import statistics
 import subprocess
+import sys
 import time
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence, Set, Tuple
+from typing import Any, Dict, Sequence, Set, Tuple
 
 import numpy as np
 import rclpy.node
@@ -32,6 +38,7 @@ from ftde_msgs_py.bag import read_messages
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS
 
+from .counter import COUNTED, MATCHED, counted
 from .processes import BenchError
 
 #: (topics, messages/s per topic), in rising total rate
@@ -51,32 +58,46 @@ GOAL_MSGS_PER_S = 20_000.0
 #: s the publisher waits, after a load, for the recorder to acknowledge every message: longer
 #: than Fast DDS's heartbeat period (3 s), after which a reliable writer sends a missed one again
 ACK_WAIT_S = 10.0
+#: what takes a load: the recorder, and its floor (:mod:`~ftde_sim.bench.counter`)
+SINKS = ('recorder', 'counter')
 
 
 def record_load(
-    context: Context, domain: int, folder: Path, topics: int, rate: float, seconds: float
+    context: Context,
+    domain: int,
+    folder: Path,
+    topics: int,
+    rate: float,
+    seconds: float,
+    sink: str = 'recorder',
 ) -> Dict[str, object]:
     """Send ``topics`` × ``rate`` msg/s for ``seconds`` to a recorder; count what it wrote.
 
+    With ``sink`` ``'counter'``, to the recorder's floor (:mod:`~ftde_sim.bench.counter`)
+    instead; what it counted is ``recorded`` and there is no bag.
+
     Returns:
-        ``topics``, ``rate_per_topic``, ``sent``, ``recorded``, ``dropped``, ``sent_per_s``
-        (what the publisher achieved, msg/s), ``blocked`` (the recorder fell so far behind
-        that a KEEP_ALL history stayed full for Fast DDS's 100 ms blocking time: the load
-        ends there, a limit as a drop is), ``acked`` (the recorder acknowledged every message
-        within :data:`ACK_WAIT_S`), ``ack_wait_s`` (how long that took, s) and ``bag`` (its
-        folder, a str).
+        ``sink``, ``topics``, ``rate_per_topic``, ``sent``, ``recorded``, ``dropped``,
+        ``sent_per_s`` (what the publisher achieved, msg/s), ``blocked`` (the recorder fell so
+        far behind that a KEEP_ALL history stayed full for Fast DDS's 100 ms blocking time:
+        the load ends there, a limit as a drop is), ``acked`` (the recorder acknowledged every
+        message within :data:`ACK_WAIT_S`), ``ack_wait_s`` (how long that took, s) and
+        ``bag`` (its folder, a str; ``None`` for the counter).
     """
     names = [f'/bench{i}' for i in range(topics)]
     bag = folder / f'load_{topics}x{int(rate)}'
+    listed = 'topics:=[' + ','.join(f'"{n}"' for n in names) + ']'
+    if sink == 'recorder':
+        argv = [find_executable('ftde_control', 'recorder'), '--ros-args']
+        argv += ['-p', f'output:={bag}', '-p', listed]
+        matched_line = 'recorder matched'
+    elif sink == 'counter':
+        argv = [sys.executable, '-m', 'ftde_sim.bench.counter', '--ros-args', '-p', listed]
+        matched_line = MATCHED
+    else:
+        raise ValueError(f'sink must be one of {SINKS}, not {sink!r}')
     recorder = subprocess.Popen(
-        [
-            find_executable('ftde_control', 'recorder'),
-            '--ros-args',
-            '-p',
-            f'output:={bag}',
-            '-p',
-            'topics:=[' + ','.join(f'"{n}"' for n in names) + ']',
-        ],
+        argv,
         env={**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'},
         stdout=subprocess.PIPE,
         stderr=subprocess.DEVNULL,
@@ -94,8 +115,8 @@ def record_load(
         while len(matched) < topics:  # the recorder announces each topic it has subscribed to
             line = recorder.stdout.readline()
             if not line:
-                raise BenchError(f'the recorder exited with code {recorder.wait()}')
-            if line.startswith('recorder matched'):
+                raise BenchError(f'the {sink} exited with code {recorder.wait()}')
+            if line.startswith(matched_line):
                 matched.add(line.split()[-1])
         settle = time.monotonic() + 0.5
         while time.monotonic() < settle:
@@ -136,13 +157,20 @@ def record_load(
         if recorder.poll() is None:
             recorder.send_signal(signal.SIGINT)
         try:
-            recorder.communicate(timeout=30)
+            rest, _err = recorder.communicate(timeout=30)
         except subprocess.TimeoutExpired:
             recorder.kill()
-            recorder.communicate()
+            rest, _err = recorder.communicate()
         node.destroy_node()
-    recorded = sum(1 for _ in read_messages(bag))
+    if sink == 'recorder':
+        recorded = sum(1 for _ in read_messages(bag))
+    else:
+        counts = [n for n in map(counted, (rest or '').splitlines()) if n is not None]
+        if not counts:
+            raise BenchError(f'the counter exited with code {recorder.returncode}, no {COUNTED}')
+        recorded = counts[-1]
     return {
+        'sink': sink,
         'topics': topics,
         'rate_per_topic': rate,
         'sent': sent,
@@ -152,31 +180,49 @@ def record_load(
         'acked': acked,
         'ack_wait_s': ack_wait,
         'sent_per_s': achieved,
-        'bag': str(bag),
+        'bag': str(bag) if sink == 'recorder' else None,
     }
 
 
 def recorder_ramp(
-    context: Context, domain: int, folder: Path, loads: Sequence[Tuple[int, float]], seconds: float
-) -> Tuple[float, List[Dict[str, object]], Optional[Path]]:
+    context: Context,
+    domain: int,
+    folder: Path,
+    loads: Sequence[Tuple[int, float]],
+    seconds: float,
+    sinks: Sequence[str] = SINKS,
+) -> Dict[str, Dict[str, Any]]:
     """Rise through ``loads`` until one drops a message, blocks, or cannot be sent at its rate.
 
+    Each of ``sinks`` (the recorder, its floor) takes each load in turn, one right after the
+    other, and rises until a load ends it.
+
     Returns:
-        The highest rate sent without a drop (msg/s), every load's figures, and the bag of
-        that load (``None`` if the first dropped).
+        Per sink: ``best``, the highest rate sent without a drop (msg/s); ``loads``, every
+        load's figures (:func:`record_load`); ``bag``, the bag of that load (``None`` if the
+        first dropped, or for the counter).
     """
-    best, best_bag, results = 0.0, None, []
+    ramps: Dict[str, Dict[str, Any]] = {
+        sink: {'best': 0.0, 'loads': [], 'bag': None} for sink in sinks
+    }
+    rising = list(sinks)
     for topics, rate in loads:
-        result = record_load(context, domain, folder, topics, rate, seconds)
-        results.append(result)
-        achieved = float(result['sent_per_s'])  # type: ignore[arg-type]
-        if result['dropped'] != 0 or result['blocked']:
+        for sink in list(rising):
+            ramp = ramps[sink]
+            result = record_load(context, domain, folder, topics, rate, seconds, sink)
+            ramp['loads'].append(result)
+            achieved = float(result['sent_per_s'])  # type: ignore[arg-type]
+            if result['dropped'] != 0 or result['blocked']:
+                rising.remove(sink)
+                continue
+            if achieved > ramp['best']:
+                ramp['best'] = achieved
+                ramp['bag'] = None if result['bag'] is None else Path(str(result['bag']))
+            if achieved < SENT_SHARE * topics * rate:
+                rising.remove(sink)  # the publisher, not the sink, is the limit now
+        if not rising:
             break
-        if achieved > best:
-            best, best_bag = achieved, Path(str(result['bag']))
-        if achieved < SENT_SHARE * topics * rate:
-            break  # the publisher, not the recorder, is the limit now
-    return best, results, best_bag
+    return ramps
 
 
 def read_speed(bag: Path, repeats: int = 3) -> Dict[str, float]:

@@ -1,11 +1,16 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""``ftde bench``: every figure of issue 11 measured side by side in one run.
+"""``ftde bench``: every figure of issues 11 and 22 measured side by side in one run.
 
 The parts run one after the other in one process, on one claimed ROS domain, and each part
 puts what it compares next to each other (the laws batch by batch, the echo floor and the
 controller in alternating rounds), so that the noise of a shared machine falls on both sides
 of a ratio. Absolute times are quoted as medians of one run, with the machine they ran on.
+
+Each goal (:func:`goals`) is a ratio to a floor measured in the same run: the ``bench_echo``
+node in the controller's place (its CPU per sample, rate, period error and latency; the
+driver_arm and lockstep loops with the echo answering), and a bare raw subscriber beside the
+recorder (:mod:`~ftde_sim.bench.counter`). Machines differ by 2-3x; those ratios carry.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ from ftde_control.processes import pick_domain_id
 from ftde_msgs_py.domains import DomainClaim, DomainClaimError, claim_domain_id
 
 from . import core
+from .cpu import CpuReadError, ProcessCpu
 from .lockstep import lockstep
 from .probe import (
     JOINTS,
@@ -39,9 +45,8 @@ from .probe import (
     start_node,
 )
 from .processes import BenchError
-from .pulse import Pulse, node_rate_figures
+from .pulse import Pulse, node_rate_figures, tick_cpu
 from .recorder import (
-    GOAL_MSGS_PER_S,
     LOADS,
     QUICK_LOADS,
     analysis_speed,
@@ -57,13 +62,24 @@ LOOP_RATES = (500.0, 1000.0)
 #: sample due, so the figure is the path, not the wait for the controller's next tick)
 LATENCY_STATE_HZ = 500.0
 LATENCY_CONTROLLER_HZ = 1000.0
+#: the driver_arm loop's rates at which the echo node takes the controller's place too
+ECHO_LOOP_RATES = (1000.0,)
+#: the goals' bounds, each on a ratio to (or a difference from) the floor of the same run
+GOAL_TICK_CPU_RATIO = 1.5
+GOAL_RATE_BELOW_ECHO = 0.005
+GOAL_PERIOD_P99_RATIO = 1.25
+GOAL_LATENCY_RATIO = 1.25
+GOAL_FRESH_500 = 0.99
+GOAL_FRESH_BELOW_ECHO = 0.01
+GOAL_LOCKSTEP_RATIO = 0.8
+GOAL_RECORDER_RATIO = 0.8
 
 #: how long each part runs, s (and how often), full and ``--quick``
 SETTINGS: Dict[str, Dict[str, Any]] = {
     'full': {
         'core_quick': False,
         'node_seconds': 3.0,
-        'node_echo': True,
+        'echo_rates': NODE_RATES,
         'latency_rounds': 3,
         'latency_seconds': 3.0,
         'loop_seconds': 4.0,
@@ -75,7 +91,7 @@ SETTINGS: Dict[str, Dict[str, Any]] = {
     'quick': {
         'core_quick': True,
         'node_seconds': 1.0,
-        'node_echo': False,
+        'echo_rates': (1000.0,),
         'latency_rounds': 1,
         'latency_seconds': 1.0,
         'loop_seconds': 1.0,
@@ -170,16 +186,35 @@ def run_bench(
             timed = lockstep(folder / 'lockstep', settings['lockstep_duration'], domain)
             results['lockstep_realtime_factor'] = timed['realtime_factor']
             results['lockstep'] = timed
-            say('recorder ramp ...')
-            best, loads, bag = recorder_ramp(
+            say("lockstep closed loop, the echo node in the controller's place ...")
+            floor = lockstep(
+                folder / 'lockstep_echo', settings['lockstep_duration'], domain, echo=True
+            )
+            results['lockstep_echo_realtime_factor'] = floor['realtime_factor']
+            results['lockstep_echo'] = floor
+            results['lockstep_ratio_to_floor'] = timed['realtime_factor'] / floor['realtime_factor']
+            say('recorder ramp, each load to the recorder and to a bare counting subscriber ...')
+            ramps = recorder_ramp(
                 context, domain, folder / 'recorder', settings['loads'], settings['load_seconds']
             )
         finally:
             rclpy.try_shutdown(context=context)
-    results['recorder_msgs_per_s'] = best
+    bag = ramps['recorder']['bag']
+    results['recorder_msgs_per_s'] = ramps['recorder']['best']
     results['recorder_loads'] = [
-        {key: value for key, value in load.items() if key != 'bag'} for load in loads
+        {key: value for key, value in load.items() if key not in ('bag', 'sink')}
+        for load in ramps['recorder']['loads']
     ]
+    results['recorder_floor_msgs_per_s'] = ramps['counter']['best']
+    results['recorder_floor_loads'] = [
+        {key: value for key, value in load.items() if key not in ('bag', 'sink')}
+        for load in ramps['counter']['loads']
+    ]
+    results['recorder_ratio_to_floor'] = (
+        results['recorder_msgs_per_s'] / results['recorder_floor_msgs_per_s']
+        if results['recorder_floor_msgs_per_s'] > 0
+        else None
+    )
     say('bag reading and analysis ...')
     if bag is not None:
         reading = read_speed(bag, settings['read_repeats'])
@@ -202,13 +237,16 @@ def _node_rates(probe, settings, domain, folder, results, say) -> None:
 
     The probe brings each node up (its first answer and half a second); then the
     :class:`~ftde_sim.bench.pulse.Pulse` drives it alone for the part's seconds, with the
-    probe's command subscription removed so that the bench's process does nothing else.
+    probe's command subscription removed so that the bench's process does nothing else. The
+    pulse reads the node's CPU time (:class:`~ftde_sim.bench.cpu.ProcessCpu`) at the window's
+    two ends: CPU per command, the node's whole process (executor, middleware threads, law).
     """
-    kinds = ('echo', 'controller') if settings['node_echo'] else ('controller',)
-    figures: Dict[str, Dict[str, Any]] = {kind: {} for kind in kinds}
+    figures: Dict[str, Dict[str, Any]] = {'echo': {}, 'controller': {}}
+    sources = set()
     pulse = Pulse(probe.node.context, JOINTS)
     try:
         for rate in NODE_RATES:
+            kinds = ('echo', 'controller') if rate in settings['echo_rates'] else ('controller',)
             for kind in kinds:
                 say(f'{kind} at {rate:g} Hz ...')
                 probe.clear()
@@ -219,18 +257,26 @@ def _node_rates(probe, settings, domain, folder, results, say) -> None:
                     pulse.await_matched(node, START_TIMEOUT_S)
                     pulse.await_answers(rate, node, START_TIMEOUT_S)
                     pulse.discard()
-                    run = pulse.run(rate, settings['node_seconds'] + 0.2, node)
-                    start = float(run.published[0]) + 0.1  # past the node's first answers
-                    figures[kind][_key(rate)] = node_rate_figures(
-                        run.window(start, start + settings['node_seconds']),
-                        rate,
-                        settings['node_seconds'],
-                    )
+                    try:
+                        cpu = ProcessCpu(node.proc.pid)
+                    except CpuReadError:
+                        node.check()  # it exited: BenchError with its log
+                        raise
+                    sources.add(cpu.source)
+                    seconds = settings['node_seconds']
+                    # the CPU read at the window's ends (its first state 0.1 s in, past the
+                    # node's first answers), so that both sides of the ratio are the window's
+                    run = pulse.run(rate, seconds + 0.2, node, cpu.seconds, (0.1, 0.1 + seconds))
+                    start = float(run.published[0]) + 0.1
+                    window = run.window(start, start + seconds)
+                    figure = node_rate_figures(window, rate, seconds)
+                    figure['tick_cpu'] = tick_cpu(run)
+                    figures[kind][_key(rate)] = figure
                 probe.watch_commands(True)
                 probe.drain()
     finally:
         pulse.close()
-    controller = figures['controller']
+    controller, echo = figures['controller'], figures['echo']
     results['node_rate_ratio'] = {k: v['rate_ratio'] for k, v in controller.items()}
     results['node_period_error'] = {k: v['period_error'] for k, v in controller.items()}
     results['node_period_p99_error'] = {k: v['period_error']['p99'] for k, v in controller.items()}
@@ -239,11 +285,30 @@ def _node_rates(probe, settings, domain, folder, results, say) -> None:
     }
     results['node_input_period_error'] = {k: v['input_period_error'] for k, v in controller.items()}
     results['node_missed_by_reader'] = {k: v['missed_by_reader'] for k, v in controller.items()}
-    if 'echo' in figures:
-        echo = figures['echo']
-        results['echo_rate_ratio'] = {k: v['rate_ratio'] for k, v in echo.items()}
-        results['echo_period_error'] = {k: v['period_error'] for k, v in echo.items()}
-        results['echo_period_p99_error'] = {k: v['period_error']['p99'] for k, v in echo.items()}
+    results['echo_rate_ratio'] = {k: v['rate_ratio'] for k, v in echo.items()}
+    results['echo_period_error'] = {k: v['period_error'] for k, v in echo.items()}
+    results['echo_period_p99_error'] = {k: v['period_error']['p99'] for k, v in echo.items()}
+    results['echo_missed_by_reader'] = {k: v['missed_by_reader'] for k, v in echo.items()}
+    results['tick_cpu'] = {
+        kind: {k: v['tick_cpu'] for k, v in figures[kind].items()} for kind in figures
+    }
+    results['tick_cpu_source'] = ', '.join(sorted(sources))
+    results['tick_cpu_us'] = {
+        kind: {k: v['tick_cpu']['us_per_sample'] for k, v in figures[kind].items()}
+        for kind in figures
+    }
+    results['tick_cpu_ratio_to_floor'] = {
+        k: _divide(results['tick_cpu_us']['controller'][k], us)
+        for k, us in results['tick_cpu_us']['echo'].items()
+        if k in controller
+    }
+
+
+def _divide(top: Optional[float], bottom: Optional[float]) -> Optional[float]:
+    """Return ``top / bottom``, or ``None`` if either is missing or ``bottom`` is not positive."""
+    if top is None or bottom is None or bottom <= 0:
+        return None
+    return top / bottom
 
 
 def _latency(probe, settings, domain, folder, results, say) -> None:
@@ -285,76 +350,126 @@ def _ratio(top: Dict[str, Optional[float]], bottom: Dict[str, Optional[float]], 
 
 
 def _closed_loops(probe, settings, domain, folder, results, say) -> None:
-    """Run the controller against driver_arm at each of LOOP_RATES."""
-    loops: Dict[str, Any] = {}
+    """Run the controller against driver_arm at each of LOOP_RATES (and the echo floor)."""
+    loops: Dict[str, Dict[str, Any]] = {'controller': {}, 'echo': {}}
     for rate in LOOP_RATES:
-        say(f'realtime closed loop at {rate:g} Hz ...')
-        figure = closed_loop(probe, rate, settings['loop_seconds'], domain, folder)
-        figure['latency_ms'] = {
-            k: (None if v is None else v * 1e3) for k, v in figure.pop('latency_s').items()
-        }
-        loops[_key(rate)] = figure
-    results['fresh_command_share'] = {k: v['fresh_command_share'] for k, v in loops.items()}
-    results['closed_loop'] = loops
+        kinds = ('controller', 'echo') if rate in ECHO_LOOP_RATES else ('controller',)
+        for kind in kinds:
+            what = ', the echo node in its place' if kind == 'echo' else ''
+            say(f'realtime closed loop at {rate:g} Hz{what} ...')
+            figure = closed_loop(probe, rate, settings['loop_seconds'], domain, folder, kind)
+            figure['latency_ms'] = {
+                k: (None if v is None else v * 1e3) for k, v in figure.pop('latency_s').items()
+            }
+            loops[kind][_key(rate)] = figure
+    results['fresh_command_share'] = {
+        k: v['fresh_command_share'] for k, v in loops['controller'].items()
+    }
+    results['closed_loop'] = loops['controller']
+    results['echo_fresh_command_share'] = {
+        k: v['fresh_command_share'] for k, v in loops['echo'].items()
+    }
+    results['closed_loop_echo'] = loops['echo']
 
 
 # -- the goals ----------------------------------------------------------------------------------
-def _floor(echo: Optional[float]) -> str:
-    """Return the echo floor's figure for a goal's label ('' in a run without it)."""
-    return '' if echo is None else f' (echo floor {echo:.2f})'
+def _difference(top: Optional[float], bottom: Optional[float]) -> Optional[float]:
+    return None if top is None or bottom is None else top - bottom
 
 
 def goals(results: Dict[str, Any]) -> List[Dict[str, Any]]:
-    """Return each goal of the issue: what, the bound, the figure and whether it is met."""
-    worst_law = max(results['core_step_us'], key=lambda law: results['core_step_us'][law]['7'])
+    """Return each goal of issue 22, judged against the floor measured in the same run.
+
+    Each row: ``goal`` (what), ``bound`` (on ``value``), ``value`` (the ratio to the floor, or
+    the difference from it), ``controller`` and ``floor`` (the two figures it is made of) and
+    ``met``. A figure that could not be measured (``None``) misses its goal.
+    """
+    echo_p99 = results.get('echo_period_p99_error', {}).get('1000')
+    node_p99 = results['node_period_p99_error'].get('1000')
+    tick_cpu = results.get('tick_cpu_us', {})
+    latency = results['latency_ms']
     rows = [
         (
-            f'core step() at n = 7, every law (slowest: {worst_law}), µs',
-            '<= 20',
-            results['core_step_us'][worst_law]['7'],
-            lambda v: v <= core.GOAL_STEP_US,
+            "controller CPU per sample / echo floor's, 1 kHz",
+            f'<= {GOAL_TICK_CPU_RATIO:g}',
+            results.get('tick_cpu_ratio_to_floor', {}).get('1000'),
+            tick_cpu.get('controller', {}).get('1000'),
+            tick_cpu.get('echo', {}).get('1000'),
+            lambda v: v <= GOAL_TICK_CPU_RATIO,
         ),
         (
-            'controller at 1 kHz: achieved / requested rate',
-            '>= 0.995',
-            results['node_rate_ratio']['1000'],
-            lambda v: v >= 0.995,
+            "controller at 1 kHz: achieved / requested rate - echo floor's",
+            f'>= -{GOAL_RATE_BELOW_ECHO:g}',
+            _difference(
+                results['node_rate_ratio'].get('1000'),
+                results.get('echo_rate_ratio', {}).get('1000'),
+            ),
+            results['node_rate_ratio'].get('1000'),
+            results.get('echo_rate_ratio', {}).get('1000'),
+            lambda v: v >= -GOAL_RATE_BELOW_ECHO - 1e-12,
         ),
         (
-            'controller at 1 kHz: p99 period error, fraction of the period'
-            + _floor(results.get('echo_period_p99_error', {}).get('1000')),
-            '<= 0.25',
-            results['node_period_p99_error']['1000'],
-            lambda v: v is not None and v <= 0.25,
+            "controller at 1 kHz: p99 period error / echo floor's",
+            f'<= {GOAL_PERIOD_P99_RATIO:g}',
+            _divide(node_p99, echo_p99),
+            node_p99,
+            echo_p99,
+            lambda v: v <= GOAL_PERIOD_P99_RATIO,
         ),
         (
-            'state -> command latency / echo floor (medians)',
-            '<= 1.5',
+            "state -> command latency / echo floor's (medians)",
+            f'<= {GOAL_LATENCY_RATIO:g}',
             results['latency_ratio_to_floor'],
-            lambda v: v <= 1.5,
+            latency['controller']['median'],
+            latency['echo']['median'],
+            lambda v: v <= GOAL_LATENCY_RATIO,
         ),
         (
             'driver ticks with a fresh command at 500 Hz',
-            '>= 0.99',
-            results['fresh_command_share']['500'],
-            lambda v: v >= 0.99,
+            f'>= {GOAL_FRESH_500:g}',
+            results['fresh_command_share'].get('500'),
+            results['fresh_command_share'].get('500'),
+            None,
+            lambda v: v >= GOAL_FRESH_500,
         ),
         (
-            'lockstep closed loop at 1 kHz, simulated s per wall s',
-            '>= 1',
+            "fresh commands at 1 kHz - echo floor's in the same loop",
+            f'>= -{GOAL_FRESH_BELOW_ECHO:g}',
+            _difference(
+                results['fresh_command_share'].get('1000'),
+                results.get('echo_fresh_command_share', {}).get('1000'),
+            ),
+            results['fresh_command_share'].get('1000'),
+            results.get('echo_fresh_command_share', {}).get('1000'),
+            lambda v: v >= -GOAL_FRESH_BELOW_ECHO - 1e-12,
+        ),
+        (
+            "lockstep loop at 1 kHz: real-time factor / echo loop's",
+            f'>= {GOAL_LOCKSTEP_RATIO:g}',
+            results.get('lockstep_ratio_to_floor'),
             results['lockstep_realtime_factor'],
-            lambda v: v >= 1.0,
+            results.get('lockstep_echo_realtime_factor'),
+            lambda v: v >= GOAL_LOCKSTEP_RATIO,
         ),
         (
-            'recorder msg/s without a drop',
-            '>= 20000',
+            "recorder msg/s without a drop / bare subscriber's",
+            f'>= {GOAL_RECORDER_RATIO:g}',
+            results.get('recorder_ratio_to_floor'),
             results['recorder_msgs_per_s'],
-            lambda v: v >= GOAL_MSGS_PER_S,
+            results.get('recorder_floor_msgs_per_s'),
+            lambda v: v >= GOAL_RECORDER_RATIO,
         ),
     ]
     return [
-        {'goal': name, 'bound': bound, 'value': value, 'met': bool(check(value))}
-        for name, bound, value, check in rows
+        {
+            'goal': name,
+            'bound': bound,
+            'value': value,
+            'controller': ours,
+            'floor': floor,
+            'met': value is not None and bool(check(value)),
+        }
+        for name, bound, value, ours, floor, check in rows
     ]
 
 
@@ -384,16 +499,15 @@ def format_report(results: Dict[str, Any]) -> str:
     lines.append('')
     lines.append(
         f'{"controller node":<16} {"rate ratio":>10} {"period err p50":>15} {"p99":>6} '
-        f'{"max":>6} {"at reader p99":>14} {"input p99":>10}'
-        + ('   echo: rate ratio, p99 err' if 'echo_rate_ratio' in results else '')
+        f'{"max":>6} {"at reader p99":>14} {"input p99":>10}   echo: rate ratio, p99 err'
     )
     for rate, ratio in results['node_rate_ratio'].items():
         error = results['node_period_error'][rate]
         echo = (
             f'   {results["echo_rate_ratio"][rate]:.3f}, '
             f'{_fmt(results["echo_period_p99_error"][rate], ".2f")}'
-            if 'echo_rate_ratio' in results
-            else ''
+            if rate in results.get('echo_rate_ratio', {})
+            else '   (not run)'
         )
         lines.append(
             f'{rate + " Hz":<16} {ratio:>10.3f} {_fmt(error["p50"], ".3f"):>15} '
@@ -404,6 +518,23 @@ def format_report(results: Dict[str, Any]) -> str:
     lines.append(
         "(period error: of the node's publication times, DDS source timestamps; at reader: "
         "the reception timestamps; input: the pulse's own states)"
+    )
+    lines.append('')
+    tick = results['tick_cpu']
+    lines.append(
+        f'CPU per sample, µs ({results["tick_cpu_source"]}): '
+        + '; '.join(
+            f'{rate} Hz controller {_fmt(figure["us_per_sample"], ".1f")} '
+            f'({_fmt(figure["cpu_share"], ".0%")} of a core)'
+            + (
+                f', echo {_fmt(tick["echo"][rate]["us_per_sample"], ".1f")} '
+                f'({_fmt(tick["echo"][rate]["cpu_share"], ".0%")}), ratio '
+                f'{_fmt(results["tick_cpu_ratio_to_floor"].get(rate), ".2f")}'
+                if rate in tick['echo']
+                else ''
+            )
+            for rate, figure in tick['controller'].items()
+        )
     )
     lines.append('')
     latency = results['latency_ms']
@@ -420,30 +551,34 @@ def format_report(results: Dict[str, Any]) -> str:
         f'{"driver_arm loop":<16} {"fresh":>7} {"late ticks":>10} {"latency ms p50":>15} '
         f'{"p99":>6} {"RMS e (rad)":>12} {"median |dtau| (N m)":>20}'
     )
-    for rate, loop in results['closed_loop'].items():
+    rows = [(f'{rate} Hz', loop) for rate, loop in results['closed_loop'].items()]
+    rows += [(f'{rate} Hz, echo', loop) for rate, loop in results['closed_loop_echo'].items()]
+    for label, loop in rows:
         lines.append(
-            f'{rate + " Hz":<16} {loop["fresh_command_share"]:>7.1%} {loop["late_ticks"]:>10.0f} '
+            f'{label:<16} {loop["fresh_command_share"]:>7.1%} {loop["late_ticks"]:>10.0f} '
             f'{_fmt(loop["latency_ms"]["median"], ".3f"):>15} '
             f'{_fmt(loop["latency_ms"]["p99"], ".2f"):>6} {loop["tracking_rms_rad"]:>12.2e} '
             f'{_fmt(loop["torque_step_nm"], ".3g"):>20}'
         )
     lines.append('')
-    lock = results['lockstep']
+    lock, floor = results['lockstep'], results['lockstep_echo']
     lines.append(
         'lockstep (arm_sim, controller, recorder; analytic, 1 kHz): '
         f'{lock["realtime_factor"]:.2f}x '
-        f'real time ({lock["simulated_s"]:g} simulated s in {lock["wall_s"]:.2f} s)'
+        f'real time ({lock["simulated_s"]:g} simulated s in {lock["wall_s"]:.2f} s); the echo '
+        f'node in its place {floor["realtime_factor"]:.2f}x ({floor["wall_s"]:.2f} s)'
     )
-    lines.append(
-        'recorder: '
-        + ', '.join(
-            f'{load["topics"]}x{load["rate_per_topic"]:g}: {load["sent_per_s"]:.0f}/s sent, '
-            f'{load["dropped"]} dropped'
-            + (', blocked' if load.get('blocked') else '')
-            + ('' if load.get('acked', True) else ', not all acknowledged')
-            for load in results['recorder_loads']
+    for label, key in (('recorder', 'recorder_loads'), ('bare subscriber', 'recorder_floor_loads')):
+        lines.append(
+            f'{label}: '
+            + ', '.join(
+                f'{load["topics"]}x{load["rate_per_topic"]:g}: {load["sent_per_s"]:.0f}/s sent, '
+                f'{load["dropped"]} dropped'
+                + (', blocked' if load.get('blocked') else '')
+                + ('' if load.get('acked', True) else ', not all acknowledged')
+                for load in results[key]
+            )
         )
-    )
     if 'bag_read_msgs_per_s' in results:
         lines.append(
             f'bags: read {results["bag_read_msgs_per_s"]:,.0f} msg/s raw, '
@@ -452,10 +587,14 @@ def format_report(results: Dict[str, Any]) -> str:
         )
     lines.append('')
     width = max(len(goal['goal']) for goal in results['goals'])
-    lines.append(f'{"goal":<{width}} {"bound":>9} {"figure":>10}')
+    lines.append(
+        f'{"goal (each against the floor of this run)":<{width}} {"bound":>9} {"figure":>10} '
+        f'{"ours":>10} {"floor":>10}'
+    )
     for goal in results['goals']:
         lines.append(
-            f'{goal["goal"]:<{width}} {goal["bound"]:>9} {_fmt(goal["value"], ".4g"):>10}  '
+            f'{goal["goal"]:<{width}} {goal["bound"]:>9} {_fmt(goal["value"], ".4g"):>10} '
+            f'{_fmt(goal["controller"], ".4g"):>10} {_fmt(goal["floor"], ".4g"):>10}  '
             + ('met' if goal['met'] else 'MISSED')
         )
     return '\n'.join(lines)
