@@ -21,7 +21,9 @@ torque per joint instead, so that the echo can take the controller's place in a 
 arm that applies what it gets (``ftde bench``'s lockstep and driver_arm loops; the
 ``~/state`` carries the stamp either way); ``joints``, the joints it answers for, as the
 controller's parameter of that name (not set: every joint of each state; a driver that lists
-a gripper's joint too takes only the arm's).
+a gripper's joint too takes only the arm's); ``state_decimation``, the controller's
+parameter of that name and default (``~/state`` on answers 1, 1 + k, ...), so that the floor
+publishes what the controller does.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 from ftde_control.nodes import init_with_stop_signals, wants_help
+from ftde_control.parameters import node_schema
 from ftde_msgs_py import topics
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
 from ftde_msgs_py.qos import COMMAND_QOS, CONTROLLER_STATE_QOS, FEEDBACK_QOS
@@ -52,7 +55,8 @@ Answers each JointState on {topics.JOINT_STATES} at once with a Float64MultiArra
 Then, as the controller does, a state of its layout (zeros but the stamp) on
 {topics.CONTROLLER_STATE_RESOLVED}.
 With -p answer:=zeros, each command is zeros instead (a loop with an arm that applies it);
-with -p joints:=[a, b], one value for each of those joints (default: each joint of the state).
+with -p joints:=[a, b], one value for each of those joints (default: each joint of the state);
+-p state_decimation:=k, the state on answers 1, 1 + k, ... (the controller's default).
 The floor of the controller's latency in `ftde bench`. Exit code 0 after SIGINT/SIGTERM;
 2 for an unknown answer.
 """
@@ -87,6 +91,14 @@ class EchoNode(Node):
             ),
         ).value
         self._joints: Optional[List[str]] = list(joints) if joints else None
+        decimation = node_schema('controller').parameters['state_decimation']
+        self._state_decimation = self.declare_parameter(
+            'state_decimation',
+            decimation.default,
+            ParameterDescriptor(description=decimation.description, read_only=True),
+        ).value
+        if self._state_decimation < 1:
+            raise ValueError(f'state_decimation must be >= 1, not {self._state_decimation}')
         self.answered = 0
         self._command_pub = self.create_publisher(
             Float64MultiArray, topics.EFFORT_COMMANDS, COMMAND_QOS
@@ -107,6 +119,8 @@ class EchoNode(Node):
         command.data = [0.0 if self._zero_answers else stamp] * n
         self._command_pub.publish(command)
         self.answered += 1
+        if (self.answered - 1) % self._state_decimation:
+            return
         if len(self._zeros.get('torque', ())) != n:
             self._zeros = {field: np.zeros(n) for field in CONTROLLER_STATE_LAYOUT.fields}
             self._state_msg = CONTROLLER_STATE_LAYOUT.message(names, stamp, self._zeros)
