@@ -121,7 +121,9 @@ class ConfigurationInertia:
         self, mass_matrix: Callable[[FloatArray], ArrayLike], scale: float, n_joints: int
     ) -> None:
         if not (isinstance(scale, (int, float)) and np.isfinite(scale) and scale > 0.0):
-            raise ParameterError(f'the inertia scale must be finite and > 0, got {scale!r}')
+            raise ParameterError(
+                f'the inertia scale must be finite and > 0, got {scale!r}', fields=('scale',)
+            )
         self._mass_matrix = mass_matrix
         self.scale = float(scale)
         self.n_joints = n_joints

@@ -4,9 +4,10 @@
 
 Every dataclass validates itself at construction and raises
 :class:`~ftde_control.core.errors.ParameterError` with a message that names
-the offending field. Per-joint gains accept a scalar (the same value on every
-joint) or a sequence of length ``n_joints``; they are stored as read-only
-float arrays of shape (n_joints,).
+the offending field, and with the field's name in its ``fields`` (``('l0', 'lambda1')``
+for the theorem condition, ``('limits',)`` for :class:`EffortLimits`). Per-joint gains
+accept a scalar (the same value on every joint) or a sequence of length ``n_joints``;
+they are stored as read-only float arrays of shape (n_joints,).
 
 Defaults are the values of the paper's Section 4 (Zhang & Zhang 2020).
 """
@@ -33,7 +34,9 @@ PAPER_TWO_LINK_INERTIA_BAR: FloatArray = np.diag([7.5, 6.5])
 
 def _check_n_joints(n_joints: int) -> int:
     if isinstance(n_joints, bool) or not isinstance(n_joints, (int, np.integer)) or n_joints < 1:
-        raise ParameterError(f'n_joints must be a positive integer, got {n_joints!r}')
+        raise ParameterError(
+            f'n_joints must be a positive integer, got {n_joints!r}', fields=('n_joints',)
+        )
     return int(n_joints)
 
 
@@ -41,13 +44,13 @@ def _number(name: str, value: float) -> float:
     try:
         return float(value)
     except (TypeError, ValueError) as exc:
-        raise ParameterError(f'{name} must be a number, got {value!r}') from exc
+        raise ParameterError(f'{name} must be a number, got {value!r}', fields=(name,)) from exc
 
 
 def _positive_scalar(name: str, value: float) -> float:
     value = _number(name, value)
     if not math.isfinite(value) or value <= 0.0:
-        raise ParameterError(f'{name} must be finite and > 0, got {value!r}')
+        raise ParameterError(f'{name} must be finite and > 0, got {value!r}', fields=(name,))
     return value
 
 
@@ -63,18 +66,21 @@ def joint_vector(
         array = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise ParameterError(
-            f'{name} must be a number or a sequence of numbers, got {value!r}'
+            f'{name} must be a number or a sequence of numbers, got {value!r}', fields=(name,)
         ) from exc
     if array.ndim == 0:
         array = np.full(n_joints, float(array))
     if array.shape != (n_joints,):
         raise ParameterError(
-            f'{name} must have {n_joints} entries (one per joint), got shape {array.shape}'
+            f'{name} must have {n_joints} entries (one per joint), got shape {array.shape}',
+            fields=(name,),
         )
     if not np.all(np.isfinite(array)):
-        raise ParameterError(f'{name} must be finite, got {array.tolist()}')
+        raise ParameterError(f'{name} must be finite, got {array.tolist()}', fields=(name,))
     if positive and not np.all(array > 0.0):
-        raise ParameterError(f'{name} must be > 0 on every joint, got {array.tolist()}')
+        raise ParameterError(
+            f'{name} must be > 0 on every joint, got {array.tolist()}', fields=(name,)
+        )
     array.setflags(write=False)
     return array
 
@@ -90,25 +96,29 @@ def inertia_matrix(name: str, value: ArrayLike, n_joints: int) -> FloatArray:
     try:
         array = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ParameterError(f'{name} must be numeric, got {value!r}') from exc
+        raise ParameterError(f'{name} must be numeric, got {value!r}', fields=(name,)) from exc
     if array.ndim == 0:
         array = float(array) * np.eye(n_joints)
     elif array.ndim == 1:
         if array.shape != (n_joints,):
             raise ParameterError(
-                f'{name} as a diagonal must have {n_joints} entries, got {array.shape[0]}'
+                f'{name} as a diagonal must have {n_joints} entries, got {array.shape[0]}',
+                fields=(name,),
             )
         array = np.diag(array)
     if array.shape != (n_joints, n_joints):
-        raise ParameterError(f'{name} must be {n_joints}x{n_joints}, got shape {array.shape}')
+        raise ParameterError(
+            f'{name} must be {n_joints}x{n_joints}, got shape {array.shape}', fields=(name,)
+        )
     if not np.all(np.isfinite(array)):
-        raise ParameterError(f'{name} must be finite')
+        raise ParameterError(f'{name} must be finite', fields=(name,))
     if not np.allclose(array, array.T, rtol=1e-12, atol=1e-12):
-        raise ParameterError(f'{name} must be symmetric, got {array.tolist()}')
+        raise ParameterError(f'{name} must be symmetric, got {array.tolist()}', fields=(name,))
     eigenvalues = np.linalg.eigvalsh(array)
     if eigenvalues.min() <= 0.0:
         raise ParameterError(
-            f'{name} must be positive definite, got eigenvalues {eigenvalues.tolist()}'
+            f'{name} must be positive definite, got eigenvalues {eigenvalues.tolist()}',
+            fields=(name,),
         )
     array.setflags(write=False)
     return array
@@ -117,7 +127,7 @@ def inertia_matrix(name: str, value: ArrayLike, n_joints: int) -> FloatArray:
 def _exponent(name: str, value: float) -> float:
     exponent = _number(name, value)
     if not 0.0 < exponent < 1.0:
-        raise ParameterError(f'{name} must satisfy 0 < {name} < 1, got {value!r}')
+        raise ParameterError(f'{name} must satisfy 0 < {name} < 1, got {value!r}', fields=(name,))
     return exponent
 
 
@@ -190,7 +200,8 @@ class FtHinfGains:
         if self.l0.min() < self.lambda1**2 / 2.0:
             raise ParameterError(
                 f'min(l0) = {self.l0.min()} violates the theorem condition '
-                f'l0 >= lambda1**2/2 = {self.lambda1**2 / 2.0}'
+                f'l0 >= lambda1**2/2 = {self.lambda1**2 / 2.0}',
+                fields=('l0', 'lambda1'),
             )
 
     @property
@@ -217,16 +228,17 @@ class ObserverGains:
         for name in ('h1', 'h2', 'epsilon'):
             value = _number(name, getattr(self, name))
             if not math.isfinite(value):
-                raise ParameterError(f'{name} must be finite, got {value!r}')
+                raise ParameterError(f'{name} must be finite, got {value!r}', fields=(name,))
             object.__setattr__(self, name, value)
         poles = np.linalg.eigvals(np.array([[-self.h1, 1.0], [-self.h2, 0.0]]))
         if not np.all(poles.real < 0.0):
             raise ParameterError(
                 'observer matrix [[-h1, 1], [-h2, 0]] must be Hurwitz (needs h1 > 0 and '
-                f'h2 > 0); h1={self.h1}, h2={self.h2} give eigenvalues {poles.tolist()}'
+                f'h2 > 0); h1={self.h1}, h2={self.h2} give eigenvalues {poles.tolist()}',
+                fields=('h1', 'h2'),
             )
         if self.epsilon <= 0.0:
-            raise ParameterError(f'epsilon must be > 0, got {self.epsilon!r}')
+            raise ParameterError(f'epsilon must be > 0, got {self.epsilon!r}', fields=('epsilon',))
 
     @property
     def continuous_poles(self) -> NDArray[np.complex128]:
@@ -269,13 +281,15 @@ class TdeParams:
                 raise ParameterError(
                     "inertia_bar (M̄) has a default only for the paper's two-link arm; give one "
                     f'for {n} joints and check (A5) with '
-                    'ftde_control.core.stability.tde_contraction'
+                    'ftde_control.core.stability.tde_contraction',
+                    fields=('inertia_bar',),
                 )
             inertia_bar = PAPER_TWO_LINK_INERTIA_BAR
         time_constant = _number('filter_time_constant', filter_time_constant)
         if not math.isfinite(time_constant) or time_constant < 0.0:
             raise ParameterError(
-                f'filter_time_constant must be finite and >= 0, got {filter_time_constant!r}'
+                f'filter_time_constant must be finite and >= 0, got {filter_time_constant!r}',
+                fields=('filter_time_constant',),
             )
         _freeze(
             self,
@@ -362,22 +376,26 @@ def _effort_limit_vector(value: EffortLimitsLike, n_joints: int) -> FloatArray:
     except (TypeError, ValueError) as exc:
         raise ParameterError(
             f'effort_limits must be a number or a sequence of numbers (None: unlimited), '
-            f'got {value!r}'
+            f'got {value!r}',
+            fields=('limits',),
         ) from exc
     if array.ndim == 0:
         array = np.full(n_joints, float(array))
     if array.shape != (n_joints,):
         raise ParameterError(
-            f'effort_limits must have {n_joints} entries (one per joint), got shape {array.shape}'
+            f'effort_limits must have {n_joints} entries (one per joint), got shape {array.shape}',
+            fields=('limits',),
         )
     if np.any(np.isnan(array)):
         raise ParameterError(
-            f'effort_limits must not be NaN (None or inf: unlimited), got {array.tolist()}'
+            f'effort_limits must not be NaN (None or inf: unlimited), got {array.tolist()}',
+            fields=('limits',),
         )
     if not np.all(array > 0.0):
         raise ParameterError(
             f'effort_limits must be > 0 on every joint (None or inf: unlimited), '
-            f'got {array.tolist()}'
+            f'got {array.tolist()}',
+            fields=('limits',),
         )
     array.setflags(write=False)
     return array

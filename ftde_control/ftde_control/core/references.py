@@ -59,7 +59,9 @@ class SineReference:
     ) -> None:
         frequency = joint_vector('frequency_hz', frequency_hz, n_joints, positive=False)
         if np.any(frequency < 0.0):
-            raise ParameterError(f'frequency_hz must be >= 0, got {frequency.tolist()}')
+            raise ParameterError(
+                f'frequency_hz must be >= 0, got {frequency.tolist()}', fields=('frequency_hz',)
+            )
         _set(
             self,
             n_joints=n_joints,
@@ -151,13 +153,15 @@ class MultiSineReference:
             or amplitude_array.size == 0
         ):
             raise ParameterError(
-                'amplitudes, frequencies_hz and phases must have the same, non-zero length'
+                'amplitudes, frequencies_hz and phases must have the same, non-zero length',
+                fields=('amplitudes', 'frequencies_hz', 'phases'),
             )
         if np.any(frequencies < 0.0) or not np.all(
             np.isfinite(np.concatenate([amplitude_array, frequencies, phase_array]))
         ):
             raise ParameterError(
-                'amplitudes, frequencies_hz and phases must be finite, and frequencies_hz >= 0'
+                'amplitudes, frequencies_hz and phases must be finite, and frequencies_hz >= 0',
+                fields=('amplitudes', 'frequencies_hz', 'phases'),
             )
         _set(
             self,
@@ -223,18 +227,27 @@ class TrajectoryReference:
             or positions.shape[0] != times.size
             or times.size < 1
         ):
-            raise ParameterError('trajectory needs times (m,) and positions (m, n) with m >= 1')
+            raise ParameterError(
+                'trajectory needs times (m,) and positions (m, n) with m >= 1',
+                fields=('times', 'positions'),
+            )
         if (
             np.any(np.diff(times) <= 0.0)
             or not np.all(np.isfinite(positions))
             or not np.all(np.isfinite(times))
         ):
-            raise ParameterError('trajectory times must increase strictly and all values be finite')
+            raise ParameterError(
+                'trajectory times must increase strictly and all values be finite',
+                fields=('times', 'positions'),
+            )
         unknown = np.full_like(positions, np.nan)
         velocities = unknown if velocities is None else np.asarray(velocities, dtype=float)
         accelerations = unknown if accelerations is None else np.asarray(accelerations, dtype=float)
         if velocities.shape != positions.shape or accelerations.shape != positions.shape:
-            raise ParameterError('velocities and accelerations must have the shape of positions')
+            raise ParameterError(
+                'velocities and accelerations must have the shape of positions',
+                fields=('velocities', 'accelerations'),
+            )
         estimated = np.zeros_like(positions)
         if times.size > 2:
             estimated[1:-1] = (positions[2:] - positions[:-2]) / (times[2:] - times[:-2])[
@@ -244,7 +257,8 @@ class TrajectoryReference:
         accelerations = np.where(np.isnan(accelerations), 0.0, accelerations)
         if not (np.all(np.isfinite(velocities)) and np.all(np.isfinite(accelerations))):
             raise ParameterError(
-                'trajectory velocities and accelerations must be finite (or NaN for unknown)'
+                'trajectory velocities and accelerations must be finite (or NaN for unknown)',
+                fields=('velocities', 'accelerations'),
             )
         self.n_joints = positions.shape[1]
         self.times, self.positions, self.velocities, self.accelerations = (
