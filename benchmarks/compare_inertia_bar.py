@@ -18,8 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ftde_control.analysis.simulate import simulate
-from ftde_control.core import SineReference
-from ftde_control.core.laws import make_controller
+from ftde_control.core import SineReference, make_controller
 from ftde_control.models.rigid_body import UrdfModel
 from ftde_sim.plants import PybulletArm
 

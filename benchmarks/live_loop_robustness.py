@@ -39,7 +39,7 @@ from typing import Dict, List, Sequence, Tuple
 import numpy as np
 
 from ftde_control.analysis.live_loop import LiveLoopScenario, simulate_live_loop
-from ftde_control.core.laws import make_controller
+from ftde_control.core import make_controller
 from ftde_control.core.references import paper_reference
 from ftde_control.models import TABLE1_NOMINAL, TwoLinkModel
 from ftde_sim.plants import paper_two_link_plant

@@ -33,8 +33,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from ftde_control.analysis.simulate import simulate
+from ftde_control.core import make_controller
 from ftde_control.core.errors import FtdeError
-from ftde_control.core.laws import make_controller
 from ftde_control.core.references import paper_reference
 from ftde_control.core.stability import configuration_grid, tde_contraction
 from ftde_control.models import TABLE1_ACTUAL, TwoLinkModel

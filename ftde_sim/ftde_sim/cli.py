@@ -15,7 +15,7 @@ import signal
 import sys
 from pathlib import Path
 
-from ftde_control.core.laws import LAW_PARAMETERS
+from ftde_control.core import LAWS
 
 
 def freeze_loaded_objects() -> None:
@@ -196,7 +196,7 @@ def add_demo(commands: argparse._SubParsersAction) -> None:
     )
     demo.add_argument(
         '--controller',
-        choices=sorted(LAW_PARAMETERS),
+        choices=sorted(LAWS),
         default='ft_tde_ob',
         help='control law (default ft_tde_ob: positions only)',
     )
@@ -254,8 +254,8 @@ def _law_gains(law: str, items) -> dict:
     gains = {}
     for item in items:
         name, _, text = item.partition('=')
-        if name not in GAIN_PARAMETERS or name not in LAW_PARAMETERS[law]:
-            accepted = sorted(set(GAIN_PARAMETERS) & set(LAW_PARAMETERS[law]))
+        if name not in GAIN_PARAMETERS or name not in LAWS[law].keywords():
+            accepted = sorted(set(GAIN_PARAMETERS) & set(LAWS[law].keywords()))
             raise ParameterError(f'--gain {item!r}: {law} takes NAME=VALUE with NAME in {accepted}')
         try:
             gains[name] = float(text)

@@ -13,8 +13,8 @@ import yaml
 
 from ftde_control.analysis.metrics import RunRecord, compute_metrics
 from ftde_control.analysis.simulate import simulate
+from ftde_control.core import make_controller
 from ftde_control.core.errors import ParameterError
-from ftde_control.core.laws import make_controller
 from ftde_control.core.params import FtHinfGains
 from ftde_control.core.references import paper_reference
 from ftde_control.models import TABLE1_NOMINAL, TwoLinkModel

@@ -20,7 +20,7 @@ from launch.substitutions import LaunchConfiguration, PathJoinSubstitution, Pyth
 from launch_ros.actions import Node
 from launch_ros.substitutions import FindPackageShare
 
-from ftde_control.core import LAW_PARAMETERS
+from ftde_control.core import LAWS
 
 #: the controller's parameter file (in ftde_control's share/config) for each backend of arm_sim
 CONTROLLER_PARAMETERS = {'analytic': 'controller.yaml', 'pybullet': 'controller_pybullet.yaml'}
@@ -45,7 +45,7 @@ def generate_launch_description() -> LaunchDescription:
             DeclareLaunchArgument(
                 'law',
                 default_value='ft_tde_ob',
-                choices=sorted(LAW_PARAMETERS),
+                choices=sorted(LAWS),
                 description='the control law (ft_tde_ob: positions only)',
             ),
             Node(

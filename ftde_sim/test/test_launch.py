@@ -20,7 +20,7 @@ import pytest
 import yaml
 
 from ftde_control.config import build_config, controller_parameters
-from ftde_control.core import LAW_PARAMETERS, configuration_grid, tde_contraction
+from ftde_control.core import LAWS, configuration_grid, tde_contraction
 from ftde_control.models import TABLE1_ACTUAL, TwoLinkModel
 from ftde_sim.demo import INERTIA_BAR
 
@@ -163,7 +163,7 @@ def test_laws_and_the_measured_effort_are_the_demos(description, tmp_path):
     from ftde_sim.demo import write_params
 
     arguments = {a.args[0]: a.kwargs for a in description.args[0] if 'executable' not in a.kwargs}
-    assert sorted(arguments['law']['choices']) == sorted(LAW_PARAMETERS)
+    assert sorted(arguments['law']['choices']) == sorted(LAWS)
     node = next(a for a in description.args[0] if a.kwargs.get('executable') == 'controller')
     overrides = node.kwargs['parameters'][1]
     demo = yaml.safe_load(

@@ -72,15 +72,15 @@ import yaml
 from numpy.typing import ArrayLike
 
 from ..core.errors import ParameterError
-from ..core.laws import DEFAULT_TDE_FILTER_TIME_CONSTANT
+from ..core.law_specs import LAWS
 from ..core.linalg import FloatArray
 from ..core.observer import observer_correction_gains
 from ..core.params import ObserverGains, inertia_matrix
 
 #: range of a joint without finite limits (continuous), rad
 CONTINUOUS_RANGE = (-math.pi, math.pi)
-#: laws whose TDE error map this module knows
-TDE_LAWS = ('ft_tde', 'ft_tde_ob', 'tdc')
+#: the laws with TDE, whose error map this module knows (the observer's for an observer law)
+TDE_LAWS = tuple(name for name, spec in LAWS.items() if spec.uses_tde)
 
 
 @dataclass(frozen=True)
@@ -92,7 +92,8 @@ class TdeLoop:
             velocity).
         period: the control period L, s (> 0).
         filter_time_constant: T_w of the TDE low-pass, s (>= 0); ``None``, the law's default
-            (4 ms for ft_tde_ob, 0 otherwise), as :func:`ftde_control.core.make_controller`.
+            (:attr:`~ftde_control.core.LawSpec.default_tde_filter_time_constant`: 4 ms for
+            ft_tde_ob, 0 otherwise), as :func:`ftde_control.core.make_controller`.
         observer: the observer gains (h1, h2, ε) of ft_tde_ob (the paper's by default).
 
     Raises:
@@ -118,7 +119,9 @@ class TdeLoop:
     def time_constant(self) -> float:
         """T_w in effect, s."""
         if self.filter_time_constant is None:
-            return DEFAULT_TDE_FILTER_TIME_CONSTANT[self.law]
+            default = LAWS[self.law].default_tde_filter_time_constant
+            assert default is not None  # a law with TDE
+            return default
         return self.filter_time_constant
 
     @property

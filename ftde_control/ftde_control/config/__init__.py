@@ -30,7 +30,8 @@ from typing import Any, Dict, Iterable, Mapping, Optional, Tuple, Union
 import numpy as np
 
 from ..core.errors import ParameterError
-from ..core.laws import Controller, make_controller
+from ..core.law_specs import make_controller
+from ..core.laws import Controller
 from ..core.references import HoldReference, MultiSineReference, SineReference
 from ..parameters import Schema, node_schema, read_parameter_file
 

@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 """Pure numpy core of ftde: no ROS below this package.
 
-The public entry point is :func:`make_controller`; the parameter dataclasses, the
-building blocks (Sig, TDE, observer) and the stability checks are exported for
-users who compose their own loops.
+The public entry point is :func:`make_controller`, or :data:`LAWS`, the registry of the laws
+(a :class:`LawSpec` each), whose :meth:`LawSpec.build` takes the typed parameter dataclasses;
+the parameter dataclasses, the building blocks (Sig, TDE, observer) and the stability checks
+are exported for users who compose their own loops.
 """
 
 from .errors import (
@@ -15,8 +16,8 @@ from .errors import (
     SampleTimeError,
     StateError,
 )
+from .law_specs import LAWS, LawParts, LawSpec, law_spec, make_controller
 from .laws import (
-    LAW_PARAMETERS,
     Controller,
     FidcController,
     FtHinfLaw,
@@ -24,7 +25,6 @@ from .laws import (
     FtTdeObController,
     TdcController,
     ft_hinf_acceleration,
-    make_controller,
 )
 from .models import RigidBodyModel
 from .observer import HighGainObserver, observer_correction_gains
@@ -60,7 +60,10 @@ __all__ = [
     'ParameterError',
     'SampleTimeError',
     'StateError',
-    'LAW_PARAMETERS',
+    'LAWS',
+    'LawParts',
+    'LawSpec',
+    'law_spec',
     'Controller',
     'FidcController',
     'FtTdeController',

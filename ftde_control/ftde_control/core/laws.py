@@ -45,7 +45,6 @@ from numpy.typing import ArrayLike
 
 from .errors import InputError, NumericalError, ParameterError, SampleTimeError, StateError
 from .linalg import (
-    ConfigurationInertia,
     ConstantInertia,
     FloatArray,
     Floats,
@@ -59,6 +58,8 @@ from .stability import observer_tde_spectral_radius
 from .tde import CommandSchedule, TimeDelayEstimator
 
 _FLOAT64 = np.dtype(np.float64)
+#: the period, s, at which FT-TDE-OB checks its observer–TDE loop unless given (1 kHz)
+DEFAULT_DESIGN_PERIOD = 1e-3
 
 
 class FtHinfLaw:
@@ -294,9 +295,13 @@ class Controller(ABC):
         try:
             value = float(delay)
         except (TypeError, ValueError):
-            raise ParameterError(f'command delay must be a number of s, got {delay!r}') from None
+            raise ParameterError(
+                f'command delay must be a number of s, got {delay!r}', fields=('delay',)
+            ) from None
         if not (math.isfinite(value) and value >= 0.0):
-            raise ParameterError(f'command delay must be finite and >= 0 s, got {delay!r}')
+            raise ParameterError(
+                f'command delay must be finite and >= 0 s, got {delay!r}', fields=('delay',)
+            )
         sent = None if sent_torque is None else self._vector('sent_torque', sent_torque)
         if sent is not None and not all(map(math.isfinite, sent)):
             raise InputError(f'{self.name}: sent_torque must be finite, got {sent}')
@@ -705,18 +710,21 @@ class FtTdeObController(Controller):
         observer: ObserverGains,
         tde: TdeParams,
         effort_limits: EffortLimits,
-        design_period: float = 1e-3,
+        design_period: float = DEFAULT_DESIGN_PERIOD,
         inertia: Optional[NominalInertia] = None,
     ) -> None:
         super().__init__(gains.n_joints, effort_limits)
         if not design_period > 0.0:
-            raise ParameterError(f'design_period must be > 0, got {design_period!r}')
+            raise ParameterError(
+                f'design_period must be > 0, got {design_period!r}', fields=('design_period',)
+            )
         radius = observer_tde_spectral_radius(observer, tde.filter_time_constant, design_period)
         if radius >= 1.0:
             raise ParameterError(
                 f'observer/TDE loop is unstable at design_period = {design_period} s (spectral '
                 f'radius {radius:.4f}); increase tde_filter_time_constant (needs '
-                'h1*(T_w + design_period) > epsilon; see core/observer.py)'
+                'h1*(T_w + design_period) > epsilon; see core/observer.py)',
+                fields=('design_period', 'filter_time_constant', 'h1', 'epsilon'),
             )
         self.gains = gains
         self._law = FtHinfLaw(gains)
@@ -806,7 +814,9 @@ class FidcController(Controller):
         self, gains: FidcGains, model: RigidBodyModel, effort_limits: EffortLimits
     ) -> None:
         if model.n_joints != gains.n_joints:
-            raise ParameterError(f'model has {model.n_joints} joints, gains have {gains.n_joints}')
+            raise ParameterError(
+                f'model has {model.n_joints} joints, gains have {gains.n_joints}', fields=('model',)
+            )
         super().__init__(gains.n_joints, effort_limits)
         self.gains = gains
         self.model = model
@@ -848,87 +858,3 @@ class FidcController(Controller):
 
     def _commit(self, pending: Floats, torque: Floats) -> None:
         self._last_velocity = pending
-
-
-#: registry of law names and the keyword arguments each accepts (besides effort_limits)
-_FT_KEYS = ('xi', 'l0', 'l1', 'l2', 'gamma', 'lambda1', 'lambda2', 'zeta', 'delta')
-_TDE_KEYS = ('inertia_bar', 'tde_filter_time_constant', 'inertia_model', 'inertia_scale')
-LAW_PARAMETERS: Dict[str, Tuple[str, ...]] = {
-    'ft_tde': _FT_KEYS + _TDE_KEYS,
-    'ft_tde_ob': _FT_KEYS + _TDE_KEYS + ('h1', 'h2', 'epsilon', 'design_period'),
-    'fidc': ('kp', 'kd', 'beta1', 'beta2', 'model'),
-    'tdc': ('kp', 'kd') + _TDE_KEYS,
-}
-#: default T_w of the TDE low-pass per law, s (see core/observer.py for why OB needs one)
-DEFAULT_TDE_FILTER_TIME_CONSTANT = {'ft_tde': 0.0, 'ft_tde_ob': 4e-3, 'tdc': 0.0}
-
-
-def make_controller(name: str, n_joints: int, **params: Any) -> Controller:
-    """Build a law by name with the paper's parameters as defaults.
-
-    Args:
-        name: ``'ft_tde'``, ``'ft_tde_ob'``, ``'fidc'`` or ``'tdc'``.
-        n_joints: number of joints n.
-        **params: overrides, by the field names of the parameter dataclasses:
-            FT-H∞ gains ``xi, l0, l1, l2, gamma, lambda1, lambda2, zeta, delta``
-            (:class:`FtHinfGains`); ``inertia_bar`` (M̄) and ``tde_filter_time_constant``
-            (:class:`TdeParams`), or instead ``inertia_model`` (anything with
-            ``mass_matrix(q)``, e.g. a :class:`~ftde_control.models.rigid_body.UrdfModel`)
-            and ``inertia_scale`` s (default 1) for ``M̄(q) = s·M(q)``, an extension beyond the
-            paper (:class:`~ftde_control.core.linalg.ConfigurationInertia`); observer
-            ``h1, h2, epsilon`` (:class:`ObserverGains`) and
-            ``design_period`` (s) for ``ft_tde_ob``; ``kp, kd, beta1, beta2`` and the required
-            nominal ``model`` (a :class:`RigidBodyModel`) for ``fidc``;
-            ``kp, kd`` for ``tdc``; ``effort_limits`` for all (N·m: one value or n, ``None`` or
-            ``inf`` unlimited; :class:`EffortLimits`).
-
-    Raises:
-        ParameterError: unknown law or parameter name, or an invalid value.
-    """
-    if name not in LAW_PARAMETERS:
-        raise ParameterError(f'unknown law {name!r}; choose one of {sorted(LAW_PARAMETERS)}')
-    unknown = sorted(set(params) - set(LAW_PARAMETERS[name]) - {'effort_limits'})
-    if unknown:
-        accepted = sorted(LAW_PARAMETERS[name] + ('effort_limits',))
-        raise ParameterError(f'{name} does not take {unknown}; it takes {accepted}')
-    limits = EffortLimits(n_joints, params.pop('effort_limits', None))
-    if name == 'fidc':
-        model = params.pop('model', None)
-        if not isinstance(model, RigidBodyModel):
-            raise ParameterError(
-                'fidc is model-based: pass model= a RigidBodyModel (mass_matrix, coriolis_vector, '
-                'gravity_vector), e.g. ftde_control.models.TwoLinkModel('
-                "ftde_control.models.TABLE1_NOMINAL) for the paper's arm"
-            )
-        return FidcController(FidcGains(n_joints, **params), model, limits)
-    inertia_bar = params.pop('inertia_bar', None)
-    inertia_model = params.pop('inertia_model', None)
-    inertia_scale = params.pop('inertia_scale', None)
-    inertia: Optional[ConfigurationInertia] = None
-    if inertia_model is not None:
-        if inertia_bar is not None:
-            raise ParameterError('give inertia_bar (a constant M̄) or inertia_model, not both')
-        mass_matrix = getattr(inertia_model, 'mass_matrix', None)
-        if not callable(mass_matrix):
-            raise ParameterError('inertia_model needs a mass_matrix(q) method (n, n)')
-        inertia = ConfigurationInertia(
-            mass_matrix, 1.0 if inertia_scale is None else inertia_scale, n_joints
-        )
-        inertia_bar = inertia.at([0.0] * n_joints).copy()  # M̄(0), what TdeParams reports
-    elif inertia_scale is not None:
-        raise ParameterError('inertia_scale scales an inertia_model, and none is given')
-    tde = TdeParams(
-        n_joints,
-        inertia_bar,
-        params.pop('tde_filter_time_constant', DEFAULT_TDE_FILTER_TIME_CONSTANT[name]),
-    )
-    if name == 'tdc':
-        return TdcController(PdGains(n_joints, **params), tde, limits, inertia)
-    observer_params = {key: params.pop(key) for key in ('h1', 'h2', 'epsilon') if key in params}
-    design_period = params.pop('design_period', 1e-3)
-    gains = FtHinfGains(n_joints, **params)
-    if name == 'ft_tde':
-        return FtTdeController(gains, tde, limits, inertia)
-    return FtTdeObController(
-        gains, ObserverGains(**observer_params), tde, limits, design_period, inertia
-    )

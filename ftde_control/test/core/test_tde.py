@@ -11,8 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from ftde_control.core import ParameterError, TdeParams, TimeDelayEstimator
-from ftde_control.core.laws import make_controller
+from ftde_control.core import ParameterError, TdeParams, TimeDelayEstimator, make_controller
 from ftde_control.core.linalg import ConfigurationInertia
 from ftde_control.models.two_link import TABLE1_ACTUAL, TABLE1_NOMINAL, TwoLinkModel
 

@@ -13,8 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from ftde_control.core import InputError, ParameterError, SineReference
-from ftde_control.core.laws import make_controller
+from ftde_control.core import InputError, ParameterError, SineReference, make_controller
 from ftde_control.core.tde import CommandSchedule
 
 PERIOD = 1e-3
