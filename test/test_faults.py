@@ -24,6 +24,7 @@ from rclpy.experimental import EventsExecutor
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
+from ftde_control.nodes.controller import WATCHDOG_PERIOD
 from ftde_control.realtime import LOOP_PRIORITY
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
 from ftde_msgs_py.qos import COMMAND_QOS, CONTROLLER_STATE_QOS, FEEDBACK_QOS
@@ -55,6 +56,8 @@ TRACK_WITHIN_S = 15.0
 #: that: a sample the observer's transport dropped waits for its repair, and the samples
 #: behind it with it (0.97 s was seen once in 40 kills beside two CPU hogs)
 OBSERVER_DELIVERY_SLACK_S = 1.5
+#: the controller's rate (the schema's default: _controller_parameters leaves it)
+CONTROLLER_RATE_HZ = 1000.0
 
 
 def _controller_parameters(use_sim_time: bool) -> list:
@@ -327,9 +330,14 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             # burst. Nor is 30: a stalled controller skips the watchdog ticks it missed (rclpy's
             # timers do not burst), and beside make test-under-load's load the watcher got 26 (with
             # use_sim_time, the watchdog alone sends them). Repeated through the hold is the
-            # promise: at least half the ticks
-            assert held <= 0.3 + SCHEDULING_SLACK_S, (phase, held)
+            # promise: at least half the ticks. That they stop by the hold's end is judged on
+            # what the controller sent, at most one zero a tick and one a watchdog tick: the span
+            # over which a loaded watcher received them is delivery (under make test's parallel
+            # files, 0.71 s for a 0.3 s hold), bounded as the gap above is
             assert zeros >= 15, (phase, zeros)
+            ticks_per_s = CONTROLLER_RATE_HZ + 1.0 / WATCHDOG_PERIOD
+            assert zeros <= (0.3 + SCHEDULING_SLACK_S) * ticks_per_s, (phase, zeros)
+            assert held <= 0.3 + OBSERVER_DELIVERY_SLACK_S, (phase, held)
             print(
                 f'{phase}: zero {gap * 1e3:.1f} ms after the last torque, held {held:.3f} s '
                 f'({zeros} zeros)'
