@@ -50,8 +50,8 @@ def _analyze(args: argparse.Namespace) -> int:
         config = build_config(controller_parameters(Path(args.params)))
         if len(config.joints) != n:
             raise ParameterError(f'{args.params} has {len(config.joints)} joints, the bag {n}')
-        inertia_bar = config.law_kwargs.get('inertia_bar')
-        if inertia_bar is None and n == 2:
+        inertia_bar = None if config.tde is None else config.tde.inertia_bar
+        if inertia_bar is None and n == 2:  # a law without M-bar (fidc): the paper arm's
             inertia_bar = PAPER_TWO_LINK_INERTIA_BAR
     elif args.inertia_bar:
         inertia_bar = inertia_bar_parameter(args.inertia_bar, n)
@@ -60,7 +60,7 @@ def _analyze(args: argparse.Namespace) -> int:
         record = load_run(Path(args.bag), inertia_bar, law=law, **bag_topics)
     record.law = law
     # z and V of the L2 ratio are the law's: γ, λ1, λ2, L0, L1, ξ of the file (else the paper's)
-    gains = ft_hinf_gains(config.law, config.law_kwargs, n) if config is not None else None
+    gains = ft_hinf_gains(config.law, config.gains) if config is not None else None
     metrics = compute_metrics(record, gains)
     if config is not None and gains is None:
         metrics['dissipation_ratio'] = None  # (19) bounds the FT-H∞ laws only, not fidc or tdc

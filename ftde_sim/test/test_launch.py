@@ -132,7 +132,7 @@ def test_every_backend_of_the_launch_argument_has_a_parameter_file(description):
 def test_controller_m_bar_follows_the_backend_and_satisfies_a5(description, backend):
     path = _controller_parameter_file(description, backend)
     config = build_config(controller_parameters(path))
-    inertia_bar = np.asarray(config.law_kwargs['inertia_bar'])
+    inertia_bar = config.tde.inertia_bar
     # the M̄ that `ftde demo` gives the same backend
     np.testing.assert_array_equal(inertia_bar, np.reshape(INERTIA_BAR[backend], (2, 2)))
     mass_matrix, arm = _mass_matrix(backend)

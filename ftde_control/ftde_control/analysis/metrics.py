@@ -28,12 +28,13 @@ The ratio needs ground truth (the true velocity for η1, the true uncertainty w,
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
-from typing import Any, Dict, Mapping, Optional, Sequence, Tuple
+from dataclasses import dataclass
+from typing import Dict, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.law_specs import LAWS
 from ..core.params import FtHinfGains
 from ..core.sig import sig
 
@@ -160,25 +161,23 @@ def dissipation_ratio(record: RunRecord, gains: FtHinfGains) -> Optional[float]:
 
 
 #: the laws that eq. (19)'s L2-gain bound is about: the finite-time H∞ law with TDE
-FT_HINF_LAWS = ('ft_tde', 'ft_tde_ob')
+FT_HINF_LAWS = tuple(name for name, spec in LAWS.items() if spec.gains is FtHinfGains)
 
 
-def ft_hinf_gains(law: str, law_kwargs: Mapping[str, Any], n_joints: int) -> Optional[FtHinfGains]:
+def ft_hinf_gains(law: str, gains: object) -> Optional[FtHinfGains]:
     """Return the FT-H∞ gains a law was built with, for :func:`dissipation_ratio`.
 
     Args:
         law: the law's name.
-        law_kwargs: its keyword arguments (:attr:`ControllerConfig.law_kwargs` of
-            :func:`ftde_control.config.build_config`); gains it does not set are the paper's.
-        n_joints: number of joints n.
+        gains: its gains (:attr:`ControllerConfig.gains` of
+            :func:`ftde_control.config.build_config`).
 
     Returns:
         The gains, or ``None`` for a law without them (FIDC, TDC): (19) says nothing about it.
     """
-    if law not in FT_HINF_LAWS:
+    if law not in FT_HINF_LAWS or not isinstance(gains, FtHinfGains):
         return None
-    names = {f.name for f in fields(FtHinfGains)} - {'n_joints'}
-    return FtHinfGains(n_joints, **{k: v for k, v in law_kwargs.items() if k in names})
+    return gains
 
 
 def window_mask(record: RunRecord, start: float) -> np.ndarray:

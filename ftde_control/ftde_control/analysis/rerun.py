@@ -77,7 +77,7 @@ def rerun(
             if record.dq is not None
             else None
         )
-        if controller.needs_velocity and dq is None:
+        if config.spec.needs_velocity and dq is None:
             raise ParameterError(f'{config.law} needs velocities, and the bag has none at t = {t}')
         if k == 0:
             controller.reset(t, q)

@@ -17,21 +17,27 @@ with dotted groups, as ROS 2 YAML nests them::
 Per-joint values are arrays of length n (a single value is broadcast). An optional
 parameter that is not set (``None``) means the library default (``inertia_bar``,
 ``tde.filter_time_constant``, ``fidc.beta2``) or none (``effort_limits``: unlimited).
+
+A law's parameters are the fields of its parameter dataclasses, ``<group>.<field>``
+(``ft.l0`` is :class:`~ftde_control.core.FtHinfGains`' ``l0``), with the groups of its
+:class:`~ftde_control.core.LawSpec`; :func:`build_config` builds them into a typed, frozen
+:class:`ControllerConfig`, and names the ROS parameters of a library error from its ``fields``.
 """
 
 from __future__ import annotations
 
-import re
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Dict, Iterable, Mapping, Optional, Tuple, Union
+from typing import Any, Callable, Dict, Iterable, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
 from ..core.errors import ParameterError
-from ..core.law_specs import make_controller
+from ..core.law_specs import LAWS, LawSpec
 from ..core.laws import Controller
+from ..core.linalg import ConfigurationInertia
+from ..core.params import EffortLimits, FidcGains, FtHinfGains, ObserverGains, PdGains, TdeParams
 from ..core.references import HoldReference, MultiSineReference, SineReference
 from ..parameters import Schema, node_schema, read_parameter_file
 
@@ -42,13 +48,6 @@ def controller_schema() -> Schema:
 
 
 REFERENCE_TYPES = ('sine', 'hold', 'multisine', 'topic')
-#: the parameter groups each law reads (besides the common parameters)
-LAW_GROUPS: Dict[str, Tuple[str, ...]] = {
-    'ft_tde': ('inertia_bar', 'tde', 'ft'),
-    'ft_tde_ob': ('inertia_bar', 'tde', 'ft', 'observer'),
-    'fidc': ('fidc',),
-    'tdc': ('inertia_bar', 'tde', 'tdc'),
-}
 #: the reference parameters each reference type reads
 REFERENCE_PARAMETERS: Dict[str, Tuple[str, ...]] = {
     'sine': ('amplitude', 'frequency_hz', 'offset', 'phase'),
@@ -67,33 +66,23 @@ _COMMON = (
     'nominal_model',
     'state_decimation',
 )
-_FT = ('xi', 'l0', 'l1', 'l2', 'gamma', 'lambda1', 'lambda2', 'zeta', 'delta')
-#: the library's names for what each law parameter group sets (make_controller's keywords and
-#: the parameter dataclasses' fields, as its error messages spell them) -> the ROS parameter
-LIBRARY_NAMES: Dict[str, Dict[str, str]] = {
-    'common': {'n_joints': 'joints', 'effort_limits': 'effort_limits'},
-    'inertia_bar': {
-        'inertia_bar': 'inertia_bar',
-        'inertia_model': 'tde.inertia',
-        'inertia_scale': 'tde.inertia_scale',
-        'scale': 'tde.inertia_scale',
-    },
-    'tde': {
-        'tde_filter_time_constant': 'tde.filter_time_constant',
-        'filter_time_constant': 'tde.filter_time_constant',
-    },
-    'ft': {key: f'ft.{key}' for key in _FT},
-    # design_period is 1/rate_hz: the observer/TDE loop is checked at the rate it runs
-    'observer': {
-        'h1': 'observer.h1',
-        'h2': 'observer.h2',
-        'epsilon': 'observer.epsilon',
-        'design_period': 'rate_hz',
-    },
-    'fidc': {key: f'fidc.{key}' for key in ('kp', 'kd', 'beta1', 'beta2')},
-    'tdc': {key: f'tdc.{key}' for key in ('kp', 'kd')},
+#: the ROS parameter of the library's names that belong to no law's parameter group: the
+#: ``fields`` of a :class:`ParameterError` (``n_joints``, EffortLimits' ``limits``,
+#: ConfigurationInertia's ``scale``, FIDC's ``model``, set_command_delay's ``delay``) and
+#: make_controller's own arguments
+COMMON_PARAMETERS: Dict[str, str] = {
+    'n_joints': 'joints',
+    'limits': 'effort_limits',
+    'effort_limits': 'effort_limits',
+    'scale': 'tde.inertia_scale',
+    'inertia_scale': 'tde.inertia_scale',
+    'inertia_model': 'tde.inertia',
+    'model': 'nominal_model',
+    'delay': 'command_delay',
+    # the observer/TDE loop is checked at the rate it runs: design_period is 1/rate_hz
+    'design_period': 'rate_hz',
 }
-#: the same for the references' arguments and fields, by reference type
+#: the references' fields (their ParameterError's ``fields``) -> ROS parameter, by type
 REFERENCE_LIBRARY_NAMES: Dict[str, Dict[str, str]] = {
     'sine': {key: f'reference.{key}' for key in ('amplitude', 'frequency_hz', 'offset', 'phase')},
     'hold': {'position': 'reference.offset'},
@@ -106,12 +95,27 @@ REFERENCE_LIBRARY_NAMES: Dict[str, Dict[str, str]] = {
 }
 
 
+def parameter_name(spec: LawSpec[Any], field_name: str) -> Optional[str]:
+    """Return the ROS parameter of a field of a law's parameter sets (``None``: none).
+
+    A gain, observer or TDE field is ``<group>.<field>`` of the spec's group
+    (``l0`` -> ``ft.l0``, ``filter_time_constant`` -> ``tde.filter_time_constant``); M̄ is
+    ``inertia_bar``; the others are :data:`COMMON_PARAMETERS`.
+    """
+    if field_name in COMMON_PARAMETERS:
+        return COMMON_PARAMETERS[field_name]
+    group = spec.group_of(field_name)
+    if group is None:
+        return None
+    return field_name if group == 'inertia_bar' else f'{group}.{field_name}'
+
+
 def used_parameters(law: str, reference_type: str) -> Tuple[str, ...]:
     """Return the names (schema order) that :func:`build_config` reads for a law and reference.
 
     The other parameters (another law's gains, another reference's) are validated but unused.
     """
-    groups = LAW_GROUPS[law]
+    groups = LAWS[law].parameter_groups
     used = set(_COMMON) | {'reference.type'}
     used |= {f'reference.{name}' for name in REFERENCE_PARAMETERS[reference_type]}
     return tuple(
@@ -121,31 +125,127 @@ def used_parameters(law: str, reference_type: str) -> Tuple[str, ...]:
     )
 
 
+#: the gains of any law (the :attr:`LawSpec.gains` of ``law``)
+LawGains = Union[FtHinfGains, FidcGains, PdGains]
+
+
 @dataclass(frozen=True)
 class ControllerConfig:
-    """The validated node configuration."""
+    """The validated node configuration, typed.
+
+    The law is its name in :data:`~ftde_control.core.LAWS` and its typed parameter sets;
+    :meth:`make_controller` builds a fresh one through its :class:`LawSpec`.
+
+    Attributes:
+        law: the law's name (:attr:`spec` is its :class:`LawSpec`).
+        gains: its gains, an instance of ``spec.gains``.
+        effort_limits: the effort limits (unlimited where not set).
+        tde: the TDE parameters of a law with TDE (else ``None``); with ``inertia_scale`` set,
+            its M̄ is M̄(0), only reported.
+        observer: the observer gains of an observer law (else ``None``).
+        inertia_scale: s of M̄(q) = s·M(q) of ``nominal_model`` (``tde.inertia: model``);
+            ``None``: the constant M̄ of ``tde``.
+        nominal_model: the rigid-body model of ``nominal_model`` (``None``: not set); for
+            fidc, the model the law runs on (the paper's nominal arm if not set).
+        command_delay: s from a sample's stamp until its torque acts on the arm (``None``: at
+            once, lockstep).
+        state_decimation: ~/state carries every k-th command's state.
+    """
 
     law: str
     joints: Tuple[str, ...]
     rate_hz: float
     feedback_timeout: float
-    law_kwargs: Dict[str, Any]
+    gains: LawGains
+    effort_limits: EffortLimits
     use_measured_effort: bool
     reference_type: str
     reference: Any  # a reference object, or None for 'topic'
-    #: ~/state carries every k-th command's state
     state_decimation: int
-    #: the rigid-body model of ``nominal_model`` (``None``: not set)
+    tde: Optional[TdeParams] = None
+    observer: Optional[ObserverGains] = None
+    inertia_scale: Optional[float] = None
     nominal_model: Optional[Any] = None
-    #: s from a sample's stamp until its torque acts on the arm (``None``: at once, lockstep)
     command_delay: Optional[float] = None
+
+    @property
+    def spec(self) -> LawSpec[Any]:
+        """The law's :class:`LawSpec`."""
+        return LAWS[self.law]
+
+    @property
+    def design_period(self) -> float:
+        """The period, s, at which an observer law checks its observer–TDE loop: 1/rate_hz."""
+        return 1.0 / self.rate_hz
 
     def make_controller(self) -> Controller:
         """Build a fresh law with these parameters (and its ``command_delay``, if set)."""
-        controller = make_controller(self.law, len(self.joints), **self.law_kwargs)
+        spec, n = self.spec, len(self.joints)
+        inertia = None
+        if self.inertia_scale is not None:
+            assert self.nominal_model is not None  # build_config requires it
+            inertia = ConfigurationInertia(self.nominal_model.mass_matrix, self.inertia_scale, n)
+        controller = spec.build(
+            n,
+            gains=self.gains,
+            tde=self.tde,
+            observer=self.observer,
+            limits=self.effort_limits,
+            inertia=inertia,
+            model=self.nominal_model if spec.needs_model else None,
+            design_period=self.design_period,
+        )
         if self.command_delay is not None:
             controller.set_command_delay(self.command_delay)
         return controller
+
+    def law_signature(self) -> Tuple[Any, ...]:
+        """Return what the law is built from, comparable (a model by its type).
+
+        Two configurations with equal signatures build the same law.
+        """
+        spec = self.spec
+        model = self.nominal_model if (spec.needs_model or self.inertia_scale) else None
+        return (
+            self.law,
+            _plain(self.gains),
+            _plain(self.tde),
+            _plain(self.observer),
+            _plain(self.effort_limits.array),
+            self.inertia_scale,
+            None if model is None else type(model).__name__,
+            self.design_period if spec.uses_observer else None,
+        )
+
+    @property
+    def law_kwargs(self) -> Dict[str, Any]:
+        """The law's parameters as :func:`~ftde_control.core.make_controller` keywords.
+
+        Deprecated, a read-only view for code not yet on the typed fields (:attr:`gains`,
+        :attr:`tde`, :attr:`observer`, :attr:`effort_limits`); the model and M̄(q) are left out.
+        """
+        kwargs: Dict[str, Any] = {'effort_limits': self.effort_limits.array}
+        for parameters in (self.gains, self.observer):
+            if parameters is not None:
+                kwargs.update({f.name: getattr(parameters, f.name) for f in fields(parameters)})
+        if self.tde is not None:
+            kwargs['inertia_bar'] = self.tde.inertia_bar
+            kwargs['tde_filter_time_constant'] = self.tde.filter_time_constant
+        kwargs.pop('n_joints', None)
+        return kwargs
+
+
+def _plain(value: Any) -> Any:
+    """Return a parameter set or value as nested tuples of plain values, for comparison."""
+    if isinstance(value, np.ndarray):
+        return tuple(value.ravel().tolist())
+    if value is None or isinstance(value, (int, float, str, bool)):
+        return value
+    if hasattr(value, '__dataclass_fields__'):
+        return (type(value).__name__,) + tuple(
+            (f.name, _plain(getattr(value, f.name))) for f in fields(value)
+        )
+    return type(value).__name__
 
 
 def _per_joint(values, n: int) -> np.ndarray:
@@ -164,30 +264,44 @@ def inertia_bar_parameter(values, n: int) -> Optional[np.ndarray]:
     if m_bar.size == n * n:
         return m_bar.reshape(n, n)
     raise ParameterError(
-        f'inertia_bar must have {n} (diagonal) or {n * n} values, got {m_bar.size}'
+        f'inertia_bar must have {n} (diagonal) or {n * n} values, got {m_bar.size}',
+        fields=('inertia_bar',),
     )
 
 
 def _naming_parameters(
-    error: ParameterError, names: Mapping[str, str], otherwise: Iterable[str]
+    error: ParameterError, name_of: Callable[[str], Optional[str]], otherwise: Iterable[str]
 ) -> ParameterError:
     """Put the ROS parameters that a library error is about in front of its message.
 
     Args:
-        error: raised by the library, its message naming the library's fields (``l0``, ...).
-        names: library name -> ROS parameter (:data:`LIBRARY_NAMES`, ...).
-        otherwise: the parameters to name if the message names none of ``names``.
+        error: raised by the library, its ``fields`` naming the library's fields (``l0``, ...).
+        name_of: library field -> ROS parameter, or ``None`` (:func:`parameter_name`, ...).
+        otherwise: the parameters to name if the error's fields name none.
 
     Returns:
-        ``ParameterError('ft.l0, ft.lambda1: <the library's message>')``, in the order the
-        message names them.
+        ``ParameterError('ft.l0, ft.lambda1: <the library's message>')``, the parameters in the
+        order of the error's fields and its ``fields`` theirs.
     """
-    message = str(error)
-    named: Dict[str, None] = {}  # ordered, without repeats
-    for word in re.findall(r'\w+', message):
-        if word in names:
-            named[names[word]] = None
-    return ParameterError(f'{", ".join(named or otherwise)}: {message}')
+    named = dict.fromkeys(
+        name for name in (name_of(field_name) for field_name in error.fields) if name is not None
+    )  # ordered, without repeats
+    parameters = tuple(named) or tuple(otherwise)
+    return ParameterError(f'{", ".join(parameters)}: {error}', fields=parameters)
+
+
+def _group_values(v: Mapping[str, Any], spec: LawSpec[Any], group: str, n: int) -> Dict[str, Any]:
+    """Return the values set of a group's parameters ``<group>.<field>``, by field.
+
+    A list is a per-joint value, broadcast to n; a parameter not set is left out (the
+    dataclass's default).
+    """
+    values = {}
+    for field_name in spec.group_fields(group):
+        value = v[f'{group}.{field_name}']
+        if value is not None:
+            values[field_name] = _per_joint(value, n) if isinstance(value, list) else value
+    return values
 
 
 def build_config(values: Mapping[str, Any]) -> ControllerConfig:
@@ -199,94 +313,103 @@ def build_config(values: Mapping[str, Any]) -> ControllerConfig:
 
     Raises:
         ParameterError: any invalid value, with the parameter named. The schema checks
-            types and bounds; the law and the reference are built once here, so every error of
-            the library's validation (such as its theorem conditions) surfaces at configuration
-            time, its message led by the ROS parameters involved (``ft.l0, ft.lambda1: min(l0)
-            = 0.1 violates ...``).
+            types and bounds; the law's parameter sets and the reference are built here and
+            the law once, so every error of the library's validation (such as its theorem
+            conditions) surfaces at configuration time, its message led by the ROS parameters
+            of its ``fields`` (``ft.l0, ft.lambda1: min(l0) = 0.1 violates ...``).
     """
     v = controller_schema().validate(values)
     law, reference_type = v['law'], v['reference.type']
+    spec = LAWS[law]
     joints = tuple(v['joints'])
     n = len(joints)
     rate_hz, timeout = v['rate_hz'], v['feedback_timeout']
-    kwargs: Dict[str, Any] = {}
-    if v['effort_limits'] is not None:
-        kwargs['effort_limits'] = _per_joint(v['effort_limits'], n)
-    groups = LAW_GROUPS[law]
     model = nominal_model(v, joints)
-    if 'tde' in groups:
-        m_bar = inertia_bar_parameter(v['inertia_bar'], n)
-        if v['tde.inertia'] == 'model':
-            if m_bar is not None:
-                raise ParameterError(
-                    'inertia_bar, tde.inertia: inertia_bar is the constant M-bar; with '
-                    'tde.inertia model leave it unset'
-                )
-            if model is None:
-                raise ParameterError(
-                    'tde.inertia, nominal_model: tde.inertia model needs a nominal_model '
-                    '(urdf, with the parameter urdf, or paper_two_link)'
-                )
-            kwargs['inertia_model'] = model
-            kwargs['inertia_scale'] = v['tde.inertia_scale']
-        elif m_bar is not None:
-            kwargs['inertia_bar'] = m_bar
-        if v['tde.filter_time_constant'] is not None:
-            kwargs['tde_filter_time_constant'] = v['tde.filter_time_constant']
-    if 'ft' in groups:
-        for key in ('xi', 'gamma', 'lambda1', 'lambda2', 'zeta', 'delta'):
-            kwargs[key] = v[f'ft.{key}']
-        for key in ('l0', 'l1', 'l2'):
-            kwargs[key] = _per_joint(v[f'ft.{key}'], n)
-    if 'observer' in groups:
-        for key in ('h1', 'h2', 'epsilon'):
-            kwargs[key] = v[f'observer.{key}']
-        kwargs['design_period'] = 1.0 / rate_hz  # the observer/TDE loop, at the rate it runs
-    if law == 'fidc':
-        if model is None and n != 2:
+    inertia_scale: Optional[float] = None
+    if spec.uses_tde and v['tde.inertia'] == 'model':
+        if v['inertia_bar'] is not None:
             raise ParameterError(
-                'law, nominal_model: fidc is model-based; without nominal_model it takes the '
-                f'paper two-link arm, which has 2 joints, not {n}: set nominal_model urdf'
+                'inertia_bar, tde.inertia: inertia_bar is the constant M-bar; with '
+                'tde.inertia model leave it unset'
             )
         if model is None:
-            from ..models.two_link import TABLE1_NOMINAL, TwoLinkModel
+            raise ParameterError(
+                'tde.inertia, nominal_model: tde.inertia model needs a nominal_model '
+                '(urdf, with the parameter urdf, or paper_two_link)'
+            )
+        inertia_scale = v['tde.inertia_scale']
+    if spec.needs_model and model is None:
+        if n != 2:
+            raise ParameterError(
+                f'law, nominal_model: {law} is model-based; without nominal_model it takes the '
+                f'paper two-link arm, which has 2 joints, not {n}: set nominal_model urdf'
+            )
+        from ..models.two_link import TABLE1_NOMINAL, TwoLinkModel
 
-            model = TwoLinkModel(TABLE1_NOMINAL)
-        kwargs['model'] = model
-        kwargs['kp'], kwargs['kd'] = _per_joint(v['fidc.kp'], n), _per_joint(v['fidc.kd'], n)
-        kwargs['beta1'] = v['fidc.beta1']
-        if v['fidc.beta2'] is not None:
-            kwargs['beta2'] = v['fidc.beta2']
-    if law == 'tdc':
-        kwargs['kp'], kwargs['kd'] = _per_joint(v['tdc.kp'], n), _per_joint(v['tdc.kd'], n)
+        model = TwoLinkModel(TABLE1_NOMINAL)
     try:
         reference = _reference(v, reference_type, n)
     except ParameterError as error:
         names = REFERENCE_LIBRARY_NAMES[reference_type]
-        raise _naming_parameters(error, names, sorted(set(names.values()))) from error
-    config = ControllerConfig(
-        law=law,
-        joints=joints,
-        rate_hz=rate_hz,
-        feedback_timeout=timeout,
-        law_kwargs=kwargs,
-        use_measured_effort=v['use_measured_effort'],
-        reference_type=reference_type,
-        reference=reference,
-        state_decimation=v['state_decimation'],
-        nominal_model=model,
-        command_delay=v['command_delay'],
-    )
+        raise _naming_parameters(error, names.get, sorted(set(names.values()))) from error
     try:
+        config = ControllerConfig(
+            law=law,
+            joints=joints,
+            rate_hz=rate_hz,
+            feedback_timeout=timeout,
+            gains=spec.gains(n, **_group_values(v, spec, spec.gain_group, n)),
+            effort_limits=EffortLimits(
+                n,
+                None
+                if v['effort_limits'] is None
+                else tuple(_per_joint(v['effort_limits'], n).tolist()),
+            ),
+            use_measured_effort=v['use_measured_effort'],
+            reference_type=reference_type,
+            reference=reference,
+            state_decimation=v['state_decimation'],
+            tde=_tde_params(v, spec, n, model, inertia_scale),
+            observer=(
+                ObserverGains(**_group_values(v, spec, 'observer', n))
+                if spec.uses_observer
+                else None
+            ),
+            inertia_scale=inertia_scale,
+            nominal_model=model,
+            command_delay=v['command_delay'],
+        )
         config.make_controller()  # surfaces every validation error of the library now
     except ParameterError as error:
-        names = {
-            key: name
-            for group in ('common',) + LAW_GROUPS[law]
-            for key, name in LIBRARY_NAMES[group].items()
-        }
-        raise _naming_parameters(error, names, ('law',)) from error
+        raise _naming_parameters(
+            error, lambda field_name: parameter_name(spec, field_name), ('law',)
+        ) from error
     return config
+
+
+def _tde_params(
+    v: Mapping[str, Any],
+    spec: LawSpec[Any],
+    n: int,
+    model: Optional[Any],
+    inertia_scale: Optional[float],
+) -> Optional[TdeParams]:
+    """Return the TdeParams of ``inertia_bar`` and ``tde.*`` (``None``: a law without TDE).
+
+    With M̄(q) of the model (``inertia_scale`` set), its M̄ is M̄(0), which it only reports.
+    """
+    if not spec.uses_tde:
+        return None
+    time_constant = v['tde.filter_time_constant']
+    if time_constant is None:
+        time_constant = spec.default_tde_filter_time_constant
+    m_bar: Optional[np.ndarray]
+    if inertia_scale is not None:
+        assert model is not None  # build_config requires it
+        m_bar = ConfigurationInertia(model.mass_matrix, inertia_scale, n).at([0.0] * n).copy()
+    else:
+        m_bar = inertia_bar_parameter(v['inertia_bar'], n)
+    return TdeParams(n, m_bar, time_constant)
 
 
 def nominal_model(v: Mapping[str, Any], joints: Tuple[str, ...]) -> Optional[Any]:

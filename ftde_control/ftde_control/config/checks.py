@@ -16,6 +16,7 @@ from typing import List, Optional
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.params import ObserverGains
 from . import ControllerConfig
 from .supervision import Supervision, effort_limits_of
 
@@ -61,16 +62,15 @@ def urdf_arm_tde_check(config: ControllerConfig, supervision: Supervision) -> st
     URDF's) and takes the worst spectral radius of the TDE error map
     (:func:`ftde_control.analysis.mbar.worst_case`). A radius ≥ 1 means TDE diverges there
     whatever the gains; a radius < 1 is necessary, not sufficient (``ftde check-mbar`` runs the
-    closed loop). Nothing to check for fidc or ``tde.inertia: model``.
+    closed loop). Nothing to check for a law without TDE (fidc) or ``tde.inertia: model``.
 
     Returns:
         The warning, or ``''``.
     """
-    model = config.nominal_model
-    if model is None or config.law == 'fidc' or 'inertia_model' in config.law_kwargs:
+    model, tde = config.nominal_model, config.tde
+    if model is None or tde is None or config.inertia_scale is not None:
         return ''
     from ..analysis.mbar import TdeLoop, sample_configurations, worst_case
-    from ..core.params import inertia_matrix
 
     configurations = sample_configurations(model, URDF_CHECK_SAMPLES, seed=0)
     lower, upper = supervision.position_lower, supervision.position_upper
@@ -78,18 +78,9 @@ def urdf_arm_tde_check(config: ControllerConfig, supervision: Supervision) -> st
         configurations = np.maximum(configurations, lower)
     if upper is not None:
         configurations = np.minimum(configurations, upper)
-    from ..core.params import PAPER_TWO_LINK_INERTIA_BAR  # TdeParams' default at 2 joints
-
-    given = config.law_kwargs.get('inertia_bar', PAPER_TWO_LINK_INERTIA_BAR)
-    m_bar = inertia_matrix('inertia_bar', given, len(config.joints))
-    from ..core.params import ObserverGains
-
-    kwargs = config.law_kwargs
-    observer = ObserverGains(**{k: kwargs[k] for k in ('h1', 'h2', 'epsilon') if k in kwargs})
-    loop = TdeLoop(
-        config.law, 1.0 / config.rate_hz, kwargs.get('tde_filter_time_constant'), observer
-    )
-    worst = worst_case(model, m_bar, configurations, loop)
+    observer = config.observer if config.observer is not None else ObserverGains()
+    loop = TdeLoop(config.law, config.design_period, tde.filter_time_constant, observer)
+    worst = worst_case(model, tde.inertia_bar, configurations, loop)
     if worst.stable:
         return ''
     where = ', '.join(f'{q:.2f}' for q in worst.radius_configuration)
@@ -102,17 +93,17 @@ def urdf_arm_tde_check(config: ControllerConfig, supervision: Supervision) -> st
 
 
 def paper_arm_contraction(config: ControllerConfig, supervision: Supervision) -> Optional[float]:
-    """``max ‖I − M(q)⁻¹M̄‖`` of the configured M̄ on the paper's Table 1 arm (``None``: fidc).
+    """``max ‖I − M(q)⁻¹M̄‖`` of the configured M̄ on the paper's Table 1 arm.
 
     Over the elbow's range (M depends on q2 only): its position limits, else a full turn.
+    ``None`` for a law without TDE (fidc) or with M̄(q) of the model.
     """
-    if config.law == 'fidc' or 'inertia_model' in config.law_kwargs:
+    if config.tde is None or config.inertia_scale is not None:
         return None  # no M-bar, or M-bar(q) of the model: (A5) holds by construction
-    from ..core.params import PAPER_TWO_LINK_INERTIA_BAR
     from ..core.stability import configuration_grid, tde_contraction
     from ..models import TABLE1_ACTUAL, TwoLinkModel
 
-    m_bar = config.law_kwargs.get('inertia_bar', PAPER_TWO_LINK_INERTIA_BAR)
+    m_bar = config.tde.inertia_bar
     low, high = -math.pi, math.pi
     if supervision.position_lower is not None and math.isfinite(supervision.position_lower[1]):
         low = max(low, float(supervision.position_lower[1]))

@@ -119,8 +119,5 @@ def supervision_from(values: Mapping[str, Any], n: int) -> Supervision:
 
 def effort_limits_of(config: ControllerConfig) -> Optional[FloatArray]:
     """Return the finite effort limits (n,) N·m of a configuration (``None``: unlimited)."""
-    limits = config.law_kwargs.get('effort_limits')
-    if limits is None:
-        return None
-    array = np.asarray(limits, dtype=float)
+    array = config.effort_limits.array
     return array if np.all(np.isfinite(array)) else None

@@ -166,6 +166,14 @@ class LawSpec(Generic[G]):
             sets['observer'] = ObserverGains
         return MappingProxyType(sets)
 
+    def group_fields(self, group: str) -> Tuple[str, ...]:
+        """Return the fields of a group's parameter dataclass (``'observer'`` -> h1, h2, epsilon).
+
+        Raises:
+            KeyError: a group this law does not read from a dataclass.
+        """
+        return _field_names(self.parameter_sets[group])
+
     def group_of(self, field_name: str) -> Optional[str]:
         """Return the group of a field of this law's parameter sets (``'l0'`` -> ``'ft'``).
 

@@ -92,19 +92,6 @@ class Counts:
     stops: int = 0
 
 
-def _law_signature(config: ControllerConfig) -> Tuple[Any, ...]:
-    """Return what a law is built from, comparable (a model object by its type)."""
-
-    def plain(value: Any) -> Any:
-        if isinstance(value, np.ndarray):
-            return tuple(value.ravel().tolist())
-        if isinstance(value, (int, float, str, bool, type(None))):
-            return value
-        return type(value).__name__
-
-    return (config.law,) + tuple(sorted((k, plain(v)) for k, v in config.law_kwargs.items()))
-
-
 def _reference_signature(config: ControllerConfig) -> Tuple[Any, ...]:
     return (config.reference_type, repr(config.reference))
 
@@ -262,7 +249,7 @@ class ControllerRuntime:
         )
         self.safe_stop.stop_hold_time = supervision.stop_hold_time
         running = self.phase == Phase.RUNNING
-        law_changed = _law_signature(old) != _law_signature(config)
+        law_changed = old.law_signature() != config.law_signature()
         if self.mixer.reconfigure(
             config.make_controller,
             supervision.change_blend_time,

@@ -9,17 +9,17 @@ import numpy as np
 import pytest
 
 from ftde_control.config import (
-    LAW_GROUPS,
-    LIBRARY_NAMES,
+    COMMON_PARAMETERS,
     REFERENCE_LIBRARY_NAMES,
     REFERENCE_PARAMETERS,
     _naming_parameters,
     build_config,
     controller_parameters,
     controller_schema,
+    parameter_name,
     used_parameters,
 )
-from ftde_control.core import ParameterError
+from ftde_control.core import LAWS, PAPER_TWO_LINK_INERTIA_BAR, FidcGains, ParameterError
 
 CONFIG = Path(__file__).resolve().parents[3] / 'config'
 
@@ -72,9 +72,10 @@ def test_the_completeness_check_can_fail():
 def test_paper_file_states_the_defaults():
     from_file = build_config(_controller_params('controller.yaml'))
     defaults = build_config({})
-    for key in ('xi', 'gamma', 'h1', 'h2', 'epsilon'):
-        assert from_file.law_kwargs[key] == defaults.law_kwargs[key]
-    np.testing.assert_array_equal(from_file.law_kwargs['inertia_bar'], np.diag([7.5, 6.5]))
+    for key in ('xi', 'gamma'):
+        assert getattr(from_file.gains, key) == getattr(defaults.gains, key)
+    assert from_file.observer == defaults.observer
+    np.testing.assert_array_equal(from_file.tde.inertia_bar, np.diag([7.5, 6.5]))
 
 
 @pytest.mark.parametrize(
@@ -109,7 +110,7 @@ def test_invalid_values_are_named(values, words):
 def test_integer_values_are_accepted_like_floats():
     config = build_config({'rate_hz': 500, 'ft.l1': [20, 20], 'effort_limits': [100, 100]})
     assert config.rate_hz == 500.0
-    np.testing.assert_array_equal(config.law_kwargs['effort_limits'], [100.0, 100.0])
+    np.testing.assert_array_equal(config.effort_limits.array, [100.0, 100.0])
 
 
 def test_reference_generators():
@@ -132,12 +133,34 @@ def test_reference_generators():
 
 def test_optional_parameters_not_set_take_the_library_defaults():
     config = build_config({})
-    for key in ('effort_limits', 'inertia_bar', 'tde_filter_time_constant'):
-        assert key not in config.law_kwargs
-    assert 'beta2' not in build_config({'law': 'fidc'}).law_kwargs
+    assert config.effort_limits.limits is None  # unlimited
+    np.testing.assert_array_equal(config.tde.inertia_bar, PAPER_TWO_LINK_INERTIA_BAR)
+    assert config.tde.filter_time_constant == LAWS['ft_tde_ob'].default_tde_filter_time_constant
+    assert build_config({'law': 'tdc'}).tde.filter_time_constant == 0.0
+    assert build_config({'law': 'fidc'}).gains.beta2 == FidcGains(2).beta2  # 2 beta1/(beta1 + 1)
     given = build_config({'tde.filter_time_constant': 0.01, 'effort_limits': [50.0]})
-    assert given.law_kwargs['tde_filter_time_constant'] == 0.01
-    np.testing.assert_array_equal(given.law_kwargs['effort_limits'], [50.0, 50.0])
+    assert given.tde.filter_time_constant == 0.01
+    np.testing.assert_array_equal(given.effort_limits.array, [50.0, 50.0])
+
+
+@pytest.mark.parametrize('law', sorted(LAWS))
+def test_the_config_holds_the_typed_parameter_sets_of_its_law(law):
+    config = build_config({'law': law})
+    spec = config.spec
+    assert spec is LAWS[law] and isinstance(config.gains, spec.gains)
+    assert (config.tde is not None) == spec.uses_tde
+    assert (config.observer is not None) == spec.uses_observer
+    controller = config.make_controller()
+    assert isinstance(controller, spec.controller)
+    assert controller.needs_velocity == spec.needs_velocity
+
+
+def test_the_law_signature_changes_with_the_law_and_only_then():
+    base = build_config({}).law_signature()
+    assert build_config({}).law_signature() == base
+    assert build_config({'reference.type': 'sine'}).law_signature() == base
+    for change in ({'ft.l1': [10.0]}, {'observer.h1': 2.0}, {'effort_limits': [50.0]}):
+        assert build_config(change).law_signature() != base, change
 
 
 def test_every_law_and_reference_the_schema_allows_is_built():
@@ -212,24 +235,41 @@ def test_library_errors_lead_with_the_ros_parameters(values, prefix):
 
 
 def test_every_parameter_given_to_the_library_has_its_library_name():
-    """The maps from the library's names cover what the law groups and references read."""
+    """Each law's fields name schema parameters, and each parameter it reads is a field's."""
     schema = controller_schema()
-    for law, groups in LAW_GROUPS.items():
-        given = {'effort_limits'} | {
-            name for name in schema.parameters if name.split('.')[0] in groups
-        }
-        mapped = {ros for group in ('common',) + groups for ros in LIBRARY_NAMES[group].values()}
-        assert given <= mapped, (law, sorted(given - mapped))
+    # read by build_config itself, not a field: the choice of M-bar(q) and its model
+    chosen = {'tde.inertia'}
+    for law, spec in LAWS.items():
+        fields = [name for group in spec.parameter_sets for name in spec.group_fields(group)]
+        mapped = {parameter_name(spec, name) for name in fields}
+        assert mapped <= set(schema.parameters), (law, sorted(mapped - set(schema.parameters)))
+        assert len(mapped) == len(fields), law  # one parameter per field
+        read = {name for name in schema.parameters if name.split('.')[0] in spec.parameter_groups}
+        named = mapped | set(COMMON_PARAMETERS.values()) | chosen
+        assert read <= named, (law, sorted(read - named))
+    assert set(COMMON_PARAMETERS.values()) <= set(schema.parameters)
     for reference, names in REFERENCE_PARAMETERS.items():
         mapped = set(REFERENCE_LIBRARY_NAMES[reference].values())
         assert {f'reference.{name}' for name in names} <= mapped, reference
 
 
 def test_an_error_naming_no_known_field_is_led_by_the_fallback():
-    error = _naming_parameters(ParameterError('something else'), {'l0': 'ft.l0'}, ['law'])
-    assert str(error) == 'law: something else'
-    repeated = _naming_parameters(ParameterError('l0 and l0 again'), {'l0': 'ft.l0'}, ['law'])
-    assert str(repeated) == 'ft.l0: l0 and l0 again'
+    names = {'l0': 'ft.l0'}.get
+    error = _naming_parameters(ParameterError('something else'), names, ['law'])
+    assert str(error) == 'law: something else' and error.fields == ('law',)
+    unknown = _naming_parameters(ParameterError('x', fields=('no_such',)), names, ['law'])
+    assert str(unknown) == 'law: x'
+    repeated = ParameterError('l0 and l0 again', fields=('l0', 'l0'))
+    assert str(_naming_parameters(repeated, names, ['law'])) == 'ft.l0: l0 and l0 again'
+    # the fields, not the words of the message, say what it is about
+    assert str(_naming_parameters(ParameterError('l0'), names, ['law'])) == 'law: l0'
+
+
+def test_the_errors_of_build_config_carry_the_ros_parameters_as_fields():
+    with pytest.raises(ParameterError) as raised:
+        build_config({'ft.lambda1': 2.0})
+    assert raised.value.fields == ('ft.l0', 'ft.lambda1')
+    assert raised.value.__cause__.fields == ('l0', 'lambda1')
 
 
 def test_a_urdf_nominal_model_gives_fidc_and_m_bar_of_q_on_its_joints(three_joint_urdf):
@@ -238,11 +278,12 @@ def test_a_urdf_nominal_model_gives_fidc_and_m_bar_of_q_on_its_joints(three_join
 
     urdf = {'nominal_model': 'urdf', 'urdf': three_joint_urdf, 'joints': ['j3', 'j1', 'j2']}
     fidc = build_config({**urdf, 'law': 'fidc'})
-    model = fidc.law_kwargs['model']
+    model = fidc.nominal_model
     assert isinstance(model, UrdfModel) and model.joint_names == ('j3', 'j1', 'j2')
     assert fidc.make_controller().n_joints == 3
     ob = build_config({**urdf, 'tde.inertia': 'model', 'tde.inertia_scale': 0.8})
-    assert ob.law_kwargs['inertia_model'] is model  # loaded once per file, joints and gravity
+    assert ob.nominal_model is model  # loaded once per file, joints and gravity
+    assert ob.inertia_scale == 0.8
     controller = ob.make_controller()
     assert isinstance(controller.tde.inertia, ConfigurationInertia)
     q = np.array([0.3, -0.2, 0.5])

@@ -63,7 +63,8 @@ def test_optional_parameters_are_declared_with_their_type_only(controller):
     assert controller.describe_parameter('inertia_bar').type == ParameterType.PARAMETER_DOUBLE_ARRAY
     with pytest.raises(ParameterUninitializedException):
         controller.get_parameter('tde.filter_time_constant')
-    assert 'tde_filter_time_constant' not in controller.config.law_kwargs  # the law's default
+    config = controller.config  # the law's default
+    assert config.tde.filter_time_constant == config.spec.default_tde_filter_time_constant
     # ...and can be set later, with their type
     result = controller.set_parameters([Parameter('tde.filter_time_constant', value=0.01)])[0]
     assert result.successful, result.reason
@@ -119,7 +120,7 @@ def test_a_params_file_is_validated_and_coerced_like_overrides(ros_context, tmp_
     )
     try:
         assert node.config.rate_hz == 250.0
-        assert list(node.config.law_kwargs['l1']) == [10.0, 10.0]
+        assert list(node.config.gains.l1) == [10.0, 10.0]
     finally:
         node.destroy_node()
     params.write_text('controller:\n  ros__parameters:\n    ft: {xi: fast}\n')
@@ -197,7 +198,7 @@ def test_a_valid_runtime_change_reaches_the_running_law_and_integers_are_doubles
     assert controller.parameters['ft.gamma'] == 2.0
     controller._on_tick()
     # not restarted: the running law cross-fades into the new one (ftde_control.runtime)
-    assert controller.runtime is runtime and runtime.config.law_kwargs['gamma'] == 2.0
+    assert controller.runtime is runtime and runtime.config.gains.gamma == 2.0
 
 
 @pytest.mark.parametrize('value', [[math.nan, math.nan], [math.nan], [100.0, math.nan]])
@@ -206,7 +207,8 @@ def test_nan_effort_limits_are_refused_at_start_up_and_at_runtime(
 ):
     result = active_controller.set_parameters([Parameter('effort_limits', value=value)])[0]
     assert not result.successful and 'effort_limits' in result.reason
-    assert active_controller.runtime.config.law_kwargs['effort_limits'].tolist() == [100.0, 100.0]
+    limits = active_controller.runtime.config.effort_limits.array
+    assert limits.tolist() == [100.0, 100.0]
     with pytest.raises(ParameterValueError, match='effort_limits'):
         ControllerNode(
             context=ros_context, parameter_overrides=[Parameter('effort_limits', value=value)]
