@@ -31,8 +31,13 @@ demo: $(STAMP)
 reproduce: $(STAMP)
 	$(VENV)/bin/ftde reproduce --out $(OUT)/reproduce
 
+# the suite's files on TEST_WORKERS processes (pytest-xdist): a file's tests stay together (its
+# module fixtures are built once), and each test claims its own ROS domain. Most of the suite
+# waits on DDS and on nodes it started, so 4 workers keep a 2-core machine busy; TEST_WORKERS=0
+# runs it in this one process
+TEST_WORKERS ?= 4
 test: $(STAMP)
-	$(PY) -m pytest
+	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadfile
 
 # `make test` three times in a row on a busy machine: two CPU-bound processes and a second ROS
 # system (`ftde demo` in a loop, in its own folder; it claims its ROS domain as the tests do,

@@ -15,7 +15,13 @@ import ftde_sim  # noqa: F401
 
 
 def pytest_sessionstart(session):
-    """Release what a killed node of an earlier run left locked, before any node starts."""
+    """Release what a killed node of an earlier run left locked, before any node starts.
+
+    Once per run: in pytest-xdist's controller (or a run without it), before its workers
+    start, not in each worker while the others' nodes are up.
+    """
+    if hasattr(session.config, 'workerinput'):
+        return
     from ftde_msgs_py.testing import release_stale_fastdds_locks
 
     for path in release_stale_fastdds_locks():
