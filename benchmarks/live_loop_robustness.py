@@ -39,12 +39,13 @@ from typing import Dict, List, Sequence, Tuple
 import numpy as np
 
 from ftde_control.analysis.live_loop import LiveLoopScenario, simulate_live_loop
+from ftde_control.core import LAWS as LAW_SPECS
 from ftde_control.core import make_controller
 from ftde_control.core.references import paper_reference
 from ftde_control.models import TABLE1_NOMINAL, TwoLinkModel
 from ftde_sim.plants import paper_two_link_plant
 
-LAWS = ('ft_tde', 'ft_tde_ob', 'fidc', 'tdc')
+LAWS = tuple(LAW_SPECS)  # every law of the registry
 PERIOD_S = 1e-3
 DURATION_S = 3.0
 GOAL_RATIO = 3.0
@@ -108,9 +109,10 @@ SWEEP_DELAYS = tuple(round(0.1 * i, 1) for i in range(21))
 
 def controller(law: str):
     params: Dict[str, object] = {}
-    if law == 'fidc':
+    spec = LAW_SPECS[law]
+    if spec.needs_model:
         params['model'] = TwoLinkModel(TABLE1_NOMINAL)  # nominal model, the plant is actual
-    if law == 'ft_tde_ob':
+    if spec.uses_observer:
         params['design_period'] = PERIOD_S
     return make_controller(law, 2, **params)
 

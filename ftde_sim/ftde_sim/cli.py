@@ -238,25 +238,38 @@ def add_demo(commands: argparse._SubParsersAction) -> None:
     demo.set_defaults(handler=_demo)
 
 
-#: make_controller's keyword -> the controller node's parameter, for ``check-mbar --gain``
-GAIN_PARAMETERS = {
-    **{key: f'ft.{key}' for key in ('xi', 'l0', 'l1', 'l2', 'gamma', 'lambda1', 'lambda2')},
-    **{key: f'ft.{key}' for key in ('zeta', 'delta')},
-    **{key: f'observer.{key}' for key in ('h1', 'h2', 'epsilon')},
-    'tde_filter_time_constant': 'tde.filter_time_constant',
-}
+def gain_parameters(law: str) -> dict:
+    """Return ``check-mbar --gain``'s names for a law -> the controller node's parameters.
+
+    The names are make_controller's keywords of the fields of the law's gains and observer
+    (:class:`~ftde_control.core.LawSpec`) and ``tde_filter_time_constant``: ``l1`` -> ``ft.l1``.
+    """
+    from ftde_control.config import parameter_name
+
+    spec = LAWS[law]
+    names = {
+        name: parameter_name(spec, name)
+        for group in spec.parameter_sets
+        if group != 'tde'
+        for name in spec.group_fields(group)
+    }
+    if spec.uses_tde:
+        names['tde_filter_time_constant'] = parameter_name(spec, 'filter_time_constant')
+    return names
 
 
 def _law_gains(law: str, items) -> dict:
     """``NAME=VALUE`` items of ``--gain`` as make_controller keywords (ParameterError if bad)."""
     from ftde_control.core.errors import ParameterError
 
+    accepted = gain_parameters(law)
     gains = {}
     for item in items:
         name, _, text = item.partition('=')
-        if name not in GAIN_PARAMETERS or name not in LAWS[law].keywords():
-            accepted = sorted(set(GAIN_PARAMETERS) & set(LAWS[law].keywords()))
-            raise ParameterError(f'--gain {item!r}: {law} takes NAME=VALUE with NAME in {accepted}')
+        if name not in accepted:
+            raise ParameterError(
+                f'--gain {item!r}: {law} takes NAME=VALUE with NAME in {sorted(accepted)}'
+            )
         try:
             gains[name] = float(text)
         except ValueError:
@@ -401,7 +414,7 @@ def _check_mbar(args: argparse.Namespace) -> int:
         args.law,
         args.rate,
         effort_limits=model.effort_limits,
-        parameters={GAIN_PARAMETERS[key]: value for key, value in gains.items()},
+        parameters={gain_parameters(args.law)[key]: value for key, value in gains.items()},
     )
     if args.out:
         Path(args.out).write_text(snippet)
@@ -432,7 +445,7 @@ def add_check_mbar(commands: argparse._SubParsersAction) -> None:
     )
     check.add_argument(
         '--law',
-        choices=('ft_tde_ob', 'ft_tde', 'tdc'),
+        choices=[name for name, spec in LAWS.items() if spec.uses_tde],
         default='ft_tde_ob',
         help='the law (default ft_tde_ob)',
     )
@@ -461,9 +474,9 @@ def add_check_mbar(commands: argparse._SubParsersAction) -> None:
         '--gain',
         action='append',
         metavar='NAME=VALUE',
-        help="a law parameter by make_controller's name (xi, l0, l1, l2, h1, h2, epsilon, "
-        'tde_filter_time_constant, ...) for the TDE map, the closed loop and the snippet; '
-        'repeatable',
+        help="a law's gain by make_controller's name (its gains' fields: xi, l0, l1, l2, ... "
+        "or kp, kd; the observer's h1, h2, epsilon; tde_filter_time_constant) for the TDE "
+        'map, the closed loop and the snippet; repeatable',
     )
     check.add_argument('--no-verify', action='store_true', help='skip the PyBullet run')
     check.add_argument('--out', help='write the YAML snippet here (default: stdout)')

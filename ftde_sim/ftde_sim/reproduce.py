@@ -13,7 +13,7 @@ import yaml
 
 from ftde_control.analysis.metrics import RunRecord, compute_metrics
 from ftde_control.analysis.simulate import simulate
-from ftde_control.core import make_controller
+from ftde_control.core import LAWS, make_controller
 from ftde_control.core.errors import ParameterError
 from ftde_control.core.params import FtHinfGains
 from ftde_control.core.references import paper_reference
@@ -76,10 +76,11 @@ def run_paper_scenario(
     wall: Dict[str, float] = {}
     for law in laws:
         params = dict((law_parameters or {}).get(law, {}))
-        if law == 'fidc':
+        spec = LAWS[law]
+        if spec.needs_model:
             # FIDC is model-based: it gets the Table 1 *nominal* values, the plant the actual ones
             params.setdefault('model', TwoLinkModel(TABLE1_NOMINAL))
-        if law == 'ft_tde_ob':
+        if spec.uses_observer:
             params.setdefault('design_period', 1.0 / rate_hz)  # check the loop at the rate it runs
         controller = make_controller(law, 2, **params)
         plant = paper_two_link_plant(gravity=0.0)  # horizontal, as Section 4 (eq. (23) has no G)

@@ -141,7 +141,7 @@ class TdeLoop:
         """
         lam = np.asarray(ratios, dtype=float)
         beta, dt = self.beta, self.period
-        if self.law != 'ft_tde_ob':
+        if not LAWS[self.law].uses_observer:
             matrices: FloatArray = (1.0 - beta * lam)[..., np.newaxis, np.newaxis]
             return matrices
         k1, k2 = observer_correction_gains(self.observer, dt)
@@ -157,7 +157,7 @@ class TdeLoop:
     def mode_radius(self, ratios: ArrayLike) -> FloatArray:
         """Spectral radius ρ(λ) of each mode's map, same shape as ``ratios``."""
         lam = np.asarray(ratios, dtype=float)
-        if self.law != 'ft_tde_ob':
+        if not LAWS[self.law].uses_observer:
             radius: FloatArray = np.abs(1.0 - self.beta * lam)
             return radius
         eigenvalues = np.linalg.eigvals(self.mode_matrices(lam))
@@ -180,7 +180,7 @@ class TdeLoop:
         n = ratio.shape[0]
         identity = np.eye(n)
         beta, dt = self.beta, self.period
-        if self.law != 'ft_tde_ob':
+        if not LAWS[self.law].uses_observer:
             single: FloatArray = identity - beta * ratio
             return single
         k1, k2 = observer_correction_gains(self.observer, dt)

@@ -14,10 +14,12 @@ from typing import Any, Dict, List, Tuple
 
 import numpy as np
 
+from ftde_control.core import LAWS as LAW_SPECS
 from ftde_control.core import make_controller
 from ftde_control.models import TABLE1_NOMINAL, TwoLinkModel
 
-LAWS = ('ft_tde', 'ft_tde_ob', 'fidc', 'tdc')
+#: every law of the registry
+LAWS = tuple(LAW_SPECS)
 SIZES = (2, 7)
 #: the goal of the issue: at most this many µs per ``step()`` at n = 7, every law
 GOAL_STEP_US = 20.0
@@ -48,7 +50,7 @@ class SevenJointModel:
 def make_law(law: str, n: int):
     """Return the law ``law`` for n joints; n = 7 with a full (non-diagonal) M̄, the worst case."""
     params: Dict[str, Any] = {}
-    if law == 'fidc':
+    if LAW_SPECS[law].needs_model:
         params['model'] = TwoLinkModel(TABLE1_NOMINAL) if n == 2 else SevenJointModel()
     elif n != 2:
         # a full (non-diagonal) M̄: the worst case of the M̄ and M̄⁻¹ products
