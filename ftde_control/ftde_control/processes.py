@@ -225,7 +225,7 @@ class NodeProcess:
         cwd: Optional[Path] = None,
         keep_lines: bool = False,
         name: Optional[str] = None,
-    ) -> NodeProcess:
+    ) -> Self:
         """Start ``argv`` as a node: an executable given by path, or ``python -c`` a script.
 
         Everything else is as for a node started by package and name.

@@ -15,14 +15,12 @@ subscriber takes in the same run, is the recorder's own cost.
 
 from __future__ import annotations
 
-import os
 import signal
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import Any, Dict, Sequence, Set, Tuple
+from typing import Any, Dict, List, Sequence, Tuple
 
 import numpy as np
 import rclpy.node
@@ -33,13 +31,13 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
-from ftde_control.processes import ends_with_parent, find_executable
 from ftde_msgs_py.bag import read_messages
 from ftde_msgs_py.conversions import joint_state_msg, seconds_to_time
 from ftde_msgs_py.qos import RECORDER_QOS
 
 from .counter import COUNTED, MATCHED, counted
-from .processes import BenchError
+from .probe import START_TIMEOUT_S
+from .processes import BenchError, NodeProcess
 
 #: (topics, messages/s per topic), in rising total rate
 LOADS: Tuple[Tuple[int, float], ...] = (
@@ -87,37 +85,33 @@ def record_load(
     names = [f'/bench{i}' for i in range(topics)]
     bag = folder / f'load_{topics}x{int(rate)}'
     listed = 'topics:=[' + ','.join(f'"{n}"' for n in names) + ']'
+    log = folder / f'{sink}_{topics}x{int(rate)}.log'
     if sink == 'recorder':
-        argv = [find_executable('ftde_control', 'recorder'), '--ros-args']
-        argv += ['-p', f'output:={bag}', '-p', listed]
+        recorder = NodeProcess(
+            'ftde_control', 'recorder', domain, log, [f'output:={bag}', listed], keep_lines=True
+        )
         matched_line = 'recorder matched'
     elif sink == 'counter':
         argv = [sys.executable, '-m', 'ftde_sim.bench.counter', '--ros-args', '-p', listed]
+        recorder = NodeProcess.command(argv, domain, log, keep_lines=True, name='counter')
         matched_line = MATCHED
     else:
         raise ValueError(f'sink must be one of {SINKS}, not {sink!r}')
-    recorder = subprocess.Popen(
-        argv,
-        env={**os.environ, 'ROS_DOMAIN_ID': str(domain), 'PYTHONUNBUFFERED': '1'},
-        stdout=subprocess.PIPE,
-        stderr=subprocess.DEVNULL,
-        text=True,
-        start_new_session=True,
-        preexec_fn=ends_with_parent(),
-    )
     node = rclpy.node.Node('bench_publisher', context=context)
     try:
         publishers = [node.create_publisher(JointState, name, RECORDER_QOS) for name in names]
         executor = EventsExecutor(context=context)
         executor.add_node(node)
-        matched: Set[str] = set()
-        assert recorder.stdout is not None  # stdout=PIPE
-        while len(matched) < topics:  # the recorder announces each topic it has subscribed to
-            line = recorder.stdout.readline()
-            if not line:
-                raise BenchError(f'the {sink} exited with code {recorder.wait()}')
-            if line.startswith(matched_line):
-                matched.add(line.split()[-1])
+        # the recorder announces each topic it has subscribed to
+        deadline = time.monotonic() + START_TIMEOUT_S
+        while len({line.split()[-1] for line in _matched(recorder, matched_line)}) < topics:
+            recorder.check()  # BenchError with its log if it exited
+            if time.monotonic() > deadline:
+                raise BenchError(
+                    f'the {sink} subscribed to fewer than {topics} topics within '
+                    f'{START_TIMEOUT_S:g} s; its log {recorder.log_path}:\n{recorder.tail()}'
+                )
+            time.sleep(0.02)
         settle = time.monotonic() + 0.5
         while time.monotonic() < settle:
             executor.spin_once(timeout_sec=0.05)
@@ -154,18 +148,12 @@ def record_load(
         ack_wait = time.monotonic() - ack_start
         executor.shutdown(timeout_sec=1.0)
     finally:
-        if recorder.poll() is None:
-            recorder.send_signal(signal.SIGINT)
-        try:
-            rest, _err = recorder.communicate(timeout=30)
-        except subprocess.TimeoutExpired:
-            recorder.kill()
-            rest, _err = recorder.communicate()
+        recorder.stop(signal.SIGINT, timeout=30.0)
         node.destroy_node()
     if sink == 'recorder':
         recorded = sum(1 for _ in read_messages(bag))
     else:
-        counts = [n for n in map(counted, (rest or '').splitlines()) if n is not None]
+        counts = [n for n in map(counted, recorder.lines) if n is not None]
         if not counts:
             raise BenchError(f'the counter exited with code {recorder.returncode}, no {COUNTED}')
         recorded = counts[-1]
@@ -182,6 +170,11 @@ def record_load(
         'sent_per_s': achieved,
         'bag': str(bag) if sink == 'recorder' else None,
     }
+
+
+def _matched(process: NodeProcess, prefix: str) -> List[str]:
+    """Return the lines of ``process`` (kept) that begin with ``prefix``."""
+    return [line for line in list(process.lines) if line.startswith(prefix)]
 
 
 def recorder_ramp(
