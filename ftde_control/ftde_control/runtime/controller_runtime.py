@@ -308,7 +308,8 @@ class ControllerRuntime:
                 return self._fault(f'joint state refused ({intake.last_refusal})', now)
             return stopped
         self._last_accepted = now
-        if stopped:
+        if stopped:  # the state starts the resume's history; a fresh one starts the resume
+            intake.pending = None
             return stopped
         # at once if a tick came since the last command, or if the arm samples no faster than
         # rate_hz: waiting for the next tick cost up to a period, for a third of the samples
@@ -425,6 +426,9 @@ class ControllerRuntime:
         torque = self.mixer.step(
             t, tau, sample.q, sample.dq, references, sample.effort, limiter.last_sent
         )
+        # before the limiter too: it would clip an infinite torque to the effort limits
+        if not np.isfinite(torque).all():
+            return None
         torque = limiter.limit(torque, t, self.command_path.bound)
         if not np.isfinite(torque).all():
             return None

@@ -131,7 +131,13 @@ class ReferenceTimeline:
 
     def stop(self) -> None:
         """Stop sampling (a stop): the clock and the target stay for the resume."""
-        self._reference, self._change = None, None
+        self._take_change()
+        self._reference = None
+
+    def _take_change(self) -> None:
+        """Make a change not yet cross-faded in the target: a resume goes to it."""
+        if self._change is not None:
+            self._target, self._change = self._change, None
 
     def retarget(self, target: Optional[Reference], running: bool) -> None:
         """Take a changed configured reference: cross-faded in at the next command if running.
@@ -156,6 +162,7 @@ class ReferenceTimeline:
         elif self._last_stamp is not None and t <= self._last_stamp:
             self._anchor = t - self.last_tau  # the clock jumped back: continue from the stop
         tau = t - self._anchor
+        self._take_change()  # changed just before a stop: the resume blends onto the new one
         if self._target is None:  # hold, or topic before any trajectory: the pose at start
             self._target = HoldReference(self.n, q)
         reference: Reference = self._target
@@ -171,7 +178,7 @@ class ReferenceTimeline:
             # the arm's own velocity fades over the configured time, not the stretched one
             blended = BlendedReference(shifted, q, stretched, velocity, blend)
             reference = Shifted(blended, -tau)
-        self._reference, self._change = reference, None
+        self._reference = reference
         self._last_stamp = None
         return resuming
 

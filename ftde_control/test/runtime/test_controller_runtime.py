@@ -3,7 +3,6 @@
 """ControllerRuntime's wiring: when a sample is due, and the order of the stages."""
 
 import numpy as np
-import pytest
 from arms import Arm, feed, make, torques
 
 from ftde_control.runtime import Phase
@@ -65,13 +64,6 @@ def test_an_arm_faster_than_the_rate_is_still_decimated_to_it():
     assert abs(commands - 200) <= 2  # a tick every ms, and the first state at once
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason='a behaviour change of the split: the state that ends a stall (and stops the law) is '
-    'kept as the pending sample (SampleIntake.judge sets it before on_joint_state returns the '
-    'stop), so a tick after the hold resumes from it without a new state; the one class '
-    '(4e125ae) kept it for the start velocity alone and waited for a fresh one',
-)
 def test_the_state_that_ends_a_stall_starts_no_resume_by_itself():
     runtime = make(feedback_timeout=0.05, stop_hold_time=0.02)
     arm = Arm()

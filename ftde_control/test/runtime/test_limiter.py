@@ -9,7 +9,6 @@ below construct the stage alone.
 import math
 
 import numpy as np
-import pytest
 from arms import DT, T0, Arm, feed, make, torques
 
 from ftde_control.runtime import Phase, TorqueLimiter
@@ -75,12 +74,6 @@ def test_limiter_reset_rate_limits_from_zero_again_and_reconfigure_takes_new_lim
     np.testing.assert_array_equal(limiter.limit(np.array([20.0, 20.0]), T0 + DT, None), [1.0, 2.0])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason='found in review of the split (the one class, 4e125ae, did the same): an infinite '
-    'torque of the law is clipped to the effort limits and published at the limit, not a stop; '
-    'docs/design.md gives TorqueLimiter "a non-finite torque never leaves it: it is a stop"',
-)
 def test_an_infinite_torque_of_the_law_is_a_stop_not_a_torque_at_the_limits():
     runtime = make()
     arm = Arm()

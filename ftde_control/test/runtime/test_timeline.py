@@ -242,13 +242,6 @@ def test_timeline_takes_a_target_changed_while_not_running_at_the_next_start():
     np.testing.assert_allclose(rows[-1][1], SINE.sample(rows[-1][0])[0], atol=1e-12)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason='found in review of the split (the one class, 4e125ae, did the same): a reference '
-    'changed while commanding is dropped by a stop before the next command: '
-    'ReferenceTimeline.start() clears the pending change without taking it as the target, '
-    'and the resume follows the old reference while the configuration names the new one',
-)
 def test_a_reference_changed_just_before_a_stop_is_the_one_resumed_onto():
     values = dict(stop_hold_time=0.05, start_blend_time=0.2)
     runtime = make(**values)  # hold
