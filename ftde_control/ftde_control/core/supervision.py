@@ -148,10 +148,12 @@ class SampleGate:
             return RejectReason.STAMP_REPEATED
         if stamp < self._last_stamp:
             return RejectReason.STAMP_BACKWARDS
-        reach = self.checks.max_joint_speed * (stamp - self._last_stamp)
-        if (np.abs(positions - self._last_q) > reach + self.checks.jump_tolerance).any():
-            return RejectReason.POSITION_JUMP
-        return None
+        # finite but huge values (1e308) overflow to inf here, which judges them rightly: a
+        # jump beyond any reach, or stamps so far apart that any motion fits
+        with np.errstate(over='ignore'):
+            reach = self.checks.max_joint_speed * (stamp - self._last_stamp)
+            jumped = (np.abs(positions - self._last_q) > reach + self.checks.jump_tolerance).any()
+        return RejectReason.POSITION_JUMP if jumped else None
 
     def summary(self) -> str:
         """Summarise: ``accepted N; refused: reason n, ...`` (the reasons that occurred)."""

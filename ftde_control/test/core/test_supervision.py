@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from ftde_control.core import HoldReference, ParameterError, SineReference
@@ -130,6 +130,8 @@ samples = st.tuples(
 
 @settings(max_examples=300, deadline=None)
 @given(st.lists(samples, max_size=40))
+# positions so far apart that their difference overflows to inf: a jump, and no warning
+@example([(1.0, [1.5e308, 0.0]), (1.5, [-1.5e308, 0.0])])
 def test_what_the_gate_lets_through_is_finite_advancing_and_physical(sequence):
     sample_gate = gate()
     accepted = []
