@@ -217,23 +217,6 @@ class ControllerConfig:
             self.design_period if spec.uses_observer else None,
         )
 
-    @property
-    def law_kwargs(self) -> Dict[str, Any]:
-        """The law's parameters as :func:`~ftde_control.core.make_controller` keywords.
-
-        Deprecated, a read-only view for code not yet on the typed fields (:attr:`gains`,
-        :attr:`tde`, :attr:`observer`, :attr:`effort_limits`); the model and M̄(q) are left out.
-        """
-        kwargs: Dict[str, Any] = {'effort_limits': self.effort_limits.array}
-        for parameters in (self.gains, self.observer):
-            if parameters is not None:
-                kwargs.update({f.name: getattr(parameters, f.name) for f in fields(parameters)})
-        if self.tde is not None:
-            kwargs['inertia_bar'] = self.tde.inertia_bar
-            kwargs['tde_filter_time_constant'] = self.tde.filter_time_constant
-        kwargs.pop('n_joints', None)
-        return kwargs
-
 
 def _plain(value: Any) -> Any:
     """Return a parameter set or value as nested tuples of plain values, for comparison."""

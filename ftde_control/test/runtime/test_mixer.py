@@ -24,7 +24,7 @@ def test_a_runtime_gain_change_keeps_the_reference_and_the_torque_continuous():
     assert np.all(steps <= 3.0 * typical + 0.5), (steps, typical)
     q_ref = np.array([o.state['q_ref'] for o in before[-10:] + after[:10]])
     assert np.abs(np.diff(q_ref, axis=0)).max() < 0.01  # no step: the clock ran on
-    assert runtime.config.law_kwargs['kp'].tolist() == [400.0, 400.0]
+    assert runtime.config.gains.kp.tolist() == [400.0, 400.0]
     # ...and a change of law, and of reference, too
     change(runtime, law='ft_tde', **{'reference.type': 'hold'})
     switched, now = feed(runtime, arm, 1500, now)
