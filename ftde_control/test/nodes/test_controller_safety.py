@@ -1,6 +1,9 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""The controller's safe behaviour over real DDS, one test per behaviour (more: test_runtime)."""
+"""The controller's safe behaviour over real DDS, one test per behaviour.
+
+More, without DDS: ftde_control/test/runtime/.
+"""
 
 import time
 
