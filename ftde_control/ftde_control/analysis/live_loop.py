@@ -20,7 +20,7 @@ injected, the controller is any law of :func:`~ftde_control.core.make_controller
   publishes, or a node that stamps on receipt). The law's reference is sampled at the stamp,
   as the node does.
 * **Effort feedback.** With it, the law gets the effort the arm reports (``applied_torque`` of
-  :meth:`~ftde_control.core.laws.Controller.step`, as the runtime passes it with
+  :meth:`~ftde_control.core.laws.base.Controller.step`, as the runtime passes it with
   ``use_measured_effort``). A driver reports the torque it is applying when it samples, so the
   default report (``effort_report='instant'``) is the torque in force just before s_k (a command
   arriving exactly at s_k is counted after the sample). ``'interval_mean'`` reports instead the

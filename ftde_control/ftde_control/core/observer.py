@@ -134,7 +134,7 @@ class HighGainObserver:
         """Predict over ``dt`` under ``u``, then correct with the measured ``q`` (eq. 21).
 
         Pure: the estimate changes only on :meth:`accept`, so a failed step loses nothing.
-        As in :meth:`~ftde_control.core.laws.Controller.step`, the time and the measured
+        As in :meth:`~ftde_control.core.laws.base.Controller.step`, the time and the measured
         position are positional and the other vector is keyword-only.
 
         Args:

@@ -4,7 +4,7 @@
 
 Each formula is written once, on Python floats: :func:`sig_float` and
 :func:`sig_derivative_float`. The laws' per-joint hot path calls them
-(:class:`~ftde_control.core.laws.FtHinfLaw` for eqs. (8), (9), (11) and (20), FIDC for the
+(:class:`~ftde_control.core.laws.ft_hinf.FtHinfLaw` for eqs. (8), (9), (11) and (20), FIDC for the
 ``Sig^β`` of eq. (24)), and the array forms :func:`sig` and :func:`sig_derivative`, for offline
 use on records, apply the same kernels elementwise.
 """

@@ -22,7 +22,7 @@ normalised with ``M̄(q_{k−1})``, the matrix it was computed with.
 On a live loop ``τ_{k−1}`` may not be what acted: a command reaches the arm a delay after its
 sample. :class:`CommandSchedule` keeps when each command took effect and gives the time average
 of the torque that acted over the period instead (an extension beyond the paper, used by
-:meth:`~ftde_control.core.laws.Controller.set_command_delay`; docs/live_loop.md).
+:meth:`~ftde_control.core.laws.base.Controller.set_command_delay`; docs/live_loop.md).
 """
 
 from __future__ import annotations
@@ -84,7 +84,7 @@ class TimeDelayEstimator:
         Eq. (5, corrected) with the mean acceleration ``ā = (q̇_k − q̇_{k−1}) / dt``:
         ``ŵ_k = ā − M̄⁻¹τ_{k−1}``, low-passed if T_w > 0. Pure: nothing changes until
         :meth:`accept`, so a step that fails loses nothing. The vectors are keyword-only,
-        as in :meth:`~ftde_control.core.laws.Controller.step`: the two velocities cannot
+        as in :meth:`~ftde_control.core.laws.base.Controller.step`: the two velocities cannot
         trade places unnoticed.
 
         Args:
