@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The nodes' parameters as declarative schemas (one YAML file per node, shipped here).
 
-:mod:`.schema` loads and validates (the format is described there), :mod:`.render` writes
+:mod:`.schema` loads and validates (the format is described there; the code is split into
+:mod:`.values`, :mod:`.validators` and :mod:`.spec`, re-exported by it), :mod:`.render` writes
 the Markdown tables (docs/parameters.md) and the commented parameter files (config/*.yaml)
 from a schema; ``python -m ftde_control.parameters`` regenerates both. The ROS side (declaring
 a schema on a node) is :mod:`ftde_control.nodes.parameters`. Pure Python: no rclpy here.

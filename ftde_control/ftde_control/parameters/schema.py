@@ -78,388 +78,40 @@ Errors: a malformed schema raises :class:`SchemaError`; a value of the wrong typ
 name the full dotted parameter, its type and the value), an unknown name
 :class:`UnknownParameterError`. All derive from
 :class:`ftde_control.core.errors.ParameterError`.
+
+This module reads the format (:func:`parse_schema`, :func:`load_schema`); the rest is in
+:mod:`.values` (the types, the conversion of values, the errors), :mod:`.validators` (the
+validators above) and :mod:`.spec` (:class:`ParameterSpec`, :class:`Schema` and its
+validation of values). Every name is imported from here as well, as before the split.
 """
 
 from __future__ import annotations
 
-import array
-import difflib
 import numbers
 import re
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
-from typing import Any, Callable, Dict, Iterator, List, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Mapping, Union
 
 import yaml
 
-from ..core.errors import ParameterError
+from .spec import ParameterSpec, Schema
+from .validators import RULES, Validator
+from .values import (
+    SCALAR_TYPES,
+    TYPES,
+    ParameterTypeError,
+    ParameterValueError,
+    SchemaError,
+    UnknownParameterError,
+    _convert_scalar,
+    format_value,
+)
 
-SCALAR_TYPES = ('bool', 'int', 'double', 'string')
-TYPES = SCALAR_TYPES + tuple(f'{t}_array' for t in SCALAR_TYPES)
 LEAF_KEYS = ('type', 'default_value', 'required', 'description', 'read_only', 'validation')
 _NAME = re.compile(r'[A-Za-z][A-Za-z0-9_]*\Z')
 
 
-class SchemaError(ParameterError):
-    """A schema file is malformed: the message names the file and the parameter."""
-
-
-class UnknownParameterError(ParameterError):
-    """A value was given for a name the schema does not have."""
-
-
-class ParameterValueError(ParameterError):
-    """A value is invalid or missing; names the parameter, its type and the value.
-
-    Attributes:
-        name: the full dotted parameter name.
-        expected: its schema type (``double``, ``string_array``, ...).
-        value: the value given (``None``: not set).
-        reason: what is wrong, without the name (``is required and not set`` for ``None``).
-    """
-
-    def __init__(self, name: str, expected: str, value: Any, reason: str) -> None:
-        super().__init__(
-            f'parameter {name!r} ({expected}) {reason}'
-            if value is None
-            else f'parameter {name!r} ({expected}) = {value!r}: {reason}'
-        )
-        self.name, self.expected, self.value, self.reason = name, expected, value, reason
-
-
-class ParameterTypeError(ParameterValueError, TypeError):
-    """A value is not of the parameter's type (and not an integer given for a double)."""
-
-    def __init__(self, name: str, expected: str, value: Any, detail: str = '') -> None:
-        got = detail or f'got {_kind(value)}'
-        ParameterError.__init__(
-            self, f'parameter {name!r} expects {_article(expected)} {expected}, {got}: {value!r}'
-        )
-        self.name, self.expected, self.value, self.reason = name, expected, value, got
-
-
-def _article(word: str) -> str:
-    return 'an' if word[0] in 'aeiou' else 'a'
-
-
-def _kind(value: Any) -> str:
-    """Name the type of ``value`` in the schema's words (``a double``)."""
-    if isinstance(value, bool):
-        return 'a bool'
-    if isinstance(value, numbers.Integral):
-        return 'an int'
-    if isinstance(value, numbers.Real):
-        return 'a double'
-    if isinstance(value, str):
-        return 'a string'
-    if isinstance(value, (list, tuple, array.array)):
-        return 'an array'
-    if isinstance(value, dict):
-        return 'a mapping'
-    return f'a {type(value).__name__}'
-
-
-def _convert_scalar(kind: str, value: Any) -> Any:
-    """``value`` as a ``kind`` scalar, or raise TypeError."""
-    if kind == 'bool' and isinstance(value, bool):
-        return value
-    if kind == 'int' and isinstance(value, numbers.Integral) and not isinstance(value, bool):
-        return int(value)
-    if kind == 'double' and isinstance(value, numbers.Real) and not isinstance(value, bool):
-        return float(value)
-    if kind == 'string' and isinstance(value, str):
-        return value
-    raise TypeError(kind)
-
-
-def format_value(value: Any) -> str:
-    """``value`` as YAML writes it in flow style (``1000.0``, ``[joint1, joint2]``, ``''``)."""
-    text = yaml.safe_dump(value, default_flow_style=True, width=1 << 30, allow_unicode=True)
-    return text.removesuffix('\n...\n').strip()
-
-
-# -- validators ---------------------------------------------------------------------------------
-_NUMERIC = ('int', 'double', 'int_array', 'double_array')
-_ARRAYS = tuple(f'{t}_array' for t in SCALAR_TYPES)
-_SIZED = _ARRAYS + ('string',)
-
-
-@dataclass(frozen=True)
-class _Rule:
-    """How one validator is checked and described."""
-
-    arguments: Tuple[str, ...]  # kinds: 'number', 'length', 'values', 'parameter'
-    types: Tuple[str, ...]
-    #: (value, arguments, all values) -> whether the value passes
-    test: Callable[[Any, Tuple[Any, ...], Mapping[str, Any]], bool]
-    #: (arguments, whether the parameter is an array) -> the constraint as text
-    text: Callable[[Tuple[Any, ...], bool], str]
-
-
-def _each(compare: Callable[..., bool]) -> Callable[..., bool]:
-    def test(value, args, _values):
-        items = value if isinstance(value, list) else [value]
-        return all(compare(item, *args) for item in items)
-
-    return test
-
-
-def _bound_text(symbol: str) -> Callable[[Tuple[Any, ...], bool], str]:
-    return lambda args, is_array: (
-        ('each ' if is_array else '') + f'{symbol} {format_value(args[0])}'
-    )
-
-
-def _joint_count(args, values) -> Optional[int]:
-    joints = values.get(args[0])
-    return None if joints is None else len(joints)
-
-
-def _sizes_test(sizes: Callable[[int], Tuple[int, ...]]) -> Callable[..., bool]:
-    def test(value, args, values):
-        n = _joint_count(args, values)
-        return n is None or len(value) in sizes(n)
-
-    return test
-
-
-RULES: Dict[str, _Rule] = {
-    'gt': _Rule(('number',), _NUMERIC, _each(lambda x, a: x > a), _bound_text('>')),
-    'gt_eq': _Rule(('number',), _NUMERIC, _each(lambda x, a: x >= a), _bound_text('>=')),
-    'lt': _Rule(('number',), _NUMERIC, _each(lambda x, a: x < a), _bound_text('<')),
-    'lt_eq': _Rule(('number',), _NUMERIC, _each(lambda x, a: x <= a), _bound_text('<=')),
-    'bounds': _Rule(
-        ('number', 'number'),
-        _NUMERIC,
-        _each(lambda x, low, high: low <= x <= high),
-        lambda args, is_array: (
-            ('each ' if is_array else '') + f'in [{format_value(args[0])}, {format_value(args[1])}]'
-        ),
-    ),
-    'one_of': _Rule(
-        ('values',),
-        ('int', 'double', 'string'),
-        lambda value, args, _values: value in args[0],
-        lambda args, _is_array: 'one of ' + ' | '.join(format_value(v) for v in args[0]),
-    ),
-    'fixed_size': _Rule(
-        ('length',),
-        _SIZED,
-        lambda value, args, _values: len(value) == args[0],
-        lambda args, is_array: f'{args[0]} ' + ('values' if is_array else 'characters'),
-    ),
-    'not_empty': _Rule(
-        (), _SIZED, lambda value, _args, _values: len(value) > 0, lambda *_: 'not empty'
-    ),
-    'unique': _Rule(
-        (),
-        _ARRAYS,
-        lambda value, _args, _values: len(set(value)) == len(value),
-        lambda *_: 'unique',
-    ),
-    'element_not_empty': _Rule(
-        (),
-        ('string_array',),
-        lambda value, _args, _values: all(value),
-        lambda *_: 'no empty element',
-    ),
-    'size_of': _Rule(
-        ('parameter',),
-        _ARRAYS,
-        _sizes_test(lambda n: (n,)),
-        lambda args, _is_array: f'len({args[0]}) values',
-    ),
-    'per_joint': _Rule(
-        ('parameter',),
-        _ARRAYS,
-        _sizes_test(lambda n: (1, n)),
-        lambda args, _is_array: f'1 or len({args[0]}) values',
-    ),
-    'per_joint_matrix': _Rule(
-        ('parameter',),
-        _ARRAYS,
-        _sizes_test(lambda n: (n, n * n)),
-        lambda args, _is_array: f'len({args[0]}) or len({args[0]})^2 values',
-    ),
-}
-
-
-def _failure(name: str, args: Tuple[Any, ...], value: Any, values: Mapping[str, Any]) -> str:
-    """Why ``value`` fails validator ``name``, as the end of an error message."""
-    rule = RULES[name]
-    expected = rule.text(args, isinstance(value, list))
-    if rule.arguments == ('parameter',):
-        return (
-            f'must have {expected}, has {len(value)} '
-            f'({args[0]} has {_joint_count(args, values)} names)'
-        )
-    if name in ('fixed_size', 'not_empty'):
-        return f'must have {expected}, has {len(value)}' if name == 'fixed_size' else 'is empty'
-    if name == 'unique':
-        repeated = sorted({v for v in value if value.count(v) > 1}, key=str)
-        return f'must be unique; repeated: {", ".join(format_value(v) for v in repeated)}'
-    if name == 'element_not_empty':
-        return 'must not contain an empty string'
-    return f'must be {expected}'
-
-
-@dataclass(frozen=True)
-class Validator:
-    """One validation entry of a parameter: a rule name and its arguments."""
-
-    name: str
-    args: Tuple[Any, ...]
-
-    def check(self, value: Any, values: Mapping[str, Any]) -> Optional[str]:
-        """Return None if ``value`` passes, else why not (``values``: all, for cross-checks)."""
-        if RULES[self.name].test(value, self.args, values):
-            return None
-        return _failure(self.name, self.args, value, values)
-
-    def describe(self, is_array: bool) -> str:
-        """Return the constraint as short text, e.g. ``> 0.0`` or ``one of a | b``."""
-        return RULES[self.name].text(self.args, is_array)
-
-
-@dataclass(frozen=True)
-class ParameterSpec:
-    """One parameter of a schema.
-
-    Attributes:
-        name: full dotted name (``ft.l1``).
-        type: one of :data:`TYPES`.
-        default: the converted default value; ``None`` for none (optional or required).
-        required: a value must be given (only without a default).
-        description: one line of text.
-        read_only: settable at start-up only.
-        validation: the validators, in schema order.
-    """
-
-    name: str
-    type: str
-    default: Any
-    required: bool
-    description: str
-    read_only: bool
-    validation: Tuple[Validator, ...]
-
-    @property
-    def is_array(self) -> bool:
-        """Whether the type is one of the ``*_array`` types."""
-        return self.type.endswith('_array')
-
-    def convert(self, value: Any) -> Any:
-        """``value`` with this parameter's type (int → float for doubles; arrays as lists).
-
-        Raises:
-            ParameterTypeError: ``value`` is of another type; names the parameter and the type.
-        """
-        if not self.is_array:
-            try:
-                return _convert_scalar(self.type, value)
-            except TypeError:
-                raise ParameterTypeError(self.name, self.type, value) from None
-        if not isinstance(value, (list, tuple, array.array)):
-            raise ParameterTypeError(self.name, self.type, value)
-        kind = self.type[: -len('_array')]
-        converted = []
-        for index, item in enumerate(value):
-            try:
-                converted.append(_convert_scalar(kind, item))
-            except TypeError:
-                raise ParameterTypeError(
-                    self.name, self.type, value, f'element {index} is {_kind(item)}'
-                ) from None
-        return converted
-
-    def constraints(self) -> List[str]:
-        """Return the constraints as short texts: ``required`` and each validator's."""
-        return (['required'] if self.required else []) + [
-            v.describe(self.is_array) for v in self.validation
-        ]
-
-
-class Schema:
-    """The parameters of one node, in schema order; see the module docstring for the format.
-
-    Args:
-        node: the node name (the schema's top-level key).
-        parameters: the parameters by full dotted name, in order.
-        source: where the schema came from, for messages.
-    """
-
-    def __init__(
-        self, node: str, parameters: Mapping[str, ParameterSpec], source: str = '<schema>'
-    ) -> None:
-        self.node = node
-        self.parameters: Dict[str, ParameterSpec] = dict(parameters)
-        self.source = source
-
-    def __iter__(self) -> Iterator[ParameterSpec]:
-        return iter(self.parameters.values())
-
-    def __len__(self) -> int:
-        return len(self.parameters)
-
-    def __contains__(self, name: object) -> bool:
-        return name in self.parameters
-
-    def __getitem__(self, name: str) -> ParameterSpec:
-        return self.parameters[name]
-
-    def __repr__(self) -> str:
-        return f'Schema({self.node!r}, {len(self)} parameters, from {self.source})'
-
-    def defaults(self) -> Dict[str, Any]:
-        """Every parameter's default, ``None`` where there is none."""
-        return {spec.name: spec.default for spec in self}
-
-    def validate(self, values: Mapping[str, Any], require: bool = True) -> Dict[str, Any]:
-        """Check a set of values against the schema and complete it with the defaults.
-
-        Args:
-            values: flat dotted names to values; a name left out (or ``None``) takes the
-                default, or stays not set (``None``) if the parameter has none.
-            require: whether a required parameter must be given (false: a partial set, such
-                as a parameter file that leaves one to the command line).
-
-        Returns:
-            Every parameter of the schema, in order, with converted values (``None``: not set).
-
-        Raises:
-            UnknownParameterError: a name that the schema does not have.
-            ParameterTypeError: a value of the wrong type.
-            ParameterValueError: a value that fails validation, or a required one not given.
-        """
-        unknown = [name for name in values if name not in self.parameters]
-        if unknown:
-            hints = []
-            for name in unknown:
-                close = difflib.get_close_matches(name, list(self.parameters), n=1)
-                hints.append(f'{name!r}' + (f' (did you mean {close[0]!r}?)' if close else ''))
-            raise UnknownParameterError(f'unknown parameter(s) of {self.node}: {", ".join(hints)}')
-        result: Dict[str, Any] = {}
-        for spec in self:
-            value = values.get(spec.name)
-            if value is None:  # a copy: callers may change the lists they get
-                value = list(spec.default) if spec.is_array and spec.default else spec.default
-                result[spec.name] = value
-            else:
-                result[spec.name] = spec.convert(value)
-        for spec in self:
-            value = result[spec.name]
-            if value is None:
-                if spec.required and require:
-                    raise ParameterValueError(spec.name, spec.type, None, 'is required and not set')
-                continue
-            for validator in spec.validation:
-                reason = validator.check(value, result)
-                if reason is not None:
-                    raise ParameterValueError(spec.name, spec.type, value, reason)
-        return result
-
-
-# -- loading ------------------------------------------------------------------------------------
 def _schema_error(source: str, name: str, message: str) -> SchemaError:
     return SchemaError(f'{source}: {name}: {message}')
 
@@ -626,3 +278,21 @@ def load_schema(path: Union[str, Path]) -> Schema:
     except yaml.YAMLError as error:
         raise SchemaError(f'{path}: not valid YAML: {error}') from error
     return parse_schema(content, str(path))
+
+
+__all__ = [
+    'LEAF_KEYS',
+    'RULES',
+    'SCALAR_TYPES',
+    'TYPES',
+    'ParameterSpec',
+    'ParameterTypeError',
+    'ParameterValueError',
+    'Schema',
+    'SchemaError',
+    'UnknownParameterError',
+    'Validator',
+    'format_value',
+    'load_schema',
+    'parse_schema',
+]
