@@ -236,7 +236,7 @@ class _FullDisk:
 
 
 def test_full_disk_is_a_clear_error_and_keeps_what_was_written(tmp_path, monkeypatch):
-    import ftde_msgs_py.bag as bag_module
+    import ftde_msgs_py.bag.writer as bag_module  # where BagWriter looks _DurableFile up
 
     real = bag_module._DurableFile
     monkeypatch.setattr(bag_module, '_DurableFile', lambda path: _FullDisk(real(path), 30_000))
@@ -258,12 +258,12 @@ def test_full_disk_is_a_clear_error_and_keeps_what_was_written(tmp_path, monkeyp
 
 
 def test_topic_types_come_from_the_summary_without_reading_the_messages(bag, monkeypatch):
-    import ftde_msgs_py.bag
+    import ftde_msgs_py.bag.reader  # where topic_types looks read_messages up
 
     def no_reading(*_args, **_kwargs):
         raise AssertionError('read the messages')
 
-    monkeypatch.setattr(ftde_msgs_py.bag, 'read_messages', no_reading)
+    monkeypatch.setattr(ftde_msgs_py.bag.reader, 'read_messages', no_reading)
     assert topic_types(bag) == {
         JOINT_STATES: 'sensor_msgs/msg/JointState',
         EFFORT_COMMANDS: 'std_msgs/msg/Float64MultiArray',
@@ -357,7 +357,7 @@ def _joint_states(writer, count):
 
 
 def test_a_slow_fsync_does_not_hold_the_writer_up(tmp_path, monkeypatch):
-    import ftde_msgs_py.bag as bag_module
+    import ftde_msgs_py.bag.writer as bag_module
 
     real_fsync, gate, syncing = bag_module.os.fsync, threading.Event(), threading.Event()
 
@@ -382,7 +382,7 @@ def test_a_slow_fsync_does_not_hold_the_writer_up(tmp_path, monkeypatch):
 
 
 def test_an_fsync_that_fails_is_an_error_of_the_next_write(tmp_path, monkeypatch):
-    import ftde_msgs_py.bag as bag_module
+    import ftde_msgs_py.bag.writer as bag_module
 
     def failing_disk(fd):
         raise OSError(5, 'Input/output error')

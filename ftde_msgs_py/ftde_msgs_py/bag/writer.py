@@ -1,94 +1,33 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""rosbag2-compatible MCAP bags: a folder with ``metadata.yaml`` and ``<name>_<i>.mcap`` files.
+"""Writing a bag: :class:`BagWriter`, on files that a thread of their own fsyncs.
 
-The layout follows rosbag2 (Jazzy, metadata version 9): MCAP profile ``ros2``, schemas
-``pkg/msg/Type`` in encoding ``ros2msg`` holding the full definition text, channels in
-``cdr`` with ``offered_qos_profiles`` metadata, and a ``rosbag2`` metadata record with
-the serialized ``metadata.yaml``. Messages are the CDR bytes as they came off the wire.
-
-Durability: chunks go to the file unbuffered (so after a SIGKILL every completed chunk is in
-the file) and a thread of the writer's fsyncs each right after it is written, without holding
-the writer up (so after a power cut too, but for the last fsync's time); :func:`recover`
-rewrites such a bag (no summary, no ``metadata.yaml``) into a clean one. A chunk closes when it
-holds ``chunk_size`` bytes or when it has been open ``max_chunk_duration_s`` seconds of *wall*
-time (steady clock), whichever comes first: on the next :meth:`BagWriter.write`, or when the
-owner calls :meth:`BagWriter.close_chunk_if_due` (the recorder does from a timer, so a quiet
-topic does not hold data back). Wall time, not the messages' log time: what a crash loses is
-what the process held in memory for so long, and log times may be simulated ones that run
-faster than the wall clock, or stop.
-
-Errors: every failure of this module is a :class:`BagError` (like ``mcap``'s ``McapError``:
-one root, typed subclasses): :class:`BagArgumentError` (also a ``ValueError``) for a bad
-argument, :class:`BagIOError` (also an ``OSError``) when the operating system refused or
-failed, :class:`BagFormatError` for content that is not a usable rosbag2 MCAP bag.
+Durability and chunking are described in :mod:`ftde_msgs_py.bag`. :func:`default_bag_path`
+names a new bag by the local time.
 """
 
 from __future__ import annotations
 
 import datetime
 import os
-import struct
 import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, Iterator, List, Optional, Tuple
+from typing import Dict, List, Optional
 
 import yaml
-from mcap.exceptions import McapError
-from mcap.reader import make_reader
-from mcap.records import Channel, Message, Schema
-from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
-from .msgdefs import message_definition
+from ..msgdefs import message_definition
+from .errors import BagArgumentError, BagIOError
+from .metadata import bag_metadata, qos_profiles_yaml
 
-ROS_DISTRO = 'jazzy'
 COMPRESSIONS = {
     'zstd': CompressionType.ZSTD,
     'lz4': CompressionType.LZ4,
     'none': CompressionType.NONE,
 }
-
-
-#: the 8 bytes every MCAP file starts (and ends) with
-MCAP_MAGIC = b'\x89MCAP0\r\n'
-
-
-class BagError(Exception):
-    """A bag cannot be written or read: the root of this module's errors."""
-
-
-class BagArgumentError(BagError, ValueError):
-    """A bad argument: an invalid option, or a message for a topic never declared."""
-
-
-class BagIOError(BagError, OSError):
-    """The operating system refused or failed: no such bag, the folder exists, a full disk."""
-
-
-class BagFormatError(BagError):
-    """The content is not a usable rosbag2 MCAP bag: not MCAP, damaged, or missing a topic."""
-
-
-def qos_profiles_yaml(
-    reliability: str = 'reliable', depth: int = 10, history: str = 'keep_last'
-) -> str:
-    """Return the ``offered_qos_profiles`` text rosbag2 stores for a publisher (one profile)."""
-    infinite = {'sec': 9223372036, 'nsec': 854775807}
-    profile = {
-        'history': history,
-        'depth': depth,
-        'reliability': reliability,
-        'durability': 'volatile',
-        'deadline': infinite,
-        'lifespan': infinite,
-        'liveliness': 'automatic',
-        'liveliness_lease_duration': infinite,
-        'avoid_ros_namespace_conventions': False,
-    }
-    return yaml.safe_dump([profile], sort_keys=False)
 
 
 class _DurableFile:
@@ -182,7 +121,7 @@ class BagWriter:
         compression: ``'zstd'``, ``'lz4'`` or ``'none'`` chunk compression.
         chunk_size: uncompressed bytes per chunk; a crash loses at most the chunk being filled.
         max_chunk_duration_s: close a chunk open for this many wall-clock seconds (0: by size
-            only); see the module docstring.
+            only); see :mod:`ftde_msgs_py.bag`.
         max_file_bytes: start a new ``.mcap`` file past this size (0: never).
         max_file_duration_s: start a new file when a file spans this many seconds (0: never).
 
@@ -388,214 +327,6 @@ class BagWriter:
 
     def __exit__(self, *exc) -> None:
         self.close()
-
-
-def bag_metadata(topics, files) -> dict:
-    """Build ``rosbag2_bagfile_information`` for topics and files.
-
-    Args:
-        topics: objects with ``name``, ``type``, ``qos`` and ``count``.
-        files: objects with ``name``, ``count``, ``start_ns`` and ``end_ns``.
-    """
-    starts = [f.start_ns for f in files if f.start_ns is not None]
-    ends = [f.end_ns for f in files if f.end_ns is not None]
-    start = min(starts) if starts else 0
-    duration = (max(ends) - start) if ends else 0
-    return {
-        'rosbag2_bagfile_information': {
-            'version': 9,
-            'storage_identifier': 'mcap',
-            'duration': {'nanoseconds': duration},
-            'starting_time': {'nanoseconds_since_epoch': start},
-            'message_count': sum(t.count for t in topics),
-            'topics_with_message_count': [
-                {
-                    'topic_metadata': {
-                        'name': t.name,
-                        'type': t.type,
-                        'serialization_format': 'cdr',
-                        'offered_qos_profiles': t.qos,
-                        'type_description_hash': '',
-                    },
-                    'message_count': t.count,
-                }
-                for t in topics
-            ],
-            'compression_format': '',
-            'compression_mode': '',
-            'relative_file_paths': [f.name for f in files],
-            'files': [
-                {
-                    'path': f.name,
-                    'starting_time': {'nanoseconds_since_epoch': f.start_ns or 0},
-                    'duration': {'nanoseconds': (f.end_ns or 0) - (f.start_ns or 0)},
-                    'message_count': f.count,
-                }
-                for f in files
-            ],
-            'custom_data': {},
-            'ros_distro': ROS_DISTRO,
-        }
-    }
-
-
-def bag_files(path: Path) -> List[Path]:
-    """List the MCAP files of a bag: in ``metadata.yaml`` order, else by index; or the file itself.
-
-    Raises:
-        BagIOError: nothing at ``path``.
-        BagFormatError: a folder without ``.mcap`` files.
-    """
-    path = Path(path)
-    if path.is_file():
-        return [path]
-    if not path.is_dir():
-        raise BagIOError(f'no bag at {path}')
-    metadata = path / 'metadata.yaml'
-    if metadata.is_file():
-        try:
-            info = yaml.safe_load(metadata.read_text())['rosbag2_bagfile_information']
-            files = [path / name for name in info['relative_file_paths']]
-            if all(f.is_file() for f in files):
-                return files
-        except (yaml.YAMLError, KeyError, TypeError):
-            pass  # fall back to the files present
-    files = sorted(path.glob('*.mcap'), key=lambda p: (len(p.stem), p.stem))
-    if not files:
-        raise BagFormatError(f'no .mcap file in {path}')
-    return files
-
-
-def _open_mcap(file: Path):
-    """Open ``file`` for reading after checking that it starts as an MCAP file does."""
-    try:
-        stream = open(file, 'rb')
-    except OSError as error:
-        raise BagIOError(f'cannot read {file}: {error.strerror or error}') from error
-    try:
-        magic = stream.read(len(MCAP_MAGIC))
-        stream.seek(0)
-    except OSError as error:
-        stream.close()
-        raise BagIOError(f'cannot read {file}: {error.strerror or error}') from error
-    if magic != MCAP_MAGIC:
-        stream.close()
-        raise BagFormatError(f'{file} is not an MCAP file (it does not start with the MCAP magic)')
-    return stream
-
-
-def read_messages(
-    path: Path, topics: Optional[List[str]] = None
-) -> Iterator[Tuple[str, str, int, bytes]]:
-    """Yield ``(topic, type name, log time ns, CDR bytes)``, in log-time order within each file.
-
-    Raises:
-        BagIOError: no bag at ``path``, or a file cannot be read.
-        BagFormatError: a file is not MCAP, or is truncated or damaged.
-    """
-    for file in bag_files(path):
-        with _open_mcap(file) as stream:
-            try:
-                reader = make_reader(stream)
-                for schema, channel, message in reader.iter_messages(
-                    topics=topics, log_time_order=True
-                ):
-                    if schema is None:  # schemaless channel: not written by rosbag2
-                        raise BagFormatError(f'{file}: topic {channel.topic!r} has no schema')
-                    yield channel.topic, schema.name, message.log_time, message.data
-            except OSError as error:
-                raise BagIOError(f'cannot read {file}: {error.strerror or error}') from error
-            except (
-                McapError,
-                ValueError,
-                EOFError,
-                struct.error,
-            ) as error:  # a truncated or damaged file
-                raise BagFormatError(
-                    f'{file} is not a complete MCAP file ({type(error).__name__}: {error}); '
-                    f'try `ftde bag recover`'
-                ) from error
-
-
-def topic_types(path: Path) -> Dict[str, str]:
-    """Map each topic with messages in the bag to its type name ``pkg/msg/Type``.
-
-    Read from the summary of each MCAP file (channels, schemas and message counts), without
-    reading the messages; a file without a summary (a recorder killed before closing it) is
-    read through instead.
-
-    Raises:
-        BagIOError: no bag at ``path``, or a file cannot be read.
-        BagFormatError: a file is not MCAP, or is truncated or damaged, or a topic has no schema.
-    """
-    types: Dict[str, str] = {}
-    for file in bag_files(path):
-        with _open_mcap(file) as stream:
-            try:
-                summary = make_reader(stream).get_summary()
-            except OSError as error:
-                raise BagIOError(f'cannot read {file}: {error.strerror or error}') from error
-            except (McapError, ValueError, EOFError, struct.error):
-                summary = None  # no footer: the file was not closed
-        if summary is None or summary.statistics is None:
-            for topic, type_name, _log_time, _data in read_messages(file):
-                types.setdefault(topic, type_name)
-            continue
-        counts = summary.statistics.channel_message_counts
-        for channel_id, channel in sorted(summary.channels.items()):
-            if not counts.get(channel_id):
-                continue
-            schema = summary.schemas.get(channel.schema_id)
-            if schema is None:  # schemaless channel: not written by rosbag2
-                raise BagFormatError(f'{file}: topic {channel.topic!r} has no schema')
-            types.setdefault(channel.topic, schema.name)
-    return types
-
-
-def recover(path: Path, out: Optional[Path] = None) -> Tuple[Path, int]:
-    """Rewrite a damaged bag (e.g. after SIGKILL) into a clean one with ``metadata.yaml``.
-
-    Every message in a complete chunk (or un-chunked record) is kept; a truncated tail is dropped.
-
-    Returns:
-        (path of the clean bag, number of messages recovered).
-
-    Raises:
-        BagFormatError: a file of the bag is not MCAP at all (nothing is written then).
-        BagIOError: no bag at ``path``, ``out`` exists, or writing it failed.
-    """
-    path = Path(path)
-    out = Path(out) if out is not None else path.with_name(path.name + '_recovered')
-    files = bag_files(path)
-    for file in files:  # refuse what is not a bag before creating anything
-        _open_mcap(file).close()
-    writer = BagWriter(out)
-    count = 0
-    try:
-        for file in files:
-            schemas: Dict[int, Schema] = {}
-            channels: Dict[int, Channel] = {}
-            with _open_mcap(file) as stream:
-                try:
-                    for record in StreamReader(stream, skip_magic=False, emit_chunks=False).records:
-                        if isinstance(record, Schema):
-                            schemas[record.id] = record
-                        elif isinstance(record, Channel):
-                            channels[record.id] = record
-                        elif isinstance(record, Message) and record.channel_id in channels:
-                            channel = channels[record.channel_id]
-                            writer.add_topic(
-                                channel.topic,
-                                schemas[channel.schema_id].name,
-                                channel.metadata.get('offered_qos_profiles'),
-                            )
-                            writer.write(channel.topic, record.data, record.log_time)
-                            count += 1
-                except (McapError, EOFError, ValueError, KeyError, struct.error):
-                    pass  # the truncated tail: everything before it is kept
-    finally:
-        writer.close()
-    return out, count
 
 
 def local_time_stamp() -> str:
