@@ -1,0 +1,261 @@
+# SPDX-FileCopyrightText: 2026 ftde developers
+# SPDX-License-Identifier: Apache-2.0
+"""``ftde check-mbar``: propose and verify the constant M̄ of TDE for a URDF arm.
+
+The proposal and the (A5)/error-map figures are :mod:`ftde_control.analysis.mbar`'s, the
+closed-loop verification :mod:`ftde_sim.verify_mbar`'s; :func:`gain_parameters` maps the
+``--gain`` names to the controller node's parameters.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ftde_control.core import LAWS
+
+
+def gain_parameters(law: str) -> dict:
+    """Return ``check-mbar --gain``'s names for a law -> the controller node's parameters.
+
+    The names are make_controller's keywords of the fields of the law's gains and observer
+    (:class:`~ftde_control.core.LawSpec`) and ``tde_filter_time_constant``: ``l1`` -> ``ft.l1``.
+    """
+    from ftde_control.config import parameter_name
+
+    spec = LAWS[law]
+    names = {
+        name: parameter_name(spec, name)
+        for group in spec.parameter_sets
+        if group != 'tde'
+        for name in spec.group_fields(group)
+    }
+    if spec.uses_tde:
+        names['tde_filter_time_constant'] = parameter_name(spec, 'filter_time_constant')
+    return names
+
+
+def _law_gains(law: str, items) -> dict:
+    """``NAME=VALUE`` items of ``--gain`` as make_controller keywords (ParameterError if bad)."""
+    from ftde_control.core.errors import ParameterError
+
+    accepted = gain_parameters(law)
+    gains = {}
+    for item in items:
+        name, _, text = item.partition('=')
+        if name not in accepted:
+            raise ParameterError(
+                f'--gain {item!r}: {law} takes NAME=VALUE with NAME in {sorted(accepted)}'
+            )
+        try:
+            gains[name] = float(text)
+        except ValueError:
+            raise ParameterError(f'--gain {item!r}: {text!r} is not a number') from None
+    return gains
+
+
+def _format_vector(values) -> str:
+    return '[' + ', '.join(f'{float(x):.3g}' for x in values) + ']'
+
+
+def _check_mbar(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from ftde_control.analysis.mbar import (
+        TdeLoop,
+        a5_norm,
+        propose_mbar,
+        sample_configurations,
+        worst_case,
+        yaml_snippet,
+    )
+    from ftde_control.core.errors import ParameterError
+    from ftde_control.core.params import ObserverGains
+    from ftde_control.models import UrdfModel
+
+    from ..plants import PlantError
+    from ..verify_mbar import ERROR_GOAL, SATURATION_GOAL, verification_start, verify_mbar
+
+    try:
+        gains = _law_gains(args.law, args.gain or [])
+        model = UrdfModel.from_urdf(args.urdf, args.joints)
+        n = model.n_joints
+        observer = {key: gains[key] for key in ('h1', 'h2', 'epsilon') if key in gains}
+        loop = TdeLoop(
+            law=args.law,
+            period=1.0 / args.rate,
+            filter_time_constant=gains.get('tde_filter_time_constant'),
+            observer=ObserverGains(**observer),
+        )
+        given = None
+        if args.mbar is not None:
+            if len(args.mbar) not in (n, n * n):
+                raise ParameterError(
+                    f'--mbar takes {n} values (a diagonal) or {n * n} (row-major), '
+                    f'got {len(args.mbar)}'
+                )
+            given = np.array(args.mbar).reshape(n, n) if len(args.mbar) == n * n else args.mbar
+            a5_norm(model, given, np.zeros(n), loop)  # validates M̄ (SPD, shape)
+        q0, _ = verification_start(model, args.amplitude)
+        samples = sample_configurations(
+            model, args.samples, args.seed, center=q0, half_width=args.half_width
+        )
+    except ParameterError as error:  # UrdfModelError, MissingJointError, a bad M̄ or option
+        print(f'ftde check-mbar: {error}', file=sys.stderr)
+        return 2
+    region = (
+        'uniform within the joint limits'
+        if args.half_width is None
+        else f'uniform within q0 ± {args.half_width:g} rad and the joint limits'
+    )
+    print(
+        f'{args.urdf}: {n} joints, {args.law} at {args.rate:g} Hz '
+        f'(TDE filter T_w = {loop.time_constant * 1e3:g} ms)'
+    )
+    print(f'sample: {args.samples} configurations, {region} (seed {args.seed})')
+    try:
+        proposal = propose_mbar(model, samples, margin=args.margin, loop=loop)
+        rows = []
+        if given is not None:
+            rows.append(('given', worst_case(model, given, samples, loop)))
+    except ParameterError as error:  # the model's M(q) not positive definite somewhere
+        print(f'ftde check-mbar: {error}', file=sys.stderr)
+        return 2
+    rows += [('proposed, full', proposal.worst), ('best diagonal', proposal.diagonal_worst)]
+    print(f'{"M-bar":<16} {"worst (A5) norm":>16} {"worst TDE radius":>17}  eig(M^-1 M-bar)')
+    for name, worst in rows:
+        print(
+            f'{name:<16} {worst.norm:>16.3g} {worst.spectral_radius:>17.4f}  '
+            f'{worst.ratio_min:.3g} .. {worst.ratio_max:.3g}'
+        )
+    for name, worst in rows:
+        print(
+            f'  {name}: worst norm at q = {_format_vector(worst.norm_configuration)}, '
+            f'worst radius at q = {_format_vector(worst.radius_configuration)}'
+        )
+    if not proposal.meets_margin:
+        print(
+            f'  the proposal misses the margin: worst radius {proposal.worst.spectral_radius:.4f}'
+            f' > {1.0 - args.margin:g} (a smaller sampled region, --half-width, may reach it)'
+        )
+    status = 0
+    if not args.no_verify:
+        candidates = [
+            ('best diagonal', np.diag(proposal.diagonal)),
+            ('proposed, full', proposal.inertia_bar),  # last: the exit status is its result
+        ]
+        if given is not None:
+            candidates.insert(0, ('given', given))
+        print(
+            f'closed loop in PyBullet: q_d = q0 + a sin(pi t + i pi/4), q0 = '
+            f'{_format_vector(q0)}, a <= {args.amplitude:g} rad, {args.duration:g} s, '
+            f'errors after {args.settle:g} s, saturation after 0.5 s'
+        )
+        try:
+            results = [
+                (
+                    name,
+                    verify_mbar(
+                        args.urdf,
+                        matrix,
+                        joints=model.joint_names,
+                        law=args.law,
+                        rate_hz=args.rate,
+                        duration=args.duration,
+                        settle_time=args.settle,
+                        amplitude=args.amplitude,
+                        law_parameters=gains,
+                    ),
+                )
+                for name, matrix in candidates
+            ]
+        except (ParameterError, PlantError) as error:
+            print(f'ftde check-mbar: {error}', file=sys.stderr)
+            return 2
+        width = max(len(joint) for joint in model.joint_names)
+        for name, result in results:
+            verdict = 'meets' if result.meets() else 'MISSES'
+            print(
+                f'{name}: {verdict} the goal (max |e| <= {ERROR_GOAL:g} rad, <= '
+                f'{SATURATION_GOAL:.0%} at a limit)' + (', DIVERGED' if result.diverged else '')
+            )
+            print(f'  {"joint":<{width}}  max |e| (rad)  RMS e (rad)')
+            for joint, peak, rms in zip(result.joints, result.max_error, result.rms_error):
+                print(f'  {joint:<{width}}  {peak:>13.3g}  {rms:>11.3g}')
+            print(f'  torque at a limit: {result.saturated_share:.1%} of samples')
+        if not results[-1][1].meets():
+            status = 1
+    snippet = yaml_snippet(
+        proposal,
+        model.joint_names,
+        args.law,
+        args.rate,
+        effort_limits=model.effort_limits,
+        parameters={gain_parameters(args.law)[key]: value for key, value in gains.items()},
+    )
+    if args.out:
+        Path(args.out).write_text(snippet)
+        print(f'wrote {args.out}')
+    else:
+        print(snippet, end='')
+    return status
+
+
+def add_check_mbar(commands: argparse._SubParsersAction) -> None:
+    """Register ``ftde check-mbar``: propose and verify the constant M̄ of TDE for a URDF arm."""
+    check = commands.add_parser(
+        'check-mbar',
+        help='propose M-bar of TDE for a URDF arm, check (A5), the TDE error map, closed loop',
+        description='Sample configurations of a URDF arm, report the worst (A5) norm '
+        '||I - M^-1 M-bar|| and the worst spectral radius of the TDE error map of a given '
+        'M-bar, propose the full constant M-bar that minimises that radius (and the best '
+        'diagonal one), verify the proposal in closed loop in PyBullet, and write a controller '
+        'parameter snippet. Exits 0 if the proposal meets the goal (or with --no-verify), 1 if '
+        'it misses it, 2 on bad input.',
+    )
+    check.add_argument('--urdf', required=True, help='the arm URDF')
+    check.add_argument(
+        '--joints', nargs='+', help='joints to control, in order (default: every movable joint)'
+    )
+    check.add_argument(
+        '--mbar', nargs='+', type=float, help='an M-bar to check: n values (diagonal) or n*n'
+    )
+    check.add_argument(
+        '--law',
+        choices=[name for name, spec in LAWS.items() if spec.uses_tde],
+        default='ft_tde_ob',
+        help='the law (default ft_tde_ob)',
+    )
+    check.add_argument('--rate', type=float, default=1000.0, help='control rate, Hz (1000)')
+    check.add_argument('--samples', type=int, default=2000, help='configurations (2000)')
+    check.add_argument('--seed', type=int, default=0, help='seed of the sample (0)')
+    check.add_argument(
+        '--half-width',
+        type=float,
+        help='sample only q0 ± this many rad (q0: the middle of the limits), the region the '
+        'arm works in; default: the whole joint range',
+    )
+    check.add_argument(
+        '--margin', type=float, default=0.05, help='goal: worst radius <= 1 - margin (0.05)'
+    )
+    check.add_argument(
+        '--amplitude', type=float, default=0.3, help='verification sine amplitude, rad (0.3)'
+    )
+    check.add_argument(
+        '--duration', type=float, default=2.5, help='verification seconds simulated (2.5)'
+    )
+    check.add_argument(
+        '--settle', type=float, default=1.0, help='errors measured after this time, s (1)'
+    )
+    check.add_argument(
+        '--gain',
+        action='append',
+        metavar='NAME=VALUE',
+        help="a law's gain by make_controller's name (its gains' fields: xi, l0, l1, l2, ... "
+        "or kp, kd; the observer's h1, h2, epsilon; tde_filter_time_constant) for the TDE "
+        'map, the closed loop and the snippet; repeatable',
+    )
+    check.add_argument('--no-verify', action='store_true', help='skip the PyBullet run')
+    check.add_argument('--out', help='write the YAML snippet here (default: stdout)')
+    check.set_defaults(handler=_check_mbar)
