@@ -85,6 +85,7 @@ def record_load(
     names = [f'/bench{i}' for i in range(topics)]
     bag = folder / f'load_{topics}x{int(rate)}'
     listed = 'topics:=[' + ','.join(f'"{n}"' for n in names) + ']'
+    folder.mkdir(parents=True, exist_ok=True)
     log = folder / f'{sink}_{topics}x{int(rate)}.log'
     if sink == 'recorder':
         recorder = NodeProcess(

@@ -19,7 +19,8 @@ def _bench(args: argparse.Namespace) -> int:
     from ftde_control.processes import ProcessError
 
     from ..bench.processes import BenchError, BenchInterrupted
-    from ..bench.runner import format_report, run_bench
+    from ..bench.report import format_report
+    from ..bench.runner import run_bench
 
     def interrupt(signum: int, _frame: object) -> None:
         raise BenchInterrupted(signum)
@@ -79,3 +80,4 @@ def add_bench(commands: argparse._SubParsersAction) -> None:
     bench.add_argument(
         '--logs', metavar='DIR', help="keep the nodes' logs in DIR (default: a temporary folder)"
     )
+    bench.set_defaults(handler=_bench)
