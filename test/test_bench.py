@@ -93,7 +93,7 @@ def test_the_json_holds_every_figure_of_the_issue(figures):
         assert _number(figures[key]), (key, figures[key])
     assert figures['machine']['cores'] >= 1
     goals = figures['goals']
-    assert len(goals) == 8 and all(isinstance(goal['met'], bool) for goal in goals)
+    assert len(goals) == 9 and all(isinstance(goal['met'], bool) for goal in goals)
     assert all(set(goal) >= {'goal', 'bound', 'value', 'controller', 'floor'} for goal in goals)
 
 
@@ -133,6 +133,11 @@ def test_the_floors_of_issue_22_were_measured_in_the_same_run(figures, logs):
         text = (logs / log).read_text()
         assert 'answered' in text and ' 0 joint states' not in text, (log, text[-500:])
     assert (logs / 'lockstep_echo' / 'bench_echo.log').exists()
+    # the controller under a JointState flood: states sent well above its rate, and the rate
+    flood = figures['flood']
+    assert flood['states_per_s'] > 2 * flood['controller_hz'], flood
+    assert _number(figures['flood_rate_ratio']) and _positive(flood['tick_cpu_us']), flood
+    assert 'started' in (logs / 'controller_flood.log').read_text()  # ran in this run
 
 
 def test_no_gross_slowdown(figures):

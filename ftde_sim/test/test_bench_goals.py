@@ -1,6 +1,6 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""The bench's goals and report (ftde_sim.bench.runner), on made-up figures: no DDS.
+"""The bench's goals and report (ftde_sim.bench.report), on made-up figures: no DDS.
 
 Every goal is a ratio to (or a difference from) the floor measured in the same run.
 """
@@ -12,7 +12,7 @@ import copy
 import pytest
 
 from ftde_sim.bench.counter import counted
-from ftde_sim.bench.runner import format_report, goals
+from ftde_sim.bench.report import format_report, goals
 
 RATES = ('500', '1000', '2000')
 
@@ -90,6 +90,7 @@ def results():
             'controller': {'median': 1.25, 'p99': 2.0, 'max': 3.0},
             'echo': {'median': 1.0, 'p99': 1.5, 'max': 2.0},
         },
+        'latency_hz': {'states': 500.0, 'controller': 1000.0},
         'latency_ratio_to_floor': 1.25,
         'latency_p99_ratio_to_floor': 2.0 / 1.5,
         'latency_round_ratios': [1.25],
@@ -107,18 +108,29 @@ def results():
         'recorder_floor_msgs_per_s': 10000.0,
         'recorder_floor_loads': [_load(2000.0)],
         'recorder_ratio_to_floor': 0.8,
+        'flood_rate_ratio': 0.985,
+        'flood_states_per_s': 19000.0,
+        'flood': {
+            'controller_hz': 1000.0,
+            'state_hz': 20000.0,
+            'rate_ratio': 0.985,
+            'period_error': _errors(0.7),
+            'states_per_s': 19000.0,
+            'tick_cpu_us': 300.0,
+        },
     }
 
 
 def test_a_run_on_every_bound_meets_every_goal(results):
     rows = goals(results)
-    assert len(rows) == 8
-    assert [row['met'] for row in rows] == [True] * 8, rows
+    assert len(rows) == 9
+    assert [row['met'] for row in rows] == [True] * 9, rows
     cpu = rows[0]
     assert (cpu['value'], cpu['controller'], cpu['floor']) == (1.5, 150.0, 100.0)
     assert rows[1]['value'] == pytest.approx(-0.005)
     assert rows[2]['value'] == pytest.approx(1.25)
     assert rows[5]['value'] == pytest.approx(-0.01)
+    assert rows[8]['value'] == pytest.approx(-0.005)
 
 
 @pytest.mark.parametrize(
@@ -132,12 +144,13 @@ def test_a_run_on_every_bound_meets_every_goal(results):
         ({'echo_fresh_command_share': {'1000': 0.961}}, 5),
         ({'lockstep_ratio_to_floor': 0.79}, 6),
         ({'recorder_ratio_to_floor': 0.79}, 7),
+        ({'flood_rate_ratio': 0.984}, 8),
     ],
 )
 def test_each_goal_is_missed_just_past_its_bound_and_only_that_one(results, change, missed):
     results.update(change)
     met = [row['met'] for row in goals(results)]
-    assert met == [i != missed for i in range(8)], met
+    assert met == [i != missed for i in range(9)], met
 
 
 def test_a_floor_not_measured_misses_its_goal(results):
@@ -158,10 +171,11 @@ def test_the_report_shows_each_goal_with_the_controller_and_its_floor(results):
         figures['goals'] = goals(figures)
         report = format_report(figures)
         table = report[report.index('goal (each against the floor') :].splitlines()[1:]
-        assert len(table) == 8 and all(line.endswith('  met') for line in table), report
+        assert len(table) == 9 and all(line.endswith('  met') for line in table), report
         assert 'echo 100.0' in report and 'controller 150.0' in report  # CPU per sample, µs
         assert 'the echo node in its place 1.00x' in report
         assert 'bare subscriber: 5x2000: 10000/s sent, 0 dropped' in report
+        assert 'states at 19000/s (20000 asked), 300 us CPU per command' in report
     assert '(not run)' in format_report(quick)
     results['latency_ratio_to_floor'] = 1.3
     results['goals'] = goals(results)
