@@ -63,6 +63,11 @@ def source_files(package: str):
     return running, tests + testing
 
 
+def local_test_modules(package: str) -> set:
+    """Names of the helper modules in the package's test folders (``arms``), imported locally."""
+    return {path.stem for path in (REPO / package / 'test').rglob('*.py')}
+
+
 def rosdep_key(module: str) -> str:
     return PYTHON_LIBRARIES[module][0] if module in PYTHON_LIBRARIES else module
 
@@ -94,7 +99,7 @@ def setup_requirements(package: str) -> tuple:
 def test_package_xml_declares_exactly_what_the_package_imports(package):
     running, testing = source_files(package)
     run_modules = imported_modules(running) - {package}
-    test_modules = imported_modules(testing) - {package} - run_modules
+    test_modules = imported_modules(testing) - {package} - run_modules - local_test_modules(package)
     exec_depends, test_depends = manifest(package)
     assert exec_depends == {rosdep_key(m) for m in run_modules}
     assert test_depends == {rosdep_key(m) for m in test_modules} | {k for k, _ in TEST_TOOLS}
@@ -104,7 +109,7 @@ def test_package_xml_declares_exactly_what_the_package_imports(package):
 def test_setup_py_declares_exactly_the_python_libraries_it_imports(package):
     running, testing = source_files(package)
     run_modules = imported_modules(running)
-    test_modules = imported_modules(testing) - run_modules
+    test_modules = imported_modules(testing) - run_modules - local_test_modules(package)
     install, test = setup_requirements(package)
     assert install == {PYTHON_LIBRARIES[m][1] for m in run_modules if m in PYTHON_LIBRARIES}
     assert test == {PYTHON_LIBRARIES[m][1] for m in test_modules if m in PYTHON_LIBRARIES} | {
