@@ -133,10 +133,13 @@ def test_the_floors_of_issue_22_were_measured_in_the_same_run(figures, logs):
         text = (logs / log).read_text()
         assert 'answered' in text and ' 0 joint states' not in text, (log, text[-500:])
     assert (logs / 'lockstep_echo' / 'bench_echo.log').exists()
-    # the controller under a JointState flood: states sent well above its rate, and the rate
+    # the controller under a JointState flood: the states the pulse sent (beside make test's
+    # load it reached 1,439/s of the 20,000 asked: then the goal is not judged), and the rate
     flood = figures['flood']
-    assert flood['states_per_s'] > 2 * flood['controller_hz'], flood
+    assert _positive(flood['states_per_s']), flood
     assert _number(figures['flood_rate_ratio']) and _positive(flood['tick_cpu_us']), flood
+    flooded = rows[next(name for name in rows if 'flood' in name)]
+    assert (flooded['value'] is None) == (flood['states_per_s'] < 2 * flood['controller_hz'])
     assert 'started' in (logs / 'controller_flood.log').read_text()  # ran in this run
 
 

@@ -153,6 +153,12 @@ def test_each_goal_is_missed_just_past_its_bound_and_only_that_one(results, chan
     assert met == [i != missed for i in range(9)], met
 
 
+def test_a_flood_the_bench_could_not_send_is_not_judged(results):
+    results['flood']['states_per_s'] = 1900.0  # under twice the controller's 1 kHz
+    row = goals(results)[8]
+    assert row['value'] is None and not row['met'], row
+
+
 def test_a_floor_not_measured_misses_its_goal(results):
     del results['echo_fresh_command_share']
     results['echo_period_p99_error'] = {'1000': None}

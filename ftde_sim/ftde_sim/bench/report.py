@@ -34,6 +34,17 @@ def _difference(top: Optional[float], bottom: Optional[float]) -> Optional[float
     return None if top is None or bottom is None else top - bottom
 
 
+def _flood_difference(results: Dict[str, Any]) -> Optional[float]:
+    """Return the flooded rate ratio minus the unflooded one (``None``: the states were no flood).
+
+    A flood is at least twice the controller's rate: a loaded bench process may send less.
+    """
+    flood = results.get('flood')
+    if flood is None or flood['states_per_s'] < 2 * flood['controller_hz']:
+        return None
+    return _difference(results.get('flood_rate_ratio'), results['node_rate_ratio'].get('1000'))
+
+
 def goals(results: Dict[str, Any]) -> List[Dict[str, Any]]:
     """Return each goal of issue 22, judged against the floor measured in the same run.
 
@@ -119,7 +130,7 @@ def goals(results: Dict[str, Any]) -> List[Dict[str, Any]]:
         (
             'controller at 1 kHz under a 20 kHz JointState flood: rate - its rate without',
             f'>= -{GOAL_FLOOD_RATE_BELOW_UNFLOODED:g}',
-            _difference(results.get('flood_rate_ratio'), results['node_rate_ratio'].get('1000')),
+            _flood_difference(results),
             results.get('flood_rate_ratio'),
             results['node_rate_ratio'].get('1000'),
             lambda v: v >= -GOAL_FLOOD_RATE_BELOW_UNFLOODED - 1e-12,
