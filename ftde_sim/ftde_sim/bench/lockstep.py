@@ -85,7 +85,10 @@ def lockstep(
     params = write_params(out, 'analytic', law, duration, 'lockstep', out / 'bag')
     if echo:  # the echo node's own block in the file every node reads
         blocks = yaml.safe_load(params.read_text())
-        blocks['echo'] = {'ros__parameters': {'answer': 'zeros'}}
+        # and the controller's ~/state decimation in this loop (every state: the demo's), so
+        # that the floor publishes what the controller does
+        decimation = blocks['controller']['ros__parameters']['state_decimation']
+        blocks['echo'] = {'ros__parameters': {'answer': 'zeros', 'state_decimation': decimation}}
         params.write_text(yaml.safe_dump(blocks, sort_keys=False))
     nodes = _TimedNodes(out, params, domain, [])
     nodes.echo = echo
