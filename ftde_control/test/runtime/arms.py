@@ -96,17 +96,7 @@ class ReportingArm(Arm):
 
 def feed_reporting(runtime, arm, steps, now):
     """As :func:`feed`, but an arm that does not apply the commands keeps zero torque."""
-    outputs = []
-    for _ in range(steps):
-        arm.step()
-        now += DT
-        out = runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now)
-        out += runtime.on_tick(now)
-        for output in out:
-            if arm.applies:
-                arm.torque = output.torque
-        outputs += out
-    return outputs, now
+    return feed(runtime, arm, steps, now, apply=arm.applies)
 
 
 class LateArm(Arm):
