@@ -3,6 +3,7 @@
 """The controller as a process: --help, SIGINT under live traffic, ftde lifecycle, its exit."""
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -91,20 +92,42 @@ def test_sigint_and_sigterm_under_live_traffic_send_zero_torque_and_exit_0(
             output = process.log
             assert returncode == 0, f'run {run}:\n{output}'
             assert 'context is invalid' not in output and 'Traceback' not in output, output
-            spin_until(executor, lambda: False, 0.2)
+            # what the controller sent is acknowledged (it waits for that before it exits), but a
+            # loaded test process may still be taking the backlog: take it all first
+            _drain(executor, commands, spin_until)
             assert commands and not any(commands[-1]), f'run {run}: the last command {commands[-1]}'
     finally:
         arm.destroy_node()
 
 
+def _drain(executor, messages, spin_until, quiet=0.5, timeout=20.0):
+    """Spin until no message has come for ``quiet`` s (or ``timeout`` s have passed)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        count = len(messages)
+        if not spin_until(executor, lambda: len(messages) > count, quiet):
+            return
+
+
+#: the start of a line that Fast DDS itself logs to stdout (a shared-memory port that another
+#: process holds, beside parallel tests: it takes another), not the command's output
+FASTDDS_LOG = re.compile(r'^\x1b\[[0-9;]*m\d{4}-\d\d-\d\d .*\[[^]]*RTPS_[A-Z_]+', re.MULTILINE)
+
+
+def _without_middleware_log(text):
+    return ''.join(line for line in text.splitlines(True) if not FASTDDS_LOG.match(line))
+
+
 def _lifecycle(context, *args):
-    return subprocess.run(
+    result = subprocess.run(
         [sys.executable, '-m', 'ftde_control.cli', 'lifecycle', *args],
         env=_env(context),
         capture_output=True,
         text=True,
         timeout=60,
     )
+    result.stdout = _without_middleware_log(result.stdout)
+    return result
 
 
 def test_ftde_lifecycle_drives_the_controller_through_its_states(ros_context, node_process):

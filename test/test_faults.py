@@ -542,9 +542,10 @@ def test_floods_on_the_state_and_command_topics_crash_nothing_and_memory_stays_b
         assert min(rates) >= 0.25 * FLOOD_RATE_HZ, rates
         # the arm shares 2 cores with both floods and the controller here: 0.39-0.45 on an
         # otherwise idle machine, 1.0 with the command flood alone. Before it kept only the
-        # commands' bytes (decoding them all on arrival), it ran at 0.01-0.03 under both floods:
-        # the bound is 3x that, for a machine busy with other work too
-        assert realtime_share >= 0.1, realtime_share
+        # commands' bytes (decoding them all on arrival), it ran at 0.01-0.03 under both floods.
+        # Beside make test's load (two CPU hogs, the other test files on 3 more workers) 0.0998
+        # was seen: the bound, 0.05, still tells that regression apart
+        assert realtime_share >= 0.05, realtime_share
         assert np.isfinite(torques).all() and np.abs(torques).max() <= EFFORT_LIMIT
         for name, sizes in rss.items():
             # past the first seconds (allocator warm-up), no growth with the messages
