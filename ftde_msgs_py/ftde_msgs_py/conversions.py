@@ -9,6 +9,7 @@ layouts of ftde's labelled arrays (controller state, ground truth) are in :mod:`
 
 from __future__ import annotations
 
+import struct
 from typing import Dict, Optional, Protocol, Sequence, Tuple
 
 import numpy as np
@@ -52,6 +53,27 @@ def duration_to_seconds(duration: Duration) -> float:
 def time_to_nanoseconds(stamp: Time) -> int:
     """Integer nanoseconds of a ``builtin_interfaces/Time``."""
     return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+#: the CDR encapsulation's first two bytes -> the struct byte order of what follows
+_CDR_BYTE_ORDER = {b'\x00\x00': '>', b'\x00\x01': '<', b'\x00\x02': '>', b'\x00\x03': '<'}
+
+
+def header_stamp_of_serialized(data: bytes) -> float:
+    """Seconds of ``header.stamp`` of a serialized message whose first field is its header.
+
+    For a raw subscription (``sensor_msgs/JointState``, ...): reads the 8 bytes of the stamp
+    from the CDR data without deserializing the rest (a JointState costs microseconds to
+    deserialize; this, a fraction of one).
+
+    Raises:
+        ConversionError: the data is too short or not CDR (plain or parameter-list).
+    """
+    order = _CDR_BYTE_ORDER.get(bytes(data[:2]))
+    if order is None or len(data) < 12:
+        raise ConversionError(f'not a CDR message with a header: {bytes(data[:12])!r}')
+    sec, nanosec = struct.unpack_from(order + 'iI', data, 4)
+    return sec + nanosec * 1e-9
 
 
 class JointStateLike(Protocol):

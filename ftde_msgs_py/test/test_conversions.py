@@ -170,3 +170,21 @@ def test_durations_in_seconds():
 
     assert duration_to_seconds(Duration(sec=3, nanosec=250_000_000)) == 3.25
     assert duration_to_seconds(Duration(sec=-1, nanosec=500_000_000)) == -0.5
+
+
+def test_the_header_stamp_is_read_from_serialized_data_without_deserializing():
+    from rclpy.serialization import serialize_message
+
+    from ftde_msgs_py.conversions import header_stamp_of_serialized
+
+    msg = joint_state_msg(['a', 'b'], np.zeros(2), stamp=seconds_to_time(1797931742.754397))
+    msg.header.frame_id = 'base'  # what follows the stamp does not matter
+    assert header_stamp_of_serialized(serialize_message(msg)) == pytest.approx(
+        1797931742.754397, abs=1e-9
+    )
+    zero = serialize_message(JointState())
+    assert header_stamp_of_serialized(zero) == 0.0
+    with pytest.raises(ConversionError):
+        header_stamp_of_serialized(b'\x00\x01\x00\x00')  # too short
+    with pytest.raises(ConversionError):
+        header_stamp_of_serialized(b'\x07\x07' + bytes(10))  # not CDR

@@ -49,7 +49,7 @@ import copy
 import math
 import sys
 import time
-from typing import Any, List, Optional, Sequence
+from typing import Any, List, Optional, Sequence, Tuple
 
 import numpy as np
 import rclpy
@@ -62,12 +62,18 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.publisher import Publisher
 from rclpy.qos_overriding_options import QoSOverridingOptions
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
 
 from ftde_msgs_py import topics
-from ftde_msgs_py.conversions import ConversionError, torque_msg, trajectory_arrays
+from ftde_msgs_py.conversions import (
+    ConversionError,
+    header_stamp_of_serialized,
+    torque_msg,
+    trajectory_arrays,
+)
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
 from ftde_msgs_py.qos import (
     COMMAND_QOS,
@@ -140,13 +146,17 @@ class ControllerNode(LifecycleNode):
         self._diagnostics_pub: Publisher = self.create_publisher(
             DiagnosticArray, topics.DIAGNOSTICS, DIAGNOSTICS_QOS
         )
+        # raw: a state is deserialized only when it is judged (ControllerRuntime.defers)
         self.create_subscription(
             JointState,
             topics.JOINT_STATES,
             self._on_joint_state,
             copy.copy(FEEDBACK_QOS),  # rclpy writes the qos_overrides into it
             qos_overriding_options=QoSOverridingOptions.with_default_policies(),
+            raw=True,
         )
+        #: the newest state deferred to the next tick (its bytes, steady arrival time), or None
+        self._deferred: Optional[Tuple[bytes, float]] = None
         self.create_subscription(
             JointTrajectory, topics.REFERENCE, self._on_reference, REFERENCE_QOS
         )
@@ -241,6 +251,7 @@ class ControllerNode(LifecycleNode):
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         """Command from the next accepted joint state, from the measured pose."""
         assert self.runtime is not None  # configured
+        self._deferred = None  # a state from before: the start takes a fresh one
         self.runtime.activate(time.monotonic())
         self._emit([])
         return TransitionCallbackReturn.SUCCESS
@@ -321,25 +332,54 @@ class ControllerNode(LifecycleNode):
             nanoseconds: int = clock.get_now().nanoseconds
         return nanoseconds * 1e-9
 
-    def _on_joint_state(self, msg: JointState) -> None:
-        if self.runtime is None:
+    def _on_joint_state(self, data: bytes) -> None:
+        runtime = self.runtime
+        if runtime is None:
+            return
+        now = time.monotonic()
+        try:
+            stamp = header_stamp_of_serialized(data)
+        except ConversionError:
+            stamp = math.nan  # judged now, and refused as rclpy cannot read it either
+        if not math.isnan(stamp) and runtime.defers(stamp):
+            if self._deferred is not None:
+                runtime.superseded()
+            self._deferred = (data, now)
+            return
+        if self._deferred is not None:  # an older state: this one supersedes it
+            self._deferred = None
+            runtime.superseded()
+        self._judge(data, now)
+
+    def _judge(self, data: bytes, arrived: float) -> None:
+        """Hand a state (serialized) that arrived at steady time ``arrived`` to the runtime."""
+        runtime = self.runtime
+        assert runtime is not None
+        try:
+            msg = deserialize_message(data, JointState)
+        except Exception as error:  # noqa: BLE001 - nothing that arrives may stop the node
+            runtime.intake.refuse('malformed', f'{type(error).__name__}: {error}')
             return
         stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
         self._emit(
-            self.runtime.on_joint_state(
+            runtime.on_joint_state(
                 stamp,
                 msg.name,
                 msg.position,
                 msg.velocity,
                 msg.effort,
                 self._ros_now(),
-                time.monotonic(),
+                arrived,
             )
         )
 
     def _on_tick(self) -> None:
-        if self.runtime is not None:
-            self._emit(self.runtime.on_tick(time.monotonic()))
+        if self.runtime is None:
+            return
+        deferred, self._deferred = self._deferred, None
+        if deferred is not None:  # the newest state since the last command: it is due now
+            self._judge(*deferred)
+        self._emit(self.runtime.on_tick(time.monotonic()))
 
     def _on_watchdog(self) -> None:
         if self.runtime is not None:

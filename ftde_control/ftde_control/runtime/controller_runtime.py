@@ -286,7 +286,7 @@ class ControllerRuntime:
         # torque to the effort limits. The state itself starts the history the resume needs.
         stopped = self._check_feedback(now)
         intake = self.intake
-        previous = intake.newest
+        previous = intake.arrival_stamp
         running = self.phase == Phase.RUNNING
         try:
             sample = intake.judge(
@@ -318,10 +318,37 @@ class ControllerRuntime:
         spacing = ARRIVAL_SPACING / self.config.rate_hz
         spaced = (
             previous is not None
-            and sample.stamp - previous.stamp >= spacing
+            and sample.stamp - previous >= spacing
             and sample.stamp - self._commanded_stamp >= spacing
         )
         return self._process(now) if self._due or spaced else []
+
+    def defers(self, stamp: float) -> bool:
+        """Whether a joint state stamped ``stamp`` (s) may wait, unjudged, for the next tick.
+
+        While commanding, a state that would not be commanded on arrival (no tick since the
+        last command, and less than ``ARRIVAL_SPACING / rate_hz`` after the state before it,
+        accepted or deferred, or after the last command) matters only if it is still the
+        newest at the next tick: the node keeps the newest such state and hands it over then,
+        dropping the ones it supersedes (counted, :meth:`superseded`). A driver that
+        publishes far faster than ``rate_hz`` then costs a stamp read per state, not a judged
+        sample (a 20 kHz flood cut the command rate to 0.3 of 1 kHz when every state was
+        judged). Not commanding, with a tick due, or for an arm no faster than the rate, every
+        state is judged on arrival.
+        """
+        intake = self.intake
+        previous = intake.arrival_stamp
+        if self._due or self.phase != Phase.RUNNING or previous is None:
+            return False
+        spacing = ARRIVAL_SPACING / self.config.rate_hz
+        wait = stamp - previous < spacing or stamp - self._commanded_stamp < spacing
+        if wait:  # it arrived: the next state's spacing is from it (on_joint_state's rule)
+            intake.arrival_stamp = stamp
+        return wait
+
+    def superseded(self) -> None:
+        """Count a deferred state that a newer one replaced before it was judged."""
+        self.intake.superseded += 1
 
     def on_tick(self, now: float) -> List[Output]:
         """Handle a tick of the control timer (``rate_hz``, ROS clock): a sample is due."""
@@ -506,6 +533,7 @@ class ControllerRuntime:
             ('state', phase.value),
             ('commands_sent', str(self._commands_sent)),
             ('samples_accepted', str(self.intake.accepted)),
+            ('samples_superseded', str(self.intake.superseded)),
             ('safe_stops', str(self.safe_stop.count)),
             ('last_stop', self.stop_reason),
         ]

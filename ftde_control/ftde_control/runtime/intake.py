@@ -99,6 +99,12 @@ class SampleIntake:
         #: the last accepted sample, and the one not yet used by the law
         self.newest: Optional[AcceptedSample] = None
         self.pending: Optional[AcceptedSample] = None
+        #: states never judged: the node deferred them to the next tick and a newer one came
+        #: first (:meth:`~ftde_control.runtime.ControllerRuntime.defers`)
+        self.superseded = 0
+        #: the stamp of the last state that arrived and was accepted or deferred (s), for
+        #: telling an arm no faster than the rate from a faster one
+        self.arrival_stamp: Optional[float] = None
         #: the last accepted samples since the last :meth:`forget`, for a start velocity
         self._history: Deque[AcceptedSample] = deque(maxlen=START_VELOCITY_SAMPLES)
 
@@ -116,6 +122,7 @@ class SampleIntake:
         """Forget every sample (activation, a stop): the next valid one starts afresh."""
         self._gate.reset()
         self.pending = self.newest = None
+        self.arrival_stamp = None
         self._history.clear()
 
     def refuse(self, reason: str, text: str) -> None:
@@ -175,6 +182,7 @@ class SampleIntake:
         self.accepted += 1
         accepted = AcceptedSample(stamp, q, dq, effort, now)
         self.newest = self.pending = accepted
+        self.arrival_stamp = stamp
         self._history.append(accepted)
         return accepted
 

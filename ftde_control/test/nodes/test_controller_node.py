@@ -411,3 +411,44 @@ def test_a_start_the_arm_applied_nothing_of_gets_a_new_command_writer(
         executor.remove_node(controller)
         controller.destroy_node()
         probe.node.destroy_node()
+
+
+def test_states_faster_than_the_rate_are_commanded_at_the_rate_the_rest_superseded(
+    ros_context, spin_until
+):
+    """A driver at 8 states a period: about one command a tick.
+
+    The others, never judged, are counted as superseded in /diagnostics (ControllerRuntime.defers).
+    """
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    executor = SingleThreadedExecutor(context=ros_context)
+    parameters = {'effort_limits': [50.0, 50.0], 'reference.type': 'hold', 'rate_hz': 100.0}
+    overrides = [Parameter(name, value=value) for name, value in parameters.items()]
+    controller = ControllerNode(context=ros_context, parameter_overrides=overrides)
+    executor.add_node(controller)
+    probe = Probe(ros_context, executor, spin_until)
+    reports = []
+    probe.node.create_subscription(DiagnosticArray, DIAGNOSTICS, reports.append, 10)
+    probe.wait_for(controller)
+    try:
+        # 800 states stamped 1.25 ms apart (8 a period of the controller's 100 Hz), the last
+        # stamped now; each taken by the controller before the next is sent (its reader keeps
+        # one), and the ticks come on the wall clock meanwhile
+        sent, start = 800, controller.get_clock().now().nanoseconds * 1e-9 - 1.0
+        for k in range(sent):
+            stamp = seconds_to_time(start + 0.00125 * k)
+            probe.publisher.publish(joint_state_msg(['joint1', 'joint2'], [0.2, 0.2], stamp=stamp))
+            for _ in range(2):
+                executor.spin_once(timeout_sec=0.0)
+        count = len(reports)
+        assert spin_until(executor, lambda: len(reports) > count, 3.0)
+        values = {kv.key: kv.value for kv in reports[-1].status[0].values}
+        commands, superseded = int(values['commands_sent']), int(values['samples_superseded'])
+        # about one command a tick, not one a state: the others superseded
+        assert 1 <= commands <= 0.6 * sent, (commands, sent)
+        assert superseded >= 0.2 * sent, (superseded, sent, values)
+        assert int(values['samples_accepted']) + superseded <= sent
+    finally:
+        controller.destroy_node()
+        probe.node.destroy_node()

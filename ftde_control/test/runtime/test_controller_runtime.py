@@ -75,3 +75,48 @@ def test_the_state_that_ends_a_stall_starts_no_resume_by_itself():
     # the hold is over and no state came since: nothing to resume from
     assert runtime.on_tick(now + 0.121) == []
     assert runtime.phase == Phase.STOPPED
+
+
+def test_only_a_state_that_would_wait_for_the_tick_may_be_deferred():
+    """``defers``: a state commanded on arrival is judged at once.
+
+    One that waits for the tick may stay unjudged until then (the node keeps the newest).
+    """
+    runtime = make(**{'rate_hz': 1000.0, 'reference.type': 'hold'})
+    arm = Arm()
+    assert not runtime.defers(arm.t)  # waiting: every state is judged (the start's)
+    outputs, now = feed(runtime, arm, 5, 0.0)  # each state commanded: a tick after each
+    assert outputs and runtime.phase == Phase.RUNNING
+    newest = runtime.intake.newest.stamp
+    assert not runtime.defers(newest + 1e-3)  # an arm at the rate: answered on arrival
+    runtime.on_joint_state(**{**arm.state(), 'stamp': newest + 1e-3}, now_ros=arm.t, now=now)
+    newest = runtime.intake.newest.stamp
+    assert runtime.defers(newest + 2.5e-4)  # faster than the rate, no tick since: it may wait
+    runtime.on_tick(now + 5e-4)  # a tick with nothing new: the next state is due at once
+    assert not runtime.defers(newest + 2.5e-4)
+    runtime.superseded()
+    assert ('samples_superseded', '1') in runtime.status()[2]
+
+
+def test_deferring_all_but_the_newest_state_between_ticks_keeps_the_rate():
+    """A 20 kHz stream, deferred as the node defers it: the law runs at rate_hz, on the newest."""
+    runtime = make(**{'rate_hz': 1000.0, 'reference.type': 'hold'})
+    arm, now, deferred, judged, commands = Arm(), 0.0, None, 0, 0
+    for k in range(4000):  # 0.2 s at 20 kHz, a tick every ms
+        now += 5e-5
+        arm.t += 5e-5
+        state = arm.state()
+        if runtime.defers(state['stamp']):
+            deferred = state
+        else:
+            deferred, judged = None, judged + 1
+            commands += len(runtime.on_joint_state(**state, now_ros=arm.t, now=now))
+        if k % 20 == 19:
+            if deferred is not None:
+                judged += 1
+                commands += len(runtime.on_joint_state(**deferred, now_ros=arm.t, now=now))
+                deferred = None
+            commands += len(runtime.on_tick(now))
+    assert runtime.phase == Phase.RUNNING and runtime.counts.stops == 0
+    assert 190 <= commands <= 230, commands  # about one a ms (the rate), not one a state
+    assert judged <= 2 * commands, (judged, commands)  # the rest were never judged
