@@ -281,8 +281,11 @@ def test_a_killed_arm_gets_zero_torque_in_time_and_its_restart_resumes_without_a
             # the controller's zeros after its last torque: those of the stop for the lost
             # feedback, or, when the effort check had stopped a start just before the kill and
             # the kill came in that stop's hold, those of that stop
+            # (how soon they were sent is judged below, on the controller's own clock; beside
+            # make test's parallel files a watcher once had none 5 s after the kill, the
+            # controller's log saying they were sent 0.11 s after it)
             assert watcher.spin(
-                FEEDBACK_TIMEOUT_S + 5.0, lambda: _zeros_after_last_torque(watcher.commands)
+                FEEDBACK_TIMEOUT_S + 15.0, lambda: _zeros_after_last_torque(watcher.commands)
             ), f'{phase}: no zero torque after the arm died\n{controller.log}'
             watcher.spin(0.8)  # the stop's hold (0.3 s), then silence
             # what was in flight at the kill arrives first, then the stop's zeros: those after
