@@ -171,7 +171,9 @@ def test_no_gross_slowdown(figures):
     # the driver stand-in gets a fresh command on most ticks at 500 Hz
     assert figures['fresh_command_share']['500'] > 0.5, figures['closed_loop']
     assert 0.0 <= figures['fresh_command_share']['1000'] <= 1.0
-    assert figures['lockstep_realtime_factor'] > 0.1, figures['lockstep']
+    # the lockstep loop against the same loop with the echo node, in the same run: beside two
+    # CPU hogs and make test's other workers the loop itself ran at 0.09x real time
+    assert figures['lockstep_ratio_to_floor'] > 0.1, (figures['lockstep'], figures['lockstep_echo'])
     # the recorder keeps up with at least the smallest load (1 topic at 1 kHz)
     assert figures['recorder_msgs_per_s'] > 500.0, figures['recorder_loads']
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import bisect
 import math
+import os
 import re
 import signal
 import sys
@@ -455,7 +456,9 @@ while publisher.get_subscription_count() < 1 and time.monotonic() < deadline:
 print('flooding', flush=True)
 sent, start = 0, time.monotonic()
 while (elapsed := time.monotonic() - start) < seconds:
-    while sent < rate * elapsed:
+    # a slower publisher than the rate catches up until the end, not past it (a 30 s flood
+    # beside make test's load once ran over by more than 30 s)
+    while sent < rate * elapsed and time.monotonic() - start < seconds:
         publisher.publish(messages[sent % len(messages)])
         sent += 1
     time.sleep(0.001)
@@ -565,6 +568,22 @@ def test_floods_on_the_state_and_command_topics_crash_nothing_and_memory_stays_b
         watcher.close()
 
 
+#: a Fast DDS profile: participants announce a 300 s lease (how long a silent one stays matched)
+LONG_LEASE_PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="long_lease" is_default_profile="true">
+    <rtps>
+      <builtin>
+        <discovery_config>
+          <leaseDuration><sec>300</sec></leaseDuration>
+        </discovery_config>
+      </builtin>
+    </rtps>
+  </participant>
+</profiles>
+"""
+
+
 def test_sigint_to_a_lockstep_arm_held_up_by_a_stopped_recorder_exits_0(
     ros_context, node_process, tmp_path
 ):
@@ -575,11 +594,17 @@ def test_sigint_to_a_lockstep_arm_held_up_by_a_stopped_recorder_exits_0(
     exit 1). That race is not reproduced here; what is, is that the request also ends a
     publish that waits for a stalled reader, which no longer sees its context shut down.
     """
+    # the stopped recorder's participant stays matched for 5 min, not Fast DDS's default 20 s:
+    # beside make test's load the arm took longer than 20 s to fill the 5000 samples, and then
+    # dropped the reader instead of waiting for it (69,262 steps, no wait)
+    profile = tmp_path / 'long_lease.xml'
+    profile.write_text(LONG_LEASE_PROFILE)
     recorder = node_process(
         'ftde_control',
         'recorder',
         f'output:={tmp_path / "bag"}',
         f'topics:=["{JOINT_STATES}", "{GROUND_TRUTH_RESOLVED}", "{CLOCK}"]',
+        env={**os.environ, 'FASTRTPS_DEFAULT_PROFILES_FILE': str(profile)},
     )
     node = rclpy.node.Node('responder', context=ros_context)
     commands = node.create_publisher(Float64MultiArray, EFFORT_COMMANDS, COMMAND_QOS)
