@@ -63,6 +63,9 @@ LOOP_RATES = (500.0, 1000.0)
 #: sample due, so the figure is the path, not the wait for the controller's next tick)
 LATENCY_STATE_HZ = 500.0
 LATENCY_CONTROLLER_HZ = 1000.0
+#: tries of a latency round in which no answer reached the bench within its window (beside
+#: make test's load, the first echo round once had none of 2,230 answers there)
+LATENCY_ATTEMPTS = 3
 #: the JointState flood: the controller at this rate, states at FLOOD_STATE_HZ (as fast as the
 #: pulse can send, if slower); it keeps only the newest state between ticks
 FLOOD_CONTROLLER_HZ = 1000.0
@@ -318,27 +321,38 @@ def _latency(probe, settings, domain, folder, results, say) -> None:
     """Echo and controller in alternating rounds, states at LATENCY_STATE_HZ."""
     pooled: Dict[str, List[float]] = {'echo': [], 'controller': []}
     medians: Dict[str, List[float]] = {'echo': [], 'controller': []}
+    repeated = 0
     for round_ in range(settings['latency_rounds']):
         for kind in ('echo', 'controller'):
-            say(f'latency, round {round_ + 1}: {kind} ...')
-            figure = measure_node(
-                probe,
-                kind,
-                LATENCY_CONTROLLER_HZ if kind == 'controller' else LATENCY_STATE_HZ,
-                LATENCY_STATE_HZ,
-                settings['latency_seconds'],
-                domain,
-                folder,
-            )
-            latencies = figure['latencies']
-            assert isinstance(latencies, list)
-            if not latencies:
-                raise BenchError(f'no {kind} answer matched in latency round {round_ + 1}')
+            for attempt in range(1, LATENCY_ATTEMPTS + 1):
+                say(f'latency, round {round_ + 1}: {kind} ...')
+                figure = measure_node(
+                    probe,
+                    kind,
+                    LATENCY_CONTROLLER_HZ if kind == 'controller' else LATENCY_STATE_HZ,
+                    LATENCY_STATE_HZ,
+                    settings['latency_seconds'],
+                    domain,
+                    folder,
+                )
+                latencies = figure['latencies']
+                assert isinstance(latencies, list)
+                if latencies:
+                    break
+                # none of the answers reached this (loaded) process within the round's window
+                if attempt == LATENCY_ATTEMPTS:
+                    raise BenchError(
+                        f'no {kind} answer matched in latency round {round_ + 1}, '
+                        f'{LATENCY_ATTEMPTS} times'
+                    )
+                repeated += 1
+                say(f'latency, round {round_ + 1}: no {kind} answer came in the window; again')
             pooled[kind] += latencies
             medians[kind].append(float(np.median(latencies)))
     latency = {kind: percentiles(values, 1e3) for kind, values in pooled.items()}
     results['latency_ms'] = latency
     results['latency_hz'] = {'states': LATENCY_STATE_HZ, 'controller': LATENCY_CONTROLLER_HZ}
+    results['latency_rounds_repeated'] = repeated
     results['latency_ratio_to_floor'] = _ratio(latency['controller'], latency['echo'], 'median')
     results['latency_p99_ratio_to_floor'] = _ratio(latency['controller'], latency['echo'], 'p99')
     results['latency_round_ratios'] = [
