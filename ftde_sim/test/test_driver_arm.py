@@ -191,8 +191,14 @@ def test_applies_zero_torque_after_its_command_timeout(
         assert spin_until(probe.executor, lambda: probe.commands.get_subscription_count(), START_S)
         commanding_from = len(probe.states)
         probe.spin(1.5, publish=lambda: probe.command([5.0, -5.0]), period=0.01)
-        stopped_at = len(probe.states)
-        probe.spin(1.0)  # ten timeouts' worth without a command
+        stopped_at, stopped_wall = len(probe.states), time.time()
+        # ten timeouts' worth without a command, on the driver's (wall) clock: until a state
+        # stamped a second after the last command has come (a loaded probe takes them late)
+        deadline = time.monotonic() + 20.0
+        while time.monotonic() < deadline and not (
+            probe.states and time_to_seconds(probe.states[-1].header.stamp) > stopped_wall + 1.0
+        ):
+            probe.spin(0.1)
         stats = probe.stats[-1]
         assert process.poll() is None
     finally:
@@ -205,10 +211,12 @@ def test_applies_zero_torque_after_its_command_timeout(
     )
     # joints:=[joint2, joint1]: the command [5, -5] is joint2 = 5, joint1 = -5
     assert [0.0, -5.0, 5.0] in efforts[commanding_from:stopped_at], efforts[commanding_from:]
-    # half a second after the last command (the timeout is 0.1 s), only zero torque
-    settled = probe.states[stopped_at:]
-    stamps = _stamps(settled)
-    late = [e for e, t in zip(efforts[stopped_at:], stamps) if t > stamps[0] + 0.5]
+    # half a second after the last command was sent (the timeout is 0.1 s), only zero torque:
+    # judged by the states' stamps against the wall clock at the last command, not by when a
+    # loaded probe received them (beside make test's load, states stamped up to half a second
+    # after the first one it took after the last command still carried the command)
+    stamps = _stamps(probe.states[stopped_at:])
+    late = [e for e, t in zip(efforts[stopped_at:], stamps) if t > stopped_wall + 0.5]
     assert late and all(e == [0.0, 0.0, 0.0] for e in late), late
     assert stats['fresh_command_ticks'] > 0 and stats['timeout_ticks'] > 0, stats
     assert stats['ticks'] == sum(
