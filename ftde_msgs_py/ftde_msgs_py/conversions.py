@@ -9,6 +9,7 @@ layouts of ftde's labelled arrays (controller state, ground truth) are in :mod:`
 
 from __future__ import annotations
 
+import math
 import struct
 from typing import Dict, Optional, Protocol, Sequence, Tuple
 
@@ -116,27 +117,32 @@ class JointStateReader:
                 f'joint names must be non-empty and unique, got {list(joint_names)}'
             )
         self.joint_names = tuple(joint_names)
-        self._index_cache: Dict[Tuple[str, ...], np.ndarray] = {}
+        self._index_cache: Dict[Tuple[str, ...], Optional[np.ndarray]] = {}
 
-    def _indices(self, names: Sequence[str]) -> np.ndarray:
+    def _indices(self, names: Sequence[str]) -> Optional[np.ndarray]:
+        """Where the wanted joints are in ``names``; ``None`` if exactly there, in order."""
         key = tuple(names)
-        indices = self._index_cache.get(key)
-        if indices is None:
-            where = {name: i for i, name in enumerate(key)}
-            if len(where) != len(key):
-                repeated = sorted({name for name in key if key.count(name) > 1})
-                raise ConversionError(
-                    f'JointState names joint(s) {repeated} more than once', 'duplicated joint'
-                )
-            missing = [name for name in self.joint_names if name not in where]
-            if missing:
-                raise ConversionError(
-                    f'JointState lacks joint(s) {missing}; it has {list(key)}', 'missing joint'
-                )
-            indices = np.array([where[name] for name in self.joint_names])
-            if len(self._index_cache) > 16:
-                self._index_cache.clear()
-            self._index_cache[key] = indices
+        try:
+            return self._index_cache[key]
+        except KeyError:
+            pass
+        where = {name: i for i, name in enumerate(key)}
+        if len(where) != len(key):
+            repeated = sorted({name for name in key if key.count(name) > 1})
+            raise ConversionError(
+                f'JointState names joint(s) {repeated} more than once', 'duplicated joint'
+            )
+        missing = [name for name in self.joint_names if name not in where]
+        if missing:
+            raise ConversionError(
+                f'JointState lacks joint(s) {missing}; it has {list(key)}', 'missing joint'
+            )
+        indices: Optional[np.ndarray] = np.array([where[name] for name in self.joint_names])
+        if key == self.joint_names:
+            indices = None  # the common case, read without an index (a third of the cost)
+        if len(self._index_cache) > 16:
+            self._index_cache.clear()
+        self._index_cache[key] = indices
         return indices
 
     def positions(self, msg: JointStateLike) -> np.ndarray:
@@ -158,8 +164,14 @@ class JointStateReader:
                 f'JointState has {len(msg.name)} names but {len(values)} {field} values',
                 'wrong length',
             )
-        array = np.asarray(values, dtype=float)[self._indices(msg.name)]
-        if not np.isfinite(array).all():  # the method: np.all costs twice as much, per sample
+        indices = self._indices(msg.name)
+        if indices is None:
+            array = np.array(values, dtype=float)
+        else:
+            array = np.asarray(values, dtype=float)[indices]
+        floats = array.tolist()
+        # a finite sum means finite entries; only one that overflows needs each checked
+        if not (math.isfinite(sum(floats)) or all(map(math.isfinite, floats))):
             raise ConversionError(
                 f'JointState {field} is not finite for {list(self.joint_names)}: {array.tolist()}',
                 'not finite',

@@ -108,7 +108,7 @@ class HoldReference:
 
     def sample(self, t: ArrayLike) -> Sample:
         """(q_d, 0, 0); broadcasts like :meth:`SineReference.sample`."""
-        if np.ndim(t) == 0:  # one sample time, as a controller asks at each step
+        if type(t) is float or np.ndim(t) == 0:  # one sample time, as a controller asks
             return self.position.copy(), np.zeros(self.n_joints), np.zeros(self.n_joints)
         shape = np.broadcast(np.asarray(t, dtype=float), self.position).shape
         return np.broadcast_to(self.position, shape).copy(), np.zeros(shape), np.zeros(shape)

@@ -26,7 +26,7 @@ from typing import Dict, List, Optional, Protocol, Sequence, Tuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .errors import ParameterError
+from .errors import InputError, ParameterError
 from .linalg import FloatArray
 
 #: (q_d, q̇_d, q̈_d) in rad, rad/s, rad/s²
@@ -87,7 +87,7 @@ class SampleGate:
         self.rejected: Dict[RejectReason, int] = {reason: 0 for reason in RejectReason}
         self.accepted = 0
         self._last_stamp: Optional[float] = None
-        self._last_q: Optional[FloatArray] = None
+        self._last_q: Optional[List[float]] = None  # n floats, rad
 
     def reset(self) -> None:
         """Forget the last accepted sample: the next valid one starts afresh (after a stop)."""
@@ -101,7 +101,7 @@ class SampleGate:
         and only what follows can tell which. Without this, one stray sample (a far-future
         stamp from another publisher) would have every later sample of the arm refused.
         """
-        self._last_stamp, self._last_q = float(stamp), np.array(q, dtype=float)
+        self._last_stamp, self._last_q = float(stamp), _floats(q)
 
     def check(
         self,
@@ -120,45 +120,69 @@ class SampleGate:
 
         Returns:
             ``None`` if accepted, else the reason (also counted in :attr:`rejected`).
+
+        Raises:
+            InputError: ``q`` has not n values.
         """
-        reason = self._reason(stamp, q, now, dq)
+        positions = _floats(q)
+        reason = self._reason(float(stamp), positions, now, dq)
         if reason is None:
             self.accepted += 1
-            self._last_stamp, self._last_q = stamp, np.array(q, dtype=float)
+            self._last_stamp, self._last_q = stamp, positions
         else:
             self.rejected[reason] += 1
         return reason
 
     def _reason(
-        self, stamp: float, q: ArrayLike, now: float, dq: Optional[ArrayLike]
+        self, stamp: float, positions: List[float], now: float, dq: Optional[ArrayLike]
     ) -> Optional[RejectReason]:
-        positions = np.asarray(q, dtype=float)
-        if not (math.isfinite(stamp) and np.isfinite(positions).all()):
+        # in the kernels' style, on n Python floats: at n = 2 numpy's calls cost 17 µs a
+        # sample here, these 2 µs
+        if len(positions) != self.n_joints:
+            raise InputError(f'{len(positions)} positions for {self.n_joints} joints')
+        if not (math.isfinite(stamp) and _all_finite(positions)):
             return RejectReason.NOT_FINITE
-        if dq is not None and not np.isfinite(np.asarray(dq, dtype=float)).all():
+        if dq is not None and not _all_finite(_floats(dq)):
             return RejectReason.NOT_FINITE
-        if stamp == 0.0 and not (math.isfinite(now) and abs(now) <= self.checks.max_future):
+        checks = self.checks
+        if stamp == 0.0 and not (math.isfinite(now) and abs(now) <= checks.max_future):
             # an unset stamp; but at a simulation's start (sim time 0) 0 is the true time
             return RejectReason.STAMP_ZERO
-        if math.isfinite(now) and stamp > now + self.checks.max_future:
+        if math.isfinite(now) and stamp > now + checks.max_future:
             return RejectReason.STAMP_FUTURE
-        if self._last_stamp is None or self._last_q is None:
+        last_stamp, last_q = self._last_stamp, self._last_q
+        if last_stamp is None or last_q is None:
             return None
-        if stamp == self._last_stamp:
+        if stamp == last_stamp:
             return RejectReason.STAMP_REPEATED
-        if stamp < self._last_stamp:
+        if stamp < last_stamp:
             return RejectReason.STAMP_BACKWARDS
-        # finite but huge values (1e308) overflow to inf here, which judges them rightly: a
-        # jump beyond any reach, or stamps so far apart that any motion fits
-        with np.errstate(over='ignore'):
-            reach = self.checks.max_joint_speed * (stamp - self._last_stamp)
-            jumped = (np.abs(positions - self._last_q) > reach + self.checks.jump_tolerance).any()
-        return RejectReason.POSITION_JUMP if jumped else None
+        # finite but huge values (1e308) overflow to inf here (Python floats do not raise),
+        # which judges them rightly: a jump beyond any reach, or stamps so far apart that
+        # any motion fits
+        bound = checks.max_joint_speed * (stamp - last_stamp) + checks.jump_tolerance
+        for position, last in zip(positions, last_q):
+            if abs(position - last) > bound:
+                return RejectReason.POSITION_JUMP
+        return None
 
     def summary(self) -> str:
         """Summarise: ``accepted N; refused: reason n, ...`` (the reasons that occurred)."""
         refused = ', '.join(f'{r.value} {n}' for r, n in self.rejected.items() if n)
         return f'accepted {self.accepted}' + (f'; refused: {refused}' if refused else '')
+
+
+def _floats(values: ArrayLike) -> List[float]:
+    """Return an (n,) vector as a list of n Python floats."""
+    if type(values) is np.ndarray:
+        floats: List[float] = values.astype(float, copy=False).ravel().tolist()
+        return floats
+    return [float(value) for value in values]  # type: ignore[union-attr, arg-type]
+
+
+def _all_finite(values: List[float]) -> bool:
+    """Whether every value is finite (a finite sum is; only an overflowing one needs each)."""
+    return math.isfinite(sum(values)) or all(map(math.isfinite, values))
 
 
 class Reference(Protocol):

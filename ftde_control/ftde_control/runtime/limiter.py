@@ -67,9 +67,12 @@ class TorqueLimiter:
         if bound is not None:
             torque = np.minimum(np.maximum(torque, -bound), bound)
         limits = self.effort_limits
-        if limits is not None:
-            torque = np.minimum(np.maximum(torque, -limits), limits)  # np.clip, at a third
-        return np.asarray(torque, dtype=float)
+        if limits is None:
+            return np.asarray(torque, dtype=float)
+        # on n floats: a third of np.minimum(np.maximum(...)) at n = 2, a ninth of np.clip
+        return np.array(
+            [min(max(x, -limit), limit) for x, limit in zip(torque.tolist(), limits.tolist())]
+        )
 
     def sent(self, torque: FloatArray, t: float) -> None:
         """Record the torque sent for the sample stamped ``t``."""

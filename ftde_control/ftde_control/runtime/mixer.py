@@ -75,10 +75,14 @@ class LawMixer:
     @property
     def needs_velocity(self) -> bool:
         """Whether a running law (or, when none runs, the configured one) needs velocities."""
-        laws = [law for law in (self._law, self._fading) if law is not None]
-        if not laws:
-            return self._configured_needs_velocity
-        return any(law.controller.needs_velocity for law in laws)
+        law, fading = self._law, self._fading
+        if law is None:
+            if fading is None:
+                return self._configured_needs_velocity
+            return fading.controller.needs_velocity
+        return law.controller.needs_velocity or (
+            fading is not None and fading.controller.needs_velocity
+        )
 
     def reconfigure(
         self,
@@ -176,7 +180,7 @@ class LawMixer:
         elif (
             applied is None
             and self.command_delay is None
-            and (law.last_output is None or not (law.last_output == last_sent).all())
+            and (law.last_output is None or law.last_output.tolist() != last_sent.tolist())
         ):
             # what acted is not what this law returned (with a command_delay, the law was told
             # what was sent, and when it acts: sent())
