@@ -63,6 +63,7 @@ from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackRet
 from rclpy.publisher import Publisher
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rclpy.serialization import deserialize_message
+from rclpy.timer import Timer
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
@@ -162,7 +163,8 @@ class ControllerNode(LifecycleNode):
         )
         # the ROS clock (sim time if set); its rcl handle, read in _ros_now
         self._clock_handle: Any = self.get_clock().handle
-        self.create_timer(1.0 / self.config.rate_hz, self._on_tick)
+        self._tick_timer: Timer = self.create_timer(1.0 / self.config.rate_hz, self._on_tick)
+        self._ticking: bool = True  # the tick timer runs (it sleeps while the arm paces the loop)
         # feedback loss and health on the steady clock, also when sim time has stopped
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(WATCHDOG_PERIOD, self._on_watchdog, clock=steady)
@@ -345,6 +347,8 @@ class ControllerNode(LifecycleNode):
             if self._deferred is not None:
                 runtime.superseded()
             self._deferred = (data, now)
+            if not self._ticking:  # it waits for a tick: wake the timer
+                self._set_ticking(True)
             return
         if self._deferred is not None:  # an older state: this one supersedes it
             self._deferred = None
@@ -417,6 +421,9 @@ class ControllerNode(LifecycleNode):
                 self._publish_state(output.stamp, output.state)
         if runtime is None:
             return
+        ticking = runtime.ticks_needed or self._deferred is not None
+        if ticking != self._ticking:
+            self._set_ticking(ticking)
         if runtime.events:
             log = self.get_logger()
             for level, text in runtime.take_events():  # one call site per severity (rclpy's)
@@ -428,6 +435,14 @@ class ControllerNode(LifecycleNode):
                     log.info(text)
         if runtime.report_now:
             self._publish_diagnostics()
+
+    def _set_ticking(self, ticking: bool) -> None:
+        """Run the tick timer (its first tick a period on), or let it sleep (see ticks_needed)."""
+        if ticking:
+            self._tick_timer.reset()
+        else:
+            self._tick_timer.cancel()
+        self._ticking = ticking
 
     def _publish_state(self, stamp: float, state: dict) -> None:
         joints = self.config.joints

@@ -156,6 +156,9 @@ class ControllerRuntime:
         self._commands_sent = 0
         self._last_accepted: Optional[float] = None  # steady time of the last accepted sample
         self._due = True  # a tick came since the last command
+        #: the last command answered a state on arrival, spaced (no tick since): the arm
+        #: paces the loop (:attr:`ticks_needed`)
+        self._paced = False
         self._commanded_stamp = -math.inf  # of the last sample the law was run on
 
     # -- state -----------------------------------------------------------------------------
@@ -178,6 +181,21 @@ class ControllerRuntime:
             accepted=self.intake.accepted,
             stops=self.safe_stop.count,
         )
+
+    @property
+    def ticks_needed(self) -> bool:
+        """Whether the caller's tick timer must run (else it may sleep until a state waits).
+
+        Not while the arm paces the loop: commanding, nothing waiting for a tick, and the last
+        command answered a state on arrival because it came at least ``ARRIVAL_SPACING``
+        periods after the one before (an arm no faster than ``rate_hz``). Then a tick would
+        only mark a sample as due that the spacing rule answers anyway, and the feedback
+        timeout is judged by the watchdog and by each arriving state. A 1 kHz timer cost
+        about 80 µs of CPU per period in an idle EventsExecutor node, a quarter of the echo
+        node's whole cost per sample (benchmarks/tick_cpu.py). A state that must wait for a
+        tick (:meth:`defers`, or one held as pending) wants the timer again.
+        """
+        return not (self._paced and self.phase == Phase.RUNNING and self.intake.pending is None)
 
     def holding(self, now: float) -> bool:
         """Whether a stop's zero torque is still being repeated at ``now`` (steady, s)."""
@@ -207,6 +225,7 @@ class ControllerRuntime:
         self.limiter.reset()
         self.command_path.activate()
         self._due = True
+        self._paced = False
         self._say('info', 'active: starts at the first accepted joint state')
         self.report_now = True
 
@@ -321,7 +340,10 @@ class ControllerRuntime:
             and sample.stamp - previous >= spacing
             and sample.stamp - self._commanded_stamp >= spacing
         )
-        return self._process(now) if self._due or spaced else []
+        if not (self._due or spaced):
+            return []
+        self._paced = spaced and not self._due
+        return self._process(now)
 
     def defers(self, stamp: float) -> bool:
         """Whether a joint state stamped ``stamp`` (s) may wait, unjudged, for the next tick.
@@ -358,6 +380,7 @@ class ControllerRuntime:
         if self.holding(now):
             return self._repeat_zero(now, 0.0)
         self._due = True
+        self._paced = False
         return self._process(now)
 
     def on_watchdog(self, now: float, period: float) -> List[Output]:
@@ -454,10 +477,10 @@ class ControllerRuntime:
             t, tau, sample.q, sample.dq, references, sample.effort, limiter.last_sent
         )
         # before the limiter too: it would clip an infinite torque to the effort limits
-        if not np.isfinite(torque).all():
+        if not _all_finite(torque):
             return None
         torque = limiter.limit(torque, t, self.command_path.bound)
-        if not np.isfinite(torque).all():
+        if not _all_finite(torque):
             return None
         limiter.sent(torque, t)
         self.mixer.sent(torque)
@@ -541,6 +564,12 @@ class ControllerRuntime:
             (f'rejected: {reason}', str(count)) for reason, count in self.intake.rejected.items()
         ]
         return level, message, values
+
+
+def _all_finite(values: FloatArray) -> bool:
+    """Whether every entry of (n,) ``values`` is finite (a finite sum is; 0.5 µs, not 3)."""
+    floats = values.tolist()
+    return math.isfinite(sum(floats)) or all(map(math.isfinite, floats))
 
 
 __all__ = ['ARRIVAL_SPACING', 'ControllerRuntime', 'Counts', 'ERROR', 'OK', 'Output', 'WARN']

@@ -452,3 +452,38 @@ def test_states_faster_than_the_rate_are_commanded_at_the_rate_the_rest_supersed
     finally:
         controller.destroy_node()
         probe.node.destroy_node()
+
+
+def test_the_tick_timer_sleeps_while_the_arm_paces_the_loop_and_wakes_for_an_early_state(
+    ros_context, spin_until
+):
+    """States a period apart are answered on arrival, with the tick timer cancelled.
+
+    One that comes early waits for a tick: the timer runs again, and its tick commands it.
+    """
+    executor = SingleThreadedExecutor(context=ros_context)
+    parameters = {'effort_limits': [50.0, 50.0], 'reference.type': 'hold', 'rate_hz': 100.0}
+    overrides = [Parameter(name, value=value) for name, value in parameters.items()]
+    controller = ControllerNode(context=ros_context, parameter_overrides=overrides)
+    executor.add_node(controller)
+    probe = Probe(ros_context, executor, spin_until)
+    probe.wait_for(controller)
+    try:
+        start = controller.get_clock().now().nanoseconds * 1e-9 - 1.0
+        states = [
+            joint_state_msg(
+                ['joint1', 'joint2'], [0.2, 0.2], stamp=seconds_to_time(start + 0.01 * k)
+            )
+            for k in range(20)
+        ]
+        probe.play(states)  # each answered on arrival, 10 ms (a period) apart
+        assert controller._tick_timer.is_canceled()
+        count = len(probe.commands)
+        early = seconds_to_time(start + 0.19 + 0.002)  # 2 ms after the last: not spaced
+        probe.publisher.publish(joint_state_msg(['joint1', 'joint2'], [0.2, 0.2], stamp=early))
+        assert spin_until(executor, lambda: not controller._tick_timer.is_canceled(), 2.0)
+        assert spin_until(executor, lambda: len(probe.commands) > count, 2.0), 'no tick came'
+    finally:
+        executor.remove_node(controller)
+        controller.destroy_node()
+        probe.node.destroy_node()

@@ -120,3 +120,29 @@ def test_deferring_all_but_the_newest_state_between_ticks_keeps_the_rate():
     assert runtime.phase == Phase.RUNNING and runtime.counts.stops == 0
     assert 190 <= commands <= 230, commands  # about one a ms (the rate), not one a state
     assert judged <= 2 * commands, (judged, commands)  # the rest were never judged
+
+
+def test_ticks_are_needed_except_while_the_arm_paces_the_loop():
+    """``ticks_needed``: False only while each command answers a spaced state on arrival."""
+    runtime = make(**{'rate_hz': 1000.0, 'reference.type': 'hold'}, feedback_timeout=0.05)
+    arm = Arm()
+    assert runtime.ticks_needed  # waiting for the first state: the tick starts the law
+    now = 0.0
+    for _ in range(5):  # an arm at the rate, no tick: each state answered on arrival
+        now += 1e-3
+        arm.step()
+        assert runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now)
+    assert runtime.phase == Phase.RUNNING and not runtime.ticks_needed
+    # a state 0.25 ms after the last: it waits for a tick, which must come
+    early = {**arm.state(), 'stamp': arm.t + 2.5e-4}
+    assert runtime.on_joint_state(**early, now_ros=arm.t, now=now) == []
+    assert runtime.ticks_needed
+    assert runtime.on_tick(now + 5e-4)  # the tick commands it
+    assert runtime.ticks_needed  # commanded at a tick: the arm does not pace the loop
+    arm.t += 2e-3  # a period after the early state
+    now += 2e-3
+    assert runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now)
+    assert not runtime.ticks_needed  # spaced again
+    # a stop: the ticks repeat its zeros and start the resume
+    assert runtime.on_watchdog(now + 0.1, 0.01)[0].stop
+    assert runtime.phase == Phase.STOPPED and runtime.ticks_needed
