@@ -24,6 +24,9 @@ one before it and after the last one used is answered when it arrives; for an ar
 that, a timer tick at ``rate_hz`` (ROS clock) marks a sample as due, taken with the newest
 accepted JointState, at the tick or when one arrives after it. So a lockstep simulation (which
 waits for each command) gets one command per step. The law's time is the JointState's stamp.
+While the arm paces the loop (each command answers a state on arrival), the tick timer sleeps
+(cancelled: it would only mark as due what is answered anyway); a state that must wait for a
+tick wakes it, its first tick a period later (ControllerRuntime.ticks_needed).
 A steady-clock watchdog (every 10 ms) detects feedback loss also when a simulation's /clock
 stops (use_sim_time).
 
