@@ -95,7 +95,8 @@ from ..runtime import ControllerRuntime, Output
 from . import apply_thread_priority, init_with_stop_signals, wants_help
 from .parameters import DeclaredParameters
 
-#: s between the steady-clock watchdog's checks (feedback loss, a stop's repeated zeros)
+#: s between the steady-clock watchdog's checks (feedback loss, a stop's repeated zeros); while
+#: commanding, it checks at the feedback timeout's deadline instead (ControllerNode._on_watchdog)
 WATCHDOG_PERIOD = 0.01
 #: s that shutdown waits at most for the subscribers of ``~/state`` and of the commands to
 #: acknowledge the last ones (a dead reader, a killed arm, never does). Longer than Fast DDS's
@@ -170,7 +171,8 @@ class ControllerNode(LifecycleNode):
         self._ticking: bool = True  # the tick timer runs (it sleeps while the arm paces the loop)
         # feedback loss and health on the steady clock, also when sim time has stopped
         steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(WATCHDOG_PERIOD, self._on_watchdog, clock=steady)
+        self._watchdog: Timer = self.create_timer(WATCHDOG_PERIOD, self._on_watchdog, clock=steady)
+        self._watchdog_period: float = WATCHDOG_PERIOD
         self.create_timer(1.0, self._publish_diagnostics, clock=steady)
         if self.parameters['autostart']:
             self._autostart()
@@ -389,9 +391,31 @@ class ControllerNode(LifecycleNode):
         self._emit(self.runtime.on_tick(time.monotonic()))
 
     def _on_watchdog(self) -> None:
+        now = time.monotonic()
         if self.runtime is not None:
-            self._emit(self.runtime.on_watchdog(time.monotonic(), WATCHDOG_PERIOD))
+            self._emit(self.runtime.on_watchdog(now, WATCHDOG_PERIOD))
         self._release_retired_publisher()
+        self._schedule_watchdog(now)
+
+    def _schedule_watchdog(self, now: float) -> None:
+        """Check next at the feedback deadline while commanding, else in ``WATCHDOG_PERIOD``.
+
+        While commanding, an arriving state judges the feedback timeout itself: the watchdog
+        only has to notice that none came, by the deadline (the last accepted one plus
+        ``feedback_timeout``). So it wakes then, not every 10 ms: each wake of an
+        EventsExecutor timer cost about 200 µs of CPU, 20 µs a sample at 1 kHz. A stop, a
+        hold's repeated zeros and a replaced writer's release need the short period.
+        """
+        runtime = self.runtime
+        deadline = None if runtime is None else runtime.feedback_deadline()
+        period = WATCHDOG_PERIOD
+        if deadline is not None and self._retired_command_pub is None:
+            period = max(WATCHDOG_PERIOD, deadline - now)
+        if period == WATCHDOG_PERIOD == self._watchdog_period:
+            return
+        self._watchdog.timer_period_ns = int(period * 1e9)
+        self._watchdog.reset()  # the next check one period from now
+        self._watchdog_period = period
 
     def _on_reference(self, msg: JointTrajectory) -> None:
         try:
@@ -427,6 +451,8 @@ class ControllerNode(LifecycleNode):
         ticking = runtime.ticks_needed or self._deferred is not None
         if ticking != self._ticking:
             self._set_ticking(ticking)
+        if self._watchdog_period > WATCHDOG_PERIOD and runtime.feedback_deadline() is None:
+            self._schedule_watchdog(time.monotonic())  # it stopped: back to the short period
         if runtime.events:
             log = self.get_logger()
             for level, text in runtime.take_events():  # one call site per severity (rclpy's)

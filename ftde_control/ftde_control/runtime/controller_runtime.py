@@ -197,6 +197,16 @@ class ControllerRuntime:
         """
         return not (self._paced and self.phase == Phase.RUNNING and self.intake.pending is None)
 
+    def feedback_deadline(self) -> Optional[float]:
+        """Return the steady time (s) a state must be accepted by; ``None`` if not commanding.
+
+        The last accepted state's arrival plus ``feedback_timeout``: a watchdog that checks
+        then finds feedback loss as one that checks often would (:meth:`on_watchdog`).
+        """
+        if self.phase != Phase.RUNNING or self._last_accepted is None:
+            return None
+        return self._last_accepted + self.config.feedback_timeout
+
     def holding(self, now: float) -> bool:
         """Whether a stop's zero torque is still being repeated at ``now`` (steady, s)."""
         return self.safe_stop.holding(now)

@@ -487,3 +487,37 @@ def test_the_tick_timer_sleeps_while_the_arm_paces_the_loop_and_wakes_for_an_ear
         executor.remove_node(controller)
         controller.destroy_node()
         probe.node.destroy_node()
+
+
+def test_while_commanding_the_watchdog_wakes_at_the_feedback_deadline_and_stops_on_time(
+    ros_context, spin_until
+):
+    """The watchdog checks at the last state's arrival plus feedback_timeout, not every 10 ms.
+
+    Feedback loss is still found then: the stop's zero torque comes at the deadline.
+    """
+    import time
+
+    from ftde_control.nodes.controller import WATCHDOG_PERIOD
+
+    executor = SingleThreadedExecutor(context=ros_context)
+    parameters = {**PAPER_START, 'feedback_timeout': 0.3}
+    overrides = [Parameter(name, value=value) for name, value in parameters.items()]
+    controller = ControllerNode(context=ros_context, parameter_overrides=overrides)
+    executor.add_node(controller)
+    probe = Probe(ros_context, executor, spin_until)
+    probe.wait_for(controller)
+    try:
+        probe.play(_states(count=30))
+        last = time.monotonic()  # the last state was accepted before this
+        assert spin_until(executor, lambda: controller._watchdog_period > 0.1, 1.0)
+        count = len(probe.commands)
+        assert spin_until(executor, lambda: len(probe.commands) > count, 3.0), 'no stop came'
+        elapsed = time.monotonic() - last
+        assert probe.commands[count] == [0.0, 0.0]
+        assert 0.25 <= elapsed <= 0.3 + 0.25, elapsed  # at the deadline (a loaded machine: +)
+        assert controller._watchdog_period == WATCHDOG_PERIOD  # the hold's zeros: short again
+    finally:
+        executor.remove_node(controller)
+        controller.destroy_node()
+        probe.node.destroy_node()

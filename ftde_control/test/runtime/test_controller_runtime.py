@@ -146,3 +146,13 @@ def test_ticks_are_needed_except_while_the_arm_paces_the_loop():
     # a stop: the ticks repeat its zeros and start the resume
     assert runtime.on_watchdog(now + 0.1, 0.01)[0].stop
     assert runtime.phase == Phase.STOPPED and runtime.ticks_needed
+
+
+def test_the_feedback_deadline_is_the_last_accepted_arrival_plus_the_timeout_while_commanding():
+    runtime = make(feedback_timeout=0.05)
+    assert runtime.feedback_deadline() is None  # not commanding yet
+    _, now = feed(runtime, Arm(), 10, 0.0)
+    assert runtime.feedback_deadline() == now + 0.05
+    assert runtime.on_watchdog(now + 0.049, 0.01) == []  # before it: nothing
+    assert runtime.on_watchdog(now + 0.051, 0.01)[0].stop  # after it: the stop
+    assert runtime.feedback_deadline() is None
