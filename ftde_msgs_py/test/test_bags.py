@@ -113,6 +113,13 @@ def test_existing_folder_and_unwritable_path_are_clear_errors(tmp_path, bag):
         BagWriter(blocker / 'bag')
 
 
+def test_a_name_too_long_for_the_file_system_is_a_clear_error(tmp_path):
+    # 300 bytes: beyond NAME_MAX (255) of ext4, xfs, btrfs, tmpfs; Path.exists() raised
+    # OSError ENAMETOOLONG itself, not a BagError
+    with pytest.raises(BagIOError, match='cannot create bag .*: File name too long'):
+        BagWriter(tmp_path / ('x' * 300))
+
+
 def test_bad_compression_refused(tmp_path):
     with pytest.raises(BagArgumentError, match='compression'):
         BagWriter(tmp_path / 'x', compression='gzip')

@@ -89,6 +89,24 @@ def test_unwritable_output_is_a_clear_error(tmp_path):
     assert 'cannot create bag' in result.stderr and 'Traceback' not in result.stderr
 
 
+def test_an_output_name_too_long_for_the_file_system_is_one_clear_line(tmp_path):
+    result = subprocess.run(
+        [
+            find_executable('ftde_control', 'recorder'),
+            '--ros-args',
+            '-p',
+            f'output:={tmp_path / ("x" * 300)}',  # beyond NAME_MAX (255 bytes)
+        ],
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
+    assert result.returncode == 1, result.stderr
+    assert 'Traceback' not in result.stderr, result.stderr
+    errors = [line for line in result.stderr.splitlines() if line.startswith('recorder: ')]
+    assert len(errors) == 1 and 'File name too long' in errors[0], result.stderr
+
+
 def test_a_parameter_of_the_wrong_type_is_a_clear_error(tmp_path):
     result = subprocess.run(
         [

@@ -147,8 +147,6 @@ class BagWriter:
             )
         if chunk_size < 1024 or min(max_file_bytes, max_file_duration_s, max_chunk_duration_s) < 0:
             raise BagArgumentError('chunk_size must be >= 1024 and the time and size limits >= 0')
-        if self.path.exists():
-            raise BagIOError(f'bag folder {self.path} already exists')
         self.compression = compression
         self.chunk_size = int(chunk_size)
         self.max_file_bytes = int(max_file_bytes)
@@ -161,8 +159,12 @@ class BagWriter:
         self._closed = False
         self._failed: Optional[BagIOError] = None
         self._slowest_closed_sync_s = 0.0
+        # mkdir alone, no exists() first: that one raised a bare OSError for a name the file
+        # system refuses (ENAMETOOLONG), and mkdir tells an existing folder apart atomically
         try:
             self.path.mkdir(parents=True)
+        except FileExistsError as error:
+            raise BagIOError(f'bag folder {self.path} already exists') from error
         except OSError as error:
             raise BagIOError(f'cannot create bag {self.path}: {error.strerror or error}') from error
         self._open_file()
