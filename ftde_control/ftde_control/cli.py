@@ -11,6 +11,7 @@ say which package to install.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from importlib.metadata import entry_points
 from pathlib import Path
@@ -21,6 +22,26 @@ from ftde_msgs_py.bag import BagError
 from ftde_msgs_py.conversions import ConversionError
 
 from .core.errors import FtdeError, ParameterError
+
+
+def finite_positive_float(text: str) -> float:
+    """Parse a duration (s), a rate (Hz) or a timeout (s) option: a finite number > 0.
+
+    The argparse ``type`` of every such option of every ``ftde`` command, the simulator's too
+    (``ftde_sim.cli``), so that ``inf``, ``nan``, zero and negatives are one usage error
+    (``ftde CMD: error: argument --duration: ...``, exit 2) before anything runs; ``inf`` ended
+    in an ``OverflowError`` when a run's sample count was computed.
+
+    Raises:
+        argparse.ArgumentTypeError: ``text`` is not such a number; argparse reports it.
+    """
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value) or value <= 0.0:
+        raise argparse.ArgumentTypeError(f'must be a finite number > 0, got {text!r}')
+    return value
 
 
 def _analyze(args: argparse.Namespace) -> int:
@@ -239,7 +260,10 @@ def build_parser() -> argparse.ArgumentParser:
     lifecycle.add_argument('node', help='the node name, e.g. controller or /arm/controller')
     lifecycle.add_argument('transition', choices=COMMANDS, help='a transition, or status')
     lifecycle.add_argument(
-        '--timeout', type=float, default=5.0, help='s to wait for the node (default 5)'
+        '--timeout',
+        type=finite_positive_float,
+        default=5.0,
+        help='s to wait for the node (default 5)',
     )
     lifecycle.set_defaults(handler=_lifecycle)
     bag = commands.add_parser('bag', help='bag tools')

@@ -13,6 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ftde_control.cli import finite_positive_float
 from ftde_control.core import LAWS
 
 
@@ -227,7 +228,9 @@ def add_check_mbar(commands: argparse._SubParsersAction) -> None:
         default='ft_tde_ob',
         help='the law (default ft_tde_ob)',
     )
-    check.add_argument('--rate', type=float, default=1000.0, help='control rate, Hz (1000)')
+    check.add_argument(
+        '--rate', type=finite_positive_float, default=1000.0, help='control rate, Hz (1000)'
+    )
     check.add_argument('--samples', type=int, default=2000, help='configurations (2000)')
     check.add_argument('--seed', type=int, default=0, help='seed of the sample (0)')
     check.add_argument(
@@ -243,7 +246,10 @@ def add_check_mbar(commands: argparse._SubParsersAction) -> None:
         '--amplitude', type=float, default=0.3, help='verification sine amplitude, rad (0.3)'
     )
     check.add_argument(
-        '--duration', type=float, default=2.5, help='verification seconds simulated (2.5)'
+        '--duration',
+        type=finite_positive_float,
+        default=2.5,
+        help='verification seconds simulated (2.5)',
     )
     check.add_argument(
         '--settle', type=float, default=1.0, help='errors measured after this time, s (1)'

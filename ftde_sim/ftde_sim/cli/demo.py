@@ -11,6 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ftde_control.cli import finite_positive_float
 from ftde_control.core import LAWS
 
 
@@ -128,7 +129,12 @@ def add_demo(commands: argparse._SubParsersAction) -> None:
         default='ft_tde_ob',
         help='control law (default ft_tde_ob: positions only)',
     )
-    demo.add_argument('--duration', type=float, default=5.0, help='simulated seconds (default 5)')
+    demo.add_argument(
+        '--duration',
+        type=finite_positive_float,
+        default=5.0,
+        help='simulated seconds (default 5)',
+    )
     demo.add_argument(
         '--mode',
         choices=('lockstep', 'realtime'),

@@ -8,6 +8,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from ftde_control.cli import finite_positive_float
+
 from .common import freeze_loaded_objects
 
 
@@ -56,10 +58,16 @@ def add_reproduce(commands: argparse._SubParsersAction) -> None:
     )
     reproduce.add_argument('--out', required=True, help='output folder (created if missing)')
     reproduce.add_argument(
-        '--duration', type=float, default=5.0, help='simulated seconds (>= 5, default 5)'
+        '--duration',
+        type=finite_positive_float,
+        default=5.0,
+        help='simulated seconds (>= 5, default 5)',
     )
     reproduce.add_argument(
-        '--rate', type=float, default=1000.0, help='controller rate in Hz (default 1000)'
+        '--rate',
+        type=finite_positive_float,
+        default=1000.0,
+        help='controller rate in Hz (default 1000)',
     )
     reproduce.add_argument('--no-figures', action='store_true', help='write metrics.json only')
     reproduce.add_argument(
