@@ -3,11 +3,12 @@
 """The ROS 2 nodes of ftde_control: thin glue over ``ftde_control.core`` and ``ftde_msgs_py``."""
 
 import signal
-from typing import Callable, List, Sequence
+from typing import Callable, List, Optional, Sequence
 
 import rclpy
 from rclpy.node import Node
 
+from ..parameters import Schema, render_help
 from ..realtime import RealtimeError, set_fifo_priority
 
 
@@ -30,6 +31,26 @@ def wants_help(argv: Sequence[str]) -> bool:
     if '--ros-args' in own:
         own = own[: own.index('--ros-args')]
     return '-h' in own or '--help' in own
+
+
+def node_usage(synopsis: str, schema: Optional[Schema], examples: Sequence[str]) -> str:
+    """Return a node's ``--help`` text: ``synopsis``, its parameters, then ``examples``.
+
+    Args:
+        synopsis: the ``usage:`` line and what the node does (its topics, exit codes).
+        schema: the node's parameter schema, listed with types, defaults and constraints
+            (:func:`ftde_control.parameters.render_help`); ``None`` for a node without one,
+            whose synopsis then describes its parameters.
+        examples: command lines, one each, listed under ``examples:``.
+
+    A node's ``main`` prints it and returns 0 when :func:`wants_help`, before ``rclpy.init``:
+    no node is created and nothing is written.
+    """
+    parts = [synopsis.rstrip('\n') + '\n']
+    if schema is not None:
+        parts.append(render_help(schema))
+    parts.append('\n'.join(['examples:'] + [f'  {example}' for example in examples]) + '\n')
+    return '\n'.join(parts)
 
 
 def apply_thread_priority(node: Node) -> None:

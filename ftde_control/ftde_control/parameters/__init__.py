@@ -5,8 +5,9 @@
 :mod:`.schema` loads and validates (the format is described there; the code is split into
 :mod:`.values`, :mod:`.validators` and :mod:`.spec`, re-exported by it), :mod:`.render` writes
 the Markdown tables (docs/parameters.md) and the commented parameter files (config/*.yaml)
-from a schema; ``python -m ftde_control.parameters`` regenerates both. The ROS side (declaring
-a schema on a node) is :mod:`ftde_control.nodes.parameters`. Pure Python: no rclpy here.
+from a schema; ``python -m ftde_control.parameters`` regenerates both. :mod:`.render` also
+gives a node's ``--help`` its parameter list. The ROS side (declaring a schema on a node) is
+:mod:`ftde_control.nodes.parameters`. Pure Python: no rclpy here.
 """
 
 from functools import lru_cache
@@ -16,6 +17,7 @@ from typing import Union
 
 from .render import (
     read_parameter_file,
+    render_help,
     render_markdown,
     render_markdown_document,
     render_parameter_file,
@@ -73,6 +75,7 @@ __all__ = [
     'node_schema',
     'parse_schema',
     'read_parameter_file',
+    'render_help',
     'render_markdown',
     'render_markdown_document',
     'render_parameter_file',

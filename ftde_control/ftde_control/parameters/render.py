@@ -146,6 +146,45 @@ def update_readme(text: str, schema: Schema) -> str:
     return text[:begin] + render_markdown_summary(schema) + text[end:]
 
 
+# -- a node's --help ----------------------------------------------------------------------------
+def render_help(schema: Schema, width: int = WIDTH) -> str:
+    """Render ``schema`` as the parameter list of a node's ``--help``, one entry a parameter.
+
+    Each entry is ``<name> (<type>, default <value> | not set | required[, read-only][;
+    constraints])``, indented by 2 (its continuation lines by 4), and below it the description,
+    indented by 6; all wrapped to ``width`` columns, in schema order. The list starts with a
+    ``parameters (...)`` line saying how to set them.
+    """
+    lines = ['parameters (--ros-args -p NAME:=VALUE, or --params-file FILE):']
+    for spec in schema:
+        if spec.default is not None:
+            default = f'default {format_value(spec.default)}'
+        else:
+            default = 'required' if spec.required else 'not set'
+        details = ', '.join([spec.type, default] + (['read-only'] if spec.read_only else []))
+        constraints = [c for c in spec.constraints() if c != 'required']
+        if constraints:
+            details += '; ' + '; '.join(constraints)
+        lines += textwrap.wrap(
+            f'{spec.name} ({details})',
+            width,
+            initial_indent=' ' * 2,
+            subsequent_indent=' ' * 4,
+            break_long_words=False,
+            break_on_hyphens=False,
+        )
+        if spec.description:
+            lines += textwrap.wrap(
+                spec.description,
+                width,
+                initial_indent=' ' * 6,
+                subsequent_indent=' ' * 6,
+                break_long_words=False,
+                break_on_hyphens=False,
+            )
+    return '\n'.join(lines) + '\n'
+
+
 # -- parameter files ----------------------------------------------------------------------------
 def _comment(spec: ParameterSpec, indent: str) -> str:
     details = ', '.join(

@@ -14,6 +14,7 @@ from ftde_control.parameters import (
     node_schema,
     parse_schema,
     read_parameter_file,
+    render_help,
     render_markdown,
     render_parameter_file,
     split_header,
@@ -49,6 +50,32 @@ SCHEMA = parse_schema(
     ),
     'test.yaml',
 )
+
+
+def test_help_lists_every_parameter_with_type_default_constraints_and_description():
+    assert render_help(SCHEMA).splitlines() == [
+        'parameters (--ros-args -p NAME:=VALUE, or --params-file FILE):',
+        '  rate (double, default 1.0, read-only; > 0.0)',
+        '      the rate | Hz',
+        '  out (string, not set)',
+        '      where; not set, <somewhere>',
+        '  a.b.gain (double_array, default [1.0])',
+        '      gains',
+        '  a.c (string, default x; one of x | y)',
+        '  topics (string_array, default [t])',
+        '      topics',
+    ]
+
+
+def test_help_says_required_once_and_wraps_to_the_width():
+    schema = parse_schema(
+        {'node': {'bag': {'type': 'string', 'required': True, 'description': 'the bag ' * 8}}},
+        'test.yaml',
+    )
+    lines = render_help(schema, width=40).splitlines()
+    assert lines[1] == '  bag (string, required)'
+    assert all(len(line) <= 40 for line in lines[1:]) and len(lines) > 3
+    assert all(line.startswith(' ' * 6) for line in lines[2:])
 
 
 def test_markdown_table_has_every_parameter_with_type_default_and_constraints():
