@@ -188,6 +188,14 @@ SIMULATOR_COMMANDS = {
     'bench': 'speed figures side by side: core, nodes, latency, loops, recorder (needs ftde_sim)',
 }
 ENTRY_POINT_GROUP = 'ftde.commands'
+#: the end of ``ftde --help``; each command's ``--help`` lists its options
+EXAMPLES = """\
+examples:
+  ftde demo --out out/demo
+  ftde reproduce --out out/reproduce
+  ftde analyze bags/paper_pybullet_1s --params bags/paper_pybullet_1s.params.yaml --out out/analyze
+  ftde lifecycle controller status
+"""
 
 
 def _needs_simulator(args: argparse.Namespace) -> int:
@@ -215,7 +223,10 @@ def _add_simulator_commands(commands: argparse._SubParsersAction) -> None:
 def build_parser() -> argparse.ArgumentParser:
     """Build the ``ftde`` argument parser, with the subcommands other packages register."""
     parser = argparse.ArgumentParser(
-        prog='ftde', description='Robust finite-time TDE control (Zhang & Zhang 2020).'
+        prog='ftde',
+        description='Robust finite-time TDE control (Zhang & Zhang 2020).',
+        epilog=EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,  # the examples' lines as written
     )
     commands = parser.add_subparsers(dest='command', required=True)
     _add_simulator_commands(commands)

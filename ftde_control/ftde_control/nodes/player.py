@@ -35,7 +35,7 @@ from ftde_msgs_py.bag import BagError, BagFormatError, read_messages, topic_type
 from ftde_msgs_py.qos import PLAYBACK_QOS
 
 from ..parameters import node_schema
-from . import init_with_stop_signals
+from . import init_with_stop_signals, node_usage, wants_help
 from .parameters import DeclaredParameters
 from .recorder import message_class
 
@@ -44,6 +44,30 @@ from .recorder import message_class
 MATCH_SETTLE_S = 0.5
 #: seconds to wait at the end for reliable subscribers to acknowledge the last messages
 ACK_TIMEOUT_S = 10.0
+
+
+USAGE = f"""\
+usage: ros2 run ftde_control player --ros-args -p bag:=BAG [-p NAME:=VALUE | --params-file FILE ...]
+
+Replays a rosbag2 MCAP bag (a folder or one .mcap file) onto its topics, each message's
+recorded bytes at its recorded time scaled by `rate`, with {default_topics.CLOCK} from the
+recorded times (for subscribers with use_sim_time). Prints "player ready" before the first
+message and "player done: N messages" at the end. -r FROM:=TO remaps a topic as for any node.
+Exit codes: 0 once played (or after SIGINT/SIGTERM), 2 on invalid parameters or a bag that
+cannot be read.
+"""
+
+#: command lines shown under ``examples:`` by ``--help``
+EXAMPLES = (
+    'ros2 run ftde_control player --ros-args -p bag:=bags/paper_pybullet_1s',
+    'player --ros-args -p bag:=bags/run1 -p rate:=0.5 '
+    f"-p 'topics:=[{default_topics.JOINT_STATES}]'",
+)
+
+
+def usage() -> str:
+    """Return the ``--help`` text: :data:`USAGE`, the schema's parameters, :data:`EXAMPLES`."""
+    return node_usage(USAGE, node_schema('player'), EXAMPLES)
 
 
 class UnknownTypeError(ValueError):
@@ -149,7 +173,13 @@ class PlayerNode(Node):
 
 
 def main(args=None) -> int:
-    """Run the player node until the bag has played (or SIGINT/SIGTERM); returns the exit code."""
+    """Run the player node until the bag has played (or SIGINT/SIGTERM); returns the exit code.
+
+    With ``-h``/``--help`` it prints :func:`usage` and returns 0 before ``rclpy.init``.
+    """
+    if wants_help(sys.argv if args is None else args):
+        print(usage(), end='')
+        return 0
     stopped = init_with_stop_signals(args)
     node = None
     code = 0

@@ -46,7 +46,7 @@ from ftde_msgs_py.qos import RECORDER_QOS
 
 from ..core.errors import ParameterError
 from ..parameters import node_schema
-from . import init_with_stop_signals
+from . import init_with_stop_signals, node_usage, wants_help
 from .parameters import DeclaredParameters
 
 DEFAULT_TOPICS = list(default_topics.RECORDED_BY_DEFAULT)
@@ -58,6 +58,31 @@ NO_PUBLISHER_WARNING_S = 3.0
 DRAIN_S = 1.0
 #: seconds an fsync of a chunk may take before the recorder warns that the disk is slow
 SLOW_SYNC_S = 0.5
+
+
+USAGE = f"""\
+usage: ros2 run ftde_control recorder [--ros-args -p NAME:=VALUE | --params-file FILE ...]
+
+Records the topics of `topics`, as received, to a rosbag2 MCAP bag: the folder `output` (not
+set: bags/ftde_<local time> in the working directory), which must not exist yet. Prints
+"recorder ready: <bag>" once it records and "recorder matched <topic>" when a topic has a
+publisher; closes the bag cleanly on SIGINT/SIGTERM (after a SIGKILL: `ftde bag recover`).
+A remap (-r {default_topics.JOINT_STATES}:=/arm{default_topics.JOINT_STATES}) records the topic \
+under its remapped name.
+Exit codes: 0 after SIGINT/SIGTERM, 1 if the bag cannot be written, 2 on invalid parameters.
+"""
+
+#: command lines shown under ``examples:`` by ``--help``
+EXAMPLES = (
+    'ros2 run ftde_control recorder --ros-args -p output:=bags/run1',
+    f"recorder --ros-args -p output:=bags/run2 -p 'topics:=[{default_topics.JOINT_STATES}, "
+    f"{default_topics.CLOCK}]'",
+)
+
+
+def usage() -> str:
+    """Return the ``--help`` text: :data:`USAGE`, the schema's parameters, :data:`EXAMPLES`."""
+    return node_usage(USAGE, node_schema('recorder'), EXAMPLES)
 
 
 def message_class(type_name: str):
@@ -200,7 +225,10 @@ class RecorderNode(Node):
 
 
 def main(args=None) -> int:
-    """Run the recorder until SIGINT/SIGTERM; returns the exit code."""
+    """Run the recorder until SIGINT/SIGTERM; returns the exit code (0 after ``--help``)."""
+    if wants_help(sys.argv if args is None else args):  # before rclpy: no node, no bag
+        print(usage(), end='')
+        return 0
     stopped = init_with_stop_signals(args)
     node = None
     code = 0
