@@ -38,7 +38,12 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.models.two_link import TABLE1_ACTUAL, TwoLinkParameters
-from ftde_control.nodes import apply_thread_priority, init_with_stop_signals
+from ftde_control.nodes import (
+    apply_thread_priority,
+    init_with_stop_signals,
+    node_usage,
+    wants_help,
+)
 from ftde_control.nodes.parameters import DeclaredParameters
 from ftde_control.parameters import ParameterValueError
 from ftde_msgs_py import topics
@@ -60,11 +65,34 @@ from ftde_msgs_py.qos import (
 )
 
 from .parameters import arm_sim_schema
-from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, PybulletArm, TwoLinkPlant
+from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, TwoLinkPlant
 from .progress import ACK_TIMEOUT_S, finished_line, progress_line
 
 BACKENDS = ('pybullet', 'analytic')
 MODES = ('lockstep', 'realtime')
+
+USAGE = f"""\
+usage: ros2 run ftde_sim arm_sim [--ros-args -p NAME:=VALUE | --params-file FILE ...]
+
+A simulated arm: the paper's Table 1 arm (or any URDF) in PyBullet, or the paper's eq. (23)
+model (backend analytic). It publishes {topics.JOINT_STATES} (effort: the applied torque),
+{topics.CLOCK} (simulated time, for use_sim_time) and {topics.GROUND_TRUTH_RESOLVED}, and
+applies the torques of {topics.EFFORT_COMMANDS} (N m, in joints order). In lockstep mode (the
+default) it advances one period per command, so a run is the same whatever the load; in
+realtime mode one per wall-clock tick. config/arm_sim.yaml is a commented parameter file.
+Exit codes: 0 after SIGINT/SIGTERM or at the end of duration, 2 on invalid parameters.
+"""
+
+#: command lines shown under ``examples:`` by ``--help``
+EXAMPLES = (
+    'ros2 run ftde_sim arm_sim --ros-args --params-file config/arm_sim.yaml',
+    'arm_sim --ros-args -p backend:=analytic -p mode:=realtime -p duration:=5.0',
+)
+
+
+def usage() -> str:
+    """Return the ``--help`` text: :data:`USAGE`, the schema's parameters, :data:`EXAMPLES`."""
+    return node_usage(USAGE, arm_sim_schema(), EXAMPLES)
 
 
 def planar_gravity(gravity: Optional[Sequence[float]]) -> float:
@@ -110,6 +138,9 @@ class ArmSimNode(Node):
             parameters = TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': gravity})
             self.plant = TwoLinkPlant(parameters, disturbance, joint_names=self.joint_names)
         else:
+            # on first use: PyBullet prints its build banner on import (not before --help)
+            from .plants import PybulletArm
+
             self.plant = PybulletArm(  # urdf not set: the shipped Table 1 arm, and no gravity
                 p['urdf'], p['gravity'], disturbance, joint_names=self.joint_names
             )
@@ -302,7 +333,13 @@ class ArmSimNode(Node):
 
 
 def main(args=None) -> int:
-    """Run the simulated arm until its duration ends or SIGINT/SIGTERM; returns the exit code."""
+    """Run the simulated arm until its duration ends or SIGINT/SIGTERM; returns the exit code.
+
+    With ``-h``/``--help`` it prints :func:`usage` and returns 0 before ``rclpy.init``.
+    """
+    if wants_help(sys.argv if args is None else args):
+        print(usage(), end='')
+        return 0
     # the loop ends on a signal, between callbacks: rclpy's own handler shut the context down
     # in the middle of one, whose publish then raised (exit 1 after a flood, beside a busy
     # machine's load)
@@ -334,8 +371,9 @@ def main(args=None) -> int:
                 node.get_logger().warn(
                     f'a subscriber did not acknowledge the last states within {ACK_TIMEOUT_S:g} s'
                 )
-            if isinstance(node.plant, PybulletArm):
-                node.plant.close()
+            close = getattr(node.plant, 'close', None)  # PybulletArm's; the analytic has none
+            if close is not None:
+                close()
             node.destroy_node()
         rclpy.try_shutdown()
     return code

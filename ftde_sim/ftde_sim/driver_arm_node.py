@@ -60,7 +60,12 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ftde_control.models.two_link import TABLE1_ACTUAL
-from ftde_control.nodes import apply_thread_priority, init_with_stop_signals, wants_help
+from ftde_control.nodes import (
+    apply_thread_priority,
+    init_with_stop_signals,
+    node_usage,
+    wants_help,
+)
 from ftde_control.nodes.parameters import DeclaredParameters
 from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import joint_state_msg
@@ -85,11 +90,22 @@ with extra_joints, effort empty unless publish_effort) and applies the newest co
 {topics.EFFORT_COMMANDS} (N m, in joints order); commands of the wrong length, not finite or
 beyond effort_limits are rejected, and without a command for command_timeout it applies zero
 torque. Its counters go to {topics.DRIVER_STATS} every stats_period s and to the log at exit.
-Its parameters, with types, defaults and constraints, are in
-ftde_sim/ftde_sim/parameters/driver_arm.yaml (`ros2 param describe` shows them too).
+Its parameters below come from ftde_sim/ftde_sim/parameters/driver_arm.yaml (`ros2 param
+describe` shows them too).
 
 Exit codes: 0 after SIGINT/SIGTERM, 1 if the simulation diverged, 2 on invalid parameters.
 """
+
+#: command lines shown under ``examples:`` by ``--help``
+EXAMPLES = (
+    'ros2 run ftde_sim driver_arm --ros-args -p backend:=analytic -p rate_hz:=1000.0',
+    "driver_arm --ros-args -p publish_effort:=true -p 'effort_limits:=[50.0, 30.0]'",
+)
+
+
+def usage() -> str:
+    """Return the ``--help`` text: :data:`USAGE`, the schema's parameters, :data:`EXAMPLES`."""
+    return node_usage(USAGE, driver_arm_schema(), EXAMPLES)
 
 
 class DriverArmNode(Node):
@@ -243,7 +259,7 @@ class DriverArmNode(Node):
 def main(args=None) -> int:
     """Run the driver stand-in until SIGINT/SIGTERM; returns the exit code."""
     if wants_help(sys.argv if args is None else args):
-        print(USAGE, end='')
+        print(usage(), end='')
         return 0
     stopped = init_with_stop_signals(args)  # the loop ends on a signal, then the counters go
     node = None

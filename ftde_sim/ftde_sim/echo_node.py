@@ -41,7 +41,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
-from ftde_control.nodes import init_with_stop_signals, wants_help
+from ftde_control.nodes import init_with_stop_signals, node_usage, wants_help
 from ftde_control.parameters import node_schema
 from ftde_msgs_py import topics
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
@@ -63,6 +63,17 @@ The floor of the controller's latency in `ftde bench`. Exit code 0 after SIGINT/
 
 #: what the commands carry: each state's stamp, or a zero torque
 ANSWERS = ('stamp', 'zeros')
+
+#: command lines shown under ``examples:`` by ``--help``
+EXAMPLES = (
+    'ros2 run ftde_sim bench_echo',
+    "bench_echo --ros-args -p answer:=zeros -p 'joints:=[joint1, joint2]' -p state_decimation:=1",
+)
+
+
+def usage() -> str:
+    """Return the ``--help`` text: :data:`USAGE` (which lists its parameters), :data:`EXAMPLES`."""
+    return node_usage(USAGE, None, EXAMPLES)  # no schema: three parameters, declared below
 
 
 class EchoNode(Node):
@@ -132,7 +143,7 @@ class EchoNode(Node):
 def main(args=None) -> int:
     """Run the echo node until SIGINT/SIGTERM; returns the exit code."""
     if wants_help(sys.argv if args is None else args):
-        print(USAGE, end='')
+        print(usage(), end='')
         return 0
     stopped = init_with_stop_signals(args)
     node: Optional[EchoNode] = None
