@@ -92,7 +92,7 @@ from ..config.checks import start_checks
 from ..config.supervision import Supervision, supervision_from
 from ..core.errors import FtdeError
 from ..runtime import ControllerRuntime, Output
-from . import apply_thread_priority, init_with_stop_signals, wants_help
+from . import apply_thread_priority, init_with_stop_signals, node_usage, wants_help
 from .parameters import DeclaredParameters
 
 #: s between the steady-clock watchdog's checks (feedback loss, a stop's repeated zeros); while
@@ -110,8 +110,8 @@ usage: ros2 run ftde_control controller [--ros-args -p NAME:=VALUE | --params-fi
 
 The ftde torque controller, a ROS 2 lifecycle node: FT-TDE-OB, FT-TDE, FIDC or TDC on
 {topics.JOINT_STATES}, publishing {topics.EFFORT_COMMANDS} (std_msgs/Float64MultiArray, N m).
-Its parameters, with types, defaults and constraints, are in docs/parameters.md; commented
-files: config/controller.yaml (the paper's arm, simulated), config/controller_pybullet.yaml,
+Its parameters are listed below (also in docs/parameters.md); commented files:
+config/controller.yaml (the paper's arm, simulated), config/controller_pybullet.yaml,
 config/controller_real_arm.yaml (a real arm's template: starts inactive).
 
 With autostart (the default) it configures and activates at once; else drive it with
@@ -120,6 +120,19 @@ With autostart (the default) it configures and activates at once; else drive it 
 Exit codes: 0 after SIGINT/SIGTERM (zero torque sent first), 2 on invalid parameters or a
 failed autostart.
 """
+
+#: command lines shown under ``examples:`` by ``--help``
+EXAMPLES = (
+    'ros2 run ftde_control controller --ros-args --params-file config/controller.yaml',
+    "controller --ros-args -p law:=fidc -p 'effort_limits:=[300.0, 100.0]'",
+    'controller --ros-args --params-file config/controller_real_arm.yaml '
+    '-r /joint_states:=/arm/joint_states',
+)
+
+
+def usage() -> str:
+    """Return the ``--help`` text: :data:`USAGE`, the schema's parameters, :data:`EXAMPLES`."""
+    return node_usage(USAGE, controller_schema(), EXAMPLES)
 
 
 class ControllerNode(LifecycleNode):
@@ -511,8 +524,8 @@ def _doubles(values: np.ndarray) -> array.array:
 
 def main(args=None) -> int:
     """Run the controller node until SIGINT/SIGTERM; returns the exit code (2: bad parameters)."""
-    if wants_help(sys.argv if args is None else args):
-        print(USAGE, end='')
+    if wants_help(sys.argv if args is None else args):  # before rclpy: no node
+        print(usage(), end='')
         return 0
     stopped = init_with_stop_signals(args)  # the node sends its zero torque before it goes
     node = None

@@ -78,14 +78,7 @@ def test_help_prints_the_usage_and_exits_0_without_starting_anything(
 @pytest.mark.parametrize(
     'executable',
     [
-        pytest.param(
-            'controller',
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason='its USAGE (nodes/controller.py, being changed in another branch) points '
-                'to docs/parameters.md and has no examples yet',
-            ),
-        ),
+        'controller',
         'recorder',
         'player',
     ],
