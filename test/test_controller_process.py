@@ -215,3 +215,17 @@ def test_a_stalled_recorder_of_its_state_is_warned_about_at_exit(
     assert returncode == 0, output
     assert f'did not acknowledge the last messages within {ACK_TIMEOUT:g} s' in output, output
     assert CONTROLLER_STATE_RESOLVED in output, output
+
+
+def test_a_wall_clock_controller_facing_a_lockstep_simulation_says_what_to_set(node_process):
+    """``ros2 run ftde_sim arm_sim`` (lockstep, stamps from sim time 0) and the controller
+    without use_sim_time: it refuses the zero stamps, and says so once, naming the parameter."""
+    node_process('ftde_sim', 'arm_sim')
+    controller = node_process('ftde_control', 'controller', 'effort_limits:=[300.0, 100.0]')
+    deadline = time.monotonic() + 30.0
+    while 'joint states stamped 0 s are refused' not in controller.log:
+        assert time.monotonic() < deadline and controller.running(), controller.tail()
+        time.sleep(0.1)
+    time.sleep(1.0)  # more refused states: said once all the same
+    said = [line for line in controller.log.splitlines() if 'stamped 0 s are refused' in line]
+    assert len(said) == 1 and 'use_sim_time: true' in said[0], said

@@ -46,7 +46,7 @@ import numpy as np
 from ..config import ControllerConfig
 from ..config.supervision import Supervision, effort_limits_of
 from ..core.linalg import FloatArray
-from ..core.supervision import Reference
+from ..core.supervision import Reference, RejectReason
 from .command_path import CommandPathCheck
 from .intake import REJECT_REASONS, AcceptedSample, SampleIntake
 from .limiter import TorqueLimiter
@@ -160,6 +160,7 @@ class ControllerRuntime:
         #: paces the loop (:attr:`ticks_needed`)
         self._paced = False
         self._commanded_stamp = -math.inf  # of the last sample the law was run on
+        self._explained_zero_stamps = False  # why zero stamps are refused: said once
 
     # -- state -----------------------------------------------------------------------------
     @property
@@ -333,6 +334,8 @@ class ControllerRuntime:
             intake.refuse('malformed', f'{type(error).__name__}: {error}')
             sample = None
         if sample is None:
+            if not self._explained_zero_stamps and intake.last_refusal.startswith(_ZERO_STAMP):
+                self._explain_zero_stamps(now_ros)
             if running and not intake.resent:
                 return self._fault(f'joint state refused ({intake.last_refusal})', now)
             return stopped
@@ -354,6 +357,17 @@ class ControllerRuntime:
             return []
         self._paced = spaced and not self._due
         return self._process(now)
+
+    def _explain_zero_stamps(self, now_ros: float) -> None:
+        """Say, once, why states stamped 0 are refused, and what to set."""
+        self._explained_zero_stamps = True
+        self._say(
+            'warn',
+            f'joint states stamped 0 s are refused: the ROS clock reads {now_ros:.3f} s, so '
+            '0 is an unset stamp. A simulation that stamps its states with its own time from '
+            '0 (ftde_sim arm_sim, lockstep by default) needs the controller on its clock: set '
+            'use_sim_time: true (-p use_sim_time:=true); a driver must stamp its states',
+        )
 
     def defers(self, stamp: float) -> bool:
         """Whether a joint state stamped ``stamp`` (s) may wait, unjudged, for the next tick.
@@ -574,6 +588,10 @@ class ControllerRuntime:
             (f'rejected: {reason}', str(count)) for reason, count in self.intake.rejected.items()
         ]
         return level, message, values
+
+
+#: how SampleIntake.last_refusal begins for a zero stamp
+_ZERO_STAMP = RejectReason.STAMP_ZERO.value
 
 
 def _all_finite(values: FloatArray) -> bool:

@@ -156,3 +156,14 @@ def test_the_feedback_deadline_is_the_last_accepted_arrival_plus_the_timeout_whi
     assert runtime.on_watchdog(now + 0.049, 0.01) == []  # before it: nothing
     assert runtime.on_watchdog(now + 0.051, 0.01)[0].stop  # after it: the stop
     assert runtime.feedback_deadline() is None
+
+
+def test_zero_stamps_on_a_wall_clock_are_explained_once_with_what_to_set():
+    """A lockstep simulation's states (stamped from sim time 0) to a wall-clock controller."""
+    runtime = make()
+    state = {**Arm().state(), 'stamp': 0.0}
+    for _ in range(3):
+        assert runtime.on_joint_state(**state, now_ros=1.7e9, now=0.0) == []
+    warnings = [text for level, text in runtime.take_events() if level == 'warn']
+    assert len(warnings) == 1 and 'use_sim_time: true' in warnings[0], warnings
+    assert runtime.counts.rejected['stamp zero'] == 3
