@@ -218,8 +218,10 @@ def test_a_stalled_recorder_of_its_state_is_warned_about_at_exit(
 
 
 def test_a_wall_clock_controller_facing_a_lockstep_simulation_says_what_to_set(node_process):
-    """``ros2 run ftde_sim arm_sim`` (lockstep, stamps from sim time 0) and the controller
-    without use_sim_time: it refuses the zero stamps, and says so once, naming the parameter."""
+    """A lockstep ``arm_sim`` (stamps from sim time 0), a controller without use_sim_time.
+
+    It refuses the zero stamps, and says so once, naming the parameter.
+    """
     node_process('ftde_sim', 'arm_sim')
     controller = node_process('ftde_control', 'controller', 'effort_limits:=[300.0, 100.0]')
     deadline = time.monotonic() + 30.0
