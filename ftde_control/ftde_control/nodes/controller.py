@@ -126,7 +126,7 @@ EXAMPLES = (
     'ros2 run ftde_control controller --ros-args --params-file config/controller.yaml',
     "controller --ros-args -p law:=fidc -p 'effort_limits:=[300.0, 100.0]'",
     'controller --ros-args --params-file config/controller_real_arm.yaml '
-    '-r /joint_states:=/arm/joint_states',
+    f'-r {topics.JOINT_STATES}:=/arm{topics.JOINT_STATES}',
 )
 
 
