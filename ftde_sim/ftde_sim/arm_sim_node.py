@@ -15,6 +15,10 @@ Publishes ``/joint_states`` (position, velocity, effort = applied torque), ``/cl
 ``~/ground_truth`` (labelled Float64MultiArray: ``t``, true ``ddq:<joint>``, disturbance
 ``tau_d:<joint>`` and applied ``tau:<joint>`` at the start of each period).
 
+Realtime commands are taken at the tick, the newest only, from a KEEP_LAST(1) reader that no
+executor serves (:class:`ftde_msgs_py.polled.PolledSubscription`): any command traffic costs
+the loop no Python per message, and its states keep their period, as a driver's do.
+
 Executor: ``EventsExecutor`` driven by ``spin_once``; at 1 kHz realtime it takes about half
 a core, where rclpy's default executor took 93 % of one (benchmarks/bench_realtime.py).
 """
@@ -50,6 +54,7 @@ from ftde_msgs_py.conversions import (
     torque_from_msg,
 )
 from ftde_msgs_py.layouts import GROUND_TRUTH_LAYOUT
+from ftde_msgs_py.polled import PolledSubscription
 from ftde_msgs_py.qos import (
     CLOCK_QOS,
     COMMAND_QOS,
@@ -142,21 +147,21 @@ class ArmSimNode(Node):
             Float64MultiArray, topics.GROUND_TRUTH, STATE_QOS if lockstep else LIVE_STATE_QOS
         )
         GROUND_TRUTH_LAYOUT.labels(self.joint_names)  # refuses names it cannot label, now
-        # realtime: a command's bytes are only kept on arrival, and the newest is decoded and
-        # checked at the tick. Decoding and checking each one on arrival (about 35 us) let a
-        # 20 kHz command flood fill the executor's queue ahead of the timer: the arm ran at 2-28 %
-        # of real time for as long as the flood lasted.
+        # realtime: the newest command is taken at the tick, from a KEEP_LAST(1) reader that no
+        # executor serves, so commands cost nothing per message in Python. Decoding and checking
+        # each one on arrival (about 35 us) let a 20 kHz command flood fill the executor's queue
+        # ahead of the timer (the arm ran at 2-28 % of real time); keeping only each one's bytes
+        # in a callback still left 406 states a second and gaps of 0.12 s under that flood.
         realtime = self.mode == 'realtime'
-        self._raw_command: Optional[bytes] = None
-        self._raw_command_time = -np.inf
-        # lockstep: every command is one step, none may be overwritten unread
-        self.create_subscription(
-            Float64MultiArray,
-            topics.EFFORT_COMMANDS,
-            self._keep_raw_command if realtime else self._on_command,
-            FEEDBACK_QOS if realtime else COMMAND_QOS,
-            raw=realtime,
-        )
+        self._polled_commands: Optional[PolledSubscription] = None
+        if realtime:
+            self._polled_commands = PolledSubscription(
+                self, Float64MultiArray, topics.EFFORT_COMMANDS, FEEDBACK_QOS
+            )
+        else:  # lockstep: every command is one step, none may be overwritten unread
+            self.create_subscription(
+                Float64MultiArray, topics.EFFORT_COMMANDS, self._on_command, COMMAND_QOS
+            )
         if realtime:
             self.create_timer(self.period, self._advance_realtime)
         else:
@@ -187,14 +192,18 @@ class ArmSimNode(Node):
             self._command, self._command_wall_time = torque, time.monotonic()
             self._advance(torque)
 
-    def _keep_raw_command(self, data: bytes) -> None:
-        """Realtime: keep the newest command's bytes for the next tick (nothing else)."""
-        self._raw_command, self._raw_command_time = data, time.monotonic()
+    def _take_newest_command(self) -> None:
+        """Realtime: take the newest command (if one came since the last tick) and check it.
 
-    def _take_raw_command(self) -> None:
-        if self._raw_command is None:
+        A refused one leaves the last accepted command in force, until its timeout.
+        """
+        newest = self._polled_commands.take_newest() if self._polled_commands else None
+        if newest is None:
             return
-        data, self._raw_command = self._raw_command, None
+        data, received_ns = newest
+        now = time.monotonic()
+        # its arrival on the steady clock, from DDS's reception time (system clock, ns)
+        age_s = max(0.0, (time.time_ns() - received_ns) * 1e-9) if received_ns else 0.0
         try:
             msg = deserialize_message(data, Float64MultiArray)
         except (RuntimeError, ValueError) as error:  # RCLError: bytes that are not a message
@@ -202,7 +211,7 @@ class ArmSimNode(Node):
             return
         torque = self._checked(msg)
         if torque is not None:
-            self._command, self._command_wall_time = torque, self._raw_command_time
+            self._command, self._command_wall_time = torque, now - age_s
 
     def _ready(self) -> bool:
         """Tell whether to start, so that nothing is lost.
@@ -234,7 +243,7 @@ class ArmSimNode(Node):
     def _advance_realtime(self) -> None:
         if not self._ready():
             return
-        self._take_raw_command()
+        self._take_newest_command()
         fresh = time.monotonic() - self._command_wall_time <= self.command_timeout
         self._advance(
             self._command if fresh and self._command is not None else np.zeros(self.plant.n_joints)
@@ -281,6 +290,13 @@ class ArmSimNode(Node):
             publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
             for publisher in (self._truth_pub, self._clock_pub, self._state_pub)
         )
+
+    def destroy_node(self) -> None:
+        """Destroy the polled command subscription, then the node and its other entities."""
+        if self._polled_commands is not None:
+            self._polled_commands.destroy()
+            self._polled_commands = None
+        super().destroy_node()
 
     def _send(self, publisher, msg) -> None:
         # KEEP_ALL (ftde_msgs_py.qos): a reader that has not acknowledged 5000 samples, e.g. a
