@@ -19,6 +19,9 @@ Realtime commands are taken at the tick, the newest only, from a KEEP_LAST(1) re
 executor serves (:class:`ftde_msgs_py.polled.PolledSubscription`): any command traffic costs
 the loop no Python per message, and its states keep their period, as a driver's do.
 
+Exit codes: 0 at the end of ``duration`` or on SIGINT/SIGTERM, 1 if the simulation ended by
+failing (the plant's step failed: it diverged; the ERROR is logged), 2 on invalid parameters.
+
 Executor: ``EventsExecutor`` driven by ``spin_once``; at 1 kHz realtime it takes about half
 a core, where rclpy's default executor took 93 % of one (benchmarks/bench_realtime.py).
 """
@@ -130,6 +133,8 @@ class ArmSimNode(Node):
         self.start_delay = p['start_delay']
         self._subscribed_since: Optional[float] = None
         self.finished = False
+        #: the simulation ended by failing (its plant's step raised): the process exits 1
+        self.failed = False
         self.steps = 0
         self._command: Optional[np.ndarray] = None
         self._command_wall_time = -np.inf
@@ -260,7 +265,7 @@ class ArmSimNode(Node):
             acceleration = self.plant.step(torque, self.period)
         except PlantError as error:
             self.get_logger().error(f'simulation stopped: {error}')
-            self.finished = True
+            self.finished = self.failed = True
             return
         self._send(
             self._truth_pub,
@@ -336,9 +341,10 @@ def main(args=None) -> int:
             if node.duration > 0.0 and node.plant.time - last_report >= 0.5:
                 last_report = node.plant.time
                 print(progress_line(node.plant.time, node.duration), flush=True)
-        if node.finished:
+        if node.finished and not node.failed:
             # before the wait for acknowledgements: who runs the arm may stop the rest now
             print(finished_line(node.plant.time), flush=True)
+        code = 1 if node.failed else 0
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, PlantError) as error:

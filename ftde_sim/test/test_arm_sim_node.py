@@ -1,6 +1,10 @@
 # SPDX-FileCopyrightText: 2026 ftde developers
 # SPDX-License-Identifier: Apache-2.0
-"""``arm_sim`` as a process: its states keep their period under any command traffic."""
+"""``arm_sim`` as a process: under a command flood and when its simulation fails.
+
+Its states keep their period under any command traffic, as a driver's do, and a simulation
+that ends by failing (its plant diverged) exits non-zero.
+"""
 
 from __future__ import annotations
 
@@ -14,11 +18,12 @@ import numpy as np
 import rclpy.node
 from rclpy.experimental import EventsExecutor
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
 
 from ftde_control.parameters import node_schema
 from ftde_msgs_py.conversions import time_to_seconds
-from ftde_msgs_py.qos import LIVE_STATE_QOS
-from ftde_msgs_py.topics import JOINT_STATES
+from ftde_msgs_py.qos import COMMAND_QOS, LIVE_STATE_QOS
+from ftde_msgs_py.topics import EFFORT_COMMANDS, JOINT_STATES
 
 ARM_RATE_HZ = 1000.0
 #: commands a second of the flood, one in ten of them invalid (issue 25)
@@ -34,6 +39,7 @@ FLOOD = r"""
 import math, sys, time
 import rclpy
 from rclpy.node import Node
+from std_msgs.msg import Float64MultiArray
 from ftde_msgs_py.qos import FEEDBACK_QOS
 from ftde_msgs_py.topics import EFFORT_COMMANDS
 
@@ -187,3 +193,39 @@ def test_a_command_flood_does_not_slow_the_states(ros_context, node_process, tmp
     assert flood_gap <= 2.0 * quiet_gap + 10.0 / ARM_RATE_HZ, (flood_gap, quiet_gap)
     assert flood_rate >= 0.5 * quiet_rate, (flood_rate, quiet_rate)
     assert arm.stop(timeout=20.0, strict=True) == 0, arm.log
+
+
+def test_a_diverged_simulation_logs_the_error_and_exits_1(ros_context, node_process):
+    """A simulation that diverges logs the ERROR and exits 1, as driver_arm does.
+
+    A constant 1 N m into the unpowered arm with the paper's disturbance spins it up until
+    the step fails, at about 11 s simulated.
+
+    Lockstep at 10 Hz (a step of 0.1 s, in 1 ms substeps): some 115 commands get there.
+    """
+    arm = node_process(
+        'ftde_sim',
+        'arm_sim',
+        'backend:=analytic',
+        'mode:=lockstep',
+        'rate_hz:=10.0',
+        'wait_for_subscribers:=0',
+        'effort_limit:=100.0',
+    )
+    node = rclpy.node.Node('constant_torque', context=ros_context)
+    publisher = node.create_publisher(Float64MultiArray, EFFORT_COMMANDS, COMMAND_QOS)
+    executor = EventsExecutor(context=ros_context)
+    executor.add_node(node)
+    try:
+        deadline = time.monotonic() + 60.0
+        while publisher.get_subscription_count() < 1 and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.01)
+        assert publisher.get_subscription_count() >= 1, arm.log
+        time.sleep(0.5)  # the reader's side matches a little later
+        for _ in range(300):  # KEEP_LAST(10 000) both ways: each one a step
+            publisher.publish(Float64MultiArray(data=[1.0, 1.0]))
+        code = arm.wait(60.0)
+    finally:
+        node.destroy_node()
+    assert code == 1, arm.log
+    assert 'simulation stopped: the simulation diverged' in arm.log, arm.log
