@@ -3,19 +3,23 @@
 """The recorder as a process: records what is published, closes the bag on SIGTERM and SIGINT.
 
 Also: a SIGKILL loses at most the last second, remapped topics keep their remapped names,
-messages DDS reports lost are reported.
+messages DDS reports lost are reported, a publisher started after "recorder ready" loses
+nothing once matched.
 """
 
 import ast
 import re
 import signal
 import subprocess
+import sys
 import time
+from typing import Optional
 
 import pytest
 import rclpy.executors
 import rclpy.node
 import yaml
+from mcap.reader import make_reader
 from rclpy.context import Context
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
@@ -278,3 +282,72 @@ def test_messages_lost_before_they_reach_the_recorder_are_reported(
     assert set(lost) == {JOINT_STATES} and lost[JOINT_STATES] > 0, stderr
     assert recorded + lost[JOINT_STATES] == published, (recorded, lost)
     assert f'messages on {JOINT_STATES} were lost before the recorder had them' in stderr
+
+
+#: s the depth-10 publisher of the start-up test publishes at 1 kHz, beside the CPU-bound load
+FIRST_MESSAGES_S = 3.0
+#: CPU-bound processes beside it: one core busy of two, as in issue 25's 2.1 s stall
+BUSY_LOOPS = 1
+#: a CPU-bound process for ``seconds`` (argv[1])
+BUSY_LOOP = (
+    'import sys, time\n'
+    'end = time.monotonic() + float(sys.argv[1])\n'
+    'while time.monotonic() < end:\n'
+    '    pass\n'
+)
+
+
+def test_a_keep_last_publisher_started_after_ready_loses_nothing_once_matched(
+    tmp_path, domain_id, node_process
+):
+    """A 1 kHz KEEP_LAST(10) publisher (as joint_state_broadcaster's), beside a busy loop.
+
+    Started after "recorder ready": every message it publishes once the recorder and it have
+    matched each other (its subscription count, the recorder's "recorder matched" line) is in
+    the bag, read back with the mcap library. Such a writer keeps its last 10 samples only: a
+    recorder that stalled after the match (issue 25: up to 2 s beside a CPU-bound process)
+    had its first messages dropped, and told it as lost. What is published before the match
+    goes to no reader at all, the recorder's or any other's.
+    """
+    bag = tmp_path / 'bag'
+    recorder = _start_recorder(node_process, bag, '-p', f'topics:=["{JOINT_STATES}"]')
+    load = [
+        subprocess.Popen([sys.executable, '-c', BUSY_LOOP, str(FIRST_MESSAGES_S + 2.0)])
+        for _ in range(BUSY_LOOPS)
+    ]
+    context = Context()
+    rclpy.init(context=context, domain_id=domain_id)
+    node = rclpy.node.Node('joint_state_broadcaster', context=context)
+    broadcaster_qos = QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE
+    )
+    publisher = node.create_publisher(JointState, JOINT_STATES, broadcaster_qos)
+    first_matched: Optional[int] = None  # the first message published once both had matched
+    published = 0
+    try:
+        start = time.monotonic()
+        while time.monotonic() - start < FIRST_MESSAGES_S:
+            if first_matched is None and publisher.get_subscription_count() >= 1:
+                if any(line.startswith('recorder matched') for line in recorder.lines):
+                    first_matched = published
+            publisher.publish(joint_state_msg(['j1'], [float(published)]))
+            published += 1
+            time.sleep(max(0.0, start + published * 1e-3 - time.monotonic()))
+        time.sleep(0.5)  # the last ones on their way
+        returncode = recorder.stop(signal.SIGINT, timeout=30.0, strict=True)
+    finally:
+        for process in load:
+            process.kill()
+            process.wait()
+        _clean_up(recorder, node, context)
+    assert returncode == 0, recorder.log
+    assert first_matched is not None, f'no match within {FIRST_MESSAGES_S} s: {recorder.log}'
+    with open(next(bag.glob('*.mcap')), 'rb') as stream:
+        recorded = [
+            round(deserialize_message(message.data, JointState).position[0])
+            for _schema, _channel, message in make_reader(stream).iter_messages()
+        ]
+    print(f'{published} published, matched at message {first_matched}, recorded {len(recorded)}')
+    assert recorded == list(range(recorded[0], published)), recorded[:20]  # in order, no hole
+    assert recorded[0] <= first_matched, (recorded[0], first_matched)
+    assert 'lost before they were recorded' not in recorder.log, recorder.log
