@@ -231,3 +231,44 @@ def test_a_wall_clock_controller_facing_a_lockstep_simulation_says_what_to_set(n
     time.sleep(1.0)  # more refused states: said once all the same
     said = [line for line in controller.log.splitlines() if 'stamped 0 s are refused' in line]
     assert len(said) == 1 and 'use_sim_time: true' in said[0], said
+
+
+def test_a_restarted_lockstep_simulation_is_commanded_again_under_use_sim_time(
+    ros_context, node_process, spin_until
+):
+    """arm_sim (lockstep) killed and started again: its clock goes back to 0.
+
+    The controller (use_sim_time) stops when the states stop, and commands the new simulation
+    from its first states: the lockstep arm advances only if it is commanded.
+    """
+    watcher = rclpy.node.Node('watcher', context=ros_context)
+    stamps = []
+    watcher.create_subscription(
+        JointState,
+        JOINT_STATES,
+        lambda msg: stamps.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9),
+        STATE_QOS,
+    )
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(watcher)
+    try:
+        arm = node_process('ftde_sim', 'arm_sim', 'backend:=analytic')
+        controller = node_process(
+            'ftde_control', 'controller', 'use_sim_time:=true', 'effort_limits:=[300.0, 100.0]'
+        )
+        assert spin_until(executor, lambda: stamps and stamps[-1] >= 0.5, 60.0), controller.log
+        arm.kill()
+        spin_until(executor, lambda: False, 0.5)  # the controller stops: no feedback
+        first_after_restart = len(stamps)
+        node_process('ftde_sim', 'arm_sim', 'backend:=analytic')
+
+        def new() -> list:  # the stamps of the new simulation's states
+            return stamps[first_after_restart:]
+
+        assert spin_until(executor, lambda: new() and new()[-1] >= 0.5, 60.0), (
+            f'the new simulation was not commanded: its newest stamp {new()[-1:]}\n{controller.log}'
+        )
+        assert min(new()) < 0.1  # it did start again from 0
+        assert 'ROS time jumped back' in controller.log
+    finally:
+        watcher.destroy_node()

@@ -57,7 +57,7 @@ from typing import Any, List, Optional, Sequence, Tuple
 import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rclpy.clock import Clock, ClockType
+from rclpy.clock import Clock, ClockType, JumpThreshold, TimeJump
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
@@ -180,6 +180,12 @@ class ControllerNode(LifecycleNode):
         )
         # the ROS clock (sim time if set); its rcl handle, read in _ros_now
         self._clock_handle: Any = self.get_clock().handle
+        # a jump back (a simulation restarted, a bag looped, sim time switched on) makes every
+        # later stamp older than the last one used: the runtime starts afresh
+        self._time_jump_handle = self.get_clock().create_jump_callback(
+            JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1)),
+            post_callback=self._on_time_jump,
+        )
         self._tick_timer: Timer = self.create_timer(1.0 / self.config.rate_hz, self._on_tick)
         self._ticking: bool = True  # the tick timer runs (it sleeps while the arm paces the loop)
         # feedback loss and health on the steady clock, also when sim time has stopped
@@ -429,6 +435,16 @@ class ControllerNode(LifecycleNode):
         self._watchdog.timer_period_ns = int(period * 1e9)
         self._watchdog.reset()  # the next check one period from now
         self._watchdog_period = period
+
+    def _on_time_jump(self, jump: TimeJump) -> None:
+        delta = jump.delta.nanoseconds * 1e-9  # a clock change (sim time on or off) too
+        if delta >= 0.0:
+            return
+        self._deferred = None  # stamped on the old clock
+        if self._ticking:
+            self._tick_timer.reset()  # its next tick was due at a time on the old clock
+        if self.runtime is not None:
+            self._emit(self.runtime.on_time_jump(time.monotonic(), delta))
 
     def _on_reference(self, msg: JointTrajectory) -> None:
         try:

@@ -416,6 +416,25 @@ class ControllerRuntime:
             return self._repeat_zero(now, period)
         return []
 
+    def on_time_jump(self, now: float, delta: float) -> List[Output]:
+        """Handle a jump back of the ROS clock by ``-delta`` s (at steady ``now``): start afresh.
+
+        A simulation restarted (its clock back to 0) or a bag looped: every stamp to come is
+        older than the last one used, so the gate would refuse them all, and a lockstep arm
+        waits for a command for ever. Every sample is forgotten; while commanding, the law
+        stops (zero torque, held for ``stop_hold_time``) and resumes from the first state after
+        the jump, with a new law and a blended reference, as after any stop.
+        """
+        self._commanded_stamp = -math.inf
+        self._due = True
+        what = f'ROS time jumped back {-delta:.3f} s (a simulation restarted, a bag looped)'
+        if self.phase == Phase.RUNNING:
+            return self._fault(what, now)  # forgets the samples
+        self.intake.forget()
+        if self.phase != Phase.INACTIVE:
+            self._say('warn', f'{what}: earlier samples forgotten; starts from the next state')
+        return []
+
     def set_trajectory(
         self,
         offsets: FloatArray,

@@ -167,3 +167,40 @@ def test_zero_stamps_on_a_wall_clock_are_explained_once_with_what_to_set():
     warnings = [text for level, text in runtime.take_events() if level == 'warn']
     assert len(warnings) == 1 and 'use_sim_time: true' in warnings[0], warnings
     assert runtime.counts.rejected['stamp zero'] == 3
+
+
+def test_a_ros_time_jump_back_stops_and_resumes_from_the_states_of_the_new_clock():
+    """A simulation restarted: its stamps begin again near 0, older than every one used."""
+    runtime = make(stop_hold_time=0.02, start_blend_time=0.2)
+    arm = Arm()
+    _, now = feed(runtime, arm, 50, 0.0)
+    stop = runtime.on_time_jump(now, -(arm.t - 0.001))
+    assert stop and stop[0].stop and runtime.phase == Phase.STOPPED
+    assert 'ROS time jumped back' in runtime.stop_reason
+    restarted = Arm()
+    restarted.t = 0.001  # the new simulation's clock
+    outputs, _ = feed(runtime, restarted, 100, now)
+    assert runtime.phase == Phase.RUNNING and any(not o.stop for o in outputs)
+    assert runtime.counts.rejected['stamp backwards'] == 0
+
+
+def test_a_ros_time_jump_back_after_a_stop_lets_the_new_clocks_states_start_the_law():
+    """The simulation died (a stop) and restarted: its states come before its /clock's jump.
+
+    Without the jump's reset no tick came (the ticks' ROS clock went back), and no state was
+    spaced from the last command (stamped on the old clock): a lockstep arm waited for ever.
+    """
+    runtime = make(feedback_timeout=0.05, stop_hold_time=0.02)
+    arm = Arm()
+    _, now = feed(runtime, arm, 50, 0.0)
+    arm.step()  # commanded on arrival, and no tick since (the ROS clock stops with the arm)
+    assert runtime.on_joint_state(**arm.state(), now_ros=arm.t, now=now + 0.001)
+    assert runtime.on_watchdog(now + 0.06, 0.01)[0].stop  # the arm died
+    restarted = Arm()
+    restarted.t = 0.001
+    now += 0.2  # after the hold
+    assert runtime.on_joint_state(**restarted.state(), now_ros=0.001, now=now) == []
+    assert runtime.on_time_jump(now, -(arm.t - 0.001)) == []  # its /clock: back to 0.001 s
+    restarted.step()
+    started = runtime.on_joint_state(**restarted.state(), now_ros=0.002, now=now + 0.001)
+    assert started and not started[0].stop and runtime.phase == Phase.RUNNING
