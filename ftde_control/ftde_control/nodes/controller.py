@@ -64,8 +64,10 @@ from rclpy.experimental import EventsExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.publisher import Publisher
+from rclpy.qos import HistoryPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rclpy.serialization import deserialize_message
+from rclpy.subscription import Subscription
 from rclpy.timer import Timer
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -79,6 +81,7 @@ from ftde_msgs_py.conversions import (
     trajectory_arrays,
 )
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
+from ftde_msgs_py.polled import PolledSubscription
 from ftde_msgs_py.qos import (
     COMMAND_QOS,
     CONTROLLER_STATE_QOS,
@@ -104,6 +107,12 @@ WATCHDOG_PERIOD = 0.01
 #: again: a reader SIGSTOPped for 1 s got every sample, 1050 of them up to 2.7 s late. When
 #: the commands had 0.5 s, a demo whose recorder was stopped for 1 s recorded 639 of 3000.
 ACK_TIMEOUT = 4.0
+#: s over which the node judges whether the arm floods it (see ControllerNode._poll_or_not)
+FLOOD_WINDOW = 0.1
+#: superseded states per period over FLOOD_WINDOW from which the states are read at the tick
+FLOOD_SUPERSEDED_PER_TICK = 2.0
+#: share of the ticks in FLOOD_WINDOW that may find no new state before the callbacks return
+FLOOD_EMPTY_TICK_SHARE = 0.2
 
 USAGE = f"""\
 usage: ros2 run ftde_control controller [--ros-args -p NAME:=VALUE | --params-file FILE ...]
@@ -164,15 +173,12 @@ class ControllerNode(LifecycleNode):
         self._diagnostics_pub: Publisher = self.create_publisher(
             DiagnosticArray, topics.DIAGNOSTICS, DIAGNOSTICS_QOS
         )
-        # raw: a state is deserialized only when it is judged (ControllerRuntime.defers)
-        self.create_subscription(
-            JointState,
-            topics.JOINT_STATES,
-            self._on_joint_state,
-            copy.copy(FEEDBACK_QOS),  # rclpy writes the qos_overrides into it
-            qos_overriding_options=QoSOverridingOptions.with_default_policies(),
-            raw=True,
-        )
+        #: the joint states, one callback each (raw: a state is deserialized only when it is
+        #: judged, ControllerRuntime.defers); None while they are polled at the tick
+        self._state_sub: Optional[Subscription] = self._create_state_subscription()
+        #: the joint states of an arm that floods the node, read at the tick (newest only)
+        self._polled: Optional[PolledSubscription] = None
+        self._flood_window: _FloodWindow = _FloodWindow(self.config.rate_hz)
         #: the newest state deferred to the next tick (its bytes, steady arrival time), or None
         self._deferred: Optional[Tuple[bytes, float]] = None
         self.create_subscription(
@@ -195,6 +201,16 @@ class ControllerNode(LifecycleNode):
         self.create_timer(1.0, self._publish_diagnostics, clock=steady)
         if self.parameters['autostart']:
             self._autostart()
+
+    def _create_state_subscription(self) -> Subscription:
+        return self.create_subscription(
+            JointState,
+            topics.JOINT_STATES,
+            self._on_joint_state,
+            copy.copy(FEEDBACK_QOS),  # rclpy writes the qos_overrides into it
+            qos_overriding_options=QoSOverridingOptions.with_default_policies(),
+            raw=True,
+        )
 
     def _create_command_publisher(self) -> Publisher:
         """Create a writer of the command topic (there is one at a time, but for a renewal)."""
@@ -241,6 +257,12 @@ class ControllerNode(LifecycleNode):
                 return
         self._retired_command_pub = None
         self.destroy_publisher(retired)
+
+    def destroy_node(self) -> None:
+        """Destroy the node, its polled reader (no executor knows it) first."""
+        if self._polled is not None:
+            self._retire_polled()
+        super().destroy_node()
 
     # -- lifecycle -----------------------------------------------------------------------------
     def _autostart(self) -> None:
@@ -362,6 +384,8 @@ class ControllerNode(LifecycleNode):
         runtime = self.runtime
         if runtime is None:
             return
+        if self._polled is not None and self._flood_window.returning:
+            self._retire_polled()  # the callbacks deliver again
         now = time.monotonic()
         try:
             stamp = header_stamp_of_serialized(data)
@@ -402,12 +426,82 @@ class ControllerNode(LifecycleNode):
         )
 
     def _on_tick(self) -> None:
-        if self.runtime is None:
+        runtime = self.runtime
+        if runtime is None:
             return
+        polled = self._take_polled() if self._polled is not None else None
         deferred, self._deferred = self._deferred, None
+        if polled is not None:  # newer than any state the callbacks brought
+            if deferred is not None:
+                runtime.superseded()
+            deferred = polled
         if deferred is not None:  # the newest state since the last command: it is due now
             self._judge(*deferred)
-        self._emit(self.runtime.on_tick(time.monotonic()))
+        self._emit(runtime.on_tick(time.monotonic()))
+        self._poll_or_not(polled is not None)
+
+    # -- a flood of joint states ---------------------------------------------------------------
+    def _poll_or_not(self, found_one: bool) -> None:
+        """Read the states at the tick while the arm floods the node; by callback otherwise.
+
+        A callback per state cost the executor's thread tens of µs in Python each: 17,000
+        states a second cut a 1 kHz command rate to 0.7. An arm that supersedes
+        ``FLOOD_SUPERSEDED_PER_TICK`` states a period (over ``FLOOD_WINDOW``) is read from a
+        KEEP_LAST(1) reader that no executor serves (:class:`PolledSubscription`), the newest
+        state at each tick; DDS drops the others in its own threads. Once more than
+        ``FLOOD_EMPTY_TICK_SHARE`` of the ticks find no new state, the callbacks return (an
+        arm no faster than the rate is answered on arrival). Each switch keeps the old reader
+        until the new one delivers, so that no state is missed while DDS matches it.
+        """
+        runtime = self.runtime
+        assert runtime is not None
+        window = self._flood_window
+        verdict = window.tick(runtime.intake.superseded, found_one, self._polled is not None)
+        if verdict == 'poll' and self._polled is None:
+            qos = copy.copy(self._state_sub.qos_profile if self._state_sub else FEEDBACK_QOS)
+            qos.history, qos.depth = HistoryPolicy.KEEP_LAST, 1
+            self._polled = PolledSubscription(self, JointState, topics.JOINT_STATES, qos)
+            self.get_logger().info(
+                f'{topics.JOINT_STATES} floods the controller (more than '
+                f'{FLOOD_SUPERSEDED_PER_TICK:g} states a period): the newest is read at each '
+                'tick, not each by a callback'
+            )
+        elif verdict == 'callbacks' and self._polled is not None and self._state_sub is None:
+            self._state_sub = self._create_state_subscription()
+            window.returning = True  # its first state retires the polled reader
+            self.get_logger().info(
+                f'{topics.JOINT_STATES} no longer floods the controller: each state is taken '
+                'by a callback again'
+            )
+
+    def _take_polled(self) -> Optional[Tuple[bytes, float]]:
+        """Take the newest polled state, if newer than the last one seen (bytes, arrival)."""
+        assert self._polled is not None and self.runtime is not None
+        taken = self._polled.take_newest()
+        if taken is None:
+            return None
+        data, received_ns = taken
+        if self._state_sub is not None and not self._flood_window.returning:
+            # it delivers: the callbacks, which it replaces, go
+            self.destroy_subscription(self._state_sub)
+            self._state_sub = None
+        try:
+            stamp = header_stamp_of_serialized(data)
+        except ConversionError:
+            stamp = math.nan
+        seen = self.runtime.intake.arrival_stamp
+        if seen is not None and stamp <= seen:
+            return None  # a callback brought it already (while both readers run)
+        arrived = time.monotonic()
+        if received_ns:
+            arrived -= max(0.0, (time.time_ns() - received_ns) * 1e-9)
+        return data, arrived
+
+    def _retire_polled(self) -> None:
+        assert self._polled is not None
+        self._polled.destroy()
+        self._polled = None
+        self._flood_window.returning = False
 
     def _on_watchdog(self) -> None:
         now = time.monotonic()
@@ -477,7 +571,7 @@ class ControllerNode(LifecycleNode):
                 self._publish_state(output.stamp, output.state)
         if runtime is None:
             return
-        ticking = runtime.ticks_needed or self._deferred is not None
+        ticking = runtime.ticks_needed or self._deferred is not None or self._polled is not None
         if ticking != self._ticking:
             self._set_ticking(ticking)
         if self._watchdog_period > WATCHDOG_PERIOD and runtime.feedback_deadline() is None:
@@ -529,6 +623,35 @@ class ControllerNode(LifecycleNode):
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.get_clock().now().to_msg()
         self._diagnostics_pub.publish(array)
+
+
+class _FloodWindow:
+    """Counts, over ``FLOOD_WINDOW`` of ticks, what tells a flooding arm from the others."""
+
+    def __init__(self, rate_hz: float) -> None:
+        self.ticks_per_window = max(1, int(round(FLOOD_WINDOW * rate_hz)))
+        self.ticks = 0
+        self.empty = 0
+        self.superseded_at_start: Optional[int] = None
+        #: the callbacks were resumed; their first state retires the polled reader
+        self.returning = False
+
+    def tick(self, superseded: int, found_one: bool, polling: bool) -> Optional[str]:
+        """Count a tick; at a window's end, ``'poll'``, ``'callbacks'`` or ``None``."""
+        if self.superseded_at_start is None:
+            self.superseded_at_start = superseded
+        self.ticks += 1
+        self.empty += not found_one
+        if self.ticks < self.ticks_per_window:
+            return None
+        dropped = superseded - self.superseded_at_start
+        empty_share = self.empty / self.ticks
+        flooded = dropped >= FLOOD_SUPERSEDED_PER_TICK * self.ticks
+        self.ticks = self.empty = 0
+        self.superseded_at_start = superseded
+        if polling:
+            return 'callbacks' if empty_share > FLOOD_EMPTY_TICK_SHARE else None
+        return 'poll' if flooded else None
 
 
 def _doubles(values: np.ndarray) -> array.array:

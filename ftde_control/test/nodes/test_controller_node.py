@@ -521,3 +521,52 @@ def test_while_commanding_the_watchdog_wakes_at_the_feedback_deadline_and_stops_
         executor.remove_node(controller)
         controller.destroy_node()
         probe.node.destroy_node()
+
+
+def test_a_flooding_arm_is_read_at_the_tick_and_one_no_faster_than_the_rate_by_callback(
+    ros_context, spin_until
+):
+    """States at 25 a period: read at the tick from a polled reader, commanded at the rate.
+
+    When they slow to half the rate, each is taken by a callback and answered on arrival.
+    """
+    import time
+
+    executor = SingleThreadedExecutor(context=ros_context)
+    parameters = {'effort_limits': [50.0, 50.0], 'reference.type': 'hold', 'rate_hz': 100.0}
+    overrides = [Parameter(name, value=value) for name, value in parameters.items()]
+    controller = ControllerNode(context=ros_context, parameter_overrides=overrides)
+    executor.add_node(controller)
+    probe = Probe(ros_context, executor, spin_until)
+    probe.wait_for(controller)
+    t = controller.get_clock().now().nanoseconds * 1e-9 - 5.0
+
+    def publish_for(seconds, period):
+        nonlocal t
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            t += period
+            stamp = seconds_to_time(t)
+            probe.publisher.publish(joint_state_msg(['joint1', 'joint2'], [0.2, 0.2], stamp=stamp))
+            deadline = time.monotonic() + period
+            while True:  # spin for a period of the states (at least once)
+                executor.spin_once(timeout_sec=0.0)
+                if time.monotonic() >= deadline:
+                    break
+
+    try:
+        publish_for(1.5, 4e-4)  # 2.5 kHz, the controller at 100 Hz
+        assert controller._polled is not None and controller._state_sub is None
+        count = len(probe.commands)
+        publish_for(1.0, 4e-4)
+        commanded = len(probe.commands) - count
+        assert 50 <= commanded <= 110, commanded  # about one a tick (100 in 1 s), not 2,500
+        publish_for(1.5, 0.02)  # 50 Hz: no faster than the rate
+        assert controller._polled is None and controller._state_sub is not None
+        count = len(probe.commands)
+        publish_for(0.5, 0.02)
+        assert len(probe.commands) - count >= 20  # each of the 25 answered (on arrival)
+    finally:
+        executor.remove_node(controller)
+        controller.destroy_node()
+        probe.node.destroy_node()
