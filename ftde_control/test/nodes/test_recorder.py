@@ -368,4 +368,8 @@ def test_a_keep_last_publisher_started_after_ready_loses_nothing_once_matched(
     print(f'{published} published, matched at message {first_matched}, recorded {len(recorded)}')
     assert recorded == list(range(recorded[0], published)), recorded[:20]  # in order, no hole
     assert recorded[0] <= first_matched, (recorded[0], first_matched)
-    assert 'lost before they were recorded' not in recorder.log, recorder.log
+    # DDS may report as lost what the writer sent between its match and the reader's (the
+    # writer matches first): those come before the first recorded one, none after it
+    reported = re.search(r"lost before they were recorded: \{'[^']+': (\d+)\}", recorder.log)
+    lost = int(reported.group(1)) if reported else 0
+    assert lost <= recorded[0], (lost, recorded[0], recorder.log)
