@@ -47,6 +47,12 @@ class PolledSubscription:
             )
         #: the name the subscription really has (after remapping)
         self.topic_name: str = self._handle.get_topic_name()
+        #: samples published between two returned by :meth:`take_newest` that it never
+        #: returned (overwritten in DDS's history, or drained with a newer one), counted from
+        #: the writer's publication sequence numbers (one writer: a new one's restart at 1 is
+        #: not counted)
+        self.superseded = 0
+        self._last_sequence: Optional[int] = None
 
     def take_newest(self) -> Optional[Tuple[bytes, int]]:
         """Take every sample DDS holds and return the newest, or ``None`` if there is none.
@@ -64,6 +70,12 @@ class PolledSubscription:
         if newest is None:
             return None
         data, info = newest
+        sequence = info.get('publication_sequence_number')
+        if isinstance(sequence, int):
+            last = self._last_sequence
+            if last is not None and sequence > last:
+                self.superseded += sequence - last - 1
+            self._last_sequence = sequence
         return data, int(info.get('received_timestamp', 0))
 
     def destroy(self) -> None:

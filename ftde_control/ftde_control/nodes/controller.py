@@ -477,7 +477,11 @@ class ControllerNode(LifecycleNode):
     def _take_polled(self) -> Optional[Tuple[bytes, float]]:
         """Take the newest polled state, if newer than the last one seen (bytes, arrival)."""
         assert self._polled is not None and self.runtime is not None
-        taken = self._polled.take_newest()
+        polled = self._polled
+        skipped_before = polled.superseded
+        taken = polled.take_newest()
+        if polled.superseded > skipped_before:  # DDS overwrote them: never judged
+            self.runtime.superseded(polled.superseded - skipped_before)
         if taken is None:
             return None
         data, received_ns = taken

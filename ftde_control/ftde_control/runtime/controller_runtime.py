@@ -392,9 +392,9 @@ class ControllerRuntime:
             intake.arrival_stamp = stamp
         return wait
 
-    def superseded(self) -> None:
-        """Count a deferred state that a newer one replaced before it was judged."""
-        self.intake.superseded += 1
+    def superseded(self, count: int = 1) -> None:
+        """Count ``count`` states that a newer one replaced before they were judged."""
+        self.intake.superseded += count
 
     def on_tick(self, now: float) -> List[Output]:
         """Handle a tick of the control timer (``rate_hz``, ROS clock): a sample is due."""
