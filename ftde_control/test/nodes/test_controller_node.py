@@ -542,17 +542,21 @@ def test_a_flooding_arm_is_read_at_the_tick_and_one_no_faster_than_the_rate_by_c
     t = controller.get_clock().now().nanoseconds * 1e-9 - 5.0
 
     def publish_for(seconds, period):
+        """Publish states ``period`` s apart for ``seconds``; returns how many."""
         nonlocal t
+        published = 0
         end = time.monotonic() + seconds
         while time.monotonic() < end:
             t += period
             stamp = seconds_to_time(t)
             probe.publisher.publish(joint_state_msg(['joint1', 'joint2'], [0.2, 0.2], stamp=stamp))
+            published += 1
             deadline = time.monotonic() + period
             while True:  # spin for a period of the states (at least once)
                 executor.spin_once(timeout_sec=0.0)
                 if time.monotonic() >= deadline:
                     break
+        return published
 
     try:
         publish_for(1.5, 4e-4)  # 2.5 kHz, the controller at 100 Hz
@@ -564,8 +568,9 @@ def test_a_flooding_arm_is_read_at_the_tick_and_one_no_faster_than_the_rate_by_c
         publish_for(1.5, 0.02)  # 50 Hz: no faster than the rate
         assert controller._polled is None and controller._state_sub is not None
         count = len(probe.commands)
-        publish_for(0.5, 0.02)
-        assert len(probe.commands) - count >= 20  # each of the 25 answered (on arrival)
+        published = publish_for(0.5, 0.02)
+        spin_until(executor, lambda: len(probe.commands) - count >= published, 1.0)
+        assert len(probe.commands) - count >= published - 1, (published, probe.commands[count:])
     finally:
         executor.remove_node(controller)
         controller.destroy_node()
