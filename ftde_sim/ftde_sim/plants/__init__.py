@@ -3,11 +3,14 @@
 """Arm simulations behind one small :class:`Plant` interface (no ROS here).
 
 The eq. (23) two-link arm (:class:`TwoLinkPlant`, numba-compiled) and any URDF arm in
-PyBullet (:class:`PybulletArm`). ``PybulletArm`` and ``shipped_urdf`` are imported on first
-use, so that importing the analytic plant does not load PyBullet (which prints its build
-banner on import; test_reproduce_cli.py checks it is not loaded).
+PyBullet (:class:`PybulletArm`), either with the rotor inertia and friction of
+:class:`ActuatorDynamics` that no controller's model has. ``PybulletArm`` and
+``shipped_urdf`` are imported on first use, so that importing the analytic plant does not
+load PyBullet (which prints its build banner on import; test_reproduce_cli.py checks it is not
+loaded).
 """
 
+from .actuators import NO_ACTUATORS, ActuatorDynamics
 from .base import Plant, PlantError
 from .two_link import (
     NO_DISTURBANCE,
@@ -17,6 +20,8 @@ from .two_link import (
 )
 
 __all__ = [
+    'ActuatorDynamics',
+    'NO_ACTUATORS',
     'Plant',
     'PlantError',
     'PybulletArm',

@@ -6,6 +6,30 @@ Torque control is real: the default velocity motors are disabled (zero force), l
 joint damping are set to zero, and every substep applies the held torque plus the
 optional disturbance through ``TORQUE_CONTROL``.
 
+**The drives' rotor inertia and friction** (:class:`~ftde_sim.plants.actuators.ActuatorDynamics`,
+which neither the URDF nor the controller's model has) act within each substep of h. At the
+substep's start the plant solves the arm's dynamics with them, on the actuated joints (the
+held ones locked),
+
+    ``(M_aa + diag(J) + h diag(B)) q̈ = τ + τ_d − b_a(q, q̇) − B q̇ + c``,
+
+with ``c`` the Coulomb torques (time-stepping stiction,
+:func:`~ftde_sim.plants.actuators.coulomb_torques`), and gives PyBullet the torque with which
+its rigid arm has exactly that q̈: ``M_aa q̈ + b_a``. PyBullet then integrates it as it
+integrates every torque (semi-implicit Euler), so the arm moves as ``M + diag(J)`` would, to
+PyBullet's own accuracy. Why not the alternatives:
+
+* **rotor inertia added to the link's inertia** (``changeDynamics(localInertiaDiagonal=...)``)
+  is not the reflected rotor inertia: an inertia on the link turns with the link's absolute
+  angular velocity, so it also enters M's rows of every joint before it (cross terms a rotor
+  spinning at ratio × q̇_i relative to its housing does not have), and PyBullet takes it in the
+  link's principal axes only, which a joint axis need not be;
+* **−J q̈ from the previous substep's acceleration** is an explicit fixed-point iteration on q̈
+  that diverges once J_i exceeds the joint's own inertia (the spectral radius of M⁻¹ diag(J)
+  at ≥ 1), which is the usual case on a wrist joint;
+* the viscous term is implicit in the velocity (the ``h diag(B)``: the friction of the
+  substep's end velocity), so no damping is too stiff for a substep.
+
 For the shipped Table 1 URDF, M(q) differs from eq. (23): link 2's inertia J2 about its
 mass centre adds to m11, m12 and m22, whereas eq. (23) adds J2 to m22 only (a rotor-like
 inertia a rigid link cannot have). So the PyBullet arm is a close plant, and the analytic
@@ -24,6 +48,7 @@ import pybullet
 
 from ftde_control.models import STANDARD_GRAVITY
 
+from .actuators import NO_ACTUATORS, ActuatorDynamics, coulomb_torques
 from .base import PlantError
 from .two_link import NO_DISTURBANCE, PaperDisturbance
 
@@ -62,6 +87,10 @@ class PybulletArm:
         max_step: largest physics substep, s.
         joint_names: the joints to actuate, in array order (default: all movable joints,
             revolute, continuous and prismatic, in the URDF's order).
+        actuators: rotor inertia and viscous and Coulomb friction per actuated joint, in
+            ``joint_names`` order (see the module docstring for how they act);
+            :data:`~ftde_sim.plants.actuators.NO_ACTUATORS` (the default), none: the torque
+            goes to PyBullet as it is.
     """
 
     def __init__(
@@ -71,6 +100,7 @@ class PybulletArm:
         disturbance: PaperDisturbance = NO_DISTURBANCE,
         max_step: float = 1e-3,
         joint_names: Optional[Sequence[str]] = None,
+        actuators: ActuatorDynamics = NO_ACTUATORS,
     ) -> None:
         if not max_step > 0.0:
             raise PlantError(f'max_step must be > 0, got {max_step!r}')
@@ -116,6 +146,15 @@ class PybulletArm:
         self._held_indices = [i for i in self._all_indices if i not in self._indices]
         # where the actuated joints sit in PyBullet's vectors of every degree of freedom
         self._slots = [self._all_indices.index(i) for i in self._indices]
+        try:
+            #: the drives' rotor inertia and friction, one value per actuated joint
+            self.actuators = actuators.for_joints(self.n_joints)
+        except PlantError:
+            self.close()
+            raise
+        self._rotor_inertia = np.array(self.actuators.rotor_inertia)
+        self._viscous = np.array(self.actuators.viscous_friction)
+        self._coulomb = np.array(self.actuators.coulomb_friction)
         self.disturbance_model = disturbance
         self.max_step = float(max_step)
         #: gravitational acceleration in the root frame, (3,), m/s²
@@ -213,15 +252,20 @@ class PybulletArm:
             raise PlantError(f'dt must be finite and > 0, got {dt!r}')
         if torque.shape != (self.n_joints,) or not np.all(np.isfinite(torque)):
             raise PlantError(f'torque must be finite with shape ({self.n_joints},), got {torque!r}')
-        start_acceleration = self.acceleration(torque)
         substeps = max(1, math.ceil(dt / self.max_step - 1e-9))
         step_size = dt / substeps
         if step_size != self._step_size:
             pybullet.setTimeStep(step_size, physicsClientId=self._client)
             self._step_size = step_size
         disturbed = self.disturbance_model is not NO_DISTURBANCE
+        actuated = not self.actuators.is_none()
+        start_acceleration = None if actuated else self.acceleration(torque)
         for _ in range(substeps):
             forces = torque + self.disturbance() if disturbed else torque
+            if actuated:
+                acceleration, forces = self._with_actuators(forces, step_size)
+                if start_acceleration is None:
+                    start_acceleration = acceleration
             pybullet.setJointMotorControlArray(
                 self._robot,
                 self._indices,
@@ -233,6 +277,7 @@ class PybulletArm:
         if not np.all(np.isfinite(self.position)):
             raise PlantError('the PyBullet simulation diverged')
         self.time += dt
+        assert start_acceleration is not None  # substeps >= 1
         return start_acceleration
 
     def _full(self, q: np.ndarray) -> list:
@@ -255,11 +300,11 @@ class PybulletArm:
         )
         return full[np.ix_(self._slots, self._slots)]
 
-    def acceleration(self, torque: np.ndarray) -> np.ndarray:
-        """Return the true q̈ (n,) rad/s² under ``torque`` plus the disturbance.
+    def _rigid_model(self):
+        """M_aa (n, n) kg·m² and b_a (n,) N·m of the actuated joints now, the held ones locked.
 
-        The held joints at rest and locked: ``M_aa q̈_a = τ + τ_d − b_a(q, q̇)``, with ``b`` the
-        bias of PyBullet's inverse dynamics at zero acceleration, on every degree of freedom.
+        ``b`` is the bias of PyBullet's inverse dynamics at zero acceleration (C q̇ + G), on
+        every degree of freedom; returns (M_aa, b_a, q̇_a rad/s).
         """
         states = pybullet.getJointStates(
             self._robot, self._all_indices, physicsClientId=self._client
@@ -276,4 +321,32 @@ class PybulletArm:
         mass = np.array(
             pybullet.calculateMassMatrix(self._robot, q_full, physicsClientId=self._client)
         )[np.ix_(self._slots, self._slots)]
-        return np.linalg.solve(mass, np.asarray(torque, dtype=float) + self.disturbance() - bias)
+        return mass, bias, np.array(dq_full)[self._slots]
+
+    def _with_actuators(self, forces: np.ndarray, h: float):
+        """q̈ (n,) rad/s² with the drives' dynamics under ``forces`` (n,) N·m over h s.
+
+        Returns (q̈, the torque (n,) N·m with which PyBullet's rigid arm has that q̈): see the
+        module docstring.
+        """
+        mass, bias, velocity = self._rigid_model()
+        effective = mass + np.diag(self._rotor_inertia + h * self._viscous)
+        inverse = np.linalg.inv(effective)
+        acceleration = inverse @ (forces - bias - self._viscous * velocity)
+        coulomb = coulomb_torques(inverse, velocity, acceleration, self._coulomb, h)
+        acceleration = acceleration + inverse @ coulomb
+        return acceleration, mass @ acceleration + bias
+
+    def acceleration(self, torque: np.ndarray) -> np.ndarray:
+        """Return the true q̈ (n,) rad/s² under ``torque`` plus the disturbance.
+
+        The held joints at rest and locked: ``M_aa q̈_a = τ + τ_d − b_a(q, q̇)``, with ``b`` the
+        bias of PyBullet's inverse dynamics at zero acceleration, on every degree of freedom.
+        With the drives' dynamics, those of a substep of ``max_step`` from now (what
+        :meth:`step` applies over its first substep).
+        """
+        forces = np.asarray(torque, dtype=float) + self.disturbance()
+        if not self.actuators.is_none():
+            return self._with_actuators(forces, self.max_step)[0]
+        mass, bias, _ = self._rigid_model()
+        return np.linalg.solve(mass, forces - bias)

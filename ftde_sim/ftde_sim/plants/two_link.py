@@ -28,6 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ftde_control.models.two_link import TABLE1_ACTUAL, TwoLinkModel, TwoLinkParameters
 
+from .actuators import COULOMB_SWEEPS, NO_ACTUATORS, ActuatorDynamics
 from .base import PlantError
 
 # Explicit signatures compile (or load from the cache) at import, so no step pays for it later.
@@ -37,6 +38,9 @@ _PAIR, _TRIPLE, _QUAD = (
     types.UniTuple(float64, 4),
 )
 _CONSTANTS = types.UniTuple(float64, 6)
+#: (J1, J2, b1, b2, f_c1, f_c2) of :meth:`TwoLinkPlant.actuators`
+_ACTUATORS = types.UniTuple(float64, 6)
+_COULOMB_SWEEPS = COULOMB_SWEEPS
 _KERNEL: Dict[str, Any] = {'cache': True, 'nogil': True, 'error_model': 'numpy'}
 
 
@@ -102,61 +106,114 @@ _add_disturbance_interpreted = getattr(add_disturbance, 'py_func', add_disturban
 
 
 @njit(
-    types.Tuple((_QUAD, _PAIR))(_CONSTANTS, _TRIPLE, _QUAD, float64, float64, float64, int64),
+    _PAIR(_CONSTANTS, _ACTUATORS, float64, float64, float64, float64, float64, float64), **_KERNEL
+)
+def _actuated_dynamics(constants, actuators, q1, q2, dq1, dq2, f1, f2):
+    """Solve ``(M + diag(J)) q̈ = f − B q̇ − C q̇ − G`` (rad/s²): eq. (23) with its drives.
+
+    ``actuators`` is (J1, J2, b1, b2, f_c1, f_c2) (:meth:`TwoLinkPlant.actuators`): the
+    reflected rotor inertias (kg·m²) and viscous frictions (N·m·s/rad) enter here; the Coulomb
+    frictions are in f. With all zero it is :func:`_forward_dynamics`, bit for bit.
+    """
+    m11, m12, m22 = _inertia(constants, q2)
+    m11 += actuators[0]
+    m22 += actuators[1]
+    h1, h2 = _bias(constants, q1, q2, dq1, dq2)
+    r1, r2 = f1 - actuators[2] * dq1 - h1, f2 - actuators[3] * dq2 - h2
+    det = m11 * m22 - m12 * m12
+    return (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
+
+
+@njit(
+    _PAIR(_CONSTANTS, _ACTUATORS, float64, float64, float64, float64, float64, float64), **_KERNEL
+)
+def _coulomb_pair(constants, actuators, q2, v1, v2, a1, a2, h):
+    """Return the Coulomb torques (N·m) held over a substep of h s (time-stepping stiction).
+
+    :func:`ftde_sim.plants.actuators.coulomb_torques` on two joints, compiled: the torque that
+    brings each joint to rest at the substep's end, bounded by ±f_c. ``(a1, a2)`` is q̈ without
+    Coulomb friction at the substep's start (rad/s²), ``(v1, v2)`` q̇ (rad/s).
+    """
+    limit1, limit2 = actuators[4], actuators[5]
+    m11, m12, m22 = _inertia(constants, q2)
+    m11 += actuators[0]
+    m22 += actuators[1]
+    det = m11 * m22 - m12 * m12
+    w11, w12, w22 = m22 / det, -m12 / det, m11 / det
+    t1, t2 = v1 / h + a1, v2 / h + a2
+    c1, c2 = 0.0, 0.0
+    for _ in range(_COULOMB_SWEEPS):
+        if limit1 > 0.0:
+            c1 = min(max(c1 - (t1 + w11 * c1 + w12 * c2) / w11, -limit1), limit1)
+        if limit2 > 0.0:
+            c2 = min(max(c2 - (t2 + w12 * c1 + w22 * c2) / w22, -limit2), limit2)
+    return c1, c2
+
+
+@njit(
+    types.Tuple((_QUAD, _PAIR))(
+        _CONSTANTS, _TRIPLE, _ACTUATORS, _QUAD, float64, float64, float64, int64
+    ),
     **_KERNEL,
 )
-def _rk4_held_torque(constants, disturbance, state, tau1, tau2, h, substeps):
+def _rk4_held_torque(constants, disturbance, actuators, state, tau1, tau2, h, substeps):
     """``substeps`` classic RK4 steps of length h (s) under the held torque τ plus τ_d.
 
     ``disturbance`` is (a, b, c) of ``τ_d = a q̇² + b q + c`` per joint
-    (:func:`add_disturbance`, evaluated at each stage's state); ``state`` is
-    (q1, q2, q̇1, q̇2). Returns the new state and the acceleration at the start (rad/s²).
+    (:func:`add_disturbance`, evaluated at each stage's state); ``actuators`` is
+    (J1, J2, b1, b2, f_c1, f_c2): rotor inertia and viscous friction act at each stage
+    (:func:`_actuated_dynamics`), the Coulomb friction is computed at each substep's start
+    (:func:`_coulomb_pair`) and held over it, so that the stages integrate smooth dynamics.
+    ``state`` is (q1, q2, q̇1, q̇2). Returns the new state and the acceleration at the start
+    (rad/s²).
     """
     q1, q2, v1, v2 = state
     half = 0.5 * h
     sixth = h / 6.0
     start1, start2 = 0.0, 0.0
+    dry = actuators[4] > 0.0 or actuators[5] > 0.0
     for i in range(substeps):
-        a11, a12 = _forward_dynamics(
-            constants,
-            q1,
-            q2,
-            v1,
-            v2,
-            add_disturbance(disturbance, tau1, q1, v1),
-            add_disturbance(disturbance, tau2, q2, v2),
-        )
+        d1 = add_disturbance(disturbance, tau1, q1, v1)
+        d2 = add_disturbance(disturbance, tau2, q2, v2)
+        a11, a12 = _actuated_dynamics(constants, actuators, q1, q2, v1, v2, d1, d2)
+        c1, c2 = 0.0, 0.0
+        if dry:
+            c1, c2 = _coulomb_pair(constants, actuators, q2, v1, v2, a11, a12, h)
+            a11, a12 = _actuated_dynamics(constants, actuators, q1, q2, v1, v2, d1 + c1, d2 + c2)
         if i == 0:
             start1, start2 = a11, a12
         p1, p2, w1, w2 = q1 + half * v1, q2 + half * v2, v1 + half * a11, v2 + half * a12
-        a21, a22 = _forward_dynamics(
+        a21, a22 = _actuated_dynamics(
             constants,
+            actuators,
             p1,
             p2,
             w1,
             w2,
-            add_disturbance(disturbance, tau1, p1, w1),
-            add_disturbance(disturbance, tau2, p2, w2),
+            add_disturbance(disturbance, tau1, p1, w1) + c1,
+            add_disturbance(disturbance, tau2, p2, w2) + c2,
         )
         p1, p2, u1, u2 = q1 + half * w1, q2 + half * w2, v1 + half * a21, v2 + half * a22
-        a31, a32 = _forward_dynamics(
+        a31, a32 = _actuated_dynamics(
             constants,
+            actuators,
             p1,
             p2,
             u1,
             u2,
-            add_disturbance(disturbance, tau1, p1, u1),
-            add_disturbance(disturbance, tau2, p2, u2),
+            add_disturbance(disturbance, tau1, p1, u1) + c1,
+            add_disturbance(disturbance, tau2, p2, u2) + c2,
         )
         p1, p2, s1, s2 = q1 + h * u1, q2 + h * u2, v1 + h * a31, v2 + h * a32
-        a41, a42 = _forward_dynamics(
+        a41, a42 = _actuated_dynamics(
             constants,
+            actuators,
             p1,
             p2,
             s1,
             s2,
-            add_disturbance(disturbance, tau1, p1, s1),
-            add_disturbance(disturbance, tau2, p2, s2),
+            add_disturbance(disturbance, tau1, p1, s1) + c1,
+            add_disturbance(disturbance, tau2, p2, s2) + c2,
         )
         q1 += sixth * (v1 + 2.0 * w1 + 2.0 * u1 + s1)
         q2 += sixth * (v2 + 2.0 * w2 + 2.0 * u2 + s2)
@@ -204,6 +261,13 @@ class TwoLinkPlant:
         disturbance: τ_d as a function of one joint's (q, q̇); :data:`NO_DISTURBANCE` disables it.
         max_step: largest integration substep, s.
         joint_names: names of the two joints.
+        actuators: rotor inertia and viscous and Coulomb friction per joint
+            (:class:`~ftde_sim.plants.actuators.ActuatorDynamics`), which eq. (23), and so the
+            controller's model, does not have: J on M's diagonal and ``−b q̇`` at every RK4
+            stage, the Coulomb torque (time-stepping stiction,
+            :func:`~ftde_sim.plants.actuators.coulomb_torques`) at each substep's start, held
+            over it. :data:`~ftde_sim.plants.actuators.NO_ACTUATORS` (the default): none, the
+            arm bit-identical to one without them.
     """
 
     n_joints = 2
@@ -214,6 +278,7 @@ class TwoLinkPlant:
         disturbance: PaperDisturbance = PaperDisturbance(),
         max_step: float = 1e-3,
         joint_names: Sequence[str] = ('joint1', 'joint2'),
+        actuators: ActuatorDynamics = NO_ACTUATORS,
     ) -> None:
         if not max_step > 0.0:
             raise PlantError(f'max_step must be > 0, got {max_step!r}')
@@ -225,6 +290,12 @@ class TwoLinkPlant:
         self._disturbance_constants = disturbance.coefficients
         self.max_step = float(max_step)
         self.joint_names = tuple(joint_names)
+        #: the drives' rotor inertia and friction, one value per joint
+        self.actuators = actuators.for_joints(2)
+        a = self.actuators
+        self._actuator_constants = (
+            a.rotor_inertia + a.viscous_friction + a.coulomb_friction
+        )  # (J1, J2, b1, b2, f_c1, f_c2), as the kernels take them
         self.time = 0.0
         self._state = (0.0, 0.0, 0.0, 0.0)
 
@@ -272,6 +343,7 @@ class TwoLinkPlant:
         state, start_acceleration = _rk4_held_torque(
             self.model.constants,
             self._disturbance_constants,
+            self._actuator_constants,
             self._state,
             tau1,
             tau2,
@@ -291,20 +363,21 @@ class TwoLinkPlant:
         return [q1, q2], [v1, v2], list(start_acceleration)
 
     def acceleration(self, torque: np.ndarray) -> np.ndarray:
-        """Return the true q̈ (2,) rad/s² now, under ``torque`` (2,) N·m plus τ_d."""
+        """Return the true q̈ (2,) rad/s² now, under ``torque`` (2,) N·m plus τ_d.
+
+        The drives' rotor inertia and friction included; the Coulomb friction is the one of a
+        substep of ``max_step`` from now (what :meth:`step` applies over its first substep).
+        """
         q1, q2, dq1, dq2 = self._state
         d = self.disturbance_model
-        return np.array(
-            _forward_dynamics(
-                self.model.constants,
-                q1,
-                q2,
-                dq1,
-                dq2,
-                float(torque[0]) + d(q1, dq1),
-                float(torque[1]) + d(q2, dq2),
-            )
-        )
+        f1 = float(torque[0]) + d(q1, dq1)
+        f2 = float(torque[1]) + d(q2, dq2)
+        constants, actuators = self.model.constants, self._actuator_constants
+        a1, a2 = _actuated_dynamics(constants, actuators, q1, q2, dq1, dq2, f1, f2)
+        if actuators[4] > 0.0 or actuators[5] > 0.0:
+            c1, c2 = _coulomb_pair(constants, actuators, q2, dq1, dq2, a1, a2, self.max_step)
+            a1, a2 = _actuated_dynamics(constants, actuators, q1, q2, dq1, dq2, f1 + c1, f2 + c2)
+        return np.array([a1, a2])
 
     def disturbance(self) -> np.ndarray:
         """τ_d (2,) N·m at the current state."""
