@@ -11,6 +11,11 @@ Thin ROS glue over :mod:`ftde_sim.plants`. Backends ``pybullet`` (default, any U
 * ``realtime``: a wall-clock timer advances one period per tick, applying the newest
   command, or zero torque if none arrived within ``command_timeout``.
 
+The drives' ``rotor_inertia``, ``viscous_friction`` and ``coulomb_friction`` per joint, which
+the controller's model does not know, act inside every substep of either plant
+(:class:`~ftde_sim.plants.ActuatorDynamics`); all 0 by default, and the start-up log states
+them.
+
 Publishes ``/joint_states`` (position, velocity, effort = applied torque), ``/clock`` and
 ``~/ground_truth`` (labelled Float64MultiArray: ``t``, true ``ddq:<joint>``, disturbance
 ``tau_d:<joint>`` and applied ``tau:<joint>`` at the start of each period).
@@ -72,7 +77,7 @@ from ftde_msgs_py.qos import (
     publish_waiting,
 )
 
-from .parameters import arm_sim_schema
+from .parameters import actuators_from, arm_sim_schema
 from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, TwoLinkPlant
 from .progress import ACK_TIMEOUT_S, finished_line, progress_line
 
@@ -144,13 +149,22 @@ class ArmSimNode(Node):
         if p['backend'] == 'analytic':
             gravity = planar_gravity(p['gravity'])
             parameters = TwoLinkParameters(**{**TABLE1_ACTUAL.__dict__, 'gravity': gravity})
-            self.plant = TwoLinkPlant(parameters, disturbance, joint_names=self.joint_names)
+            self.plant = TwoLinkPlant(
+                parameters,
+                disturbance,
+                joint_names=self.joint_names,
+                actuators=actuators_from(p, len(self.joint_names)),
+            )
         else:
             # on first use: PyBullet prints its build banner on import (not before --help)
             from .plants import PybulletArm
 
             self.plant = PybulletArm(  # urdf not set: the shipped Table 1 arm, and no gravity
-                p['urdf'], p['gravity'], disturbance, joint_names=self.joint_names
+                p['urdf'],
+                p['gravity'],
+                disturbance,
+                joint_names=self.joint_names,
+                actuators=actuators_from(p, len(self.joint_names)),
             )
         self.plant.reset(
             np.asarray(p['initial_positions'], dtype=float), np.zeros(self.plant.n_joints)
@@ -203,7 +217,8 @@ class ArmSimNode(Node):
         else:
             self.create_timer(self.command_timeout, self._heartbeat)
         self.get_logger().info(
-            f'{p["backend"]} arm, {self.mode}, joints {self.joint_names}, {1.0 / self.period:g} Hz'
+            f'{p["backend"]} arm, {self.mode}, joints {self.joint_names}, {1.0 / self.period:g} Hz;'
+            f" drives the controller's model does not know: {self.plant.actuators.describe()}"
         )
 
     def _checked(self, msg: Float64MultiArray) -> Optional[np.ndarray]:

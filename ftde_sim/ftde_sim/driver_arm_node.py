@@ -37,6 +37,11 @@ controller on a real arm, over a plant of :mod:`ftde_sim.plants` (``pybullet``, 
   idle (zero torque, after a command or before any); rejected commands by reason; late ticks
   (more than two periods after the previous one) and the longest tick interval.
 
+**What a real arm's drives add**, which the controller's model does not know:
+``rotor_inertia`` (reflected, on M's diagonal), ``viscous_friction`` and ``coulomb_friction``
+per joint (:class:`~ftde_sim.plants.ActuatorDynamics`, applied inside every substep of either
+plant); all 0 by default. The start-up log line states them.
+
 Gravity is the plant's own default (no parameter yet): PybulletArm's for the URDF, none for
 the analytic arm. The plant's time is the wall time since the first tick. Executor:
 ``EventsExecutor`` driven by ``spin_once``, as arm_sim's.
@@ -72,7 +77,7 @@ from ftde_msgs_py.conversions import joint_state_msg
 from ftde_msgs_py.layouts import DRIVER_STATS_LAYOUT
 from ftde_msgs_py.qos import DIAGNOSTICS_QOS, FEEDBACK_QOS, LIVE_STATE_QOS
 
-from .parameters import driver_arm_schema
+from .parameters import actuators_from, driver_arm_schema
 from .plants import NO_DISTURBANCE, PaperDisturbance, PlantError, TwoLinkPlant
 
 #: a tick more than this many periods after the one before is counted late
@@ -100,6 +105,8 @@ Exit codes: 0 after SIGINT/SIGTERM, 1 if the simulation diverged, 2 on invalid p
 EXAMPLES = (
     'ros2 run ftde_sim driver_arm --ros-args -p backend:=analytic -p rate_hz:=1000.0',
     "driver_arm --ros-args -p publish_effort:=true -p 'effort_limits:=[50.0, 30.0]'",
+    "driver_arm --ros-args -p 'rotor_inertia:=[0.1, 0.02]' -p viscous_friction:=[0.5] "
+    "-p 'coulomb_friction:=[2.0, 0.5]'",
 )
 
 
@@ -153,17 +160,23 @@ class DriverArmNode(Node):
         self.get_logger().info(
             f'{p["backend"]} arm, joints {self.joints} (+ {extra}), {p["rate_hz"]:g} Hz, '
             f'command timeout {self.command_timeout:g} s, effort limits '
-            f'{self.effort_limits.tolist()} N m'
+            f"{self.effort_limits.tolist()} N m; drives the controller's model does not know: "
+            f'{self.plant.actuators.describe()}'
         )
 
     def _build_plant(self, p: dict):
         disturbance = PaperDisturbance() if p['disturbance'] else NO_DISTURBANCE
+        actuators = actuators_from(p, len(self.joints))
         if p['backend'] == 'analytic':
-            return TwoLinkPlant(TABLE1_ACTUAL, disturbance, joint_names=self.joints)
+            return TwoLinkPlant(
+                TABLE1_ACTUAL, disturbance, joint_names=self.joints, actuators=actuators
+            )
         from .plants import PybulletArm  # on first use: PyBullet prints a banner on import
 
         # gravity and max_step: the plant's defaults; urdf not set: the shipped Table 1 arm
-        return PybulletArm(p['urdf'], disturbance=disturbance, joint_names=self.joints)
+        return PybulletArm(
+            p['urdf'], disturbance=disturbance, joint_names=self.joints, actuators=actuators
+        )
 
     # -- the command interface ------------------------------------------------------------------
     def _on_command(self, msg: Float64MultiArray) -> None:

@@ -19,7 +19,7 @@ from ftde_control.parameters import (
 )
 from ftde_sim.arm_sim_node import BACKENDS, MODES, ArmSimNode
 from ftde_sim.demo import write_params
-from ftde_sim.parameters import arm_sim_schema
+from ftde_sim.parameters import arm_sim_schema, driver_arm_schema
 
 CONFIG = Path(__file__).resolve().parents[2] / 'config'
 
@@ -92,6 +92,9 @@ def test_the_node_declares_the_schema_read_only(ros_context):
         ('gravity', [0.0, -9.81], ParameterValueError, 'must have 3 values, has 2'),
         ('gravity', [1.0, -9.81, 0.0], ParameterValueError, 'analytic arm takes gravity along -y'),
         ('urdf', '', ParameterValueError, "'urdf' (string) = '': is empty"),
+        ('rotor_inertia', [-0.1], ParameterValueError, 'must be each >= 0.0'),
+        ('viscous_friction', [0.5, 0.5, 0.5], ParameterValueError, 'must have 1 or len(joints)'),
+        ('coulomb_friction', [2.0, -0.5], ParameterValueError, 'must be each >= 0.0'),
     ],
 )
 def test_bad_values_are_errors_naming_the_parameter(ros_context, name, value, error, words):
@@ -104,3 +107,36 @@ def test_bad_values_are_errors_naming_the_parameter(ros_context, name, value, er
             ],
         )
     assert words in str(raised.value) and raised.value.name == name
+
+
+@pytest.mark.parametrize(
+    'schema', [arm_sim_schema(), driver_arm_schema()], ids=['arm_sim', 'driver']
+)
+def test_the_drives_dynamics_are_none_by_default_and_per_joint_or_one_for_all(schema):
+    defaults = schema.validate({})
+    for name in ('rotor_inertia', 'viscous_friction', 'coulomb_friction'):
+        assert defaults[name] == [0.0]
+        assert schema.validate({name: [0.1, 0.02]})[name] == [0.1, 0.02]
+        with pytest.raises(ParameterValueError, match=f"'{name}' .*must be each >= 0.0"):
+            schema.validate({name: [0.1, -0.02]})
+        with pytest.raises(ParameterValueError, match='must have 1 or len\\(joints\\) values'):
+            schema.validate({name: [0.1, 0.2, 0.3]})
+
+
+def test_the_node_gives_its_plant_the_drives_dynamics(ros_context):
+    node = ArmSimNode(
+        context=ros_context,
+        parameter_overrides=[
+            Parameter('backend', value='analytic'),
+            Parameter('rotor_inertia', value=[0.1, 0.02]),
+            Parameter('viscous_friction', value=[0.5]),
+            Parameter('coulomb_friction', value=[2.0, 0.5]),
+        ],
+    )
+    try:
+        actuators = node.plant.actuators
+        assert actuators.rotor_inertia == (0.1, 0.02)
+        assert actuators.viscous_friction == (0.5, 0.5)
+        assert actuators.coulomb_friction == (2.0, 0.5)
+    finally:
+        node.destroy_node()

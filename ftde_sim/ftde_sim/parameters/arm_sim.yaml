@@ -71,6 +71,38 @@ arm_sim:
     default_value: true
     read_only: true
     description: apply the paper's disturbance tau_d = 0.5 dq^2 + 0.2 q + 0.1
+  rotor_inertia:
+    type: double_array
+    default_value: [0.0]
+    read_only: true
+    description: >-
+      reflected rotor inertia per joint (gear ratio^2 x the rotor's inertia), kg m^2, one value
+      for every joint or one per joint, added to the diagonal of the arm's M(q): a drive's
+      inertia that the controller's model does not have; 0, none
+    validation:
+      per_joint: [joints]
+      gt_eq: [0.0]
+  viscous_friction:
+    type: double_array
+    default_value: [0.0]
+    read_only: true
+    description: >-
+      viscous friction per joint, N m s/rad (a torque -b dq), one value for every joint or
+      one per joint, that the controller's model does not have; 0, none
+    validation:
+      per_joint: [joints]
+      gt_eq: [0.0]
+  coulomb_friction:
+    type: double_array
+    default_value: [0.0]
+    read_only: true
+    description: >-
+      Coulomb (dry) friction per joint, N m, one value for every joint or one per joint, that
+      the controller's model does not have: at most this torque against the motion, and a
+      joint at rest stays at rest under less (stiction, no chatter at zero velocity); 0, none
+    validation:
+      per_joint: [joints]
+      gt_eq: [0.0]
   command_timeout:
     type: double
     default_value: 0.05
