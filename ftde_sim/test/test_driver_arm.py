@@ -174,6 +174,44 @@ def test_publishes_on_the_wall_clock_at_its_rate_as_a_driver_does(
     assert 'stopped: ticks' in log, log
 
 
+def test_runs_its_drives_dynamics_at_1_khz_on_its_own_clock_and_logs_them(
+    ros_context, probe, spin_until, node_process, tmp_path
+):
+    # rotor inertia, viscous and dry friction: the paper's disturbance (0.14 N m at q = 0.2)
+    # is below the dry friction, so the arm that moved without it stands still
+    process = _driver(
+        node_process,
+        'rate_hz:=1000.0',
+        'stats_period:=0.2',
+        'rotor_inertia:=[0.1, 0.02]',
+        'viscous_friction:=[0.5]',
+        'coulomb_friction:=[2.0, 0.5]',
+        *REALTIME,
+    )
+    try:
+        _wait_for_states(probe, spin_until, process, tmp_path / 'driver_arm.log')
+        first = len(probe.states)
+        probe.spin(2.0)
+        assert process.poll() is None, (tmp_path / 'driver_arm.log').read_text()
+    finally:
+        code = _stop(process)
+    probe.spin(0.5)
+    log = (tmp_path / 'driver_arm.log').read_text()
+    assert code == 0 and 'Traceback' not in log, log
+    assert (
+        '1000 Hz' in log
+        and 'rotor inertia [0.1, 0.02] kg m^2, viscous friction [0.5, 0.5] N m s/rad, '
+        'Coulomb friction [2.0, 0.5] N m'
+        in log
+    ), log
+    stamps = _stamps(probe.states[first:])
+    rate = (len(stamps) - 1) / (stamps[-1] - stamps[0])
+    assert 200.0 < rate < 1050.0, rate  # 1 kHz nominal, on a busy machine
+    assert np.median(np.diff(stamps)) == pytest.approx(0.001, rel=0.5)
+    positions = np.array([msg.position[1:] for msg in probe.states[first:]])
+    np.testing.assert_allclose(positions, [[0.2, 0.2]] * len(positions), atol=1e-9)
+
+
 def test_applies_zero_torque_after_its_command_timeout(
     ros_context, probe, spin_until, node_process, tmp_path
 ):
