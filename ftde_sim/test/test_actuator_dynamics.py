@@ -2,7 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 """The stand-in arms' drives: rotor inertia and viscous and Coulomb friction in both plants."""
 
+import importlib.util
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -145,3 +147,56 @@ def test_one_value_is_for_every_joint_and_the_log_line_has_units():
     assert actuators.coulomb_friction == (1.0, 2.0, 3.0)
     assert 'kg m^2' in actuators.describe() and 'N m s/rad' in actuators.describe()
     assert ActuatorDynamics().describe() == 'no rotor inertia or friction'
+
+
+PYBULLET_DATA = Path(importlib.util.find_spec('pybullet_data').origin).parent
+#: a 6- and a 7-joint arm of pybullet_data, under gravity (the Panda's fingers held), each
+#: with a pose within its joint limits
+URDF_ARMS = {
+    'xarm6': (PYBULLET_DATA / 'xarm' / 'xarm6_robot.urdf', None, [0.2, 0.1, -0.5, 0.3, 0.6, -0.2]),
+    'panda': (
+        PYBULLET_DATA / 'franka_panda' / 'panda.urdf',
+        [f'panda_joint{i}' for i in range(1, 8)],
+        [0.1, -0.5, 0.2, -2.0, 0.3, 1.5, 0.8],
+    ),
+}
+
+
+@pytest.fixture(params=sorted(URDF_ARMS))
+def urdf_arm(request):
+    """(urdf, joint_names, q0 rad) of a 6- or 7-joint arm of pybullet_data."""
+    urdf, joints, q0 = URDF_ARMS[request.param]
+    return urdf, joints, np.array(q0)
+
+
+def test_urdf_arms_under_gravity_move_as_m_plus_rotor_inertia_and_hold_by_dry_friction(urdf_arm):
+    urdf, joints, q0 = urdf_arm
+    rigid = PybulletArm(urdf, joint_names=joints)
+    n = rigid.n_joints
+    rotor = np.linspace(0.1, 0.02, n)
+    arm = PybulletArm(
+        urdf, joint_names=joints, actuators=ActuatorDynamics.per_joint(n, rotor_inertia=rotor)
+    )
+    try:
+        for plant in (rigid, arm):
+            plant.reset(q0)
+        tau = np.linspace(1.0, -0.5, n)
+        mass = rigid.mass_matrix(q0)
+        gravity_and_tau = tau + mass @ rigid.acceleration(np.zeros(n))  # τ − b(q): M q̈₀ = −b
+        expected = np.linalg.solve(mass + np.diag(rotor), gravity_and_tau)
+        np.testing.assert_allclose(arm.step(tau, 1e-4), expected, rtol=1e-6, atol=1e-9)
+        np.testing.assert_allclose(arm.velocity / 1e-4, expected, rtol=1e-3, atol=1e-6)
+    finally:
+        rigid.close()
+        arm.close()
+    # dry friction above gravity's torque holds the arm where it is, on every joint
+    holding = PybulletArm(
+        urdf, joint_names=joints, actuators=ActuatorDynamics.per_joint(n, coulomb_friction=[100.0])
+    )
+    try:
+        holding.reset(q0)
+        for _ in range(100):
+            holding.step(np.zeros(n), 1e-3)
+        np.testing.assert_allclose(holding.position, q0, atol=1e-6)
+    finally:
+        holding.close()
