@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from typing import Sequence, Tuple
 
 import numpy as np
+from numba import float64, njit
 from numpy.typing import NDArray
 
 from .base import PlantError
@@ -134,6 +135,22 @@ def coulomb_torques(
         limits: f_c (n,), N·m, ≥ 0.
         h: the substep, s.
     """
+    return _coulomb_kernel(
+        np.ascontiguousarray(inverse_mass, dtype=np.float64),
+        np.ascontiguousarray(velocity, dtype=np.float64),
+        np.ascontiguousarray(free_acceleration, dtype=np.float64),
+        np.ascontiguousarray(limits, dtype=np.float64),
+        float(h),
+    )
+
+
+@njit(
+    float64[::1](float64[:, ::1], float64[::1], float64[::1], float64[::1], float64),
+    cache=True,
+    nogil=True,
+)
+def _coulomb_kernel(inverse_mass, velocity, free_acceleration, limits, h):
+    """:func:`coulomb_torques`, compiled (numpy's per-call cost was ~150 µs a substep at n = 7)."""
     n = velocity.shape[0]
     torque = np.zeros(n)
     active = limits > 0.0
@@ -142,19 +159,39 @@ def coulomb_torques(
     target = velocity / h + free_acceleration  # W c must make this zero where sticking
     stuck = active.copy()
     for _ in range(2 * n + 1):
-        sliding = active & ~stuck
-        if np.any(stuck):
-            rhs = target[stuck] + inverse_mass[np.ix_(stuck, sliding)] @ torque[sliding]
-            torque[stuck] = -np.linalg.solve(inverse_mass[np.ix_(stuck, stuck)], rhs)
-        over = stuck & (np.abs(torque) > limits)
+        rows = np.flatnonzero(stuck)
+        k = rows.shape[0]
+        if k > 0:
+            block = np.empty((k, k))
+            rhs = np.empty(k)
+            for r in range(k):
+                i = rows[r]
+                rhs[r] = target[i]
+                for j in range(n):
+                    if active[j] and not stuck[j]:  # a sliding joint's fixed friction
+                        rhs[r] += inverse_mass[i, j] * torque[j]
+                for c in range(k):
+                    block[r, c] = inverse_mass[i, rows[c]]
+            solved = np.linalg.solve(block, -rhs)
+            for r in range(k):
+                torque[rows[r]] = solved[r]
         residual = target + inverse_mass @ torque
-        back = sliding & (residual * torque > 0.0)  # friction beyond stopping it: it sticks
-        if not (np.any(over) or np.any(back)):
+        changed = False
+        for i in range(n):
+            if not active[i]:
+                continue
+            if stuck[i] and abs(torque[i]) > limits[i]:  # cannot hold it: it slides
+                torque[i] = min(max(torque[i], -limits[i]), limits[i])
+                stuck[i] = False
+                changed = True
+            elif not stuck[i] and residual[i] * torque[i] > 0.0:  # pushed through zero: sticks
+                stuck[i] = True
+                changed = True
+        if not changed:
             return torque
-        torque[over] = np.clip(torque[over], -limits[over], limits[over])
-        stuck = (stuck & ~over) | back
     for _ in range(COULOMB_SWEEPS):  # no consistent active set found: polish
-        for i in np.flatnonzero(active):
-            value = torque[i] - (target[i] + inverse_mass[i] @ torque) / inverse_mass[i, i]
-            torque[i] = min(max(value, -limits[i]), limits[i])
+        for i in range(n):
+            if active[i]:
+                value = torque[i] - (target[i] + inverse_mass[i] @ torque) / inverse_mass[i, i]
+                torque[i] = min(max(value, -limits[i]), limits[i])
     return torque
