@@ -109,6 +109,21 @@ def test_coulomb_friction_holds_below_its_level_and_slides_above_it(build):
     assert np.all(np.diff(np.sign(speeds[:, 0][np.abs(speeds[:, 0]) > 1e-9])) == 0)
 
 
+def test_pybullets_viscous_friction_is_implicit_so_no_damping_is_too_stiff():
+    # b h / M ≈ 20 at 1 ms: an explicit -b dq would flip the velocity's sign and grow
+    arm = _pybullet(viscous_friction=[1e5])
+    try:
+        arm.reset(Q0, np.array([1.0, -1.0]))
+        speeds = []
+        for _ in range(20):
+            arm.step(np.zeros(2), 1e-3)
+            speeds.append(arm.velocity.copy())
+        speeds = np.abs(np.array(speeds))
+        assert np.all(np.diff(speeds, axis=0) <= 1e-12) and speeds[-1].max() < 1e-6
+    finally:
+        arm.close()
+
+
 def test_sliding_coulomb_friction_decelerates_by_f_c():
     plant = _analytic(rotor_inertia=[1e6, 0.0], coulomb_friction=[0.0, 3.0])
     plant.reset(Q0, np.array([0.0, 2.0]))

@@ -266,8 +266,10 @@ class TwoLinkPlant:
             controller's model, does not have: J on M's diagonal and ``−b q̇`` at every RK4
             stage, the Coulomb torque (time-stepping stiction,
             :func:`~ftde_sim.plants.actuators.coulomb_torques`) at each substep's start, held
-            over it. :data:`~ftde_sim.plants.actuators.NO_ACTUATORS` (the default): none, the
-            arm bit-identical to one without them.
+            over it. The viscous term is explicit within RK4: keep ``b h / (M_ii + J_i)`` well
+            below RK4's limit of about 2.8 (on the Table 1 arm, 1/(M⁻¹)_ii ≥ 5.5 kg·m², so at
+            h = 1 ms any b below ~10⁴ N·m·s/rad). :data:`~ftde_sim.plants.actuators.NO_ACTUATORS`
+            (the default): none, the arm bit-identical to one without them.
     """
 
     n_joints = 2
