@@ -14,10 +14,12 @@ import pytest
 import yaml
 
 from ftde_control.analysis.mbar import (
+    ArmatureModel,
     TdeLoop,
     a5_norm,
     propose_mbar,
     sample_configurations,
+    work_configuration,
     worst_case,
     yaml_snippet,
 )
@@ -205,6 +207,54 @@ def test_sampling_refuses_bad_counts_and_boxes(small_arm):
         sample_configurations(small_arm, 10, half_width=0.0)
     with pytest.raises(ParameterError, match='outside'):
         sample_configurations(small_arm, 10, center=[5.0, 0.0], half_width=0.1)
+
+
+def test_a_work_pose_centres_the_sampled_box(small_arm):
+    q0 = work_configuration(small_arm, [1.2, -2.5])
+    box = sample_configurations(small_arm, 2000, seed=3, center=q0, half_width=0.3)
+    np.testing.assert_allclose(box.mean(axis=0), q0, atol=0.02)  # uniform in q0 ± 0.3
+    np.testing.assert_allclose(box.min(axis=0), q0 - 0.3, atol=0.01)
+    np.testing.assert_allclose(box.max(axis=0), q0 + 0.3, atol=0.01)
+
+
+def test_a_work_pose_outside_the_limits_or_of_the_wrong_length_is_refused(small_arm):
+    with pytest.raises(ParameterError, match=r'--q0: joint 0 \(shoulder\) = 2.5 rad is outside'):
+        work_configuration(small_arm, [2.5, 0.0], name='--q0')
+    with pytest.raises(ParameterError, match='--q0 takes 2 values'):
+        work_configuration(small_arm, [0.0], name='--q0')
+    with pytest.raises(ParameterError, match='not finite'):
+        work_configuration(small_arm, [0.0, math.nan])
+    np.testing.assert_array_equal(work_configuration(small_arm, [2.0, 9.0]), [2.0, 9.0])
+
+
+def test_armature_is_added_to_the_diagonal_of_the_mass_matrix(small_arm):
+    armature = [0.4, 0.05]
+    model = ArmatureModel(small_arm, armature)
+    q = np.array([0.3, -1.1])
+    np.testing.assert_allclose(model.mass_matrix(q), small_arm.mass_matrix(q) + np.diag(armature))
+    assert model.n_joints == 2 and model.joint_names == small_arm.joint_names
+    np.testing.assert_array_equal(model.position_limits[0], small_arm.position_limits[0])
+    for bad in ([0.1], [0.1, -0.01], [0.1, math.inf]):
+        with pytest.raises(ParameterError, match='armature'):
+            ArmatureModel(small_arm, bad)
+
+
+def test_the_proposal_with_armature_is_larger_by_the_scaled_armature(small_arm):
+    """At one configuration the best M̄ is c M(q): with armature, c (M(q) + diag(armature))."""
+    q = np.array([[0.4, 0.8]])
+    armature = np.array([0.3, 0.1])
+    plain = propose_mbar(small_arm, q)
+    with_armature = propose_mbar(ArmatureModel(small_arm, armature), q)
+    scale = plain.inertia_bar[0, 0] / small_arm.mass_matrix(q[0])[0, 0]
+    np.testing.assert_allclose(plain.inertia_bar, scale * small_arm.mass_matrix(q[0]), rtol=1e-4)
+    np.testing.assert_allclose(
+        with_armature.inertia_bar - plain.inertia_bar, scale * np.diag(armature), atol=1e-4
+    )
+    # and the radius is taken with the armature: the plain proposal is worse on that arm
+    loaded = ArmatureModel(small_arm, armature)
+    assert worst_case(loaded, plain.inertia_bar, q).spectral_radius > (
+        with_armature.worst.spectral_radius + 1e-3
+    )
 
 
 def _assert_spd(matrix):

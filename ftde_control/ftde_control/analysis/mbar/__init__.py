@@ -60,18 +60,21 @@ not too *small* (v's gain is multiplied by λ; the 1-DOF tolerance measured for 
 λ in about 0.3–3), which is why a diagonal M̄ fails on the coupled iiwa near a pose where the
 
 The code: :mod:`.error_map` (:class:`TdeLoop`, the map of a law at a period),
-:mod:`.evaluate` (sampling configurations, (A5) and the map's radius over them, the worst
-case of one M̄) and :mod:`.propose` (:func:`propose_mbar`, :func:`yaml_snippet`). Every name is
-imported from here, ``ftde_control.analysis.mbar``, as before the split.
+:mod:`.evaluate` (sampling configurations, a work pose, the rotor inertia added to M(q),
+(A5) and the map's radius over them, the worst case of one M̄) and :mod:`.propose`
+(:func:`propose_mbar`, :func:`yaml_snippet`). Every name is imported from
+here, ``ftde_control.analysis.mbar``, as before the split.
 """
 
 from .error_map import TDE_LAWS, TdeLoop
 from .evaluate import (
     CONTINUOUS_RANGE,
     A5Point,
+    ArmatureModel,
     WorstCase,
     a5_norm,
     sample_configurations,
+    work_configuration,
     worst_case,
 )
 from .propose import MbarProposal, Objective, propose_mbar, yaml_snippet
@@ -80,6 +83,7 @@ __all__ = [
     'CONTINUOUS_RANGE',
     'TDE_LAWS',
     'A5Point',
+    'ArmatureModel',
     'MbarProposal',
     'Objective',
     'TdeLoop',
@@ -87,6 +91,7 @@ __all__ = [
     'a5_norm',
     'propose_mbar',
     'sample_configurations',
+    'work_configuration',
     'worst_case',
     'yaml_snippet',
 ]

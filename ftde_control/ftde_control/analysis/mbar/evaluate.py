@@ -7,7 +7,8 @@
 :class:`~.error_map.TdeLoop`'s error map, and :func:`worst_case` the worst of each over a
 sample. The eigenvalues of ``M(q)⁻¹M̄`` are those of the symmetric pencil (M̄, M), computed
 through the Cholesky factors of M(q) (:func:`_whiteners`, :func:`_ratios`, which
-:mod:`.propose` uses too).
+:mod:`.propose` uses too). :class:`ArmatureModel` adds the reflected rotor inertia a URDF lacks
+to M(q), and :func:`work_configuration` checks a work pose against the limits.
 """
 
 from __future__ import annotations
@@ -43,6 +44,86 @@ def _limits(model: Any) -> Tuple[FloatArray, FloatArray]:
     if np.any(lower > upper):
         raise ParameterError(f'position limits with lower > upper: {lower}, {upper}')
     return lower, upper
+
+
+def _joint_label(model: Any, i: int) -> str:
+    names = getattr(model, 'joint_names', None)
+    return f'joint {i} ({names[i]})' if names is not None else f'joint {i}'
+
+
+def work_configuration(model: Any, q0: ArrayLike, name: str = 'q0') -> FloatArray:
+    """Check a work pose: one finite value per joint, each within the joint's limits.
+
+    Args:
+        model: has ``n_joints`` and, optionally, ``position_limits = (lower, upper)``, rad
+            (infinite for a continuous joint: any finite value is accepted there).
+        q0: the pose, n values, rad.
+        name: how the pose is called in messages (e.g. ``'--q0'``).
+
+    Returns:
+        q0 as a float array, shape (n,), rad.
+
+    Raises:
+        ParameterError: a wrong count, a value not finite or outside its joint's limits.
+    """
+    n = int(model.n_joints)
+    pose = np.array(q0, dtype=float).ravel()
+    if pose.size != n:
+        raise ParameterError(f'{name} takes {n} values (one per joint), got {pose.size}')
+    limits = getattr(model, 'position_limits', None)
+    lower, upper = (np.full(n, -np.inf), np.full(n, np.inf)) if limits is None else limits
+    for i, (value, low, high) in enumerate(zip(pose, lower, upper)):
+        if not math.isfinite(value):
+            raise ParameterError(f'{name}: {_joint_label(model, i)} is {value}, not finite')
+        if not low <= value <= high:
+            raise ParameterError(
+                f'{name}: {_joint_label(model, i)} = {value:g} rad is outside its limits '
+                f'[{low:g}, {high:g}]'
+            )
+    return pose
+
+
+class ArmatureModel:
+    """A model with reflected rotor inertia added to the diagonal of its M(q).
+
+    A joint driven through a gear of ratio r by a rotor of inertia J_m sees ``r² J_m`` more
+    inertia about its axis than the links give; a URDF usually leaves it out. This adds it:
+    ``mass_matrix(q) = M(q) + diag(armature)``. Everything else (``n_joints``, limits,
+    joint names) is the wrapped model's.
+
+    Args:
+        model: has ``n_joints`` and ``mass_matrix(q) -> (n, n)``, kg·m².
+        armature: n values, kg·m² (kg for a prismatic joint), finite and >= 0.
+
+    Raises:
+        ParameterError: a wrong count, or a value negative or not finite.
+    """
+
+    def __init__(self, model: Any, armature: ArrayLike) -> None:
+        n = int(model.n_joints)
+        values = np.array(armature, dtype=float).ravel()
+        if values.size != n:
+            raise ParameterError(f'armature takes {n} values (one per joint), got {values.size}')
+        if not np.all(np.isfinite(values) & (values >= 0.0)):
+            raise ParameterError(f'armature must be finite and >= 0 kg m^2, got {values}')
+        values.setflags(write=False)
+        self.model = model
+        #: the added inertia per joint, (n,), kg·m²
+        self.armature: FloatArray = values
+        self.n_joints = n
+
+    def __getattr__(self, name: str) -> Any:
+        # position_limits, joint_names, effort_limits, ... of the wrapped model
+        if name == 'model':  # not set yet (copy, pickle): no recursion
+            raise AttributeError(name)
+        return getattr(self.model, name)
+
+    def mass_matrix(self, q: ArrayLike) -> FloatArray:
+        """``M(q) + diag(armature)``, (n, n), kg·m², at q (n,), rad."""
+        mass: FloatArray = np.asarray(self.model.mass_matrix(q), dtype=float) + np.diag(
+            self.armature
+        )
+        return mass
 
 
 def sample_configurations(
