@@ -97,6 +97,10 @@ class UrdfModel:
             inf where it gives none.
         position_limits: (lower, upper), each shape (n,), rad (m), the URDF's ``<limit lower
             upper>``; (−inf, inf) for a continuous joint.
+        damping: the URDF's ``<dynamics damping>`` per joint (viscous friction), shape (n,),
+            N·m·s/rad (N·s/m); 0 where it gives none. Not part of the dynamics below.
+        friction: the URDF's ``<dynamics friction>`` per joint (dry, Coulomb), shape (n,), N·m
+            (N); 0 where it gives none. Not part of the dynamics below.
         urdf: the file the model was read from.
     """
 
@@ -179,7 +183,16 @@ class UrdfModel:
         self.position_limits: Tuple[FloatArray, FloatArray] = (lower, upper)
         self.effort_limits: FloatArray = np.array(reduced.effortLimit[self._v], dtype=float)
         self.velocity_limits: FloatArray = np.array(reduced.velocityLimit[self._v], dtype=float)
-        for array in (lower, upper, self.effort_limits, self.velocity_limits):
+        self.damping: FloatArray = np.array(reduced.damping[self._v], dtype=float)
+        self.friction: FloatArray = np.array(reduced.friction[self._v], dtype=float)
+        for array in (
+            lower,
+            upper,
+            self.effort_limits,
+            self.velocity_limits,
+            self.damping,
+            self.friction,
+        ):
             array.setflags(write=False)
 
     @classmethod

@@ -353,3 +353,17 @@ def test_fidc_runs_on_n_joints_with_it(lift_arm_urdf):
     # and (A5) is checked from its mass matrix: M̄ = M(0) is exact at q = 0
     zero = np.zeros(3)
     assert tde_contraction(model.mass_matrix, model.mass_matrix(zero), [zero]) < 1e-12
+
+
+def test_the_urdfs_joint_damping_and_friction_are_read(tmp_path):
+    """``<dynamics damping friction>`` per joint; 0 where the URDF gives none."""
+    head, tail = TWO_LINK.rsplit('</joint>', 1)
+    path = tmp_path / 'damped.urdf'
+    path.write_text(head + '<dynamics damping="0.7" friction="1.5"/></joint>' + tail)
+    model = UrdfModel.from_urdf(path)
+    np.testing.assert_array_equal(model.damping, [0.0, 0.7])
+    np.testing.assert_array_equal(model.friction, [0.0, 1.5])
+    reordered = UrdfModel.from_urdf(path, ['joint2', 'joint1'])
+    np.testing.assert_array_equal(reordered.damping, [0.7, 0.0])
+    with pytest.raises(ValueError):
+        model.damping[0] = 1.0  # read-only arrays
