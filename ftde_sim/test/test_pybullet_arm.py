@@ -192,3 +192,38 @@ def test_pybullet_config_file_and_demo_use_the_same_m_bar():
 
     config = Path(__file__).resolve().parents[2] / 'config' / 'controller_pybullet.yaml'
     assert controller_parameters(config)['inertia_bar'] == INERTIA_BAR['pybullet']
+
+
+def test_armature_and_friction_act_as_a_real_arms():
+    """Rotor inertia adds to M's diagonal; viscous and dry friction stop the arm, no chatter."""
+    armature = np.array([3.0, 1.0])
+    plain, loaded = PybulletArm(), PybulletArm(armature=armature)
+    try:
+        for arm in (plain, loaded):
+            arm.reset(np.array([0.2, 0.5]))
+        tau = np.array([2.0, -1.0])
+        mass = plain.mass_matrix(plain.position)
+        expected = np.linalg.solve(mass + np.diag(armature), tau)
+        np.testing.assert_allclose(loaded.acceleration(tau), expected, rtol=1e-9)
+        loaded.step(tau, 1e-3)
+        np.testing.assert_allclose(loaded.velocity / 1e-3, expected, rtol=0.02)
+        plain.step(tau, 1e-3)  # the rigid bodies alone are faster
+        assert np.all(np.abs(plain.velocity) > 1.2 * np.abs(loaded.velocity))
+    finally:
+        plain.close()
+        loaded.close()
+    damped = PybulletArm(viscous_friction=[5.0, 5.0], coulomb_friction=[20.0, 20.0])
+    try:
+        damped.reset(np.array([0.0, 0.0]), np.array([1.0, -1.0]))
+        speeds = []
+        for _ in range(3000):
+            damped.step(np.zeros(2), 1e-3)
+            speeds.append(np.abs(damped.velocity).max())
+        assert speeds[500] < 0.5 and speeds[-1] < 1e-9  # slowed, stopped and stays stopped
+        damped.reset(np.array([0.0, 0.0]))
+        damped.step(np.array([5.0, -5.0]), 1e-3)  # below the dry friction: no motion
+        np.testing.assert_allclose(damped.velocity, 0.0, atol=1e-9)
+        with pytest.raises(PlantError, match='armature'):
+            PybulletArm(armature=[0.1, -1.0])
+    finally:
+        damped.close()

@@ -6,6 +6,15 @@ Torque control is real: the default velocity motors are disabled (zero force), l
 joint damping are set to zero, and every substep applies the held torque plus the
 optional disturbance through ``TORQUE_CONTROL``.
 
+What a real arm adds and a URDF's rigid bodies lack can be given per joint: the reflected rotor
+inertia (``armature``, added to the diagonal of M(q)), viscous and dry (Coulomb) friction. Each
+substep then solves ``(M(q) + diag(armature)) q̈ = τ + τ_d − τ_f − b(q, q̇)`` at its start and
+hands PyBullet the torque ``τ + τ_d − τ_f − diag(armature) q̈`` that gives its rigid bodies that
+q̈. The friction is ``τ_f = D q̇ + clip(s, ±F)`` per joint, with ``s`` the dry friction that
+would stop the joints within the substep h (``s = τ + τ_d − D q̇ − b + (M + diag(armature)) q̇ / h``):
+F sign(q̇) while a joint slides, and at rest no more than holds it (stiction), so that an
+explicit step cannot make it chatter.
+
 For the shipped Table 1 URDF, M(q) differs from eq. (23): link 2's inertia J2 about its
 mass centre adds to m11, m12 and m22, whereas eq. (23) adds J2 to m22 only (a rotor-like
 inertia a rigid link cannot have). So the PyBullet arm is a close plant, and the analytic
@@ -62,6 +71,11 @@ class PybulletArm:
         max_step: largest physics substep, s.
         joint_names: the joints to actuate, in array order (default: all movable joints,
             revolute, continuous and prismatic, in the URDF's order).
+        armature: reflected rotor inertia per actuated joint, n values, kg·m² (kg), >= 0
+            (default none).
+        viscous_friction: per actuated joint, n values, N·m·s/rad (N·s/m), >= 0 (default none).
+        coulomb_friction: dry friction per actuated joint, n values, N·m (N), >= 0 (default
+            none).
     """
 
     def __init__(
@@ -71,6 +85,9 @@ class PybulletArm:
         disturbance: PaperDisturbance = NO_DISTURBANCE,
         max_step: float = 1e-3,
         joint_names: Optional[Sequence[str]] = None,
+        armature: Optional[Sequence[float]] = None,
+        viscous_friction: Optional[Sequence[float]] = None,
+        coulomb_friction: Optional[Sequence[float]] = None,
     ) -> None:
         if not max_step > 0.0:
             raise PlantError(f'max_step must be > 0, got {max_step!r}')
@@ -143,6 +160,27 @@ class PybulletArm:
         self._hold_others()
         self._step_size = self.max_step
         self.time = 0.0
+        extras = {}
+        for name, values in (
+            ('armature', armature),
+            ('viscous_friction', viscous_friction),
+            ('coulomb_friction', coulomb_friction),
+        ):
+            vector = np.zeros(self.n_joints) if values is None else np.array(values, dtype=float)
+            if vector.shape != (self.n_joints,) or not np.all(
+                np.isfinite(vector) & (vector >= 0.0)
+            ):
+                self.close()
+                raise PlantError(
+                    f'{name} must be {self.n_joints} finite values >= 0, got {values!r}'
+                )
+            vector.setflags(write=False)
+            extras[name] = vector
+        #: reflected rotor inertia (n,), kg·m²; viscous (n,), N·m·s/rad; dry friction (n,), N·m
+        self.armature = extras['armature']
+        self.viscous_friction = extras['viscous_friction']
+        self.coulomb_friction = extras['coulomb_friction']
+        self._extra_dynamics = any(np.any(v > 0.0) for v in extras.values())
 
     def _hold_others(self) -> None:
         """Hold the movable joints that are not actuated where they are now."""
@@ -222,6 +260,9 @@ class PybulletArm:
         disturbed = self.disturbance_model is not NO_DISTURBANCE
         for _ in range(substeps):
             forces = torque + self.disturbance() if disturbed else torque
+            if self._extra_dynamics:
+                acceleration, net = self._with_extra_dynamics(forces, step_size)
+                forces = net - self.armature * acceleration
             pybullet.setJointMotorControlArray(
                 self._robot,
                 self._indices,
@@ -259,8 +300,33 @@ class PybulletArm:
         """Return the true q̈ (n,) rad/s² under ``torque`` plus the disturbance.
 
         The held joints at rest and locked: ``M_aa q̈_a = τ + τ_d − b_a(q, q̇)``, with ``b`` the
-        bias of PyBullet's inverse dynamics at zero acceleration, on every degree of freedom.
+        bias of PyBullet's inverse dynamics at zero acceleration, on every degree of freedom
+        (with ``M_aa + diag(armature)`` and the friction, if given, over a step of ``max_step``).
         """
+        forces = np.asarray(torque, dtype=float) + self.disturbance()
+        if self._extra_dynamics:
+            return self._with_extra_dynamics(forces, self.max_step)[0]
+        mass, bias = self._mass_and_bias()
+        return np.linalg.solve(mass, forces - bias)
+
+    def _with_extra_dynamics(self, forces: np.ndarray, step: float):
+        """Return q̈ (n,) rad/s² with armature and friction, and the net torque (n,) N·m.
+
+        ``forces``: the joint torque plus disturbance (n,), N·m; ``step``: the substep, s.
+        The net torque is ``forces − τ_f`` (see the module docstring).
+        """
+        mass, bias = self._mass_and_bias()
+        inertia = mass + np.diag(self.armature)
+        velocity = self.velocity
+        driving = forces - self.viscous_friction * velocity
+        # the dry friction that would stop every joint within the step, within ±F per joint
+        stopping = driving - bias + inertia @ velocity / step
+        net = driving - np.clip(stopping, -self.coulomb_friction, self.coulomb_friction)
+        acceleration = np.linalg.solve(inertia, net - bias)
+        return acceleration, net
+
+    def _mass_and_bias(self):
+        """M_aa (n, n), kg·m², and the bias b_a (n,), N·m, at the current state (see above)."""
         states = pybullet.getJointStates(
             self._robot, self._all_indices, physicsClientId=self._client
         )
@@ -276,4 +342,4 @@ class PybulletArm:
         mass = np.array(
             pybullet.calculateMassMatrix(self._robot, q_full, physicsClientId=self._client)
         )[np.ix_(self._slots, self._slots)]
-        return np.linalg.solve(mass, np.asarray(torque, dtype=float) + self.disturbance() - bias)
+        return mass, bias
