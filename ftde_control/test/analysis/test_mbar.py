@@ -218,7 +218,7 @@ def test_a_work_pose_centres_the_sampled_box(small_arm):
 
 
 def test_a_work_pose_outside_the_limits_or_of_the_wrong_length_is_refused(small_arm):
-    with pytest.raises(ParameterError, match=r'--q0: joint 0 \(shoulder\) = 2.5 rad is outside'):
+    with pytest.raises(ParameterError, match='--q0: shoulder = 2.5 rad is outside'):
         work_configuration(small_arm, [2.5, 0.0], name='--q0')
     with pytest.raises(ParameterError, match='--q0 takes 2 values'):
         work_configuration(small_arm, [0.0], name='--q0')

@@ -10,8 +10,9 @@ What a real arm adds and a URDF's rigid bodies lack can be given per joint: the 
 inertia (``armature``, added to the diagonal of M(q)), viscous and dry (Coulomb) friction. Each
 substep then solves ``(M(q) + diag(armature)) q̈ = τ + τ_d − τ_f − b(q, q̇)`` at its start and
 hands PyBullet the torque ``τ + τ_d − τ_f − diag(armature) q̈`` that gives its rigid bodies that
-q̈. The friction is ``τ_f = D q̇ + clip(s, ±F)`` per joint, with ``s`` the dry friction that
-would stop the joints within the substep h (``s = τ + τ_d − D q̇ − b + (M + diag(armature)) q̇ / h``):
+q̈. The friction is ``τ_f = D (q̇ + h q̈) + clip(s, ±F)`` per joint (viscous at the end of the
+substep h, so that a light joint stays stable), with ``s`` the dry friction that would stop the
+joints within the substep (``s = τ + τ_d − D q̇ − b + (M + diag(armature + h D)) q̇ / h``):
 F sign(q̇) while a joint slides, and at rest no more than holds it (stiction), so that an
 explicit step cannot make it chatter.
 
@@ -316,14 +317,15 @@ class PybulletArm:
         The net torque is ``forces − τ_f`` (see the module docstring).
         """
         mass, bias = self._mass_and_bias()
-        inertia = mass + np.diag(self.armature)
+        # viscous friction at the end of the step (semi-implicit: stable on a light wrist)
+        inertia = mass + np.diag(self.armature + step * self.viscous_friction)
         velocity = self.velocity
         driving = forces - self.viscous_friction * velocity
         # the dry friction that would stop every joint within the step, within ±F per joint
         stopping = driving - bias + inertia @ velocity / step
         net = driving - np.clip(stopping, -self.coulomb_friction, self.coulomb_friction)
         acceleration = np.linalg.solve(inertia, net - bias)
-        return acceleration, net
+        return acceleration, net - step * self.viscous_friction * acceleration
 
     def _mass_and_bias(self):
         """M_aa (n, n), kg·m², and the bias b_a (n,), N·m, at the current state (see above)."""

@@ -48,7 +48,7 @@ def _limits(model: Any) -> Tuple[FloatArray, FloatArray]:
 
 def _joint_label(model: Any, i: int) -> str:
     names = getattr(model, 'joint_names', None)
-    return f'joint {i} ({names[i]})' if names is not None else f'joint {i}'
+    return str(names[i]) if names is not None else f'joint {i} (from 0)'
 
 
 def work_configuration(model: Any, q0: ArrayLike, name: str = 'q0') -> FloatArray:
