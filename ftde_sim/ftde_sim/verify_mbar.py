@@ -4,9 +4,20 @@
 
 The (A5) norm and the TDE error map (:mod:`ftde_control.analysis.mbar`) leave the outer loop
 out, so a proposed M̄ is run here: the URDF in :class:`~ftde_sim.plants.PybulletArm` (gravity
-(0, 0, −9.81) by default), the law of :func:`ftde_control.core.make_controller` with that M̄
-and the URDF's effort limits, at the control rate, offline (:func:`simulate`), tracking
-``q_d,i = q0,i + a sin(π t + i π/4)``, i = 1..n, from q0 at rest. The reference starts
+(0, 0, −9.81) by default) with the rotor inertia given (``armature``), the law of
+:func:`ftde_control.core.make_controller` with that M̄ and the URDF's effort limits, at the
+control rate, offline, tracking ``q_d,i = q0,i + a sin(π t + i π/4)``, i = 1..n, from q0 at
+rest (q0: the middle of the limits or the ``center`` given).
+
+By default the loop is lockstep (:func:`~ftde_control.analysis.simulate`: each torque acts
+from its own sample on) and the arm has no friction. With ``live_loop`` (or
+``measured_effort``) it runs as the live loop will
+(:func:`ftde_control.analysis.live_loop.simulate_live_loop`), with the URDF's joint damping
+and friction: the torque computed from a sample acts from the next sample on, one period late,
+as with ``driver_arm`` or ros2_control's read–update–write. The law is told so
+(``command_delay`` of one period) unless it uses the measured effort (``measured_effort``: the
+arm reports the torque in force when it samples, as ``use_measured_effort`` does). The
+reference starts
 with a step (q_d(0) = q0 + a sin(i π/4), up to a from the pose), unlike the demo's blended
 start: the errors are taken after ``settle_time`` and the saturation after 0.5 s, so the
 step tests how the law recovers from a large error, and the figures judge the settled loop.
@@ -22,6 +33,7 @@ from typing import Any, Dict, Optional, Sequence, Tuple
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ftde_control.analysis.live_loop import LiveLoopScenario, simulate_live_loop
 from ftde_control.analysis.simulate import simulate
 from ftde_control.core import SineReference, make_controller
 from ftde_control.core.errors import InputError, NumericalError, ParameterError
@@ -65,16 +77,26 @@ class Verification:
         )
 
 
-def verification_start(model: UrdfModel, amplitude: float) -> Tuple[np.ndarray, np.ndarray]:
-    """Return the start pose q0 (mid-range, 0 for a continuous joint) and the amplitudes a (n,).
+def verification_start(
+    model: UrdfModel, amplitude: float, center: Optional[ArrayLike] = None
+) -> Tuple[np.ndarray, np.ndarray]:
+    """Return the start pose q0 and the amplitudes a (n,), rad.
 
-    The amplitude per joint is ``amplitude`` or less, so that ``q0 ± a`` stays within the limits.
+    q0 is ``center`` (n values within the limits, e.g. checked by
+    :func:`~ftde_control.analysis.mbar.work_configuration`), by default the middle of the
+    limits (0 for a continuous joint). The amplitude per joint is ``amplitude`` or less, so
+    that ``q0 ± a`` stays within 90 % of the way to the nearer limit.
     """
     lower, upper = (np.array(x, dtype=float) for x in model.position_limits)
     finite = np.isfinite(lower) & np.isfinite(upper)
-    q0 = np.where(finite, 0.5 * (np.where(finite, lower, 0.0) + np.where(finite, upper, 0.0)), 0.0)
-    half_range = np.where(finite, 0.5 * (upper - lower), np.inf)
-    return q0, np.minimum(amplitude, 0.9 * half_range)
+    if center is None:
+        q0 = np.where(
+            finite, 0.5 * (np.where(finite, lower, 0.0) + np.where(finite, upper, 0.0)), 0.0
+        )
+    else:
+        q0 = np.array(center, dtype=float).reshape(model.n_joints)
+    room = np.minimum(q0 - lower, upper - q0)  # inf for a continuous joint
+    return q0, np.minimum(amplitude, 0.9 * np.maximum(room, 0.0))
 
 
 def verify_mbar(
@@ -89,8 +111,12 @@ def verify_mbar(
     amplitude: float = 0.3,
     gravity: Sequence[float] = STANDARD_GRAVITY,
     law_parameters: Optional[Dict[str, Any]] = None,
+    center: Optional[ArrayLike] = None,
+    armature: Optional[ArrayLike] = None,
+    live_loop: bool = False,
+    measured_effort: bool = False,
 ) -> Verification:
-    """Run ``law`` with M̄ on the URDF in PyBullet and measure tracking and saturation.
+    """Run ``law`` with M̄ on the URDF in PyBullet, as the live loop will; measure the tracking.
 
     Args:
         urdf: the arm's URDF.
@@ -103,6 +129,14 @@ def verify_mbar(
         amplitude: sine amplitude a, rad (reduced where a joint's range is smaller).
         gravity: m/s² in the URDF's root frame.
         law_parameters: further keyword arguments of :func:`make_controller` (gains).
+        center: the start pose q0 the sine is centred on, n values, rad (default: the middle
+            of the limits; see :func:`verification_start`).
+        armature: reflected rotor inertia per joint the arm has and its URDF lacks, n values,
+            kg·m², >= 0 (default none).
+        live_loop: run as the live loop will: each command one period late, the law told so
+            (``command_delay``), the URDF's joint damping and friction on the arm.
+        measured_effort: as ``live_loop``, but the law gets the effort the arm applies
+            (``use_measured_effort``) and no command delay.
 
     Returns:
         :class:`Verification`.
@@ -125,7 +159,7 @@ def verify_mbar(
         effort_limits=model.effort_limits,
         **(law_parameters or {}),
     )
-    q0, amplitudes = verification_start(model, amplitude)
+    q0, amplitudes = verification_start(model, amplitude, center)
     reference = SineReference(
         n,
         amplitude=amplitudes,
@@ -133,30 +167,82 @@ def verify_mbar(
         offset=q0,
         phase=math.pi / 4.0 * np.arange(1, n + 1),
     )
-    plant = PybulletArm(urdf, gravity=gravity, joint_names=model.joint_names)
+    live = live_loop or measured_effort
+    plant = PybulletArm(
+        urdf,
+        gravity=gravity,
+        joint_names=model.joint_names,
+        armature=None if armature is None else np.asarray(armature, dtype=float),
+        viscous_friction=model.damping if live else None,
+        coulomb_friction=model.friction if live else None,
+    )
+    diverged = Verification(
+        model.joint_names,
+        np.full(n, np.inf),
+        np.full(n, np.inf),
+        1.0,
+        True,
+        duration,
+        settle_time,
+        rate_hz,
+    )
     try:
         plant.reset(q0)
-        record = simulate(controller, plant, reference, duration, rate_hz)
+        if not live:
+            record = simulate(controller, plant, reference, duration, rate_hz)
+        else:
+            scenario = LiveLoopScenario(
+                period=1.0 / rate_hz,
+                duration=duration,
+                command_delay=1.0,  # the next sample's tick applies it
+                effort_feedback=measured_effort,
+                delay_compensation='none' if measured_effort else 'nominal',
+                settle_time=settle_time,
+            )
+            result = simulate_live_loop(controller, plant, reference, scenario)
     except (PlantError, InputError, NumericalError):  # the arm or the law diverged
-        infinite = np.full(n, np.inf)
-        return Verification(
-            model.joint_names, infinite, infinite, 1.0, True, duration, settle_time, rate_hz
-        )
+        return diverged
     finally:
         plant.close()
-    error = record.q - record.q_ref
-    settled = record.t >= record.t[0] + settle_time
+    if not live:
+        elapsed, error, torque = record.t - record.t[0], record.q - record.q_ref, record.torque
+        return _measured(model, diverged, elapsed, error, torque)
+    if result.diverged:
+        return diverged
+    return _measured(
+        model, diverged, result.sample_time - result.sample_time[0], result.error, result.torque
+    )
+
+
+def _measured(
+    model: UrdfModel,
+    template: Verification,
+    elapsed: np.ndarray,
+    error: np.ndarray,
+    torque: np.ndarray,
+) -> Verification:
+    """Reduce a run to its :class:`Verification`.
+
+    Args:
+        model: the arm (its effort limits, N·m).
+        template: the run's :class:`Verification` if it diverged (its settings are kept).
+        elapsed: time of each sample since the start, (m,), s.
+        error: q − q_d at each sample, (m, n), rad.
+        torque: the commands, (k, n) with k <= m, N·m.
+    """
+    if not np.all(np.isfinite(error)):
+        return template
+    settled = error[elapsed >= template.settle_time]
     limits = np.asarray(model.effort_limits, dtype=float)
-    at_limit = np.any(np.abs(record.torque) >= limits * (1.0 - 1e-9), axis=1)
-    late = record.t >= record.t[0] + 0.5
-    finite = bool(np.all(np.isfinite(error)))
+    at_limit = np.any(np.abs(torque) >= limits * (1.0 - 1e-9), axis=1)
+    late = elapsed[: len(at_limit)] >= 0.5
     return Verification(
-        joints=model.joint_names,
-        max_error=np.max(np.abs(error[settled]), axis=0) if finite else np.full(n, np.inf),
-        rms_error=np.sqrt(np.mean(error[settled] ** 2, axis=0)) if finite else np.full(n, np.inf),
+        joints=template.joints,
+        max_error=np.max(np.abs(settled), axis=0),
+        rms_error=np.sqrt(np.mean(settled**2, axis=0)),
         saturated_share=float(np.mean(at_limit[late])),
-        diverged=not finite,
-        duration=duration,
-        settle_time=settle_time,
-        rate_hz=rate_hz,
+        diverged=False,
+        duration=template.duration,
+        settle_time=template.settle_time,
+        rate_hz=template.rate_hz,
     )

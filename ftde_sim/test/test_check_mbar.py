@@ -119,3 +119,67 @@ def test_a_missing_urdf_and_a_wrong_mbar_size_exit_2():
     wrong = _run('--mbar', '1', '2', '3', '--no-verify', timeout=60)
     assert wrong.returncode == 2 and '--mbar takes 7 values' in wrong.stderr
     assert 'Traceback' not in missing.stderr + wrong.stderr
+
+
+#: a work pose of the iiwa away from the middle of its limits, and a rotor inertia per joint
+WORK_POSE = ['0', '0.5', '0', '-1', '0', '0.5', '0']
+ARMATURE = ['0.5', '0.5', '0.3', '0.3', '0.1', '0.05', '0.05']
+
+
+def _worst_configurations(stdout):
+    """Return the configurations printed as a worst norm or radius, (k, 7), rad."""
+    found = []
+    for line in stdout.splitlines():
+        for part in line.split('at q = ')[1:]:
+            found.append([float(x) for x in part.split(']')[0].strip('[').split(',')])
+    return np.array(found)
+
+
+def test_q0_centres_the_region_and_armature_is_on_the_model_and_the_live_arm():
+    result = _run(
+        '--samples', '300', '--q0', *WORK_POSE, '--half-width', '0.3',
+        '--armature', *ARMATURE, '--live-loop',
+    )  # fmt: skip
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert (
+        'centre q0 = [0, 0.5, 0, -1, 0, 0.5, 0] rad (--q0), half-width 0.3 rad, armature '
+        '[0.5, 0.5, 0.3, 0.3, 0.1, 0.05, 0.05] kg m^2' in result.stdout
+    )
+    worst = _worst_configurations(result.stdout)
+    assert worst.shape == (4, 7)
+    assert np.all(np.abs(worst - np.array(WORK_POSE, dtype=float)) <= 0.3 + 1e-9)
+    assert 'q0 = [0, 0.5, 0, -1, 0, 0.5, 0], a <= 0.3 rad' in result.stdout  # verified there
+    assert 'loop: as live: each torque one period late, TDE told so (command_delay)' in (
+        result.stdout
+    )
+    assert 'damping [0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5] N m s/rad' in result.stdout  # the URDF's
+    assert 'proposed, full: meets the goal' in result.stdout
+    # the proposal is for M(q) + armature: its diagonal is larger than the one without
+    plain = _run('--samples', '300', '--q0', *WORK_POSE, '--half-width', '0.3', '--no-verify')
+    assert plain.returncode == 0, plain.stderr
+
+    def diagonal(stdout):
+        values = yaml.safe_load(stdout[stdout.index('controller:') :])
+        matrix = np.reshape(values['controller']['ros__parameters']['inertia_bar'], (7, 7))
+        return np.diag(matrix)
+
+    added = diagonal(result.stdout) - diagonal(plain.stdout)
+    assert np.all(added > 0.3 * np.array(ARMATURE, dtype=float)), added
+
+
+def test_a_q0_outside_the_limits_or_of_the_wrong_count_exits_2_in_one_line():
+    outside = _run('--q0', '0', '3', '0', '0', '0', '0', '0', '--no-verify', timeout=60)
+    assert outside.returncode == 2
+    errors = [line for line in outside.stderr.splitlines() if 'check-mbar' in line]
+    assert errors == [
+        'ftde check-mbar: --q0: lbr_iiwa_joint_2 = 3 rad is outside its limits [-2.0944, 2.0944]'
+    ]
+    short = _run('--q0', '0', '0', '--no-verify', timeout=60)
+    assert short.returncode == 2
+    assert 'ftde check-mbar: --q0 takes 7 values (one per joint), got 2' in short.stderr
+    armature = _run('--armature', '0.1', '--no-verify', timeout=60)
+    assert armature.returncode == 2 and '--armature takes 7 values' in armature.stderr
+    negative = _run('--armature', *(['0'] * 6), '-0.1', '--no-verify', timeout=60)
+    assert negative.returncode == 2
+    assert "argument --armature: must be a finite number >= 0, got '-0.1'" in negative.stderr
+    assert 'Traceback' not in outside.stderr + short.stderr + armature.stderr + negative.stderr

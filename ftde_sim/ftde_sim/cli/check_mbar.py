@@ -10,11 +10,31 @@ closed-loop verification :mod:`ftde_sim.verify_mbar`'s; :func:`gain_parameters` 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
 from ftde_control.cli import finite_positive_float
 from ftde_control.core import LAWS
+
+
+def finite_float(text: str) -> float:
+    """Parse a finite number (argparse type); ArgumentTypeError otherwise."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f'must be a finite number, got {text!r}')
+    return value
+
+
+def finite_nonnegative_float(text: str) -> float:
+    """Parse a finite number >= 0 (argparse type); ArgumentTypeError otherwise."""
+    value = finite_float(text)
+    if value < 0.0:
+        raise argparse.ArgumentTypeError(f'must be a finite number >= 0, got {text!r}')
+    return value
 
 
 def gain_parameters(law: str) -> dict:
@@ -64,10 +84,12 @@ def _check_mbar(args: argparse.Namespace) -> int:
     import numpy as np
 
     from ftde_control.analysis.mbar import (
+        ArmatureModel,
         TdeLoop,
         a5_norm,
         propose_mbar,
         sample_configurations,
+        work_configuration,
         worst_case,
         yaml_snippet,
     )
@@ -80,8 +102,18 @@ def _check_mbar(args: argparse.Namespace) -> int:
 
     try:
         gains = _law_gains(args.law, args.gain or [])
-        model = UrdfModel.from_urdf(args.urdf, args.joints)
-        n = model.n_joints
+        urdf_model = UrdfModel.from_urdf(args.urdf, args.joints)
+        n = urdf_model.n_joints
+        center = None if args.q0 is None else work_configuration(urdf_model, args.q0, '--q0')
+        armature = None
+        if args.armature is not None:
+            if len(args.armature) != n:
+                raise ParameterError(
+                    f'--armature takes {n} values (one per joint, kg m^2), got {len(args.armature)}'
+                )
+            armature = np.array(args.armature, dtype=float)
+        # M(q) + the rotor inertia, for the radius and the proposal alike
+        model = urdf_model if armature is None else ArmatureModel(urdf_model, armature)
         observer = {key: gains[key] for key in ('h1', 'h2', 'epsilon') if key in gains}
         loop = TdeLoop(
             law=args.law,
@@ -98,7 +130,7 @@ def _check_mbar(args: argparse.Namespace) -> int:
                 )
             given = np.array(args.mbar).reshape(n, n) if len(args.mbar) == n * n else args.mbar
             a5_norm(model, given, np.zeros(n), loop)  # validates M̄ (SPD, shape)
-        q0, _ = verification_start(model, args.amplitude)
+        q0, _ = verification_start(urdf_model, args.amplitude, center)
         samples = sample_configurations(
             model, args.samples, args.seed, center=q0, half_width=args.half_width
         )
@@ -115,6 +147,17 @@ def _check_mbar(args: argparse.Namespace) -> int:
         f'(TDE filter T_w = {loop.time_constant * 1e3:g} ms)'
     )
     print(f'sample: {args.samples} configurations, {region} (seed {args.seed})')
+    print(
+        f'centre q0 = {_format_vector(q0)} rad'
+        f' ({"--q0" if center is not None else "the middle of the limits"}), half-width '
+        + ('none (the whole range)' if args.half_width is None else f'{args.half_width:g} rad')
+        + ', armature '
+        + (
+            'none'
+            if armature is None
+            else f'{_format_vector(armature)} kg m^2 (added to the diagonal of M(q))'
+        )
+    )
     try:
         proposal = propose_mbar(model, samples, margin=args.margin, loop=loop)
         rows = []
@@ -153,6 +196,21 @@ def _check_mbar(args: argparse.Namespace) -> int:
             f'{_format_vector(q0)}, a <= {args.amplitude:g} rad, {args.duration:g} s, '
             f'errors after {args.settle:g} s, saturation after 0.5 s'
         )
+        live = args.live_loop or args.measured_effort
+        print(
+            '  loop: '
+            + (
+                'lockstep (each torque acts from its own sample)'
+                if not live
+                else 'as live: each torque one period late, TDE '
+                + ('on the measured effort' if args.measured_effort else 'told so (command_delay)')
+                + ', the URDF friction: damping '
+                + f'{_format_vector(urdf_model.damping)} N m s/rad, dry '
+                + f'{_format_vector(urdf_model.friction)} N m'
+            )
+            + f', {args.rate:g} Hz'
+            + ('' if armature is None else ', the armature on the arm')
+        )
         try:
             results = [
                 (
@@ -167,6 +225,10 @@ def _check_mbar(args: argparse.Namespace) -> int:
                         settle_time=args.settle,
                         amplitude=args.amplitude,
                         law_parameters=gains,
+                        center=q0,
+                        armature=armature,
+                        live_loop=args.live_loop,
+                        measured_effort=args.measured_effort,
                     ),
                 )
                 for name, matrix in candidates
@@ -236,8 +298,36 @@ def add_check_mbar(commands: argparse._SubParsersAction) -> None:
     check.add_argument(
         '--half-width',
         type=float,
-        help='sample only q0 ± this many rad (q0: the middle of the limits), the region the '
-        'arm works in; default: the whole joint range',
+        help='sample only q0 ± this many rad (q0: --q0, else the middle of the limits), the '
+        'region the arm works in; default: the whole joint range',
+    )
+    check.add_argument(
+        '--q0',
+        nargs='+',
+        type=finite_float,
+        metavar='Q',
+        help='the pose the arm works around, rad, one value per joint within the limits: the '
+        'centre of --half-width and of the verification (default: the middle of the limits)',
+    )
+    check.add_argument(
+        '--armature',
+        nargs='+',
+        type=finite_nonnegative_float,
+        metavar='A',
+        help='reflected rotor inertia per joint, kg m^2 (gear ratio^2 x rotor inertia, from '
+        'the datasheet), added to the diagonal of M(q) for the radius, the proposal and the '
+        'verification (default: none, the URDF alone)',
+    )
+    check.add_argument(
+        '--live-loop',
+        action='store_true',
+        help='verify as the live loop runs: each command one period late (the law told so, '
+        'command_delay), at --rate, with the URDF joint damping and friction',
+    )
+    check.add_argument(
+        '--measured-effort',
+        action='store_true',
+        help='as --live-loop, but TDE uses the effort the arm reports (use_measured_effort)',
     )
     check.add_argument(
         '--margin', type=float, default=0.05, help='goal: worst radius <= 1 - margin (0.05)'
