@@ -144,6 +144,15 @@ class ArmSimNode(Node):
         super().__init__('arm_sim', **node_options)
         self._stopping = stopping
         p = DeclaredParameters(self, arm_sim_schema()).values  # all read-only: read once
+        if self.get_parameter('use_sim_time').value:
+            # its timers would wait on its own /clock, which they drive: it never stepped
+            raise ParameterValueError(
+                'use_sim_time',
+                'bool',
+                True,
+                f'arm_sim is the clock: it publishes the simulated time on {topics.CLOCK}, and '
+                'its own steps cannot wait for it. Give use_sim_time: true to the other nodes',
+            )
         self.joint_names = list(p['joints'])
         disturbance = PaperDisturbance() if p['disturbance'] else NO_DISTURBANCE
         if p['backend'] == 'analytic':

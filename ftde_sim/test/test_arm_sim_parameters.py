@@ -95,6 +95,8 @@ def test_the_node_declares_the_schema_read_only(ros_context):
         ('rotor_inertia', [-0.1], ParameterValueError, 'must be each >= 0.0'),
         ('viscous_friction', [0.5, 0.5, 0.5], ParameterValueError, 'must have 1 or len(joints)'),
         ('coulomb_friction', [2.0, -0.5], ParameterValueError, 'must be each >= 0.0'),
+        # it publishes /clock: waiting for it, it never stepped (nor said why)
+        ('use_sim_time', True, ParameterValueError, 'arm_sim is the clock'),
     ],
 )
 def test_bad_values_are_errors_naming_the_parameter(ros_context, name, value, error, words):
