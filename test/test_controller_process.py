@@ -258,14 +258,18 @@ def test_a_restarted_lockstep_simulation_is_commanded_again_under_use_sim_time(
         )
         assert spin_until(executor, lambda: stamps and stamps[-1] >= 0.5, 60.0), controller.log
         arm.kill()
-        spin_until(executor, lambda: False, 0.5)  # the controller stops: no feedback
+        # the watcher's backlog of the old simulation's states (it may lag), then quiet
+        deadline, count = time.monotonic() + 20.0, -1
+        while count != len(stamps) and time.monotonic() < deadline:
+            count = len(stamps)
+            spin_until(executor, lambda: False, 0.5)
         first_after_restart = len(stamps)
         node_process('ftde_sim', 'arm_sim', 'backend:=analytic')
 
         def new() -> list:  # the stamps of the new simulation's states
             return stamps[first_after_restart:]
 
-        assert spin_until(executor, lambda: new() and new()[-1] >= 0.5, 60.0), (
+        assert spin_until(executor, lambda: new() and max(new()) >= 0.5, 60.0), (
             f'the new simulation was not commanded: its newest stamp {new()[-1:]}\n{controller.log}'
         )
         assert min(new()) < 0.1  # it did start again from 0
