@@ -66,7 +66,6 @@ from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackRet
 from rclpy.publisher import Publisher
 from rclpy.qos import HistoryPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
-from rclpy.serialization import deserialize_message
 from rclpy.subscription import Subscription
 from rclpy.timer import Timer
 from sensor_msgs.msg import JointState
@@ -89,6 +88,7 @@ from ftde_msgs_py.qos import (
     FEEDBACK_QOS,
     REFERENCE_QOS,
 )
+from ftde_msgs_py.serialized import read_joint_state
 
 from ..config import ControllerConfig, build_config, controller_schema
 from ..config.checks import start_checks
@@ -408,14 +408,13 @@ class ControllerNode(LifecycleNode):
         runtime = self.runtime
         assert runtime is not None
         try:
-            msg = deserialize_message(data, JointState)
-        except Exception as error:  # noqa: BLE001 - nothing that arrives may stop the node
-            runtime.intake.refuse('malformed', f'{type(error).__name__}: {error}')
+            msg = read_joint_state(data)  # a fifth of deserialize_message's cost (serialized.py)
+        except ConversionError as error:
+            runtime.intake.refuse('malformed', str(error))
             return
-        stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
         self._emit(
             runtime.on_joint_state(
-                stamp,
+                msg.stamp,
                 msg.name,
                 msg.position,
                 msg.velocity,
