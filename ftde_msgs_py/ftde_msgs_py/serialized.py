@@ -21,10 +21,11 @@ counted, then its bytes; a sequence is its uint32 count, then its elements.
 from __future__ import annotations
 
 import struct
-from typing import NamedTuple, Tuple
+from typing import NamedTuple, Sequence, Tuple
 
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
+from std_msgs.msg import MultiArrayLayout
 
 from .conversions import ConversionError
 
@@ -112,3 +113,43 @@ def _deserialized(data: bytes) -> JointStateArrays:
     return JointStateArrays(
         stamp, tuple(msg.name), tuple(msg.position), tuple(msg.velocity), tuple(msg.effort)
     )
+
+
+class Float64ArraySerializer:
+    """Serialize ``std_msgs/Float64MultiArray`` messages of one layout, for ``publish(bytes)``.
+
+    A publisher takes serialized bytes as well as a message; for the controller's command (its
+    layout fixed, n values a tick) these are its layout's bytes, made once, and the values
+    packed after them, instead of a message converted and serialized field by field on every
+    publish (3 against 8.6 µs here, without a subscriber).
+
+    Args:
+        layout: the message's ``layout`` (its ``dim`` and ``data_offset``), as the message that
+            would be published has it.
+        size: how many values each message carries.
+    """
+
+    def __init__(self, layout: MultiArrayLayout, size: int) -> None:
+        body = bytearray()
+
+        def align(boundary: int) -> None:
+            body.extend(bytes(-len(body) % boundary))
+
+        body += struct.pack('<I', len(layout.dim))
+        for dim in layout.dim:
+            label = dim.label.encode()
+            align(4)
+            body += struct.pack('<I', len(label) + 1) + label + b'\x00'
+            align(4)
+            body += struct.pack('<II', dim.size, dim.stride)
+        align(4)
+        body += struct.pack('<II', layout.data_offset, size)
+        if size:
+            align(8)
+        self.size = size
+        self._prefix = _CDR_LE + b'\x00\x00' + bytes(body)
+        self._values = struct.Struct(f'<{size}d')
+
+    def serialize(self, values: Sequence[float]) -> bytes:
+        """Return the serialized message carrying ``values`` (``size`` floats)."""
+        return self._prefix + self._values.pack(*values)

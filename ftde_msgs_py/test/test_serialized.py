@@ -5,14 +5,16 @@
 import math
 import struct
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
 
-from ftde_msgs_py.conversions import ConversionError
-from ftde_msgs_py.serialized import JointStateArrays, read_joint_state
+from ftde_msgs_py.conversions import ConversionError, torque_msg
+from ftde_msgs_py.serialized import Float64ArraySerializer, JointStateArrays, read_joint_state
 
 #: what a float64 field may hold, NaN and the infinities included
 DOUBLES = st.floats(allow_nan=True, allow_infinity=True, width=64)
@@ -43,16 +45,16 @@ def _as_rclpy_reads(data: bytes) -> JointStateArrays:
 
 def _same(a: JointStateArrays, b: JointStateArrays) -> bool:
     """Equal field by field, NaN equal to NaN (bit patterns aside)."""
-
-    def floats_same(x, y):
-        return len(x) == len(y) and all(
-            u == v or (math.isnan(u) and math.isnan(v)) for u, v in zip(x, y)
-        )
-
     return (
         a.stamp == b.stamp
         and a.name == b.name
-        and all(floats_same(x, y) for x, y in zip(a[2:], b[2:]))
+        and all(_same_floats(x, y) for x, y in zip(a[2:], b[2:]))
+    )
+
+
+def _same_floats(x, y) -> bool:
+    return len(x) == len(y) and all(
+        u == v or (math.isnan(u) and math.isnan(v)) for u, v in zip(x, y)
     )
 
 
@@ -127,3 +129,35 @@ def test_other_encapsulations_go_to_rclpy():
         read_joint_state(b'\x00\x00\x00\x00' + bytes(3))
     with pytest.raises(ConversionError):
         read_joint_state(b'')
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(st.tuples(NAMES, st.integers(0, 2**32 - 1), st.integers(0, 2**32 - 1)), max_size=3),
+    st.integers(0, 2**32 - 1),
+    st.lists(DOUBLES, max_size=9),
+)
+def test_a_float64_array_serialized_here_is_the_message_rclpy_reads(dims, data_offset, values):
+    layout = MultiArrayLayout(
+        dim=[
+            MultiArrayDimension(label=label, size=size, stride=stride)
+            for label, size, stride in dims
+        ],
+        data_offset=data_offset,
+    )
+    serializer = Float64ArraySerializer(layout, len(values))
+    read = deserialize_message(serializer.serialize(values), Float64MultiArray)
+    assert read.layout == layout
+    assert _same_floats(read.data.tolist(), values)
+    # the bytes rclpy writes for the same message read the same
+    expected = deserialize_message(
+        serialize_message(Float64MultiArray(layout=layout, data=values)), Float64MultiArray
+    )
+    assert expected.layout == read.layout and _same_floats(expected.data.tolist(), values)
+
+
+def test_the_controllers_command_serializes_as_torque_msg_would():
+    torque = [1.5, -2.25, 3.0]
+    template = torque_msg(np.zeros(3))
+    data = Float64ArraySerializer(template.layout, 3).serialize(torque)
+    assert deserialize_message(data, Float64MultiArray) == torque_msg(np.array(torque))

@@ -47,7 +47,6 @@ raised the share of 1 kHz realtime steps answered from 74 % to 93 % on 2 cores
 
 from __future__ import annotations
 
-import array
 import copy
 import math
 import sys
@@ -88,7 +87,7 @@ from ftde_msgs_py.qos import (
     FEEDBACK_QOS,
     REFERENCE_QOS,
 )
-from ftde_msgs_py.serialized import read_joint_state
+from ftde_msgs_py.serialized import Float64ArraySerializer, read_joint_state
 
 from ..config import ControllerConfig, build_config, controller_schema
 from ..config.checks import start_checks
@@ -160,8 +159,10 @@ class ControllerNode(LifecycleNode):
         self.runtime: Optional[ControllerRuntime] = None
         self.autostart_error: Optional[str] = None
         self._configure_error: str = ''
-        self._command_msg: Float64MultiArray = torque_msg(np.zeros(len(self.config.joints)))
-        self._state_msg: Optional[Float64MultiArray] = None
+        n = len(self.config.joints)
+        # the commands go out serialized (publish(bytes)), their layout torque_msg's
+        self._command = Float64ArraySerializer(torque_msg(np.zeros(n)).layout, n)
+        self._state_serializer: Optional[Float64ArraySerializer] = None
         # plain publishers, not lifecycle ones: the zero torque of a stop goes out in any state
         self._command_pub: Publisher = self._create_command_publisher()
         #: a command writer replaced by a new one (and when), kept for the stop's zeros
@@ -562,11 +563,8 @@ class ControllerNode(LifecycleNode):
         if runtime is not None and runtime.take_command_writer_renewal():
             self._renew_command_publisher()  # before the stop's zeros, which go on both writers
         for output in outputs:
-            # one message of each kind, refilled (its layout never changes: joints are
-            # read-only), publishing the command first: the arm waits for it. The arrays go in
-            # as array.array, which rclpy takes without checking each element
-            command = self._command_msg
-            command.data = _doubles(output.torque)
+            # the command first: the arm waits for it
+            command = self._command.serialize(output.torque.tolist())
             self._command_pub.publish(command)
             if output.stop and self._retired_command_pub is not None:
                 self._retired_command_pub.publish(command)  # it may reach the arm after all
@@ -601,11 +599,11 @@ class ControllerNode(LifecycleNode):
 
     def _publish_state(self, stamp: float, state: dict) -> None:
         joints = self.config.joints
-        if self._state_msg is None:
-            self._state_msg = CONTROLLER_STATE_LAYOUT.message(joints, stamp, state)
-        else:
-            self._state_msg.data = _doubles(CONTROLLER_STATE_LAYOUT.data(joints, stamp, state))
-        self._state_pub.publish(self._state_msg)
+        if self._state_serializer is None:  # the layout of the first, for every one
+            first = CONTROLLER_STATE_LAYOUT.message(joints, stamp, state)
+            self._state_serializer = Float64ArraySerializer(first.layout, len(first.data))
+        values = CONTROLLER_STATE_LAYOUT.data(joints, stamp, state).tolist()
+        self._state_pub.publish(self._state_serializer.serialize(values))
 
     def _publish_diagnostics(self) -> None:
         values: List[KeyValue] = []
@@ -655,13 +653,6 @@ class _FloodWindow:
         if polling:
             return 'callbacks' if empty_share > FLOOD_EMPTY_TICK_SHARE else None
         return 'poll' if flooded else None
-
-
-def _doubles(values: np.ndarray) -> array.array:
-    """Return float64 values as the ``array.array('d')`` a message's float64[] field holds."""
-    doubles = array.array('d')
-    doubles.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
-    return doubles
 
 
 def main(args=None) -> int:
