@@ -541,8 +541,18 @@ def test_a_flooding_arm_is_read_at_the_tick_and_one_no_faster_than_the_rate_by_c
     probe.wait_for(controller)
     t = controller.get_clock().now().nanoseconds * 1e-9 - 5.0
 
+    def taken(stamp: float) -> bool:
+        """Whether the callbacks have taken the state stamped ``stamp`` (or none serves)."""
+        arrived = controller.runtime.intake.arrival_stamp
+        return controller._polled is not None or (arrived is not None and arrived >= stamp)
+
     def publish_for(seconds, period):
-        """Publish states ``period`` s apart for ``seconds``; returns how many."""
+        """Publish states ``period`` s apart for ``seconds``; returns how many.
+
+        Each is taken by the node's callback before the next goes out (its reader keeps one
+        state): on a busy machine, this process once published too slowly for its states to
+        reach the node as a flood, and DDS dropped those it published faster than it spun.
+        """
         nonlocal t
         published = 0
         end = time.monotonic() + seconds
@@ -552,9 +562,10 @@ def test_a_flooding_arm_is_read_at_the_tick_and_one_no_faster_than_the_rate_by_c
             probe.publisher.publish(joint_state_msg(['joint1', 'joint2'], [0.2, 0.2], stamp=stamp))
             published += 1
             deadline = time.monotonic() + period
-            while True:  # spin for a period of the states (at least once)
+            while True:  # spin for a period of the states (at least once), until it is taken
                 executor.spin_once(timeout_sec=0.0)
-                if time.monotonic() >= deadline:
+                now = time.monotonic()
+                if now >= deadline and (taken(t - 1e-6) or now >= deadline + 1.0):
                     break
         return published
 
