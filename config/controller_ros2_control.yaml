@@ -29,6 +29,9 @@
 # at its next cycle, and TDE must know it (docs/live_loop.md). max_torque_rate
 # is not set: a rate limit below the law's own sample-to-sample torque change (tens of N m per
 # period when TDE works from the last command) made the hold diverge (docs/real_arm.md).
+# The gains are one value for every joint (ft.l0, ft.l1, ft.l2: lists of 1 value), so the file
+# works for any number of joints once joints, effort_limits, position_limits and inertia_bar
+# have that many values; `ftde setup --urdf FILE` writes such a file, complete, for one arm.
 # The comments come from the schema (docs/parameters.md); after editing a value, regenerate with
 #   python -m ftde_control.parameters config controller --values F --out F
 controller:
@@ -100,11 +103,11 @@ controller:
       # exponent xi of Sig^xi (double, > 0.0, < 1.0)
       xi: 0.8
       # L0 diagonal; min(l0) >= lambda1^2/2 (double_array, 1 or len(joints) values, each > 0.0)
-      l0: [1.0, 1.0]
+      l0: [1.0]
       # L1 diagonal (double_array, 1 or len(joints) values, each > 0.0)
-      l1: [20.0, 20.0]
+      l1: [20.0]
       # L2 diagonal (double_array, 1 or len(joints) values, each > 0.0)
-      l2: [50.0, 50.0]
+      l2: [50.0]
       # L2-gain bound gamma (double, > 0.0)
       gamma: 1.0
       # weight lambda1 of the performance output z (double, > 0.0)

@@ -327,3 +327,48 @@ def test_a_urdf_lacking_a_joint_is_named(three_joint_urdf):
 def test_the_paper_arm_with_m_bar_of_its_nominal_model():
     config = build_config({'nominal_model': 'paper_two_link', 'tde.inertia': 'model'})
     assert config.make_controller().tde.inertia.scale == 1.0
+
+
+#: the real-arm templates; what a user sets for the arm: joints, limits and M-bar
+REAL_ARM_TEMPLATES = ['controller_real_arm.yaml', 'controller_ros2_control.yaml']
+ARM_VALUES = ('joints', 'effort_limits', 'position_limits.lower', 'position_limits.upper')
+
+
+@pytest.mark.parametrize('name', REAL_ARM_TEMPLATES)
+def test_a_real_arm_template_works_for_six_joints_once_joints_limits_and_mbar_are_set(name):
+    from ftde_control.config.checks import start_checks
+    from ftde_control.config.supervision import supervision_from
+
+    params = _controller_params(name)
+    joints = [f'arm_joint_{i}' for i in range(1, 7)]
+    six = {
+        **params,
+        'joints': joints,
+        'effort_limits': [150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
+        'position_limits.lower': [-6.0, -6.0, -3.0, -6.0, -6.0, -6.0],
+        'position_limits.upper': [6.0, 6.0, 3.0, 6.0, 6.0, 6.0],
+        'inertia_bar': [2.0, 2.0, 1.0, 0.2, 0.2, 0.1],
+    }
+    # the controller's own path: configure builds the law and the supervision, then checks
+    config = build_config(six)
+    supervision = supervision_from(six, len(config.joints))
+    assert start_checks(config, supervision) == []
+    assert config.joints == tuple(joints)
+    assert config.gains.l1.shape == (6,) and np.all(config.gains.l1 == params['ft.l1'][0])
+    assert np.array_equal(supervision.position_upper, six['position_limits.upper'])
+    # every per-joint value the user does not set is one value, for any joint count
+    schema = controller_schema()
+    per_joint = [
+        key
+        for key, value in params.items()
+        if any(v.name == 'per_joint' for v in schema[key].validation)
+        and key not in ARM_VALUES
+    ]
+    assert per_joint and all(len(params[key]) == 1 for key in per_joint), per_joint
+
+
+@pytest.mark.parametrize('name', REAL_ARM_TEMPLATES)
+def test_a_real_arm_template_with_only_the_joints_changed_names_the_limits_left(name):
+    params = {**_controller_params(name), 'joints': [f'j{i}' for i in range(6)]}
+    with pytest.raises(ParameterError, match='effort_limits.*1 or len\\(joints\\) values'):
+        build_config(params)
