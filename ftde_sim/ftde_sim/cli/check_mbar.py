@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 """``ftde check-mbar``: propose and verify the constant M̄ of TDE for a URDF arm.
 
-The proposal and the (A5)/error-map figures are :mod:`ftde_control.analysis.mbar`'s, the
-closed-loop verification :mod:`ftde_sim.verify_mbar`'s; :func:`gain_parameters` maps the
-``--gain`` names to the controller node's parameters.
+The check itself is :mod:`ftde_sim.mbar_check`'s (the proposal and the (A5)/error-map figures
+:mod:`ftde_control.analysis.mbar`'s, the closed-loop verification :mod:`ftde_sim.verify_mbar`'s),
+which ``ftde setup`` calls too; this module parses the options and prints the report.
+:func:`gain_parameters` maps the ``--gain`` names to the controller node's parameters.
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ from pathlib import Path
 
 from ftde_control.cli import finite_positive_float
 from ftde_control.core import LAWS
+
+from ..mbar_check import MbarCheckOptions, gain_parameters
 
 
 def finite_float(text: str) -> float:
@@ -35,26 +38,6 @@ def finite_nonnegative_float(text: str) -> float:
     if value < 0.0:
         raise argparse.ArgumentTypeError(f'must be a finite number >= 0, got {text!r}')
     return value
-
-
-def gain_parameters(law: str) -> dict:
-    """Return ``check-mbar --gain``'s names for a law -> the controller node's parameters.
-
-    The names are make_controller's keywords of the fields of the law's gains and observer
-    (:class:`~ftde_control.core.LawSpec`) and ``tde_filter_time_constant``: ``l1`` -> ``ft.l1``.
-    """
-    from ftde_control.config import parameter_name
-
-    spec = LAWS[law]
-    names = {
-        name: parameter_name(spec, name)
-        for group in spec.parameter_sets
-        if group != 'tde'
-        for name in spec.group_fields(group)
-    }
-    if spec.uses_tde:
-        names['tde_filter_time_constant'] = parameter_name(spec, 'filter_time_constant')
-    return names
 
 
 def _law_gains(law: str, items) -> dict:
@@ -80,63 +63,48 @@ def _format_vector(values) -> str:
     return '[' + ', '.join(f'{float(x):.3g}' for x in values) + ']'
 
 
+def options_from(args: argparse.Namespace, gains: dict) -> MbarCheckOptions:
+    """Return the typed options of the check from ``check-mbar``'s (or ``setup``'s) arguments."""
+    return MbarCheckOptions(
+        urdf=Path(args.urdf),
+        joints=None if args.joints is None else tuple(args.joints),
+        law=args.law,
+        rate=args.rate,
+        samples=args.samples,
+        seed=args.seed,
+        half_width=args.half_width,
+        q0=None if args.q0 is None else tuple(args.q0),
+        armature=None if args.armature is None else tuple(args.armature),
+        live_loop=args.live_loop,
+        measured_effort=args.measured_effort,
+        margin=args.margin,
+        amplitude=args.amplitude,
+        duration=args.duration,
+        settle=args.settle,
+        gains=gains,
+        mbar=None if getattr(args, 'mbar', None) is None else tuple(args.mbar),
+    )
+
+
 def _check_mbar(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from ftde_control.analysis.mbar import (
-        ArmatureModel,
-        TdeLoop,
-        a5_norm,
-        propose_mbar,
-        sample_configurations,
-        work_configuration,
-        worst_case,
-        yaml_snippet,
-    )
+    from ftde_control.analysis.mbar import worst_case, yaml_snippet
     from ftde_control.core.errors import ParameterError
-    from ftde_control.core.params import ObserverGains
-    from ftde_control.models import UrdfModel
 
+    from ..mbar_check import prepare_check, propose, verify
     from ..plants import PlantError
-    from ..verify_mbar import ERROR_GOAL, SATURATION_GOAL, verification_start, verify_mbar
+    from ..verify_mbar import ERROR_GOAL, SATURATION_GOAL
 
     try:
         gains = _law_gains(args.law, args.gain or [])
-        urdf_model = UrdfModel.from_urdf(args.urdf, args.joints)
-        n = urdf_model.n_joints
-        center = None if args.q0 is None else work_configuration(urdf_model, args.q0, '--q0')
-        armature = None
-        if args.armature is not None:
-            if len(args.armature) != n:
-                raise ParameterError(
-                    f'--armature takes {n} values (one per joint, kg m^2), got {len(args.armature)}'
-                )
-            armature = np.array(args.armature, dtype=float)
-        # M(q) + the rotor inertia, for the radius and the proposal alike
-        model = urdf_model if armature is None else ArmatureModel(urdf_model, armature)
-        observer = {key: gains[key] for key in ('h1', 'h2', 'epsilon') if key in gains}
-        loop = TdeLoop(
-            law=args.law,
-            period=1.0 / args.rate,
-            filter_time_constant=gains.get('tde_filter_time_constant'),
-            observer=ObserverGains(**observer),
-        )
-        given = None
-        if args.mbar is not None:
-            if len(args.mbar) not in (n, n * n):
-                raise ParameterError(
-                    f'--mbar takes {n} values (a diagonal) or {n * n} (row-major), '
-                    f'got {len(args.mbar)}'
-                )
-            given = np.array(args.mbar).reshape(n, n) if len(args.mbar) == n * n else args.mbar
-            a5_norm(model, given, np.zeros(n), loop)  # validates M̄ (SPD, shape)
-        q0, _ = verification_start(urdf_model, args.amplitude, center)
-        samples = sample_configurations(
-            model, args.samples, args.seed, center=q0, half_width=args.half_width
-        )
+        check = prepare_check(options_from(args, gains))
     except ParameterError as error:  # UrdfModelError, MissingJointError, a bad M̄ or option
         print(f'ftde check-mbar: {error}', file=sys.stderr)
         return 2
+    urdf_model, model, loop, q0 = check.urdf_model, check.model, check.loop, check.q0
+    n, armature, samples, given = check.n_joints, check.armature, check.samples, check.given
+    center = q0 if check.q0_given else None
     region = (
         'uniform within the joint limits'
         if args.half_width is None
@@ -159,7 +127,7 @@ def _check_mbar(args: argparse.Namespace) -> int:
         )
     )
     try:
-        proposal = propose_mbar(model, samples, margin=args.margin, loop=loop)
+        proposal = propose(check)
         rows = []
         if given is not None:
             rows.append(('given', worst_case(model, given, samples, loop)))
@@ -212,27 +180,7 @@ def _check_mbar(args: argparse.Namespace) -> int:
             + ('' if armature is None else ', the armature on the arm')
         )
         try:
-            results = [
-                (
-                    name,
-                    verify_mbar(
-                        args.urdf,
-                        matrix,
-                        joints=model.joint_names,
-                        law=args.law,
-                        rate_hz=args.rate,
-                        duration=args.duration,
-                        settle_time=args.settle,
-                        amplitude=args.amplitude,
-                        law_parameters=gains,
-                        center=q0,
-                        armature=armature,
-                        live_loop=args.live_loop,
-                        measured_effort=args.measured_effort,
-                    ),
-                )
-                for name, matrix in candidates
-            ]
+            results = [(name, verify(check, matrix)) for name, matrix in candidates]
         except (ParameterError, PlantError) as error:
             print(f'ftde check-mbar: {error}', file=sys.stderr)
             return 2
