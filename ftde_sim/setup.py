@@ -45,6 +45,7 @@ setup(
             'check-mbar = ftde_sim.cli:add_check_mbar',
             'demo = ftde_sim.cli:add_demo',
             'reproduce = ftde_sim.cli:add_reproduce',
+            'setup = ftde_sim.cli:add_setup',
         ],
     },
 )

@@ -185,6 +185,7 @@ SIMULATOR_COMMANDS = {
     'reproduce': "the paper's two-link comparison (needs ftde_sim)",
     'demo': 'simulated arm, controller and recorder over ROS 2 (needs ftde_sim)',
     'check-mbar': 'M-bar for a URDF arm, verified in a PyBullet closed loop (needs ftde_sim)',
+    'setup': 'a complete controller parameter file for a URDF arm, M-bar checked (needs ftde_sim)',
     'bench': 'speed figures side by side: core, nodes, latency, loops, recorder (needs ftde_sim)',
 }
 ENTRY_POINT_GROUP = 'ftde.commands'

@@ -38,7 +38,7 @@ if TYPE_CHECKING:  # pinocchio and PyBullet are imported when the check runs, no
     from .verify_mbar import Verification
 
 
-def gain_parameters(law: str) -> Dict[str, Optional[str]]:
+def gain_parameters(law: str) -> Dict[str, str]:
     """Return ``check-mbar --gain``'s names for a law -> the controller node's parameters.
 
     The names are make_controller's keywords of the fields of the law's gains and observer
@@ -55,7 +55,7 @@ def gain_parameters(law: str) -> Dict[str, Optional[str]]:
     }
     if spec.uses_tde:
         names['tde_filter_time_constant'] = parameter_name(spec, 'filter_time_constant')
-    return names
+    return {name: parameter for name, parameter in names.items() if parameter is not None}
 
 
 def _finite_vector(name: str, values: Any) -> Optional[np.ndarray]:

@@ -216,7 +216,7 @@ def arm_values(model: Any, request: SetupRequest, check: MbarCheckSummary) -> Li
             "controller needs a torque limit per joint; add them to the URDF (the drives' "
             'rated torque)'
         )
-    effort_limits = _round(effort * request.effort_scale)
+    effort_limits = [float(x) for x in effort * request.effort_scale]  # as computed: no rounding up
 
     lower = np.array(model.position_limits[0], dtype=float).ravel()
     upper = np.array(model.position_limits[1], dtype=float).ravel()
@@ -298,13 +298,13 @@ def arm_values(model: Any, request: SetupRequest, check: MbarCheckSummary) -> Li
         ),
         ArmValue(
             'position_limits.lower',
-            _round(low),
+            [float(x) for x in low],  # not rounded: no limit moves outwards
             f'{urdf}: <limit lower> + {request.limit_inset:g} rad (--limit-inset; at most a '
             f'quarter of the range){continuous_note}',
         ),
         ArmValue(
             'position_limits.upper',
-            _round(high),
+            [float(x) for x in high],
             f'{urdf}: <limit upper> - {request.limit_inset:g} rad (likewise)',
         ),
         ArmValue('max_joint_speed', float(f'{speed:.6g}'), speed_source),

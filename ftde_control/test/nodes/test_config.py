@@ -361,8 +361,7 @@ def test_a_real_arm_template_works_for_six_joints_once_joints_limits_and_mbar_ar
     per_joint = [
         key
         for key, value in params.items()
-        if any(v.name == 'per_joint' for v in schema[key].validation)
-        and key not in ARM_VALUES
+        if any(v.name == 'per_joint' for v in schema[key].validation) and key not in ARM_VALUES
     ]
     assert per_joint and all(len(params[key]) == 1 for key in per_joint), per_joint
 
