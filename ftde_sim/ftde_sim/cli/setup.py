@@ -21,6 +21,7 @@ import tempfile
 from pathlib import Path
 from typing import Optional
 
+from ftde_control.cli import finite_positive_float
 from ftde_control.realtime import LOOP_PRIORITY
 
 #: the half-width of the sampled region around q0, rad: the whole-range proposal missed its
@@ -215,7 +216,10 @@ def add_setup(commands: argparse._SubParsersAction) -> None:
         'of the M-bar check (default: the middle of the limits)',
     )
     setup.add_argument(
-        '--rate', type=float, default=1000.0, help="control rate, Hz, and the driver's (1000)"
+        '--rate',
+        type=finite_positive_float,
+        default=1000.0,
+        help="control rate, Hz, and the driver's (1000)",
     )
     setup.add_argument('--out', help='the file to write (default: standard output)')
     setup.add_argument(
