@@ -38,6 +38,8 @@ from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ftde_msgs_py import topics
+
 from ..core.errors import ParameterError
 from ..core.linalg import FloatArray
 
@@ -370,7 +372,8 @@ CHECKLIST = (
     'torque when commands stop (JointGroupEffortController does not: README, Safety)',
     'use_measured_effort only if the driver reports the applied torque in N m',
     'M-bar was checked on the URDF (and the armature given), not on the arm: rotor inertia and '
-    'friction differ; watch /controller/state (torque) at the first hold (docs/real_arm.md, 5)',
+    f'friction differ; watch {topics.CONTROLLER_STATE_RESOLVED} (torque) at the first hold '
+    '(docs/real_arm.md, 5)',
     'a hardware emergency stop is within reach',
 )
 
@@ -400,8 +403,8 @@ def setup_file(model: Any, request: SetupRequest, check: MbarCheckSummary) -> st
         *_wrapped(command, '#   ', '#     ', ' \\'),
         '# The controller runs from this file alone, inactive until configured and activated:',
         '#   ros2 run ftde_control controller --ros-args --params-file THIS_FILE \\',
-        '#     -r /joint_states:=/<namespace>/joint_states \\',
-        '#     -r /effort_controller/commands:=/<controller_name>/commands',
+        f'#     -r {topics.JOINT_STATES}:=/<namespace>{topics.JOINT_STATES} \\',
+        f'#     -r {topics.EFFORT_COMMANDS}:=/<controller_name>/commands',
         '#   ftde lifecycle controller configure    # validates',
         '#   ftde lifecycle controller activate     # holds the pose measured now, blended in',
         '#   ftde lifecycle controller deactivate   # zero torque, then no more commands',
