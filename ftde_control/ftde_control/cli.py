@@ -195,6 +195,7 @@ examples:
   ftde demo --out out/demo
   ftde reproduce --out out/reproduce
   ftde analyze bags/paper_pybullet_1s --params bags/paper_pybullet_1s.params.yaml --out out/analyze
+  ftde setup --urdf arm.urdf --q0 0 -1 1 -1.2 -1.5 0 --out arm.yaml
   ftde lifecycle controller status
 """
 

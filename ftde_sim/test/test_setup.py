@@ -267,3 +267,17 @@ def test_the_controller_holds_the_iiwa_from_the_file_alone(
     limits = np.array(values['effort_limits'])
     assert sent.shape[1] == len(joints) and np.all(np.abs(sent) <= limits), sent.max(axis=0)
     assert 'command rejected' not in driver.log, driver.log[-2000:]
+
+
+def test_a_check_that_misses_its_goal_exits_1_and_says_so_in_the_file(tmp_path, capsys):
+    # the iiwa around the middle without the drives' rotor inertia: in the live loop the
+    # proposal hits the torque limits (docs/real_arm.md, "Choosing M-bar")
+    out = tmp_path / 'iiwa.yaml'
+    urdf = ARMS['iiwa'][0]
+    code = main(['setup', '--urdf', str(urdf), '--samples', str(SAMPLES), '--out', str(out)])
+    captured = capsys.readouterr()
+    assert code == 1, captured.out + captured.err
+    assert 'MISSES the goal' in captured.out and 'do not move the arm' in captured.err
+    header = out.read_text().split('\ncontroller:\n')[0]
+    assert 'MISSES its goal' in ' '.join(line.lstrip('# ') for line in header.splitlines())
+    load_setup_file(out)  # a file that configures all the same: the check judges M-bar only
