@@ -243,7 +243,14 @@ def test_the_controller_holds_the_iiwa_from_the_file_alone(
         assert code == 0 and 'inactive -> active' in text, (text, controller.describe())
         assert spin_until(lambda: states, 30.0), (controller.describe(), driver.describe())
         # 2 s of hold (of the pose measured at activation: the start blend has no gap to close)
-        assert spin_until(lambda: states[-1].data[0] - states[0].data[0] >= 2.0, 30.0)
+        # (a stall of the machine longer than feedback_timeout, 50 ms, stops it safely: the
+        # controller's log says so)
+        held_for = lambda: states[-1].data[0] - states[0].data[0]  # noqa: E731
+        assert spin_until(lambda: held_for() >= 2.0, 30.0), (
+            f'held for {held_for():.2f} s only',
+            controller.describe(),
+            driver.describe(),
+        )
         held = CONTROLLER_STATE_LAYOUT.rows(states)
         running = controller.poll() is None and driver.poll() is None
     finally:

@@ -117,6 +117,7 @@ class SetupRequest:
         rate_hz: the control rate, Hz, > 0 (and the driver's).
         q0: the work pose, (n,) rad; it must lie within the inset position limits.
         q0_given: ``q0`` was given (else the middle of the limits).
+        joints_given: the joints were chosen (``--joints``), else every movable joint.
         effort_scale: the URDF's effort limits times this, 0 < s <= 1.
         limit_inset: rad each position limit is moved inwards, >= 0.
         max_joint_speed: rad/s, > 0; ``None``: the URDF's largest velocity limit.
@@ -129,6 +130,7 @@ class SetupRequest:
     rate_hz: float
     q0: Tuple[float, ...]
     q0_given: bool = False
+    joints_given: bool = False
     effort_scale: float = 1.0
     limit_inset: float = 0.05
     max_joint_speed: Optional[float] = None
@@ -284,7 +286,17 @@ def arm_values(model: Any, request: SetupRequest, check: MbarCheckSummary) -> Li
     )
     real_arm = 'the real-arm settings of config/controller_ros2_control.yaml'
     values = [
-        ArmValue('joints', names, f'{urdf}: the movable <joint> elements, in command order'),
+        ArmValue(
+            'joints',
+            names,
+            f'{urdf}: '
+            + (
+                'the <joint> elements of --joints, in its order'
+                if request.joints_given
+                else 'its movable <joint> elements, in its order'
+            )
+            + ': the command order',
+        ),
         ArmValue('law', LAW, 'output feedback (positions only), the one check-mbar checked'),
         ArmValue('rate_hz', float(request.rate_hz), '--rate (the driver must run at it too)'),
         ArmValue(

@@ -117,6 +117,7 @@ def _setup(args: argparse.Namespace) -> int:
             rate_hz=args.rate,
             q0=tuple(float(x) for x in check.q0),
             q0_given=check.q0_given,
+            joints_given=args.joints is not None,
             effort_scale=args.effort_scale,
             limit_inset=args.limit_inset,
             max_joint_speed=args.max_joint_speed,
