@@ -42,6 +42,7 @@ from ftde_msgs_py import topics
 
 from ..core.errors import ParameterError
 from ..core.linalg import FloatArray
+from ..realtime import LOOP_PRIORITY
 
 #: the law the file runs (positions only), and its reference at activation
 LAW = 'ft_tde_ob'
@@ -134,7 +135,7 @@ class SetupRequest:
     effort_scale: float = 1.0
     limit_inset: float = 0.05
     max_joint_speed: Optional[float] = None
-    thread_priority: int = 50
+    thread_priority: int = LOOP_PRIORITY
     measured_effort: bool = False
     command: str = ''
 
@@ -200,8 +201,6 @@ def arm_values(model: Any, request: SetupRequest, check: MbarCheckSummary) -> Li
             ``max_joint_speed``, a q0 of the wrong count or outside the inset limits, an M̄
             of the wrong shape; the message names the joint or the option.
     """
-    from ..realtime import LOOP_PRIORITY
-
     names = [str(name) for name in model.joint_names]
     n = len(names)
     urdf = request.urdf.name
