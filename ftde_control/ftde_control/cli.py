@@ -277,6 +277,9 @@ def build_parser() -> argparse.ArgumentParser:
         help='s to wait for the node (default 5)',
     )
     lifecycle.set_defaults(handler=_lifecycle)
+    from .tuning.command import add_tune_mbar
+
+    add_tune_mbar(commands)
     bag = commands.add_parser('bag', help='bag tools')
     bag_commands = bag.add_subparsers(dest='bag_command', required=True)
     recover = bag_commands.add_parser(
