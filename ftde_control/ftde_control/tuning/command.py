@@ -122,6 +122,13 @@ def add_tune_mbar(commands: argparse._SubParsersAction) -> None:
         f'{defaults.min_improvement:g})',
     )
     parser.add_argument(
+        '--plateau-steps',
+        type=int,
+        default=defaults.plateau_steps,
+        help=f'steps in a row without improvement that are a plateau (default '
+        f'{defaults.plateau_steps})',
+    )
+    parser.add_argument(
         '--common-scale', action='store_true', help='one scale for all joints, not one per joint'
     )
     parser.add_argument(
@@ -159,6 +166,7 @@ def _tune_mbar(args: argparse.Namespace) -> int:
         chatter_growth=args.chatter_growth,
         limit_share=args.limit_share,
         min_improvement=args.min_improvement,
+        plateau_steps=args.plateau_steps,
         common_scale=args.common_scale,
     )
     options = TuneOptions(

@@ -22,13 +22,17 @@ torque's range over the window (the *step ratio*), exceeds ``chatter_ratio``, or
 than ``chatter_growth`` times over the previous step's (while M̄ grew ``ratio`` times), or
 when more than ``limit_share`` of the window's ticks are at its effort limit. It has *reached
 a plateau* when its RMS error fails to improve by ``min_improvement`` on the best of the
-earlier steps.
+earlier steps ``plateau_steps`` times in a row; it then keeps its best step's scale (or the
+margin of the last, if lower).
 
 Measured on the stand-in (driver_arm, the paper's arm with rotor inertia and friction its
 model lacks, 500 Hz, TDE on the measured effort): the step ratio stayed at 0.04–0.08 from 0.4
 to 1.2 times the file's M̄, while the error fell 100-fold; at 1.5 times it jumped to 0.17–0.25
 (3–3.5 times the step before) with 6 % of the ticks at a limit. So the growth is the sharp
-sign, the absolute bound a backstop, and the share at a limit catches bursts.
+sign, the absolute bound a backstop, and the share at a limit catches bursts. That share is
+1 % by default, not less: on a busy machine a late tick of the loop puts the torque at a limit
+for a tick or two now and then (0.3 % of the ticks seen, with calm step ratios of 0.04–0.07)
+without any chatter; chatter at 1 kHz put 1.3 % of the ticks there.
 """
 
 from __future__ import annotations
@@ -68,7 +72,9 @@ class SearchSettings:
             joint chatters, > 1.
         limit_share: share of ticks at an effort limit above which a joint chatters, in [0, 1).
         min_improvement: relative improvement of the RMS error on the best earlier step
-            below which a joint has reached its plateau, in [0, 1).
+            below which a step does not count as better, in [0, 1).
+        plateau_steps: steps in a row that are not better after which a joint has reached
+            its plateau, >= 1 (one noisy window on a busy machine is no plateau).
         common_scale: one scale for every joint (all stop when the first one stops), not one
             per joint.
         max_steps: at most this many steps (the time budget), >= 1.
@@ -80,8 +86,9 @@ class SearchSettings:
     margin: float = 0.7
     chatter_ratio: float = 0.15
     chatter_growth: float = 2.0
-    limit_share: float = 0.002
+    limit_share: float = 0.01
     min_improvement: float = 0.05
+    plateau_steps: int = 2
     common_scale: bool = False
     max_steps: int = 14
 
@@ -99,6 +106,7 @@ class SearchSettings:
             ('chatter_growth', 1.0 < self.chatter_growth < math.inf, 'a finite number > 1'),
             ('limit_share', 0.0 <= self.limit_share < 1.0, 'in [0, 1)'),
             ('min_improvement', 0.0 <= self.min_improvement < 1.0, 'in [0, 1)'),
+            ('plateau_steps', self.plateau_steps >= 1, 'at least 1'),
             ('max_steps', self.max_steps >= 1, 'at least 1'),
         ]
         for name, ok, what in checks:
@@ -242,7 +250,11 @@ class MbarSearch:
         self.history: List[StepRecord] = []
         #: why the search gave no result ('' while it has not)
         self.aborted = ''
+        #: the scale each joint keeps (NaN while it rises): see :attr:`result`
+        self.kept: FloatArray = np.full(n, math.nan)
         self._best_rms: FloatArray = np.full(n, math.inf)
+        self._best_scale: FloatArray = np.full(n, math.nan)
+        self._stale = np.zeros(n, dtype=int)  # steps in a row without an improvement
 
     @property
     def rising(self) -> np.ndarray:
@@ -256,26 +268,36 @@ class MbarSearch:
 
     @property
     def result(self) -> Optional[FloatArray]:
-        """(n,) the scales to keep, margin × the scale at which each stopped; None if none."""
+        """(n,) the scales to keep; ``None`` while the search runs, or if it aborted.
+
+        ``margin`` times the scale at which each joint stopped; at a plateau, the scale of its
+        best step if that is lower (it is: ``ratio**plateau_steps`` below, 0.64 by default).
+        """
         if self.aborted or not self.done:
             return None
-        result: FloatArray = self.settings.margin * self.stopped_at
-        return result
+        return self.kept.copy()
 
     def chatters(self, measurement: StepMeasurement) -> np.ndarray:
-        """(n,) bool: the joints whose torque chattered in ``measurement``.
+        """(n,) bool: the joints whose torque chattered in ``measurement`` (a step to record).
 
-        Against the absolute bounds, and against the step ratio of the last recorded step.
+        The step ratio against its absolute bound and against the last recorded step's; the
+        share at a limit only where the RMS error did not improve on that step (by
+        ``min_improvement``): at the first steps a low M̄ can leave a joint hitting its limit
+        while it tracks poorly, with calm steps, and a higher M̄ is then what it needs
+        (seen at 0.5 times the file's M̄ on a loaded machine: 2.5–3 % at a limit, step ratio
+        0.05, and none at 0.625). Chatter from too high an M̄ makes the error worse too.
         """
         s = self.settings
         ratio = np.asarray(measurement.step_ratio, dtype=float)
-        chatter: np.ndarray = (ratio > s.chatter_ratio) | (
-            np.asarray(measurement.limit_share) > s.limit_share
-        )
-        if self.history:
-            before = np.asarray(self.history[-1].measurement.step_ratio, dtype=float)
-            chatter = chatter | (ratio > s.chatter_growth * before)
-        return chatter
+        chatter: np.ndarray = ratio > s.chatter_ratio
+        at_limit = np.asarray(measurement.limit_share) > s.limit_share
+        if not self.history:
+            return chatter
+        last = self.history[-1].measurement
+        before = np.asarray(last.step_ratio, dtype=float)
+        rms = np.asarray(measurement.rms_error, dtype=float)
+        improving = rms <= (1.0 - s.min_improvement) * np.asarray(last.rms_error, dtype=float)
+        return chatter | (ratio > s.chatter_growth * before) | (at_limit & ~improving)
 
     def record(self, measurement: StepMeasurement) -> StepRecord:
         """Take the window of the step just run with :attr:`scales`; set the next scales.
@@ -306,8 +328,12 @@ class MbarSearch:
             record.verdicts = [CHATTER if c else '' for c in chatter]
             return record
         rms = np.asarray(measurement.rms_error, dtype=float)
-        plateau = rms > (1.0 - s.min_improvement) * self._best_rms
-        self._best_rms = np.minimum(self._best_rms, rms)
+        improved = rms <= (1.0 - s.min_improvement) * self._best_rms
+        self._stale = np.where(improved, 0, self._stale + 1)
+        better = rms < self._best_rms
+        self._best_scale = np.where(better, self.scales, self._best_scale)
+        self._best_rms = np.where(better, rms, self._best_rms)
+        plateau = self._stale >= s.plateau_steps
         stops: List[str] = [''] * self.n
         for i in range(self.n):
             if not rising[i]:
@@ -327,9 +353,12 @@ class MbarSearch:
             if stops[i]:
                 self.stopped_at[i] = self.scales[i]
                 self.reasons[i] = stops[i]
+                self.kept[i] = s.margin * self.scales[i]
+                if stops[i] == PLATEAU:
+                    self.kept[i] = min(self.kept[i], self._best_scale[i])
         record.verdicts = [stops[i] if rising[i] else 'held' for i in range(self.n)]
         following = self.scales * s.ratio
-        self.scales = np.where(self.rising, following, s.margin * self.stopped_at)
+        self.scales = np.where(self.rising, following, self.kept)
         return record
 
     def confirms(self, measurement: StepMeasurement) -> Tuple[bool, np.ndarray]:

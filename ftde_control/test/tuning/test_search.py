@@ -105,12 +105,24 @@ def test_a_common_scale_stops_every_joint_at_the_first_onset():
     assert search.reasons == [CHATTER, CHATTER]
 
 
-def test_an_error_that_stops_improving_is_a_plateau():
-    search = MbarSearch(1, SearchSettings(start=0.5, ratio=1.25, min_improvement=0.05))
+def test_an_error_that_stops_improving_twice_in_a_row_is_a_plateau_kept_at_the_best_step():
+    settings = SearchSettings(start=0.5, ratio=1.25, min_improvement=0.05, plateau_steps=2)
+    search = MbarSearch(1, settings)
     records = _run(search, lambda s: _arm(s, chatter_from=math.inf, knee=0.9))
-    # 0.5, 0.625, 0.78 improve; 0.98 is past the knee (error as at 0.9: 8 % better); 1.22 not
-    assert [r.verdicts[0] for r in records] == ['', '', '', '', PLATEAU]
-    np.testing.assert_allclose(search.result, [0.7 * 0.5 * 1.25**4])
+    # 0.5, 0.625, 0.78 improve; 0.98 is past the knee (error as at 0.9: 8 % better, the best);
+    # 1.22 and 1.53 are not better
+    assert [r.verdicts[0] for r in records] == ['', '', '', '', '', PLATEAU]
+    np.testing.assert_allclose(search.stopped_at, [0.5 * 1.25**5])
+    # the best step's scale, which is below the margin of the last one (0.7 x 1.53 = 1.07)
+    np.testing.assert_allclose(search.result, [0.5 * 1.25**3])
+
+
+def test_one_noisy_window_is_no_plateau():
+    search = MbarSearch(1, SearchSettings(start=0.5, ratio=1.25, plateau_steps=2))
+    for rms in (4e-3, 2e-3, 2.5e-3):  # the third is worse, once
+        assert search.record(_measurement([rms])).verdicts == ['']
+    assert search.record(_measurement([1e-3])).verdicts == ['']
+    assert not search.done
 
 
 def test_a_sudden_growth_of_the_torque_steps_is_chatter_even_below_the_absolute_bound():
@@ -120,13 +132,25 @@ def test_a_sudden_growth_of_the_torque_steps_is_chatter_even_below_the_absolute_
     assert record.verdicts == [CHATTER]
 
 
-def test_a_share_of_ticks_at_the_limit_is_chatter_and_so_is_a_large_step_ratio():
+def test_a_share_of_ticks_at_the_limit_with_a_worse_error_is_chatter_as_is_a_large_step_ratio():
     search = MbarSearch(3, SearchSettings(limit_share=0.002, chatter_ratio=0.15))
     search.record(_measurement([1e-3] * 3, step_ratio=0.1))
     record = search.record(
-        _measurement([0.5e-3] * 3, step_ratio=[0.1, 0.16, 0.1], limit_share=[0.003, 0, 0])
+        _measurement([1.2e-3] * 3, step_ratio=[0.1, 0.16, 0.1], limit_share=[0.003, 0, 0])
     )
     assert record.verdicts == [CHATTER, CHATTER, '']
+
+
+def test_ticks_at_the_limit_while_the_error_still_improves_are_a_low_m_bar_not_chatter():
+    search = MbarSearch(1, SearchSettings(limit_share=0.01))
+    # the first, conservative step: poor tracking at the limit, calm steps: no abort
+    assert search.record(_measurement([6e-3], step_ratio=0.05, limit_share=0.03)).verdicts == ['']
+    assert not search.aborted
+    # higher: better, still at the limit now and then
+    assert search.record(_measurement([2e-3], step_ratio=0.05, limit_share=0.02)).verdicts == ['']
+    # higher still: worse and at the limit: chatter
+    record = search.record(_measurement([3e-3], step_ratio=0.06, limit_share=0.02))
+    assert record.verdicts == [CHATTER]
 
 
 def test_the_top_of_the_range_and_the_step_budget_stop_the_search():
@@ -158,7 +182,7 @@ def test_the_confirmation_judges_against_the_last_calm_step_of_each_joint():
     assert ok and not chatter.any()
     ok, chatter = search.confirms(_measurement([1e-4], step_ratio=2.5 * calm))
     assert not ok and chatter.tolist() == [True]
-    ok, _ = search.confirms(_measurement([1e-4], step_ratio=calm, limit_share=0.01))
+    ok, _ = search.confirms(_measurement([1e-4], step_ratio=calm, limit_share=0.02))
     assert not ok
 
 
@@ -212,6 +236,7 @@ def test_scaled_inertia_scales_the_diagonal_and_keeps_a_full_m_bar_positive_defi
         ('chatter_growth', 1.0),
         ('limit_share', 1.0),
         ('min_improvement', -0.1),
+        ('plateau_steps', 0),
         ('max_steps', 0),
     ],
 )
