@@ -204,3 +204,25 @@ def test_tune_mbar_finds_an_m_bar_on_the_stand_in_that_then_tracks_a_sine(
     # late tick of the stand-in moves the arm longer under the held torque
     assert np.all(max_error <= 1e-3), max_error
     assert at_limit <= 0.005, at_limit
+
+
+def test_an_arm_that_dies_during_the_tuning_aborts_it_with_the_file_untouched(
+    node_process, ros_context, tmp_path
+):
+    params = tmp_path / 'arm.yaml'
+    _parameter_file(params)
+    text = params.read_text()
+    watcher = Watcher(ros_context)
+    arm = node_process('ftde_sim', 'driver_arm', *ARM)
+    watcher.read_pose(START_S)
+    tuner = node_process.command(
+        [sys.executable, '-m', 'ftde_control.cli', 'tune-mbar', '--params', str(params)],
+        name='tune-mbar',
+        keep_lines=True,
+    )
+    tuner.wait_for_line('step    scale', 2 * START_S)  # the steps' table begins: it commands the arm
+    arm.kill()
+    assert watcher.spin_until(lambda: not tuner.running(), START_S), tuner.describe()
+    assert tuner.wait(timeout=5.0) == 1, tuner.describe()
+    assert 'aborted: the controller stopped safely: feedback lost' in tuner.log, tuner.describe()
+    assert params.read_text() == text and not (tmp_path / 'arm.yaml.bak').exists()

@@ -8,6 +8,8 @@ import argparse
 import math
 from pathlib import Path
 
+from ftde_msgs_py import topics
+
 from .search import SearchSettings
 
 HELP = 'find M-bar on the arm: raise it until the torque chatters, back off, write the file'
@@ -25,7 +27,10 @@ scale where it stopped, checked for one more window. Any safe stop of the contro
 FILE.bak) unless --dry-run.
 exit status: 0 done, 1 aborted (a fault, a signal, chatter at the start or in the result's
 check), 2 bad input."""
-EXAMPLE = 'ftde tune-mbar --params my_arm.yaml --ros-args -r /joint_states:=/arm/joint_states'
+EXAMPLE = (
+    f'ftde tune-mbar --params my_arm.yaml --ros-args -r {topics.JOINT_STATES}:=/arm'
+    f'{topics.JOINT_STATES}'
+)
 
 
 def _positive(text: str) -> float:

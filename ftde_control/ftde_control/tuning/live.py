@@ -589,10 +589,8 @@ def run(options: TuneOptions, out: Callable[[str], None] = print) -> int:
         finally:
             tuner.finish('tuning over')
     except TuningAborted as error:
-        print(
-            f'ftde tune-mbar: aborted: {error}; the arm got zero torque, the file is untouched',
-            file=sys.stderr,
-        )
+        what = 'nothing was commanded' if tuner.activated_at is None else 'zero torque sent'
+        print(f'ftde tune-mbar: aborted: {error}; {what}, the file is untouched', file=sys.stderr)
         code = ABORTED
     except ExternalShutdownException:
         print('ftde tune-mbar: aborted: ROS shut down; the file is untouched', file=sys.stderr)
