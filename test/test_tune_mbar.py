@@ -220,7 +220,7 @@ def test_an_arm_that_dies_during_the_tuning_aborts_it_with_the_file_untouched(
         name='tune-mbar',
         keep_lines=True,
     )
-    tuner.wait_for_line('step    scale', 2 * START_S)  # the steps' table begins: it commands the arm
+    tuner.wait_for_line('step    scale', 2 * START_S)  # the table begins: it commands the arm
     arm.kill()
     assert watcher.spin_until(lambda: not tuner.running(), START_S), tuner.describe()
     assert tuner.wait(timeout=5.0) == 1, tuner.describe()
