@@ -154,7 +154,8 @@ def add_tune_mbar(commands: argparse._SubParsersAction) -> None:
         nargs=argparse.REMAINDER,
         default=[],
         dest='ros_args',
-        help='ROS arguments (-r FROM:=TO, -p NAME:=VALUE), to the end of the line',
+        help='ROS arguments for the controller node, to the end of the line: remaps (-r '
+        'FROM:=TO) and QoS overrides; parameter values come from --params, which is tuned',
     )
     parser.set_defaults(handler=_tune_mbar)
 

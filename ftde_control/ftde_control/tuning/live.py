@@ -497,22 +497,24 @@ class Tuner:
         end = begin + options.window
         early = False
         start_index: Optional[int] = None
+        seen = changed  # the states looked at so far
+        at_limit = np.zeros(len(plan.joints))  # ticks at a limit in the window so far
+        bound = plan.effort_limits * (1 - 1e-6)
         while True:
             self.spin(0.02, stopped)
-            stamps = node.stamps
+            stamps, torques = node.stamps, node.torques
+            for i in range(seen, len(stamps)):
+                if start_index is None and stamps[i] >= begin:
+                    start_index = i
+                if start_index is not None:
+                    at_limit += np.abs(torques[i]) >= bound
+            seen = len(stamps)
             if start_index is None:
-                for i in range(changed, len(stamps)):
-                    if stamps[i] >= begin:
-                        start_index = i
-                        break
-                if start_index is None:
-                    continue
+                continue
             if stamps[-1] >= end:
                 break
             if stamps[-1] - stamps[start_index] >= EARLY_MIN_S:
-                torque = np.asarray(node.torques[start_index:])
-                share = np.mean(np.abs(torque) >= plan.effort_limits * (1 - 1e-6), axis=0)
-                if np.any(share > EARLY_LIMIT_SHARE):
+                if np.any(at_limit > EARLY_LIMIT_SHARE * (seen - start_index)):
                     early = True
                     break
         stop_index = len(node.stamps)
