@@ -79,7 +79,8 @@ class MbarCheckOptions:
         samples, seed: configurations sampled (>= 1) and the seed of the sample.
         half_width: sample only q0 ± this many rad (> 0); ``None``: the whole joint range.
         q0: the work pose, rad, one per joint (``None``: the middle of the limits).
-        armature: reflected rotor inertia per joint, kg·m², >= 0 (``None``: none).
+        armature: reflected rotor inertia, kg·m², >= 0: one value for every joint or one per
+            joint (``None``: none).
         live_loop: verify with each command one period late, the law told so.
         measured_effort: as ``live_loop``, TDE on the measured effort.
         margin: the goal of the TDE radius, <= 1 − margin (0 <= margin < 1).
@@ -184,11 +185,12 @@ def prepare_check(options: MbarCheckOptions) -> PreparedCheck:
     center = None if options.q0 is None else work_configuration(urdf_model, options.q0, '--q0')
     armature = None
     if options.armature is not None:
-        if len(options.armature) != n:
+        if len(options.armature) not in (1, n):
             raise ParameterError(
-                f'--armature takes {n} values (one per joint, kg m^2), got {len(options.armature)}'
+                f'--armature takes 1 value (every joint) or {n} (one per joint, kg m^2), '
+                f'got {len(options.armature)}'
             )
-        armature = np.array(options.armature, dtype=float)
+        armature = np.broadcast_to(np.array(options.armature, dtype=float), (n,)).copy()
     # M(q) + the rotor inertia, for the radius and the proposal alike
     model = urdf_model if armature is None else ArmatureModel(urdf_model, armature)
     observer = {key: gains[key] for key in ('h1', 'h2', 'epsilon') if key in gains}

@@ -177,8 +177,9 @@ def test_a_q0_outside_the_limits_or_of_the_wrong_count_exits_2_in_one_line():
     short = _run('--q0', '0', '0', '--no-verify', timeout=60)
     assert short.returncode == 2
     assert 'ftde check-mbar: --q0 takes 7 values (one per joint), got 2' in short.stderr
-    armature = _run('--armature', '0.1', '--no-verify', timeout=60)
-    assert armature.returncode == 2 and '--armature takes 7 values' in armature.stderr
+    armature = _run('--armature', '0.1', '0.1', '--no-verify', timeout=60)
+    assert armature.returncode == 2
+    assert '--armature takes 1 value (every joint) or 7' in armature.stderr
     negative = _run('--armature', *(['0'] * 6), '-0.1', '--no-verify', timeout=60)
     assert negative.returncode == 2
     assert "argument --armature: must be a finite number >= 0, got '-0.1'" in negative.stderr

@@ -128,7 +128,8 @@ def test_its_mbar_as_written_meets_check_mbars_goal_around_q0(written):
             'lbr_iiwa_joint_7 = 3.1 rad is outside',
         ),
         (('--rate', 'inf'), "argument --rate: must be a finite number > 0, got 'inf'"),
-        (('--armature', '0.5', 'inf'), '--armature: every value must be finite'),
+        (('--armature', '0.5', 'inf'), "argument --armature: must be a finite number, got 'inf'"),
+        (('--armature', '0.5', '0.5'), '--armature takes 1 value (every joint) or 7'),
         (('--effort-scale', '2'), '--effort-scale must be a finite number > 0 and <= 1'),
     ],
 )

@@ -262,9 +262,9 @@ def add_check_mbar(commands: argparse._SubParsersAction) -> None:
         nargs='+',
         type=finite_nonnegative_float,
         metavar='A',
-        help='reflected rotor inertia per joint, kg m^2 (gear ratio^2 x rotor inertia, from '
-        'the datasheet), added to the diagonal of M(q) for the radius, the proposal and the '
-        'verification (default: none, the URDF alone)',
+        help='reflected rotor inertia, kg m^2, one value for every joint or one per joint '
+        '(gear ratio^2 x rotor inertia, from the datasheet), added to the diagonal of M(q) '
+        'for the radius, the proposal and the verification (default: none, the URDF alone)',
     )
     check.add_argument(
         '--live-loop',

@@ -24,6 +24,8 @@ from typing import Optional
 from ftde_control.cli import finite_positive_float
 from ftde_control.realtime import LOOP_PRIORITY
 
+from .check_mbar import finite_nonnegative_float
+
 #: the half-width of the sampled region around q0, rad: the whole-range proposal missed its
 #: goal on the iiwa (docs/real_arm.md), the region a task works in meets it
 HALF_WIDTH = 0.3
@@ -258,9 +260,10 @@ def add_setup(commands: argparse._SubParsersAction) -> None:
     setup.add_argument(
         '--armature',
         nargs='+',
-        type=float,
+        type=finite_nonnegative_float,
         metavar='A',
-        help='reflected rotor inertia per joint, kg m^2, for the M-bar check (default: none)',
+        help='reflected rotor inertia, kg m^2, one value for every joint or one per joint, for '
+        'the M-bar check (default: none)',
     )
     setup.add_argument(
         '--half-width',
