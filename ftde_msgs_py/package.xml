@@ -27,6 +27,7 @@
   <!-- ruff: the linter test/test_lint.py runs (PyPI: ruff) -->
   <test_depend>python3-ruff</test_depend>
   <test_depend>python3-rosbags</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

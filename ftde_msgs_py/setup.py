@@ -16,7 +16,7 @@ setup(
     ],
     # the non-ROS Python distributions this package imports (test/test_dependencies.py checks)
     install_requires=['setuptools', 'numpy', 'PyYAML', 'mcap'],
-    extras_require={'test': ['pytest', 'rosbags', 'pytest-timeout', 'ruff']},
+    extras_require={'test': ['pytest', 'rosbags', 'pytest-timeout', 'ruff', 'hypothesis']},
     zip_safe=True,
     maintainer='ftde developers',
     maintainer_email='ftde@example.com',
