@@ -9,11 +9,18 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.ftde-installed
 PACKAGES := ftde_msgs_py ftde_control ftde_sim
 SETUP_FILES := $(foreach p,$(PACKAGES),$(p)/setup.py $(p)/setup.cfg $(p)/package.xml)
+# control_msgs (FollowJointTrajectory), which no ROS wheel of the registry has: colcon-built
+# from third_party/control_msgs into .venv/opt/ (about a minute), again only when its
+# definitions, its build script or the venv's packages change
+CONTROL_MSGS_STAMP := $(VENV)/.control-msgs-built
+CONTROL_MSGS_INPUTS := third_party/build_control_msgs.py \
+	$(wildcard third_party/control_msgs/*.txt third_party/control_msgs/*.xml \
+	  third_party/control_msgs/msg/*.msg third_party/control_msgs/action/*.action)
 OUT ?= out
 
 .PHONY: venv demo test test-under-load lint reproduce bench clean sample-bag
 
-venv: $(STAMP)
+venv: $(STAMP) $(CONTROL_MSGS_STAMP)
 
 $(STAMP): requirements.txt $(SETUP_FILES)
 	$(PYTHON) -m venv $(VENV)
@@ -23,6 +30,10 @@ $(STAMP): requirements.txt $(SETUP_FILES)
 	@# setup.cfg installs executables to lib/<pkg>/ (where `ros2 run` looks); link them onto PATH too
 	for p in $(PACKAGES); do for f in $(VENV)/lib/$$p/*; do [ -f "$$f" ] && ln -sf "../lib/$$p/$$(basename $$f)" $(VENV)/bin/; done; done; true
 	touch $(STAMP)
+
+$(CONTROL_MSGS_STAMP): $(STAMP) $(CONTROL_MSGS_INPUTS)
+	$(PY) third_party/build_control_msgs.py
+	touch $(CONTROL_MSGS_STAMP)
 
 # The main job: arm_sim, controller and recorder as three ROS 2 processes, then metrics from the bag.
 demo: $(STAMP)
@@ -36,7 +47,7 @@ reproduce: $(STAMP)
 # waits on DDS and on nodes it started, so 4 workers keep a 2-core machine busy; TEST_WORKERS=0
 # runs it in this one process
 TEST_WORKERS ?= 4
-test: $(STAMP)
+test: $(STAMP) $(CONTROL_MSGS_STAMP)
 	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadfile
 
 # `make test` three times in a row on a busy machine: two CPU-bound processes and a second ROS
