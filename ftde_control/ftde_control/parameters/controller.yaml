@@ -350,6 +350,65 @@ controller:
       validation:
         per_joint: [joints]
         gt: [0.0]
+  action:
+    allow_partial_joints_goal:
+      type: bool
+      default_value: false
+      description: >-
+        ~/follow_joint_trajectory (reference.type topic) takes goals that name only some of
+        the joints; the others hold where the reference is (JTC's allow_partial_joints_goal)
+    allow_nonzero_velocity_at_trajectory_end:
+      type: bool
+      default_value: false
+      description: >-
+        take goals whose last point has a velocity; false, they are rejected (as JTC's
+        parameter of the same name)
+    monitor_rate:
+      type: double
+      default_value: 20.0
+      read_only: true
+      description: >-
+        Hz at which ~/follow_joint_trajectory publishes feedback (desired, actual, error) and
+        delivers a goal's result, on the steady clock (JTC's action_monitor_rate)
+      validation:
+        gt_eq: [0.1]
+        lt_eq: [1000.0]
+  constraints:
+    trajectory:
+      type: double_array
+      description: >-
+        path tolerance per joint, rad: a goal of ~/follow_joint_trajectory whose error
+        |q_ref - q| exceeds it before its last point aborts (PATH_TOLERANCE_VIOLATED) and the
+        arm holds where it is; not set or 0, none. A goal's path_tolerance overrides it (JTC's
+        constraints.<joint>.trajectory)
+      validation:
+        per_joint: [joints]
+        gt_eq: [0.0]
+    goal:
+      type: double_array
+      description: >-
+        goal tolerance per joint, rad: a goal succeeds once every |q_ref - q| is within it
+        (and the velocity within stopped_velocity_tolerance) after its last point; not set or
+        0, none. A goal's goal_tolerance overrides it (JTC's constraints.<joint>.goal)
+      validation:
+        per_joint: [joints]
+        gt_eq: [0.0]
+    stopped_velocity_tolerance:
+      type: double
+      default_value: 0.01
+      description: >-
+        rad/s; the default goal tolerance on each joint's velocity error (0: none)
+      validation:
+        gt_eq: [0.0]
+    goal_time:
+      type: double
+      default_value: 0.0
+      description: >-
+        s after a goal's last point by which it must be within its goal tolerance, else it
+        aborts (GOAL_TOLERANCE_VIOLATED) and the arm holds; 0, it waits without limit. A
+        goal's goal_time_tolerance overrides it
+      validation:
+        gt_eq: [0.0]
   reference:
     type:
       type: string

@@ -53,6 +53,7 @@ from .limiter import TorqueLimiter
 from .mixer import LawMixer
 from .safe_stop import Phase, SafeStop
 from .timeline import ReferenceTimeline
+from .trajectory_goal import INVALID_GOAL, GoalMonitor, PlannedGoal, Tolerances, Verdict
 
 #: diagnostic levels (diagnostic_msgs/DiagnosticStatus)
 OK, WARN, ERROR = 0, 1, 2
@@ -161,6 +162,10 @@ class ControllerRuntime:
         self._paced = False
         self._commanded_stamp = -math.inf  # of the last sample the law was run on
         self._explained_zero_stamps = False  # why zero stamps are refused: said once
+        #: the accepted FollowJointTrajectory goal being followed (:meth:`follow_goal`)
+        self.goal: Optional[GoalMonitor] = None
+        self._goal_verdict: Optional[Verdict] = None  # how the last goal ended, not yet taken
+        self._last_q: Optional[FloatArray] = None  # measured pose of the last command, rad
 
     # -- state -----------------------------------------------------------------------------
     @property
@@ -244,6 +249,7 @@ class ControllerRuntime:
         """Stop commanding: zero torque now, repeated for ``stop_hold_time``."""
         self.safe_stop.deactivate(reason, now)
         self._say('warn', f'{reason}: zero torque sent, not commanding')
+        self._abort_goal(f'the controller stopped commanding ({reason})')
         return self._zero_stop()
 
     def shutdown(self, now: float, reason: str) -> List[Output]:
@@ -289,6 +295,8 @@ class ControllerRuntime:
         ):
             self._say('info', 'law parameters changed: cross-fading to the new law')
         if _reference_signature(old) != _reference_signature(config):
+            if self.goal is not None:
+                self._end_goal(Verdict(INVALID_GOAL, 'aborted: the reference parameters changed'))
             self.timeline.retarget(_configured_target(config), running)
 
     # -- inputs ----------------------------------------------------------------------------
@@ -451,7 +459,61 @@ class ControllerRuntime:
             return 'reference.type is not "topic": trajectory ignored'
         if self.phase != Phase.RUNNING:
             return 'trajectory ignored: not commanding'
-        return self.timeline.set_trajectory(offsets, positions, velocities, accelerations)
+        problem = self.timeline.set_trajectory(offsets, positions, velocities, accelerations)
+        if problem is None and self.goal is not None:  # it replaces the goal's trajectory
+            self._end_goal(Verdict(INVALID_GOAL, 'Current goal preempted by a trajectory topic'))
+        return problem
+
+    # -- FollowJointTrajectory goals --------------------------------------------------------
+    def follow_goal(self, planned: PlannedGoal, tolerances: Tolerances) -> Optional[str]:
+        """Follow an accepted goal from the current reference state; returns why not, or None.
+
+        A goal being followed is replaced (its verdict is the caller's: it preempted it).
+        Each command is then judged (:class:`GoalMonitor`); a violated tolerance ends the goal
+        and brings the reference to rest where the arm is (:meth:`ReferenceTimeline.hold`),
+        and :meth:`take_goal_verdict` returns the verdict once.
+        """
+        if self.config.reference_type != 'topic':
+            return 'reference.type is not "topic"'
+        if self.phase != Phase.RUNNING:
+            return f'not commanding ({self.phase.value})'
+        self.goal, self._goal_verdict = None, None
+        problem = self.timeline.set_trajectory(
+            planned.offsets, planned.positions, planned.velocities, planned.accelerations
+        )
+        if problem is not None:
+            return problem
+        start = self.timeline.last_tau
+        self.goal = GoalMonitor(
+            self.config.joints, tolerances, start, start + float(planned.offsets[-1])
+        )
+        return None
+
+    def cancel_goal(self) -> None:
+        """End the goal being followed without a verdict; the reference rests where the arm is."""
+        self.goal, self._goal_verdict = None, None
+        self._hold_here()
+
+    def take_goal_verdict(self) -> Optional[Verdict]:
+        """Return how the last goal ended (once), or ``None`` while it runs or was taken."""
+        verdict, self._goal_verdict = self._goal_verdict, None
+        return verdict
+
+    def _end_goal(self, verdict: Verdict) -> None:
+        self.goal, self._goal_verdict = None, verdict
+
+    def _abort_goal(self, reason: str) -> None:
+        """End the goal at a stop (JTC aborts it on deactivate); the resume holds its pose."""
+        if self.goal is None:
+            return
+        self._end_goal(Verdict(INVALID_GOAL, f'Aborted: {reason}'))
+        self.timeline.retarget(None, running=False)
+
+    def _hold_here(self) -> None:
+        if self._last_q is not None:
+            problem = self.timeline.hold(self._last_q)
+            if problem is not None:
+                self._say('warn', f'hold refused: {problem}')
 
     # -- the sample path -------------------------------------------------------------------
     def _check_feedback(self, now: float) -> List[Output]:
@@ -530,7 +592,10 @@ class ControllerRuntime:
         self.command_path.sent(torque, now)
         q_ref = references[0]
         self.timeline.commanded(t, tau, q_ref)
+        self._last_q = sample.q
         self._commands_sent += 1
+        if self.goal is not None:
+            self._judge_goal(tau, references, sample)
         if (self._commands_sent - 1) % self.config.state_decimation:  # the 1st, 1 + k-th, ...
             return Output(torque, stamp=t)
         controller = self.mixer.controller
@@ -548,12 +613,28 @@ class ControllerRuntime:
             },
         )
 
+    def _judge_goal(self, tau: float, references: Any, sample: AcceptedSample) -> None:
+        """Judge the command against the goal's tolerances; an abort holds the arm's pose."""
+        goal = self.goal
+        assert goal is not None
+        dq = sample.dq if sample.dq is not None else self.mixer.controller.velocity_estimate
+        verdict = goal.check(tau, references, sample.q, np.asarray(dq, dtype=float))
+        if verdict is None:
+            return
+        self._end_goal(verdict)
+        if verdict.succeeded:
+            self._say('info', 'FollowJointTrajectory goal reached')
+            return
+        self._say('warn', f'FollowJointTrajectory goal aborted: {verdict.text}; holding here')
+        self._hold_here()
+
     # -- stops -----------------------------------------------------------------------------
     def _fault(self, reason: str, now: float) -> List[Output]:
         """Stop safely after a fault: zero torque, ERROR once, resume after the hold."""
         if not self.safe_stop.fault(reason, now):
             return []
         self._say('error', f'safe stop: {reason}; zero torque sent, not commanding')
+        self._abort_goal(f'safe stop: {reason}')
         return self._zero_stop()
 
     def _zero_stop(self) -> List[Output]:

@@ -217,7 +217,8 @@ class ReferenceTimeline:
 
         Times (k,) s are relative to the last command; positions, velocities, accelerations
         (k, n), NaN where left out. Like ros2_control's trajectory controller, it starts from
-        where the reference is now.
+        where the reference is now; a joint whose positions are all NaN (a partial goal of
+        FollowJointTrajectory) holds where its reference is now.
         """
         if self._reference is None:
             return 'trajectory ignored: not commanding'
@@ -225,6 +226,9 @@ class ReferenceTimeline:
             return None
         now = self.last_tau
         current = self._reference.sample(now)
+        held = np.all(np.isnan(positions), axis=0)
+        if np.any(held):
+            positions = np.where(held, np.asarray(current[0], dtype=float), positions)
         times = np.concatenate([[now], now + offsets])
         q = np.vstack([current[0], positions])
         dq = np.vstack([current[1], velocities])
@@ -237,6 +241,23 @@ class ReferenceTimeline:
         self._target = self._reference = trajectory
         self._change = None
         return None
+
+    def hold(self, q: FloatArray) -> Optional[str]:
+        """Bring the reference to rest at ``q`` (n,) rad, from where it is now; why not, or None.
+
+        A quintic from the current reference state (position, velocity, acceleration) to
+        ``q`` at rest over ``change_blend_time`` (stretched over a wide gap): no step in the
+        reference, as a cancelled or aborted goal of FollowJointTrajectory needs. Not
+        commanding, the next start holds the pose it starts from instead.
+        """
+        if self._reference is None or self.last_q_ref is None:
+            self._take_change()
+            self._target = None
+            return None
+        q = np.asarray(q, dtype=float)
+        duration = self._stretched(self.change_blend_time, q - self.last_q_ref, 'the hold')
+        zero = np.zeros((1, self.n))
+        return self.set_trajectory(np.array([duration]), q[np.newaxis, :], zero, zero)
 
     def _stretched(self, duration: float, gap: FloatArray, what: str) -> float:
         """Return ``duration`` stretched for ``gap`` (:func:`blend_duration`), said if it is."""
