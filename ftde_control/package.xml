@@ -21,6 +21,9 @@
   <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>ftde_msgs_py</exec_depend>
+  <!-- optional: ~/follow_joint_trajectory is served where it is installed (the .venv builds
+       it, third_party/control_msgs) -->
+  <exec_depend>control_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

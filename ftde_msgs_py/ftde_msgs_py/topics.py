@@ -18,6 +18,9 @@ JOINT_STATES = '/joint_states'
 EFFORT_COMMANDS = '/effort_controller/commands'
 #: trajectory_msgs/JointTrajectory reference, relative to the controller node
 REFERENCE = '~/reference'
+#: control_msgs/action/FollowJointTrajectory action of the controller, relative to the node (the
+#: name joint_trajectory_controller serves it under)
+FOLLOW_JOINT_TRAJECTORY = '~/follow_joint_trajectory'
 #: controller state (reference, error, estimated velocity, TDE estimate), relative to the node
 CONTROLLER_STATE = '~/state'
 #: the simulator's ground truth (true acceleration, disturbance, applied torque), relative
@@ -47,6 +50,8 @@ def resolve(node_name: str, name: str) -> str:
 CONTROLLER_STATE_RESOLVED = resolve(CONTROLLER_NODE, CONTROLLER_STATE)
 #: ``~/reference`` of the controller node
 REFERENCE_RESOLVED = resolve(CONTROLLER_NODE, REFERENCE)
+#: ``~/follow_joint_trajectory`` of the controller node (an action's name, not a topic's)
+FOLLOW_JOINT_TRAJECTORY_RESOLVED = resolve(CONTROLLER_NODE, FOLLOW_JOINT_TRAJECTORY)
 #: ``~/ground_truth`` of the arm_sim node
 GROUND_TRUTH_RESOLVED = resolve(ARM_SIM_NODE, GROUND_TRUTH)
 #: ``~/stats`` of the driver_arm node (its default name, the executable's)

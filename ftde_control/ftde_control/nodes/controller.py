@@ -95,7 +95,13 @@ from ..config.checks import start_checks
 from ..config.supervision import Supervision, supervision_from
 from ..core.errors import FtdeError
 from ..runtime import ControllerRuntime, Output
-from . import apply_thread_priority, init_with_stop_signals, node_usage, wants_help
+from . import (
+    apply_thread_priority,
+    init_with_stop_signals,
+    node_usage,
+    trajectory_action,
+    wants_help,
+)
 from .parameters import DeclaredParameters
 
 #: s between the steady-clock watchdog's checks (feedback loss, a stop's repeated zeros); while
@@ -184,6 +190,10 @@ class ControllerNode(LifecycleNode):
         self.create_subscription(
             JointTrajectory, topics.REFERENCE, self._on_reference, REFERENCE_QOS
         )
+        #: ~/follow_joint_trajectory, where control_msgs is importable
+        self._trajectory_action: Optional[trajectory_action.TrajectoryAction] = (
+            trajectory_action.serve(self)
+        )
         # the ROS clock (sim time if set); its rcl handle, read in _ros_now
         self._clock_handle: Any = self.get_clock().handle
         # a jump back (a simulation restarted, a bag looped, sim time switched on) makes every
@@ -262,6 +272,8 @@ class ControllerNode(LifecycleNode):
         """Destroy the node, its polled reader (no executor knows it) first."""
         if self._polled is not None:
             self._retire_polled()
+        if self._trajectory_action is not None:
+            self._trajectory_action.destroy()
         super().destroy_node()
 
     # -- lifecycle -----------------------------------------------------------------------------

@@ -470,8 +470,8 @@ class ControllerRuntime:
 
         A goal being followed is replaced (its verdict is the caller's: it preempted it).
         Each command is then judged (:class:`GoalMonitor`); a violated tolerance ends the goal
-        and brings the reference to rest where the arm is (:meth:`ReferenceTimeline.hold`),
-        and :meth:`take_goal_verdict` returns the verdict once.
+        and holds the reference where the arm is (at once, as JTC:
+        :meth:`ReferenceTimeline.hold`), and :meth:`take_goal_verdict` returns the verdict once.
         """
         if self.config.reference_type != 'topic':
             return 'reference.type is not "topic"'
@@ -490,7 +490,11 @@ class ControllerRuntime:
         return None
 
     def cancel_goal(self) -> None:
-        """End the goal being followed without a verdict; the reference rests where the arm is."""
+        """End the goal being followed without a verdict; the reference rests where the arm is.
+
+        Blended (:meth:`ReferenceTimeline.hold`): from the current reference state, which the
+        arm tracks, to rest at the arm's pose; the law goes on, no safe stop.
+        """
         self.goal, self._goal_verdict = None, None
         self._hold_here()
 
@@ -509,9 +513,9 @@ class ControllerRuntime:
         self._end_goal(Verdict(INVALID_GOAL, f'Aborted: {reason}'))
         self.timeline.retarget(None, running=False)
 
-    def _hold_here(self) -> None:
+    def _hold_here(self, blend: bool = True) -> None:
         if self._last_q is not None:
-            problem = self.timeline.hold(self._last_q)
+            problem = self.timeline.hold(self._last_q, blend)
             if problem is not None:
                 self._say('warn', f'hold refused: {problem}')
 
@@ -626,7 +630,7 @@ class ControllerRuntime:
             self._say('info', 'FollowJointTrajectory goal reached')
             return
         self._say('warn', f'FollowJointTrajectory goal aborted: {verdict.text}; holding here')
-        self._hold_here()
+        self._hold_here(blend=False)
 
     # -- stops -----------------------------------------------------------------------------
     def _fault(self, reason: str, now: float) -> List[Output]:

@@ -242,19 +242,27 @@ class ReferenceTimeline:
         self._change = None
         return None
 
-    def hold(self, q: FloatArray) -> Optional[str]:
-        """Bring the reference to rest at ``q`` (n,) rad, from where it is now; why not, or None.
+    def hold(self, q: FloatArray, blend: bool = True) -> Optional[str]:
+        """Bring the reference to rest at ``q`` (n,) rad; returns why not, or ``None``.
 
-        A quintic from the current reference state (position, velocity, acceleration) to
-        ``q`` at rest over ``change_blend_time`` (stretched over a wide gap): no step in the
-        reference, as a cancelled or aborted goal of FollowJointTrajectory needs. Not
-        commanding, the next start holds the pose it starts from instead.
+        ``blend``: a quintic from the current reference state (position, velocity,
+        acceleration) to ``q`` at rest over ``change_blend_time`` (stretched over a wide gap),
+        no step in the reference, for a cancelled goal of FollowJointTrajectory (the arm
+        tracks its reference). Else at once, as joint_trajectory_controller holds after an
+        aborted goal: the arm is away from its reference, and a reference that first went on
+        along the trajectory would drive it further; a pose ``q`` that is the measured one
+        steps the reference towards the arm, lowering the law's effort. Not commanding, the
+        next start holds the pose it starts from instead.
         """
         if self._reference is None or self.last_q_ref is None:
             self._take_change()
             self._target = None
             return None
         q = np.asarray(q, dtype=float)
+        if not blend:
+            self._target = self._reference = HoldReference(self.n, q)
+            self._change = None
+            return None
         duration = self._stretched(self.change_blend_time, q - self.last_q_ref, 'the hold')
         zero = np.zeros((1, self.n))
         return self.set_trajectory(np.array([duration]), q[np.newaxis, :], zero, zero)

@@ -575,3 +575,26 @@ def test_a_flooding_arm_is_read_at_the_tick_and_one_no_faster_than_the_rate_by_c
         executor.remove_node(controller)
         controller.destroy_node()
         probe.node.destroy_node()
+
+
+def test_without_control_msgs_no_action_is_served_and_the_node_says_so_once(
+    ros_context, capfd, monkeypatch
+):
+    """control_msgs is optional: the node runs, ~/follow_joint_trajectory is not served."""
+    from ftde_control.nodes import trajectory_action
+
+    monkeypatch.setattr(trajectory_action, 'FollowJointTrajectory', None)
+    controller = ControllerNode(
+        context=ros_context,
+        parameter_overrides=[
+            Parameter('reference.type', value='topic'),
+            Parameter('effort_limits', value=[300.0, 100.0]),
+        ],
+    )
+    try:
+        assert controller._trajectory_action is None
+        assert controller.lifecycle_state == 'active'
+    finally:
+        controller.destroy_node()
+    said = [line for line in capfd.readouterr().err.splitlines() if 'control_msgs' in line]
+    assert len(said) == 1 and 'is not served' in said[0], said

@@ -235,12 +235,12 @@ def test_a_violated_path_tolerance_aborts_and_the_reference_rests_at_the_arm():
     assert runtime.follow_goal(planned, tolerances) is None
     verdict, now = run_until_verdict(runtime, arm, now, 1000)
     assert verdict is not None and verdict.code == PATH_TOLERANCE_VIOLATED, verdict
-    where = arm.q.copy()
+    where = runtime._last_q.copy()  # the measured pose the verdict was judged at
     outputs, now = feed(runtime, arm, 2000, now)
     assert runtime.phase == Phase.RUNNING  # held, not stopped: the arm does not fall
-    np.testing.assert_allclose(outputs[-1].state['q_ref'], where, atol=0.05)
-    steps = np.abs(np.diff([o.state['q_ref'] for o in outputs], axis=0)).max()
-    assert steps < 0.01  # rested smoothly, no step in the reference
+    refs = np.array([o.state['q_ref'] for o in outputs])
+    np.testing.assert_array_equal(refs, np.tile(where, (len(refs), 1)))  # held there at once
+    np.testing.assert_allclose(arm.q, where, atol=0.02)  # and the arm came back to it
 
 
 def test_a_topic_trajectory_and_a_stop_end_the_goal():
