@@ -14,6 +14,7 @@ SETUP_FILES := $(foreach p,$(PACKAGES),$(p)/setup.py $(p)/setup.cfg $(p)/package
 # definitions, its build script or the venv's packages change
 CONTROL_MSGS_STAMP := $(VENV)/.control-msgs-built
 CONTROL_MSGS_INPUTS := third_party/build_control_msgs.py \
+	third_party/control_msgs/COLCON_IGNORE \
 	$(wildcard third_party/control_msgs/*.txt third_party/control_msgs/*.xml \
 	  third_party/control_msgs/msg/*.msg third_party/control_msgs/action/*.action)
 OUT ?= out

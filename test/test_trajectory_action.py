@@ -12,6 +12,10 @@ lockstep simulation runs at a fraction of real time on a busy machine.
 """
 
 import json
+import os
+import re
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -174,7 +178,7 @@ def system(tmp_path_factory):
             client.said(controller, 'started at t', START_S)
             assert client.action.wait_for_server(timeout_sec=START_S), controller.tail()
             assert client.spin_until(lambda: client.q is not None, START_S)
-            yield client, controller
+            yield client, controller, claim.domain_id
         finally:
             if client is not None:
                 client.action.destroy()
@@ -189,7 +193,7 @@ def settle(client, seconds=0.3):
 
 
 def test_a_goal_within_its_tolerances_succeeds_with_feedback(system):
-    client, _ = system
+    client, _, _ = system
     q0 = client.q.copy()
     feedback = []
     handle = client.send(
@@ -218,7 +222,7 @@ def test_a_goal_within_its_tolerances_succeeds_with_feedback(system):
 
 
 def test_goals_with_wrong_joints_or_times_are_rejected_saying_why(system):
-    client, controller = system
+    client, controller, _ = system
     q0 = client.q.copy()
     handle = client.send(trajectory([q0], [1.0], names=('joint1', 'elbow')))
     assert not handle.accepted
@@ -230,7 +234,7 @@ def test_goals_with_wrong_joints_or_times_are_rejected_saying_why(system):
 
 
 def test_a_path_tolerance_violation_aborts_and_the_arm_holds(system):
-    client, _ = system
+    client, _, _ = system
     q0 = client.q.copy()
     # 1 rad in 0.3 s needs more than the controller's 400 N m: the limits hold the arm back
     handle = client.send(trajectory([q0 + [1.0, 0.0]], [0.3]), path_tolerance=tolerance(0.05))
@@ -247,7 +251,7 @@ def test_a_path_tolerance_violation_aborts_and_the_arm_holds(system):
 
 
 def test_a_new_goal_preempts_the_active_one(system):
-    client, _ = system
+    client, _, _ = system
     q0 = client.q.copy()
     feedback = []
     first = client.send(
@@ -264,7 +268,7 @@ def test_a_new_goal_preempts_the_active_one(system):
 
 
 def test_cancel_holds_where_the_arm_is(system):
-    client, _ = system
+    client, _, _ = system
     q0 = client.q.copy()
     feedback = []
     handle = client.send(
@@ -282,7 +286,7 @@ def test_cancel_holds_where_the_arm_is(system):
 
 
 def test_a_partial_goal_moves_its_joint_and_holds_the_other(system):
-    client, _ = system
+    client, _, _ = system
     q0 = client.q.copy()
     feedback = []
     handle = client.send(
@@ -301,7 +305,7 @@ def test_a_partial_goal_moves_its_joint_and_holds_the_other(system):
 
 
 def test_a_topic_trajectory_preempts_the_goal(system):
-    client, _ = system
+    client, _, _ = system
     q0 = client.q.copy()
     feedback = []
     handle = client.send(
@@ -314,3 +318,21 @@ def test_a_topic_trajectory_preempts_the_goal(system):
     assert answer.status == GoalStatus.STATUS_ABORTED
     assert answer.result.error_code == FollowJointTrajectory.Result.INVALID_GOAL
     assert 'trajectory topic' in answer.result.error_string
+
+
+def test_the_guides_moveit_like_client_moves_the_arm(system, tmp_path):
+    """docs/real_arm.md's client script, run as it is written, against the module's system."""
+    client, _, domain = system
+    guide = (Path(__file__).resolve().parents[1] / 'docs' / 'real_arm.md').read_text()
+    section = guide[guide.index('## 6. Trajectories from MoveIt') :]
+    script = tmp_path / 'moveit_like_client.py'
+    script.write_text(re.search(r'```python\n(.*?)```', section, re.S).group(1))
+    q0 = client.q.copy()
+    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
+    run = subprocess.run(
+        [sys.executable, str(script)], env=env, capture_output=True, text=True, timeout=120
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert 'error_code 0: Goal successfully reached!' in run.stdout
+    settle(client)
+    np.testing.assert_allclose(client.q, q0 + 0.1, atol=0.01)

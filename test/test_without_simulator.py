@@ -36,6 +36,9 @@ BUILD = ('wheel',)
 #: rosdep key -> distribution, where the distribution's files do not name the module at their top
 #: level: pin installs pinocchio under cmeel.prefix/ (its .pth puts that on sys.path)
 DISTRIBUTION_OF_KEY = {'pinocchio': 'pin'}
+#: rosdep keys a package declares that no distribution provides here and that it runs without:
+#: control_msgs, which make venv colcon-builds (third_party/control_msgs) for the action server
+OPTIONAL_KEYS = {'control_msgs'}
 
 
 def _canonical(name: str) -> str:
@@ -48,7 +51,7 @@ def declared_distributions(package: str) -> set:
     keys = {element.text for element in root.iter('exec_depend')}
     providers = metadata.packages_distributions()
     names = set()
-    for key in keys - set(PACKAGES):
+    for key in keys - set(PACKAGES) - OPTIONAL_KEYS:
         module = key.removeprefix('python3-')
         found = providers.get(module) or providers.get(key)
         if not found and key in DISTRIBUTION_OF_KEY:
@@ -244,3 +247,5 @@ def test_player_feeds_the_controller_and_the_recorder_records_it(
     # 1000 joint states at 500 Hz: the 1 kHz controller answers each new one it sees (about all
     # of them on an idle machine; a busy one merges some), so a few hundred show it is commanding
     assert len(commands) > 200, (len(commands), controller_err[-2000:])
+    # without control_msgs the controller serves no action, and says so once
+    assert controller_err.count('control_msgs is not importable') == 1, controller_err[-2000:]
