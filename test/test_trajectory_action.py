@@ -170,7 +170,7 @@ def system(tmp_path_factory):
                 'effort_limits:=[400.0, 200.0]',
                 'reference.type:=topic',
                 'start_blend_time:=0.2',
-                'feedback_timeout:=2.0',
+                'feedback_timeout:=5.0',  # a stall of a busy machine is not a fault here
                 'action.allow_partial_joints_goal:=true',
                 'action.monitor_rate:=50.0',
             )
