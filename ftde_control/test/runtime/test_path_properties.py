@@ -12,6 +12,13 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ftde_control.runtime import REJECT_REASONS, Phase
+from ftde_control.runtime.trajectory_goal import (
+    GoalRejected,
+    GoalTrajectory,
+    Tolerances,
+    action_settings_from,
+    plan_goal,
+)
 
 # -- properties --------------------------------------------------------------------------------
 LIMITS = np.array([30.0, 20.0])
@@ -48,7 +55,41 @@ event = st.one_of(
         ),
     ),
     st.tuples(st.just('lifecycle'), st.sampled_from(['deactivate', 'activate'])),
+    # FollowJointTrajectory goals (any, valid or not), their cancel, and their verdicts
+    st.tuples(
+        st.just('goal'),
+        st.fixed_dictionaries(
+            {
+                'names': st.sampled_from([['joint1', 'joint2'], ['joint2'], ['joint1', 'x']]),
+                'times': st.lists(st.floats(0.0, 0.5), min_size=1, max_size=3),
+                'positions': st.lists(st.one_of(finite, weird), min_size=2, max_size=2),
+                'path': st.sampled_from([0.0, 0.01, 0.5]),
+            }
+        ),
+    ),
+    st.tuples(st.just('cancel'), st.none()),
 )
+GOALS = action_settings_from({'action.allow_partial_joints_goal': True}, 2)
+
+
+def follow(runtime, goal, t):
+    """Hand ``goal`` (the strategy's) to the runtime as the action server would."""
+    m = len(goal['names'])
+    trajectory = GoalTrajectory(
+        goal['names'],
+        0.0,
+        goal['times'],
+        [goal['positions'][:m]] * len(goal['times']),
+        [[] for _ in goal['times']],
+        [[] for _ in goal['times']],
+    )
+    try:
+        planned = plan_goal(trajectory, ('joint1', 'joint2'), GOALS, t)
+    except GoalRejected:
+        return
+    tolerances = Tolerances.defaults(GOALS)
+    tolerances.path[:, 0] = goal['path']
+    runtime.follow_goal(planned, tolerances)
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -109,6 +150,11 @@ def test_any_sequence_of_inputs_keeps_torques_bounded_stops_zero_and_recovers(ev
             elif arg == 'activate' and not active:
                 runtime.activate(now)
                 active = True
+        elif kind == 'goal':
+            follow(runtime, arg, arm.t)
+        elif kind == 'cancel':
+            runtime.cancel_goal()
+        runtime.take_goal_verdict()
         assert runtime.status()[2]  # always reportable
     # good data again: the controller commands again, after the hold and the blend
     if not active:
