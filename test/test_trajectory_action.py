@@ -250,6 +250,22 @@ def test_a_path_tolerance_violation_aborts_and_the_arm_holds(system):
     assert np.abs(held[0] - q0[0]) < 0.5  # and near where it was stopped, not at the goal
 
 
+def test_a_goal_tolerance_not_met_in_goal_time_aborts(system):
+    client, _, _ = system
+    q0 = client.q.copy()
+    # no path tolerance: the arm, held back by the torque limits, is far behind at the end
+    handle = client.send(
+        trajectory([q0 + [-1.0, 0.0]], [0.3]),
+        goal_tolerance=tolerance(0.01),
+        goal_time_tolerance=Duration(nanosec=50_000_000),
+    )
+    assert handle.accepted
+    answer = client.result(handle)
+    assert answer.status == GoalStatus.STATUS_ABORTED
+    assert answer.result.error_code == FollowJointTrajectory.Result.GOAL_TOLERANCE_VIOLATED
+    assert 'goal_time_tolerance exceeding by' in answer.result.error_string
+
+
 def test_a_new_goal_preempts_the_active_one(system):
     client, _, _ = system
     q0 = client.q.copy()
