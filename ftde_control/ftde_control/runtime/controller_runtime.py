@@ -515,7 +515,7 @@ class ControllerRuntime:
 
     def _hold_here(self, blend: bool = True) -> None:
         if self._last_q is not None:
-            problem = self.timeline.hold(self._last_q, blend)
+            problem = self.timeline.hold(np.array(self._last_q, dtype=float), blend)
             if problem is not None:
                 self._say('warn', f'hold refused: {problem}')
 

@@ -45,8 +45,8 @@ OLD_HEADER_TIMESTAMP = -3
 PATH_TOLERANCE_VIOLATED = -4
 GOAL_TOLERANCE_VIOLATED = -5
 
-#: JTC's bound on a last point's velocity taken as zero (``std::numeric_limits<float>::epsilon``)
-ZERO_VELOCITY = float(np.finfo(np.float32).eps)
+#: JTC's bound on a velocity taken as zero, and on the -1 of an erased tolerance (float epsilon)
+FLOAT_EPSILON = float(np.finfo(np.float32).eps)
 #: the tolerance value that removes a bound (JointTolerance.msg), within float epsilon as JTC
 ERASE = -1.0
 
@@ -244,7 +244,7 @@ def plan_goal(
     positions, velocities, accelerations = arrays
     last_velocity = velocities[-1]
     if not settings.allow_nonzero_velocity_at_trajectory_end and np.any(
-        np.abs(np.nan_to_num(last_velocity)) > ZERO_VELOCITY
+        np.abs(np.nan_to_num(last_velocity)) > FLOAT_EPSILON
     ):
         raise GoalRejected(
             INVALID_GOAL,
@@ -315,7 +315,7 @@ def _resolve(default: float, given: float) -> float:
     """JTC's resolve_tolerance_source: > 0 given, 0 default, -1 none; else ValueError."""
     if given > 0.0:
         return given
-    if abs(given - ERASE) < ZERO_VELOCITY:
+    if abs(given - ERASE) < FLOAT_EPSILON:
         return 0.0
     if given < 0.0 or math.isnan(given):
         raise ValueError(f'illegal tolerance {given!r}')
