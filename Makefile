@@ -11,7 +11,7 @@ PACKAGES := ftde_msgs_py ftde_control ftde_sim
 SETUP_FILES := $(foreach p,$(PACKAGES),$(p)/setup.py $(p)/setup.cfg $(p)/package.xml)
 # control_msgs (FollowJointTrajectory), which no ROS wheel of the registry has: colcon-built
 # from third_party/control_msgs into .venv/opt/ (about a minute), again only when its
-# definitions, its build script or the venv's packages change
+# definitions, its build script or requirements.txt change, or the venv is new
 CONTROL_MSGS_STAMP := $(VENV)/.control-msgs-built
 CONTROL_MSGS_INPUTS := third_party/build_control_msgs.py \
 	third_party/control_msgs/COLCON_IGNORE \
@@ -32,7 +32,8 @@ $(STAMP): requirements.txt $(SETUP_FILES)
 	for p in $(PACKAGES); do for f in $(VENV)/lib/$$p/*; do [ -f "$$f" ] && ln -sf "../lib/$$p/$$(basename $$f)" $(VENV)/bin/; done; done; true
 	touch $(STAMP)
 
-$(CONTROL_MSGS_STAMP): $(STAMP) $(CONTROL_MSGS_INPUTS)
+# after the venv (order only: a change of the ftde packages' setup files does not rebuild it)
+$(CONTROL_MSGS_STAMP): requirements.txt $(CONTROL_MSGS_INPUTS) | $(STAMP)
 	$(PY) third_party/build_control_msgs.py
 	touch $(CONTROL_MSGS_STAMP)
 

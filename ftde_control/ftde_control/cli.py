@@ -185,6 +185,7 @@ SIMULATOR_COMMANDS = {
     'reproduce': "the paper's two-link comparison (needs ftde_sim)",
     'demo': 'simulated arm, controller and recorder over ROS 2 (needs ftde_sim)',
     'check-mbar': 'M-bar for a URDF arm, verified in a PyBullet closed loop (needs ftde_sim)',
+    'setup': 'a complete controller parameter file for a URDF arm, M-bar checked (needs ftde_sim)',
     'bench': 'speed figures side by side: core, nodes, latency, loops, recorder (needs ftde_sim)',
 }
 ENTRY_POINT_GROUP = 'ftde.commands'
@@ -194,6 +195,7 @@ examples:
   ftde demo --out out/demo
   ftde reproduce --out out/reproduce
   ftde analyze bags/paper_pybullet_1s --params bags/paper_pybullet_1s.params.yaml --out out/analyze
+  ftde setup --urdf arm.urdf --q0 0 -1 1 -1.2 -1.5 0 --out arm.yaml
   ftde lifecycle controller status
 """
 
@@ -277,6 +279,9 @@ def build_parser() -> argparse.ArgumentParser:
         help='s to wait for the node (default 5)',
     )
     lifecycle.set_defaults(handler=_lifecycle)
+    from .tuning.command import add_tune_mbar
+
+    add_tune_mbar(commands)
     bag = commands.add_parser('bag', help='bag tools')
     bag_commands = bag.add_subparsers(dest='bag_command', required=True)
     recover = bag_commands.add_parser(
