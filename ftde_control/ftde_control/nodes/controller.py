@@ -94,7 +94,13 @@ from ..config.checks import start_checks
 from ..config.supervision import Supervision, supervision_from
 from ..core.errors import FtdeError
 from ..runtime import ControllerRuntime, Output
-from . import apply_thread_priority, init_with_stop_signals, node_usage, wants_help
+from . import (
+    apply_thread_priority,
+    init_with_stop_signals,
+    node_usage,
+    trajectory_action,
+    wants_help,
+)
 from .parameters import DeclaredParameters
 
 #: s between the steady-clock watchdog's checks (feedback loss, a stop's repeated zeros); while
@@ -161,7 +167,9 @@ class ControllerNode(LifecycleNode):
         self._configure_error: str = ''
         n = len(self.config.joints)
         # the commands go out serialized (publish(bytes)), their layout torque_msg's
-        self._command = Float64ArraySerializer(torque_msg(np.zeros(n)).layout, n)
+        self._command: Float64ArraySerializer = Float64ArraySerializer(
+            torque_msg(np.zeros(n)).layout, n
+        )
         self._state_serializer: Optional[Float64ArraySerializer] = None
         # plain publishers, not lifecycle ones: the zero torque of a stop goes out in any state
         self._command_pub: Publisher = self._create_command_publisher()
@@ -184,6 +192,10 @@ class ControllerNode(LifecycleNode):
         self._deferred: Optional[Tuple[bytes, float]] = None
         self.create_subscription(
             JointTrajectory, topics.REFERENCE, self._on_reference, REFERENCE_QOS
+        )
+        #: ~/follow_joint_trajectory, where control_msgs is importable
+        self._trajectory_action: Optional[trajectory_action.TrajectoryAction] = (
+            trajectory_action.serve(self)
         )
         # the ROS clock (sim time if set); its rcl handle, read in _ros_now
         self._clock_handle: Any = self.get_clock().handle
@@ -263,6 +275,8 @@ class ControllerNode(LifecycleNode):
         """Destroy the node, its polled reader (no executor knows it) first."""
         if self._polled is not None:
             self._retire_polled()
+        if self._trajectory_action is not None:
+            self._trajectory_action.destroy()
         super().destroy_node()
 
     # -- lifecycle -----------------------------------------------------------------------------
