@@ -15,7 +15,7 @@ of inputs.
 
 Every joint state is judged when it arrives (:class:`~.intake.SampleIntake`), and answered
 then if a tick of ``rate_hz`` came since the last command, or if the arm samples no faster
-than ``rate_hz`` (:data:`ARRIVAL_SPACING`); else at the next tick, with the newest accepted
+than ``rate_hz`` (:class:`~.pacing.SamplePacing`); else at the next tick, with the newest accepted
 sample. A commanding controller stops safely (:class:`~.safe_stop.SafeStop`) on a refused
 sample, on ``feedback_timeout`` without an accepted one (measured on the steady clock the
 caller passes, so that it fires when a simulation's clock stops too; judged at every tick,
@@ -38,8 +38,7 @@ torque goes through :class:`~.limiter.TorqueLimiter` last.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -48,49 +47,16 @@ from ..config.supervision import Supervision, effort_limits_of
 from ..core.linalg import FloatArray
 from ..core.supervision import Reference, RejectReason
 from .command_path import CommandPathCheck
-from .intake import REJECT_REASONS, AcceptedSample, SampleIntake
+from .goal_follower import GoalFollower
+from .intake import AcceptedSample, SampleIntake
 from .limiter import TorqueLimiter
 from .mixer import LawMixer
+from .outputs import Counts, Output
+from .pacing import ARRIVAL_SPACING, SamplePacing
 from .safe_stop import Phase, SafeStop
+from .status import ERROR, OK, WARN, diagnostic_status
 from .timeline import ReferenceTimeline
 from .trajectory_goal import INVALID_GOAL, GoalMonitor, PlannedGoal, Tolerances, Verdict
-
-#: diagnostic levels (diagnostic_msgs/DiagnosticStatus)
-OK, WARN, ERROR = 0, 1, 2
-#: a sample is answered when it arrives, without waiting for a tick, if it was sampled at
-#: least this many control periods (``1 / rate_hz``) after the one before it and after the
-#: last one the law ran on: an arm no faster than ``rate_hz`` is answered at once, and a
-#: faster one is still decimated by the ticks
-ARRIVAL_SPACING = 0.9
-
-
-@dataclass
-class Output:
-    """One torque to publish.
-
-    Attributes:
-        torque: (n,) N·m.
-        stop: True for the zero torque of a stop (or its repetition).
-        stamp: the sample time of a law's command, s (NaN for a stop).
-        state: the controller state of a law's command (:data:`CONTROLLER_STATE_LAYOUT`'s
-            fields) on every ``state_decimation``-th command, else ``None`` (and for a stop).
-    """
-
-    torque: FloatArray
-    stop: bool = False
-    stamp: float = math.nan
-    state: Optional[Dict[str, FloatArray]] = None
-
-
-@dataclass
-class Counts:
-    """What the runtime did, for /diagnostics."""
-
-    commands_sent: int = 0
-    #: refusals per reason (the intake's counts)
-    rejected: Dict[str, int] = field(default_factory=lambda: dict.fromkeys(REJECT_REASONS, 0))
-    accepted: int = 0
-    stops: int = 0
 
 
 def _reference_signature(config: ControllerConfig) -> Tuple[Any, ...]:
@@ -156,16 +122,10 @@ class ControllerRuntime:
         self.safe_stop = SafeStop(supervision.stop_hold_time)
         self._commands_sent = 0
         self._last_accepted: Optional[float] = None  # steady time of the last accepted sample
-        self._due = True  # a tick came since the last command
-        #: the last command answered a state on arrival, spaced (no tick since): the arm
-        #: paces the loop (:attr:`ticks_needed`)
-        self._paced = False
-        self._commanded_stamp = -math.inf  # of the last sample the law was run on
+        self.pacing = SamplePacing(config.rate_hz)
         self._explained_zero_stamps = False  # why zero stamps are refused: said once
-        #: the accepted FollowJointTrajectory goal being followed (:meth:`follow_goal`)
-        self.goal: Optional[GoalMonitor] = None
-        self._goal_verdict: Optional[Verdict] = None  # how the last goal ended, not yet taken
-        self._last_q: Optional[FloatArray] = None  # measured pose of the last command, rad
+        #: the FollowJointTrajectory goal being followed, and how the last one ended
+        self.goals = GoalFollower(config.joints, self.timeline, self._say)
 
     # -- state -----------------------------------------------------------------------------
     @property
@@ -201,7 +161,8 @@ class ControllerRuntime:
         node's whole cost per sample (benchmarks/tick_cpu.py). A state that must wait for a
         tick (:meth:`defers`, or one held as pending) wants the timer again.
         """
-        return not (self._paced and self.phase == Phase.RUNNING and self.intake.pending is None)
+        paced = self.pacing.paced
+        return not (paced and self.phase == Phase.RUNNING and self.intake.pending is None)
 
     def feedback_deadline(self) -> Optional[float]:
         """Return the steady time (s) a state must be accepted by; ``None`` if not commanding.
@@ -240,8 +201,7 @@ class ControllerRuntime:
         self.timeline.reset(_configured_target(self.config))
         self.limiter.reset()
         self.command_path.activate()
-        self._due = True
-        self._paced = False
+        self.pacing.restart()
         self._say('info', 'active: starts at the first accepted joint state')
         self.report_now = True
 
@@ -249,7 +209,7 @@ class ControllerRuntime:
         """Stop commanding: zero torque now, repeated for ``stop_hold_time``."""
         self.safe_stop.deactivate(reason, now)
         self._say('warn', f'{reason}: zero torque sent, not commanding')
-        self._abort_goal(f'the controller stopped commanding ({reason})')
+        self.goals.abort(f'the controller stopped commanding ({reason})')
         return self._zero_stop()
 
     def shutdown(self, now: float, reason: str) -> List[Output]:
@@ -295,8 +255,8 @@ class ControllerRuntime:
         ):
             self._say('info', 'law parameters changed: cross-fading to the new law')
         if _reference_signature(old) != _reference_signature(config):
-            if self.goal is not None:
-                self._end_goal(Verdict(INVALID_GOAL, 'aborted: the reference parameters changed'))
+            if self.goals.goal is not None:
+                self.goals.end(Verdict(INVALID_GOAL, 'aborted: the reference parameters changed'))
             self.timeline.retarget(_configured_target(config), running)
 
     # -- inputs ----------------------------------------------------------------------------
@@ -351,19 +311,8 @@ class ControllerRuntime:
         if stopped:  # the state starts the resume's history; a fresh one starts the resume
             intake.pending = None
             return stopped
-        # at once if a tick came since the last command, or if the arm samples no faster than
-        # rate_hz: waiting for the next tick cost up to a period, for a third of the samples
-        # against a probe at half the rate and two in three against an arm on its own clock
-        # at the rate (py-spy: the tick's phase drifts against the arm's)
-        spacing = ARRIVAL_SPACING / self.config.rate_hz
-        spaced = (
-            previous is not None
-            and sample.stamp - previous >= spacing
-            and sample.stamp - self._commanded_stamp >= spacing
-        )
-        if not (self._due or spaced):
+        if not self.pacing.answers_on_arrival(sample.stamp, previous):  # waits for the tick
             return []
-        self._paced = spaced and not self._due
         return self._process(now)
 
     def _explain_zero_stamps(self, now_ros: float) -> None:
@@ -392,10 +341,9 @@ class ControllerRuntime:
         """
         intake = self.intake
         previous = intake.arrival_stamp
-        if self._due or self.phase != Phase.RUNNING or previous is None:
+        if self.phase != Phase.RUNNING or previous is None:
             return False
-        spacing = ARRIVAL_SPACING / self.config.rate_hz
-        wait = stamp - previous < spacing or stamp - self._commanded_stamp < spacing
+        wait = self.pacing.waits(stamp, previous)
         if wait:  # it arrived: the next state's spacing is from it (on_joint_state's rule)
             intake.arrival_stamp = stamp
         return wait
@@ -411,8 +359,7 @@ class ControllerRuntime:
             return outputs
         if self.holding(now):
             return self._repeat_zero(now, 0.0)
-        self._due = True
-        self._paced = False
+        self.pacing.tick()
         return self._process(now)
 
     def on_watchdog(self, now: float, period: float) -> List[Output]:
@@ -433,8 +380,7 @@ class ControllerRuntime:
         stops (zero torque, held for ``stop_hold_time``) and resumes from the first state after
         the jump, with a new law and a blended reference, as after any stop.
         """
-        self._commanded_stamp = -math.inf
-        self._due = True
+        self.pacing.forget_stamps()
         what = f'ROS time jumped back {-delta:.3f} s (a simulation restarted, a bag looped)'
         if self.phase == Phase.RUNNING:
             return self._fault(what, now)  # forgets the samples
@@ -460,64 +406,37 @@ class ControllerRuntime:
         if self.phase != Phase.RUNNING:
             return 'trajectory ignored: not commanding'
         problem = self.timeline.set_trajectory(offsets, positions, velocities, accelerations)
-        if problem is None and self.goal is not None:  # it replaces the goal's trajectory
-            self._end_goal(Verdict(INVALID_GOAL, 'Current goal preempted by a trajectory topic'))
+        if problem is None and self.goals.goal is not None:  # it replaces the goal's trajectory
+            self.goals.end(Verdict(INVALID_GOAL, 'Current goal preempted by a trajectory topic'))
         return problem
 
     # -- FollowJointTrajectory goals --------------------------------------------------------
+    @property
+    def goal(self) -> Optional[GoalMonitor]:
+        """The accepted FollowJointTrajectory goal being followed, or ``None``."""
+        return self.goals.goal
+
     def follow_goal(self, planned: PlannedGoal, tolerances: Tolerances) -> Optional[str]:
         """Follow an accepted goal from the current reference state; returns why not, or None.
 
         A goal being followed is replaced (its verdict is the caller's: it preempted it).
-        Each command is then judged (:class:`GoalMonitor`); a violated tolerance ends the goal
-        and holds the reference where the arm is (at once, as JTC:
-        :meth:`ReferenceTimeline.hold`), and :meth:`take_goal_verdict` returns the verdict once.
+        Each command is then judged (:class:`~.goal_follower.GoalFollower`); a violated
+        tolerance ends the goal and holds the reference where the arm is, and
+        :meth:`take_goal_verdict` returns the verdict once.
         """
         if self.config.reference_type != 'topic':
             return 'reference.type is not "topic"'
         if self.phase != Phase.RUNNING:
             return f'not commanding ({self.phase.value})'
-        self.goal, self._goal_verdict = None, None
-        problem = self.timeline.set_trajectory(
-            planned.offsets, planned.positions, planned.velocities, planned.accelerations
-        )
-        if problem is not None:
-            return problem
-        start = self.timeline.last_tau
-        self.goal = GoalMonitor(
-            self.config.joints, tolerances, start, start + float(planned.offsets[-1])
-        )
-        return None
+        return self.goals.follow(planned, tolerances)
 
     def cancel_goal(self) -> None:
-        """End the goal being followed without a verdict; the reference rests where the arm is.
-
-        Blended (:meth:`ReferenceTimeline.hold`): from the current reference state, which the
-        arm tracks, to rest at the arm's pose; the law goes on, no safe stop.
-        """
-        self.goal, self._goal_verdict = None, None
-        self._hold_here()
+        """End the goal being followed without a verdict; the reference rests where the arm is."""
+        self.goals.cancel()
 
     def take_goal_verdict(self) -> Optional[Verdict]:
         """Return how the last goal ended (once), or ``None`` while it runs or was taken."""
-        verdict, self._goal_verdict = self._goal_verdict, None
-        return verdict
-
-    def _end_goal(self, verdict: Verdict) -> None:
-        self.goal, self._goal_verdict = None, verdict
-
-    def _abort_goal(self, reason: str) -> None:
-        """End the goal at a stop (JTC aborts it on deactivate); the resume holds its pose."""
-        if self.goal is None:
-            return
-        self._end_goal(Verdict(INVALID_GOAL, f'Aborted: {reason}'))
-        self.timeline.retarget(None, running=False)
-
-    def _hold_here(self, blend: bool = True) -> None:
-        if self._last_q is not None:
-            problem = self.timeline.hold(np.array(self._last_q, dtype=float), blend)
-            if problem is not None:
-                self._say('warn', f'hold refused: {problem}')
+        return self.goals.take_verdict()
 
     # -- the sample path -------------------------------------------------------------------
     def _check_feedback(self, now: float) -> List[Output]:
@@ -549,8 +468,7 @@ class ControllerRuntime:
                 self.safe_stop.phase = Phase.RUNNING
                 return self._fault(f'law failed to start: {type(error).__name__}: {error}', now)
         intake.pending = None
-        self._due = False
-        self._commanded_stamp = sample.stamp
+        self.pacing.commanded(sample.stamp)
         fault = self.command_path.check(sample.effort, now)
         if fault is not None:
             return self._fault(fault, now)
@@ -596,10 +514,12 @@ class ControllerRuntime:
         self.command_path.sent(torque, now)
         q_ref = references[0]
         self.timeline.commanded(t, tau, q_ref)
-        self._last_q = sample.q
         self._commands_sent += 1
-        if self.goal is not None:
-            self._judge_goal(tau, references, sample)
+        goals = self.goals
+        velocity = sample.dq
+        if goals.goal is not None and velocity is None:  # ft_tde_ob: the observer's estimate
+            velocity = self.mixer.controller.velocity_estimate
+        goals.commanded(tau, references, sample.q, velocity)
         if (self._commands_sent - 1) % self.config.state_decimation:  # the 1st, 1 + k-th, ...
             return Output(torque, stamp=t)
         controller = self.mixer.controller
@@ -617,28 +537,13 @@ class ControllerRuntime:
             },
         )
 
-    def _judge_goal(self, tau: float, references: Any, sample: AcceptedSample) -> None:
-        """Judge the command against the goal's tolerances; an abort holds the arm's pose."""
-        goal = self.goal
-        assert goal is not None
-        dq = sample.dq if sample.dq is not None else self.mixer.controller.velocity_estimate
-        verdict = goal.check(tau, references, sample.q, np.asarray(dq, dtype=float))
-        if verdict is None:
-            return
-        self._end_goal(verdict)
-        if verdict.succeeded:
-            self._say('info', 'FollowJointTrajectory goal reached')
-            return
-        self._say('warn', f'FollowJointTrajectory goal aborted: {verdict.text}; holding here')
-        self._hold_here(blend=False)
-
     # -- stops -----------------------------------------------------------------------------
     def _fault(self, reason: str, now: float) -> List[Output]:
         """Stop safely after a fault: zero torque, ERROR once, resume after the hold."""
         if not self.safe_stop.fault(reason, now):
             return []
         self._say('error', f'safe stop: {reason}; zero torque sent, not commanding')
-        self._abort_goal(f'safe stop: {reason}')
+        self.goals.abort(f'safe stop: {reason}')
         return self._zero_stop()
 
     def _zero_stop(self) -> List[Output]:
@@ -663,35 +568,7 @@ class ControllerRuntime:
     def status(self) -> Tuple[int, str, List[Tuple[str, str]]]:
         """Return (level, message, key/values) for /diagnostics; clears ``report_now``."""
         self.report_now = False
-        phase = self.phase
-        if phase == Phase.RUNNING:
-            level, message = OK, 'tracking'
-            if self.mixer.fading or self.timeline.cross_fading:
-                message = 'tracking; blending in changed parameters'
-        elif phase == Phase.STOPPED:
-            level, message = ERROR, f'safe stop: {self.stop_reason}; not commanding'
-        elif phase == Phase.WAITING:
-            level, message = WARN, 'waiting for joint states'
-            if self.intake.last_refusal:
-                message = (
-                    f'waiting for a valid joint state (last refused: {self.intake.last_refusal})'
-                )
-        else:
-            level, message = OK, 'inactive: not commanding'
-            if self.stop_reason:
-                message += f' ({self.stop_reason}; zero torque sent)'
-        values = [
-            ('state', phase.value),
-            ('commands_sent', str(self._commands_sent)),
-            ('samples_accepted', str(self.intake.accepted)),
-            ('samples_superseded', str(self.intake.superseded)),
-            ('safe_stops', str(self.safe_stop.count)),
-            ('last_stop', self.stop_reason),
-        ]
-        values += [
-            (f'rejected: {reason}', str(count)) for reason, count in self.intake.rejected.items()
-        ]
-        return level, message, values
+        return diagnostic_status(self)
 
 
 #: how SampleIntake.last_refusal begins for a zero stamp

@@ -235,7 +235,7 @@ def test_a_violated_path_tolerance_aborts_and_the_reference_rests_at_the_arm():
     assert runtime.follow_goal(planned, tolerances) is None
     verdict, now = run_until_verdict(runtime, arm, now, 1000)
     assert verdict is not None and verdict.code == PATH_TOLERANCE_VIOLATED, verdict
-    where = runtime._last_q.copy()  # the measured pose the verdict was judged at
+    where = runtime.goals.last_q.copy()  # the measured pose the verdict was judged at
     outputs, now = feed(runtime, arm, 2000, now)
     assert runtime.phase == Phase.RUNNING  # held, not stopped: the arm does not fall
     refs = np.array([o.state['q_ref'] for o in outputs])
