@@ -91,6 +91,7 @@ class Client:
         )
         self.topic = self.node.create_publisher(JointTrajectory, REFERENCE_RESOLVED, REFERENCE_QOS)
         self.q = None
+        self.t = -1.0  # the stamp of the last joint state, s of simulated time
         self.seen = 0  # lines of the controller's log already read by :meth:`said`
         # best effort: a reliable reader that this test does not spin would hold the
         # lockstep arm back (it waits for its reliable readers)
@@ -101,6 +102,7 @@ class Client:
     def _on_state(self, msg):
         index = [list(msg.name).index(j) for j in JOINTS]
         self.q = np.asarray(msg.position)[index]
+        self.t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
 
     def spin_until(self, condition, timeout):
         deadline = time.monotonic() + timeout
@@ -188,8 +190,14 @@ def system(tmp_path_factory):
 
 
 def settle(client, seconds=0.3):
-    """Let the simulation run on (lockstep: its time advances as it is commanded)."""
-    client.spin_until(lambda: False, seconds)
+    """Let the simulation run on for ``seconds`` of its own time (its stamps).
+
+    Lockstep, its time advances as it is commanded: beside two CPU-bound processes a wall
+    second was a third of one of its seconds, and an arm still settling after an abort was
+    judged as moving (1 run in 3).
+    """
+    start = client.t
+    assert client.spin_until(lambda: client.t >= start + seconds, GOAL_S), 'the arm stopped'
 
 
 def test_a_goal_within_its_tolerances_succeeds_with_feedback(system):

@@ -53,14 +53,12 @@ import sys
 import time
 from typing import Any, List, Optional, Sequence, Tuple
 
-import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType, JumpThreshold, TimeJump
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.publisher import Publisher
 from rclpy.qos import HistoryPolicy
@@ -75,13 +73,11 @@ from ftde_msgs_py import topics
 from ftde_msgs_py.conversions import (
     ConversionError,
     header_stamp_of_serialized,
-    torque_msg,
     trajectory_arrays,
 )
 from ftde_msgs_py.layouts import CONTROLLER_STATE_LAYOUT
 from ftde_msgs_py.polled import PolledSubscription
 from ftde_msgs_py.qos import (
-    COMMAND_QOS,
     CONTROLLER_STATE_QOS,
     DIAGNOSTICS_QOS,
     FEEDBACK_QOS,
@@ -101,17 +97,12 @@ from . import (
     trajectory_action,
     wants_help,
 )
+from .command_writer import ACK_TIMEOUT, CommandWriter
 from .parameters import DeclaredParameters
 
 #: s between the steady-clock watchdog's checks (feedback loss, a stop's repeated zeros); while
 #: commanding, it checks at the feedback timeout's deadline instead (ControllerNode._on_watchdog)
 WATCHDOG_PERIOD = 0.01
-#: s that shutdown waits at most for the subscribers of ``~/state`` and of the commands to
-#: acknowledge the last ones (a dead reader, a killed arm, never does). Longer than Fast DDS's
-#: heartbeat period (3 s), at which a reliable writer learns what a reader missed and sends it
-#: again: a reader SIGSTOPped for 1 s got every sample, 1050 of them up to 2.7 s late. When
-#: the commands had 0.5 s, a demo whose recorder was stopped for 1 s recorded 639 of 3000.
-ACK_TIMEOUT = 4.0
 #: s over which the node judges whether the arm floods it (see ControllerNode._poll_or_not)
 FLOOD_WINDOW = 0.1
 #: superseded states per period over FLOOD_WINDOW from which the states are read at the tick
@@ -165,17 +156,9 @@ class ControllerNode(LifecycleNode):
         self.runtime: Optional[ControllerRuntime] = None
         self.autostart_error: Optional[str] = None
         self._configure_error: str = ''
-        n = len(self.config.joints)
-        # the commands go out serialized (publish(bytes)), their layout torque_msg's
-        self._command: Float64ArraySerializer = Float64ArraySerializer(
-            torque_msg(np.zeros(n)).layout, n
-        )
         self._state_serializer: Optional[Float64ArraySerializer] = None
         # plain publishers, not lifecycle ones: the zero torque of a stop goes out in any state
-        self._command_pub: Publisher = self._create_command_publisher()
-        #: a command writer replaced by a new one (and when), kept for the stop's zeros
-        self._retired_command_pub: Optional[Publisher] = None
-        self._retired_at: float = -math.inf
+        self._commands: CommandWriter = CommandWriter(self, len(self.config.joints))
         self._state_pub: Publisher = self.create_publisher(
             Float64MultiArray, topics.CONTROLLER_STATE, CONTROLLER_STATE_QOS
         )
@@ -224,52 +207,6 @@ class ControllerNode(LifecycleNode):
             qos_overriding_options=QoSOverridingOptions.with_default_policies(),
             raw=True,
         )
-
-    def _create_command_publisher(self) -> Publisher:
-        """Create a writer of the command topic (there is one at a time, but for a renewal)."""
-        # a driver's QoS may differ from ours: qos_overrides.<topic>.<publisher|subscription>.*
-        # parameters (reliability, depth, ...) adapt the feedback and command endpoints; rclpy
-        # writes them into the profile it is given, hence a copy
-        return self.create_publisher(
-            Float64MultiArray,
-            topics.EFFORT_COMMANDS,
-            copy.copy(COMMAND_QOS),
-            qos_overriding_options=QoSOverridingOptions.with_default_policies(),
-        )
-
-    def _renew_command_publisher(self) -> None:
-        """Publish the commands on a new writer; the old one sends the stop's zeros too."""
-        try:
-            new = self._create_command_publisher()
-        except _rclpy.RCLError as error:  # the stop goes on, on the old writer
-            self.get_logger().error(f'no new command writer: {error}; the old one stays')
-            return
-        self._release_retired_publisher(force=True)
-        self._retired_command_pub, self._retired_at = self._command_pub, time.monotonic()
-        self._command_pub = new
-        self.get_logger().warn(
-            f'the arm applied no command of this start: {topics.EFFORT_COMMANDS} now goes out '
-            'on a new DDS writer, in case the old one, though matched with the arm, delivers '
-            'nothing to it (seen after an arm was restarted); the zero torque goes out on both'
-        )
-
-    def _release_retired_publisher(self, force: bool = False) -> None:
-        """Destroy a replaced writer once the stop's hold is over and its readers have it all.
-
-        Or ``ACK_TIMEOUT`` after its replacement: a killed arm's reader never acknowledges.
-        """
-        retired = self._retired_command_pub
-        if retired is None:
-            return
-        if not force:
-            now = time.monotonic()
-            if self.runtime is not None and self.runtime.holding(now):
-                return
-            acked = retired.wait_for_all_acked(Duration(seconds=0))
-            if not acked and now - self._retired_at < ACK_TIMEOUT:
-                return
-        self._retired_command_pub = None
-        self.destroy_publisher(retired)
 
     def destroy_node(self) -> None:
         """Destroy the node, its polled reader (no executor knows it) first."""
@@ -361,7 +298,7 @@ class ControllerNode(LifecycleNode):
             executor.spin_once(timeout_sec=WATCHDOG_PERIOD)
         # one deadline for both: each writer's repairs come within a heartbeat period
         acked_by = time.monotonic() + ACK_TIMEOUT
-        for publisher in (self._state_pub, self._command_pub):
+        for publisher in (self._state_pub, self._commands.publisher):
             left = max(0.0, acked_by - time.monotonic())
             if not publisher.wait_for_all_acked(Duration(seconds=left)):
                 self.get_logger().warn(
@@ -525,7 +462,7 @@ class ControllerNode(LifecycleNode):
         now = time.monotonic()
         if self.runtime is not None:
             self._emit(self.runtime.on_watchdog(now, WATCHDOG_PERIOD))
-        self._release_retired_publisher()
+        self._commands.release_retired(self.runtime is not None and self.runtime.holding(now))
         self._schedule_watchdog(now)
 
     def _schedule_watchdog(self, now: float) -> None:
@@ -540,7 +477,7 @@ class ControllerNode(LifecycleNode):
         runtime = self.runtime
         deadline = None if runtime is None else runtime.feedback_deadline()
         period = WATCHDOG_PERIOD
-        if deadline is not None and self._retired_command_pub is None:
+        if deadline is not None and self._commands.retired is None:
             period = max(WATCHDOG_PERIOD, deadline - now)
         if period == WATCHDOG_PERIOD == self._watchdog_period:
             return
@@ -575,13 +512,10 @@ class ControllerNode(LifecycleNode):
     def _emit(self, outputs: Sequence[Output]) -> None:
         runtime = self.runtime
         if runtime is not None and runtime.take_command_writer_renewal():
-            self._renew_command_publisher()  # before the stop's zeros, which go on both writers
+            self._commands.renew()  # before the stop's zeros, which go on both writers
         for output in outputs:
             # the command first: the arm waits for it
-            command = self._command.serialize(output.torque.tolist())
-            self._command_pub.publish(command)
-            if output.stop and self._retired_command_pub is not None:
-                self._retired_command_pub.publish(command)  # it may reach the arm after all
+            self._commands.publish(output.torque.tolist(), output.stop)
             if output.state is not None:  # every state_decimation-th command
                 self._publish_state(output.stamp, output.state)
         if runtime is None:
