@@ -289,3 +289,28 @@ def test_a_check_that_misses_its_goal_exits_1_and_says_so_in_the_file(tmp_path, 
     header = out.read_text().split('\ncontroller:\n')[0]
     assert 'MISSES its goal' in ' '.join(line.lstrip('# ') for line in header.splitlines())
     load_setup_file(out)  # a file that configures all the same: the check judges M-bar only
+
+
+def test_a_proposal_past_the_live_loops_margin_is_backed_off_until_it_meets_the_goal(
+    tmp_path, capsys
+):
+    # the iiwa with its drives at 500 Hz: the proposal (its radius has no one-period lag) hit
+    # the torque limits on 1.4 % of the samples in the live loop, and setup exited 1; 0.7 times
+    # it tracks to 7 µrad (issue 23)
+    out = tmp_path / 'iiwa.yaml'
+    code = main(_setup_args('iiwa', out, '--rate', '500'))
+    captured = capsys.readouterr()
+    assert code == 0, captured.out + captured.err
+    assert 'the proposal MISSES the goal' in captured.out
+    assert 'backed off to 0.7 times it' in captured.out, captured.out
+    assert 'closed loop (live loop): meets the goal' in captured.out, captured.out
+    header = out.read_text().split('\ncontroller:\n')[0]
+    header = ' '.join(line.lstrip('# ') for line in header.splitlines())
+    assert "ftde check-mbar's proposal times 0.7 (the proposal itself missed" in header, header
+    assert 'closed loop in PyBullet (live loop) meets its goal' in header
+    urdf, q0, armature = ARMS['iiwa']
+    check = prepare_check(
+        MbarCheckOptions(urdf=urdf, q0=q0, armature=armature, live_loop=True, rate=500.0)
+    )
+    written = np.reshape(load_setup_file(out).values['inertia_bar'], (7, 7))
+    assert verify(check, written).meets()

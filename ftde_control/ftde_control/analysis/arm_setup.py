@@ -80,6 +80,11 @@ class MbarCheckSummary:
         max_error: the worst joint's max |e| after settling, rad (``None``: not run).
         saturated_share: share of samples with a torque at its limit (``None``: not run).
         error_goal, saturation_goal: the goal of the closed loop, rad and share.
+        scale: ``inertia_bar`` is the proposal times this (1: the proposal itself; less: the
+            proposal missed the closed-loop goal and setup backed off to the first scale that
+            met it).
+        proposal_max_error, proposal_saturated_share: the proposal's own closed-loop figures
+            when it missed (``scale`` < 1), rad and share; else ``None``.
     """
 
     inertia_bar: FloatArray
@@ -95,6 +100,9 @@ class MbarCheckSummary:
     saturated_share: Optional[float] = None
     error_goal: float = 1e-3
     saturation_goal: float = 0.01
+    scale: float = 1.0
+    proposal_max_error: Optional[float] = None
+    proposal_saturated_share: Optional[float] = None
 
 
 def _finite(
@@ -278,8 +286,16 @@ def arm_values(model: Any, request: SetupRequest, check: MbarCheckSummary) -> Li
             f'(goal <= {check.saturation_goal:.0%})'
         )
     q0_source = '--q0' if request.q0_given else 'the middle of the limits'
+    backoff = ''
+    if check.scale != 1.0:
+        backoff = (
+            f' times {check.scale:g} (the proposal itself missed the closed-loop goal: max |e| '
+            f'{check.proposal_max_error:.3g} rad, {check.proposal_saturated_share:.1%} of '
+            'samples at a torque limit)'
+        )
     mbar_source = (
-        f"ftde check-mbar's proposal (full M-bar, n*n row-major) for q0 = {_vector(q0)} rad "
+        f"ftde check-mbar's proposal{backoff} (full M-bar, n*n row-major) for q0 = "
+        f'{_vector(q0)} rad '
         f'({q0_source}), {check.samples} configurations {region}, {armature}; worst TDE '
         f'radius {check.worst_radius:.4f} (goal <= {1.0 - check.margin:g}); {closed_loop}'
     )

@@ -31,6 +31,13 @@ from .check_mbar import finite_nonnegative_float
 HALF_WIDTH = 0.3
 
 
+#: the scales of the proposal that setup verifies in turn, until one meets the closed-loop
+#: goal: the proposal minimises the TDE radius of a loop without the live loop's one-period
+#: lag, and at 500 Hz that left the iiwa's (with the drives' rotor inertia) past the lag's
+#: margin (1.4 % of the samples at a limit), where 0.7 times it tracked to 7 µrad; 0.7 is
+#: tune-mbar's margin. A single verification takes about 0.5 s
+BACKOFF = (1.0, 0.7, 0.5)
+
 #: the options of ``ftde setup`` in the order its header's command line gives them
 _OPTIONS = (
     'urdf', 'joints', 'q0', 'rate', 'effort_scale', 'limit_inset', 'max_joint_speed',
@@ -89,6 +96,7 @@ def _setup(args: argparse.Namespace) -> int:
         arm_values,
         setup_file,
     )
+    from ftde_control.analysis.mbar.evaluate import worst_case
     from ftde_control.core.errors import ParameterError
 
     from ..mbar_check import MbarCheckOptions, prepare_check, propose, verify
@@ -135,16 +143,28 @@ def _setup(args: argparse.Namespace) -> int:
             MbarCheckSummary(np.eye(n), 0.0, 1, None, 0.0, 0.05, None, loop, None),
         )
         proposal = propose(check)
-        result = None if args.no_verify else verify(check, proposal.inertia_bar)
+        inertia_bar, scale, worst_radius = proposal.inertia_bar, 1.0, proposal.worst.spectral_radius
+        result = first = None
+        if not args.no_verify:
+            result = first = verify(check, proposal.inertia_bar)
+            for backoff in BACKOFF[1:]:
+                if result.meets():
+                    break
+                candidate = verify(check, backoff * proposal.inertia_bar)
+                if candidate.meets():
+                    result, scale, inertia_bar = candidate, backoff, backoff * proposal.inertia_bar
+                    worst_radius = worst_case(
+                        check.model, inertia_bar, check.samples, check.loop
+                    ).spectral_radius
     except (ParameterError, PlantError) as error:
         print(f'ftde setup: {error}', file=sys.stderr)
         return 2
     summary = MbarCheckSummary(
-        inertia_bar=proposal.inertia_bar,
+        inertia_bar=inertia_bar,
         filter_time_constant=check.loop.time_constant,
         samples=int(check.samples.shape[0]),
         half_width=args.half_width,
-        worst_radius=proposal.worst.spectral_radius,
+        worst_radius=worst_radius,
         margin=proposal.margin,
         armature=check.armature,
         loop=loop,
@@ -153,6 +173,11 @@ def _setup(args: argparse.Namespace) -> int:
         saturated_share=None if result is None else result.saturated_share,
         error_goal=ERROR_GOAL,
         saturation_goal=SATURATION_GOAL,
+        scale=scale,
+        proposal_max_error=None
+        if first is None or scale == 1.0
+        else float(np.max(first.max_error)),
+        proposal_saturated_share=None if first is None or scale == 1.0 else first.saturated_share,
     )
     try:
         text = setup_file(check.urdf_model, request, summary)
@@ -163,9 +188,17 @@ def _setup(args: argparse.Namespace) -> int:
     print(
         f'{args.urdf}: {n} joints {list(check.urdf_model.joint_names)}, q0 = '
         f'{[round(float(x), 4) for x in check.q0]} rad, M-bar: worst TDE radius '
-        f'{proposal.worst.spectral_radius:.4f} over {summary.samples} configurations',
+        f'{worst_radius:.4f} over {summary.samples} configurations'
+        + ('' if scale == 1.0 else f' (the proposal times {scale:g})'),
         file=report,
     )
+    if scale != 1.0:
+        print(
+            f'closed loop ({loop}): the proposal MISSES the goal: max |e| '
+            f'{summary.proposal_max_error:.3g} rad, {summary.proposal_saturated_share:.1%} at a '
+            f'torque limit; backed off to {scale:g} times it',
+            file=report,
+        )
     if result is not None:
         print(
             f'closed loop ({loop}): '
