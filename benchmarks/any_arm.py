@@ -21,6 +21,8 @@ For each stand-in arm (``--arms``: the xArm 6 and the KUKA iiwa of pybullet_data
    - ``tdc``: the project's classic TDC (``law: tdc``, its default gains kp 100, kd 20, TDE
      with setup's M̄; velocities as the driver reports them, accelerations from their
      differences over the measured period);
+   - ``tdc100`` (only when asked for): the same with kp = ω², kd = 2ω, ω = 100 rad/s, the PD
+     baseline's bandwidth;
    - ``fidc``: the project's FIDC (eq. 24, default gains) on the URDF's rigid-body model
      (``nominal_model: urdf``), which has neither the rotor inertia nor the friction;
    - ``pd_g``: PD + gravity compensation from the URDF, ``τ = G(q) + Kp (q_d − q) + Kd (q̇_d −
@@ -68,7 +70,7 @@ TRACK_S = 10.0  # s judged, after the start blend and 1 s
 SETTLE_S = 1.0
 PD_OMEGA = 100.0  # rad/s, the PD + gravity baseline's bandwidth on each joint
 CHATTER = 0.15  # the step ratio tune-mbar calls chatter
-LAWS = ('setup', 'tuned', 'tdc', 'fidc', 'pd_g')
+LAWS = ('setup', 'tuned', 'tdc', 'tdc100', 'fidc', 'pd_g')
 
 
 @dataclass(frozen=True)
@@ -176,6 +178,8 @@ def law_parameters(law: str, arm: StandIn) -> List[str]:
     """Return what a baseline law changes in setup's file."""
     if law == 'tdc':
         return ['law:=tdc']
+    if law == 'tdc100':  # the PD baseline's bandwidth, in acceleration: kp = w^2, kd = 2 w
+        return ['law:=tdc', f'tdc.kp:=[{PD_OMEGA**2}]', f'tdc.kd:=[{2 * PD_OMEGA}]']
     if law == 'fidc':
         return ['law:=fidc', 'nominal_model:=urdf', f'urdf:={arm.urdf}']
     return []
@@ -591,7 +595,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument(
         '--efforts', nargs='+', choices=('sent', 'measured'), default=['sent', 'measured']
     )
-    parser.add_argument('--laws', nargs='+', choices=LAWS, default=list(LAWS))
+    parser.add_argument(
+        '--laws', nargs='+', choices=LAWS, default=[law for law in LAWS if law != 'tdc100']
+    )
     parser.add_argument('--runs', type=int, default=1)
     parser.add_argument('--hogs', type=int, default=0, help='CPU-bound processes beside')
     parser.add_argument('--tune-time', type=float, default=60.0, help="tune-mbar's --max-time")
