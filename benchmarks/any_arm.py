@@ -567,18 +567,19 @@ def hogs(count: int) -> List[subprocess.Popen]:
 def table(results: Sequence[Dict]) -> str:
     """Return the results as a markdown table."""
     lines = [
-        '| arm | rate | effort | law | max \\|e\\| worst joint (mrad) | at limit | chatter | '
-        'safe stops |',
-        '|---|---|---|---|---|---|---|---|',
+        '| arm | rate | effort | law | max \\|e\\| per joint (mrad) | worst | at limit | '
+        'chatter | safe stops |',
+        '|---|---|---|---|---|---|---|---|---|',
     ]
     for r in results:
         if 'worst_mrad' in r:
+            joints = ' / '.join(f'{e:.2g}' if e < 10 else f'{e:.0f}' for e in r['max_error_mrad'])
             figures = (
-                f'{r["worst_mrad"]:.3g} | {r["at_limit_percent"]:.2f} % | {r["chatter"]:.3f} | '
-                f'{r["safe_stops"]}'
+                f'{joints} | {r["worst_mrad"]:.3g} | {r["at_limit_percent"]:.2f} % | '
+                f'{r["chatter"]:.3f} | {r["safe_stops"]}'
             )
         else:
-            figures = f'{r.get("error", "no samples")} | | | {r.get("safe_stops", "")}'
+            figures = f'{r.get("error", "no samples")} | | | | {r.get("safe_stops", "")}'
         lines.append(
             f'| {r["arm"]} | {r["rate_hz"]:g} Hz | {r["effort"]} | {r["law"]} | {figures} |'
         )
@@ -603,7 +604,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument('--tune-time', type=float, default=60.0, help="tune-mbar's --max-time")
     parser.add_argument('--json', help='write the results here')
     parser.add_argument('--keep', help='keep the files and logs in this folder')
+    parser.add_argument(
+        '--report', nargs='+', metavar='JSON', help='print the table of earlier --json files only'
+    )
     args = parser.parse_args(argv)
+    if args.report:
+        print(table([cell for name in args.report for cell in json.loads(Path(name).read_text())]))
+        return 0
     results: List[Dict] = []
     beside = hogs(args.hogs)
     started = time.monotonic()
