@@ -206,7 +206,7 @@ class Measure:
 
 def measure(
     t: np.ndarray, error: np.ndarray, torque: np.ndarray, limits: np.ndarray, start: float
-) -> Measure:
+) -> Optional[Measure]:
     """Judge (N,), (N, n), (N, n) samples from ``start`` (s, the clock of ``t``) for TRACK_S s.
 
     Args:
@@ -215,8 +215,14 @@ def measure(
         torque: N m, what was sent.
         limits: N m (n,), the effort limits.
         start: the first time judged.
+
+    Returns:
+        the figures, or ``None`` if fewer than two samples fall in the window (the law
+        stopped before it).
     """
     judged = (t >= start) & (t <= start + TRACK_S)
+    if np.count_nonzero(judged) < 2:
+        return None
     e, tau = np.abs(error[judged]), torque[judged]
     steps = np.diff(tau, axis=0)
     ranges = np.ptp(tau, axis=0)
