@@ -580,6 +580,8 @@ def table(results: Sequence[Dict]) -> str:
     for r in results:
         if 'worst_mrad' in r:
             joints = ' / '.join(f'{e:.2g}' if e < 10 else f'{e:.0f}' for e in r['max_error_mrad'])
+            if not r.get('complete', True):  # the law stopped, or the states came too late
+                joints += f' (over {r["judged_s"]:.1f} s only)'
             figures = (
                 f'{joints} | {r["worst_mrad"]:.3g} | {r["at_limit_percent"]:.2f} % | '
                 f'{r["chatter"]:.3f} | {r["safe_stops"]}'
