@@ -533,13 +533,19 @@ def one_arm_rate_mode(
         cell = {**base, 'law': law, 'setup_exit': setup.returncode, 'setup_s': setup_s}
         if law == 'tuned' and tuned is None:
             continue
-        if law == 'pd_g':
-            result = track_pd(session, arm, joints, driver_args, limits, blend, priority)
-        else:
-            file = tuned if law == 'tuned' else params
-            assert file is not None
-            overrides = sine_parameters(arm) + law_parameters(law, arm)
-            result = track_controller(session, file, overrides, driver_args, limits, blend)
+        try:
+            if law == 'pd_g':
+                result = track_pd(session, arm, joints, driver_args, limits, blend, priority)
+            else:
+                file = tuned if law == 'tuned' else params
+                assert file is not None
+                overrides = sine_parameters(arm) + law_parameters(law, arm)
+                result = track_controller(session, file, overrides, driver_args, limits, blend)
+        except RuntimeError as error:  # a process that did not start or died (ProcessError)
+            cell['error'] = f'not run: {str(error).splitlines()[0][:200]}'
+            print(json.dumps(cell), flush=True)
+            results.append(cell)
+            continue
         if law == 'tuned':
             assert tuned is not None
             cell['inertia_bar_diag_ratio'] = np.round(
