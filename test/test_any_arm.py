@@ -20,9 +20,10 @@ KUKA iiwa; example-robot-data's UR5 is not in the venv), each step a process of 
 
 Asserted: every step's exit status, no safe stop, at most 0.5 % of the ticks at a torque
 limit, every command within the limits, and the tracking error's bound (see ``MAX_ERROR``).
-About 55 s per arm on a busy 2-core machine. Seen failing once in four runs: a 0.333 s gap
+About 55 s per arm on a busy 2-core machine. Seen failing twice in five runs: a 0.333 s gap
 of driver_arm's loop as tune-mbar's controller came up stopped it (feedback lost) and
-tune-mbar aborted (docs/live_loop.md, "Defects found"); and beside another realtime test.
+tune-mbar aborted, or one in the tracking (once beside the benchmark); docs/live_loop.md,
+"Defects found".
 """
 
 import importlib.util
