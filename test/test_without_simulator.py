@@ -13,6 +13,7 @@ says which package it needs.
 
 import importlib.metadata as metadata
 import os
+import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ElementTree
@@ -100,10 +101,20 @@ def controller_venv(tmp_path_factory):
     assert not distributions & set(SIMULATOR), distributions & set(SIMULATOR)
     for name in sorted(distributions):
         link_distribution(name, prefix)
+    # from copies: pip builds a package in its folder (setuptools' build/), which would leave
+    # build/ in the repository and race a second test run building the same package
+    sources = prefix.parent / 'sources'
+    shutil.copytree(REPO / 'config', sources / 'config')  # setup.py installs ../config's files
+    for package in PACKAGES:
+        shutil.copytree(
+            REPO / package,
+            sources / package,
+            ignore=shutil.ignore_patterns('build', '*.egg-info', '__pycache__', 'test'),
+        )
     install = subprocess.run(
         [str(prefix / 'bin' / 'python'), '-m', 'pip', 'install', '--quiet', '--no-deps']
         + ['--no-index', '--no-build-isolation', '--disable-pip-version-check']
-        + [str(REPO / package) for package in PACKAGES],
+        + [str(sources / package) for package in PACKAGES],
         capture_output=True,
         text=True,
         timeout=600,
